@@ -1,0 +1,84 @@
+#include "io/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace vkg::io {
+namespace {
+
+std::filesystem::path temp_name_for(const std::filesystem::path& destination) {
+  std::random_device rd;
+  std::ostringstream name;
+  name << "." << destination.filename().string() << ".tmp" << std::hex << rd() << rd();
+  return destination.parent_path() / name.str();
+}
+
+void sync_file(const std::filesystem::path& path) {
+  int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path destination)
+    : destination_(std::move(destination)), temp_(temp_name_for(destination_)) {
+  auto folder = destination_.parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder))
+    throw std::runtime_error(destination_.string() + ": folder " + folder.string() +
+                             " does not exist");
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ignored;
+    std::filesystem::remove(temp_, ignored);
+  }
+}
+
+void AtomicFile::commit() {
+  if (!std::filesystem::exists(temp_))
+    throw std::runtime_error(destination_.string() + ": nothing was written");
+  sync_file(temp_);
+  std::error_code ec;
+  std::filesystem::rename(temp_, destination_, ec);
+  if (ec) throw std::runtime_error(destination_.string() + ": cannot rename into place: " + ec.message());
+  committed_ = true;
+}
+
+void write_file_atomic(const std::filesystem::path& destination,
+                       const std::function<void(std::ostream&)>& write) {
+  AtomicFile file(destination);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(destination.string() + ": cannot open for writing");
+    write(out);
+    out.flush();
+    if (!out) throw std::runtime_error(destination.string() + ": write failed (disk full?)");
+  }
+  file.commit();
+}
+
+void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes) {
+  write_file_atomic(destination, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  });
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path.string() + ": read failed");
+  return std::move(contents).str();
+}
+
+}  // namespace vkg::io

@@ -1,0 +1,39 @@
+#pragma once
+// Writes that never leave a half file: data goes to a temporary file in the destination
+// folder, and only a complete file is renamed over the destination.
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <span>
+#include <string>
+
+namespace vkg::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path destination);
+  ~AtomicFile();  // removes the temporary file unless commit() ran
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Where the writer puts the bytes (for libraries that open files by path, like libzip).
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& destination() const { return destination_; }
+  // Flushes to disk and renames the temporary file over the destination.
+  void commit();
+
+ private:
+  std::filesystem::path destination_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Streams `write` into a temporary file and commits it; throws naming the destination.
+void write_file_atomic(const std::filesystem::path& destination,
+                       const std::function<void(std::ostream&)>& write);
+void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes);
+
+// Reads a whole file; throws naming the file when it cannot be opened or read.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace vkg::io

@@ -1,0 +1,66 @@
+#pragma once
+// A Vulkan buffer with its sub-allocated memory. Device buffers are mapped where memory is
+// unified (no staging on lavapipe); elsewhere upload/download go through a staging copy.
+#include <vulkan/vulkan.h>
+
+#include <cstring>
+#include <map>
+#include <span>
+#include <vector>
+
+#include "runtime/allocator.h"
+
+namespace vkg {
+
+class Device;
+
+class Buffer {
+ public:
+  Buffer() = default;
+  Buffer(Device& device, VkDeviceSize bytes, MemoryUse use = MemoryUse::Device);
+  ~Buffer();
+  Buffer(Buffer&& other) noexcept;
+  Buffer& operator=(Buffer&& other) noexcept;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+
+  template <typename T>
+  static Buffer of(Device& device, std::span<const T> values, MemoryUse use = MemoryUse::Device) {
+    Buffer b(device, values.size_bytes(), use);
+    b.upload(values.data(), values.size_bytes());
+    return b;
+  }
+
+  VkBuffer handle() const { return buffer_; }
+  VkDeviceSize size() const { return size_; }
+  bool valid() const { return buffer_ != VK_NULL_HANDLE; }
+  bool mapped() const { return allocation_.mapped != nullptr; }
+  void* data() const;  // throws when not mapped
+
+  void upload(const void* src, VkDeviceSize bytes, VkDeviceSize offset = 0);
+  void download(void* dst, VkDeviceSize bytes, VkDeviceSize offset = 0) const;
+  template <typename T>
+  void upload(std::span<const T> values, VkDeviceSize offset = 0) {
+    upload(values.data(), values.size_bytes(), offset);
+  }
+  template <typename T>
+  std::vector<T> download() const {
+    std::vector<T> out(size_ / sizeof(T));
+    download(out.data(), out.size() * sizeof(T));
+    return out;
+  }
+
+  // A texel view of the whole buffer in `format`, made once and kept with the buffer.
+  VkBufferView texel_view(VkFormat format) const;
+
+ private:
+  void destroy();
+
+  Device* device_ = nullptr;
+  VkBuffer buffer_ = VK_NULL_HANDLE;
+  VkDeviceSize size_ = 0;
+  Allocation allocation_;
+  mutable std::map<VkFormat, VkBufferView> views_;
+};
+
+}  // namespace vkg

@@ -1,0 +1,39 @@
+#pragma once
+// The Vulkan instance, with the Khronos validation layer when VKG_VALIDATION=1 and the
+// layer is installed. Validation messages are kept and counted so tests can fail on them.
+#include <vulkan/vulkan.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace vkg {
+
+class Instance {
+ public:
+  Instance();
+  ~Instance();
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
+
+  VkInstance handle() const { return instance_; }
+  std::vector<VkPhysicalDevice> physical_devices() const;
+
+  bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+  size_t validation_error_count() const;
+  std::vector<std::string> validation_messages() const;
+
+ private:
+  static VkBool32 VKAPI_PTR on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                       VkDebugUtilsMessageTypeFlagsEXT types,
+                                       const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                       void* self);
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  mutable std::mutex mutex_;
+  std::vector<std::string> messages_;
+  size_t error_count_ = 0;
+};
+
+}  // namespace vkg

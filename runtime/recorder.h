@@ -1,0 +1,111 @@
+#pragma once
+// A Recording collects dispatches, copies and fills, inserts the barriers they need from
+// each buffer's last access, and encodes them once into a command buffer that can be
+// submitted any number of times. Two reads of one buffer need no barrier; read-after-write,
+// write-after-read and write-after-write on overlapping ranges get one.
+#include <vulkan/vulkan.h>
+
+#include <array>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/buffer.h"
+#include "runtime/pipeline.h"
+
+namespace vkg {
+
+class Device;
+
+// A byte range of a buffer bound to one shader binding (or touched by a copy/fill).
+struct BufferRange {
+  BufferRange(const Buffer& b) : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design
+  BufferRange(const Buffer& b, VkDeviceSize off, VkDeviceSize bytes) : buffer(&b), offset(off), size(bytes) {}
+  const Buffer* buffer;
+  VkDeviceSize offset;
+  VkDeviceSize size;
+};
+
+struct Groups {
+  uint32_t x = 1, y = 1, z = 1;
+};
+
+class Recording {
+ public:
+  explicit Recording(Device& device, bool profile = false);
+  ~Recording();
+  Recording(const Recording&) = delete;
+  Recording& operator=(const Recording&) = delete;
+
+  void dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers, Groups groups,
+                const void* push = nullptr, uint32_t push_bytes = 0, std::string label = {});
+  template <typename Push>
+  void dispatch(const Pipeline& pipeline, std::initializer_list<BufferRange> buffers, Groups groups,
+                const Push& push, std::string label = {}) {
+    dispatch(pipeline, std::span<const BufferRange>(buffers.begin(), buffers.size()), groups, &push,
+             sizeof(Push), std::move(label));
+  }
+  void copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
+            VkDeviceSize dst_offset = 0);
+  // Fills with a repeated 32-bit word (0 for zeroing; float bits for a float fill).
+  void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0, VkDeviceSize bytes = VK_WHOLE_SIZE);
+
+  // Encodes on first use, then submits and waits. Every call replays the same commands.
+  void submit();
+
+  size_t barrier_count() const { return barriers_; }
+  size_t dispatch_count() const { return dispatches_; }
+  size_t command_count() const { return ops_.size(); }
+  bool profiling() const { return profile_; }
+
+  struct Timing {
+    std::string label;
+    double milliseconds;
+  };
+  // GPU time of each command in the last submit (empty unless profiling).
+  std::vector<Timing> timings() const;
+
+ private:
+  struct Access {
+    VkBuffer buffer;
+    VkDeviceSize begin, end;
+    bool write;
+    bool transfer;
+  };
+  enum class Kind { Dispatch, Copy, Fill };
+  struct Op {
+    Kind kind;
+    bool barrier_before = false;
+    VkPipelineStageFlags src_stages = 0, dst_stages = 0;
+    std::string label;
+    // dispatch
+    const Pipeline* pipeline = nullptr;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    std::array<uint8_t, 128> push{};
+    uint32_t push_bytes = 0;
+    Groups groups;
+    // copy / fill
+    VkBuffer src = VK_NULL_HANDLE, dst = VK_NULL_HANDLE;
+    VkDeviceSize src_offset = 0, dst_offset = 0, bytes = 0;
+    uint32_t word = 0;
+  };
+
+  void track(Op& op, const std::vector<Access>& accesses);
+  VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+  void encode();
+
+  Device& device_;
+  bool profile_;
+  std::vector<Op> ops_;
+  std::vector<Access> pending_;  // accesses since the last barrier
+  std::vector<VkDescriptorPool> pools_;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkQueryPool queries_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  bool encoded_ = false;
+  size_t barriers_ = 0;
+  size_t dispatches_ = 0;
+};
+
+}  // namespace vkg

@@ -1,0 +1,10 @@
+#pragma once
+// One add_<name>() per subcommand; each lives in tools/cmd_<name>.cpp and registers its
+// options and a callback that throws on failure (main prints "error: ..." and exits 1).
+#include <CLI/CLI.hpp>
+
+namespace vkg::cli {
+
+void add_devices(CLI::App& app);
+
+}  // namespace vkg::cli

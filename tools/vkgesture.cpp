@@ -1,0 +1,35 @@
+// vkgesture: speech to gesture video. Each subcommand is in tools/cmd_<name>.cpp.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "tools/commands.h"
+
+namespace {
+
+// Failures are one line on stderr so that scripts can show or grep them.
+void print_error(std::string message) {
+  for (char& c : message)
+    if (c == '\n') c = ' ';
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vkgesture: speech-driven gesture video synthesis on Vulkan compute"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vkgesture 0.1");
+  vkg::cli::add_devices(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    print_error(e.what());
+    return e.get_exit_code();
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return 1;
+  }
+  return 0;
+}
