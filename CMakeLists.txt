@@ -27,13 +27,14 @@ endfunction()
 include(cmake/Shaders.cmake)
 
 # Each module folder owns its CMakeLists.txt; the order follows the dependency direction.
-foreach(module shaders io runtime nn audio body fitting render tools)
+include(CTest)
+foreach(module shaders io runtime nn audio body fitting render)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
-
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+add_subdirectory(tests/conformance)
+add_subdirectory(tools)

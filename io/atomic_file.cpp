@@ -49,7 +49,8 @@ void AtomicFile::commit() {
   sync_file(temp_);
   std::error_code ec;
   std::filesystem::rename(temp_, destination_, ec);
-  if (ec) throw std::runtime_error(destination_.string() + ": cannot rename into place: " + ec.message());
+  if (ec)
+    throw std::runtime_error(destination_.string() + ": cannot rename into place: " + ec.message());
   committed_ = true;
 }
 
@@ -68,7 +69,8 @@ void write_file_atomic(const std::filesystem::path& destination,
 
 void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes) {
   write_file_atomic(destination, [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
   });
 }
 

@@ -88,17 +88,25 @@ double element_as_double(const Array& a, size_t stored_index) {
   if (kind == 'b') return load<uint8_t>(p) != 0;
   if (kind == 'i') {
     switch (size) {
-      case 1: return load<int8_t>(p);
-      case 2: return load<int16_t>(p);
-      case 4: return load<int32_t>(p);
-      default: return static_cast<double>(load<int64_t>(p));
+      case 1:
+        return load<int8_t>(p);
+      case 2:
+        return load<int16_t>(p);
+      case 4:
+        return load<int32_t>(p);
+      default:
+        return static_cast<double>(load<int64_t>(p));
     }
   }
   switch (size) {
-    case 1: return load<uint8_t>(p);
-    case 2: return load<uint16_t>(p);
-    case 4: return load<uint32_t>(p);
-    default: return static_cast<double>(load<uint64_t>(p));
+    case 1:
+      return load<uint8_t>(p);
+    case 2:
+      return load<uint16_t>(p);
+    case 4:
+      return load<uint32_t>(p);
+    default:
+      return static_cast<double>(load<uint64_t>(p));
   }
 }
 
@@ -148,7 +156,9 @@ size_t Array::size() const {
   return n;
 }
 
-size_t Array::item_size() const { return static_cast<size_t>(dtype.at(2) - '0'); }
+size_t Array::item_size() const {
+  return static_cast<size_t>(dtype.at(2) - '0');
+}
 
 std::string shape_string(const std::vector<size_t>& shape) {
   std::string s = "[";
@@ -181,7 +191,8 @@ Array parse_npy(std::string_view bytes, const std::string& where) {
   Array a;
   std::string_view descr = header_value(header, "descr", where);
   if (descr.size() < 2 || descr.front() != '\'')
-    fail(where, "unsupported npy dtype " + std::string(descr) + " (structured arrays are not read)");
+    fail(where,
+         "unsupported npy dtype " + std::string(descr) + " (structured arrays are not read)");
   a.dtype = std::string(descr.substr(1, descr.size() - 2));
   dtype_size(a.dtype, where);
   std::string_view order = header_value(header, "fortran_order", where);
@@ -202,7 +213,9 @@ Array parse_npy(std::string_view bytes, const std::string& where) {
   return a;
 }
 
-Array read_npy(const std::filesystem::path& path) { return parse_npy(read_file(path), path.string()); }
+Array read_npy(const std::filesystem::path& path) {
+  return parse_npy(read_file(path), path.string());
+}
 
 std::string serialize_npy(const Array& a) {
   std::string shape = "(";
@@ -210,8 +223,9 @@ std::string serialize_npy(const Array& a) {
   if (a.shape.size() > 1) shape.resize(shape.size() - 2);
   if (a.shape.size() == 1) shape.resize(shape.size() - 1);
   shape += ")";
-  std::string header = "{'descr': '" + a.dtype + "', 'fortran_order': " +
-                       (a.fortran_order ? "True" : "False") + ", 'shape': " + shape + ", }";
+  std::string header = "{'descr': '" + a.dtype +
+                       "', 'fortran_order': " + (a.fortran_order ? "True" : "False") +
+                       ", 'shape': " + shape + ", }";
   // Pad so the data starts on a 64-byte boundary, header ending in '\n' (format 1.0).
   size_t total = kMagic.size() + 4 + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');
@@ -231,11 +245,21 @@ void write_npy(const std::filesystem::path& path, const Array& array) {
   write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
-Array make_array(std::span<const float> v, std::vector<size_t> s) { return make_typed(v, std::move(s), "<f4"); }
-Array make_array(std::span<const double> v, std::vector<size_t> s) { return make_typed(v, std::move(s), "<f8"); }
-Array make_array(std::span<const int32_t> v, std::vector<size_t> s) { return make_typed(v, std::move(s), "<i4"); }
-Array make_array(std::span<const uint32_t> v, std::vector<size_t> s) { return make_typed(v, std::move(s), "<u4"); }
-Array make_array(std::span<const int64_t> v, std::vector<size_t> s) { return make_typed(v, std::move(s), "<i8"); }
+Array make_array(std::span<const float> v, std::vector<size_t> s) {
+  return make_typed(v, std::move(s), "<f4");
+}
+Array make_array(std::span<const double> v, std::vector<size_t> s) {
+  return make_typed(v, std::move(s), "<f8");
+}
+Array make_array(std::span<const int32_t> v, std::vector<size_t> s) {
+  return make_typed(v, std::move(s), "<i4");
+}
+Array make_array(std::span<const uint32_t> v, std::vector<size_t> s) {
+  return make_typed(v, std::move(s), "<u4");
+}
+Array make_array(std::span<const int64_t> v, std::vector<size_t> s) {
+  return make_typed(v, std::move(s), "<i8");
+}
 
 std::vector<double> to_double(const Array& a, const std::string& where) {
   dtype_size(a.dtype, where);
@@ -249,7 +273,8 @@ std::vector<float> to_float(const Array& a, const std::string& where) {
   dtype_size(a.dtype, where);
   StoredIndex stored(a);
   std::vector<float> out(a.size());
-  for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<float>(element_as_double(a, stored(i)));
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = static_cast<float>(element_as_double(a, stored(i)));
   return out;
 }
 
@@ -275,18 +300,25 @@ std::vector<int64_t> to_int(const Array& a, const std::string& where) {
 
 void require_shape(const Array& a, const std::vector<size_t>& expected, const std::string& where) {
   bool ok = a.shape.size() == expected.size();
-  for (size_t i = 0; ok && i < expected.size(); ++i) ok = expected[i] == kAny || expected[i] == a.shape[i];
-  if (!ok) fail(where, "expected shape " + shape_string(expected) + ", got " + shape_string(a.shape));
+  for (size_t i = 0; ok && i < expected.size(); ++i)
+    ok = expected[i] == kAny || expected[i] == a.shape[i];
+  if (!ok)
+    fail(where, "expected shape " + shape_string(expected) + ", got " + shape_string(a.shape));
 }
 
 template <typename T>
 static void require_finite_impl(std::span<const T> values, const std::string& where) {
   for (size_t i = 0; i < values.size(); ++i)
     if (!std::isfinite(values[i]))
-      fail(where, "non-finite value " + std::to_string(values[i]) + " at element " + std::to_string(i));
+      fail(where,
+           "non-finite value " + std::to_string(values[i]) + " at element " + std::to_string(i));
 }
 
-void require_finite(std::span<const float> v, const std::string& where) { require_finite_impl(v, where); }
-void require_finite(std::span<const double> v, const std::string& where) { require_finite_impl(v, where); }
+void require_finite(std::span<const float> v, const std::string& where) {
+  require_finite_impl(v, where);
+}
+void require_finite(std::span<const double> v, const std::string& where) {
+  require_finite_impl(v, where);
+}
 
 }  // namespace vkg::io

@@ -41,7 +41,8 @@ std::vector<int64_t> to_int(const Array& array, const std::string& where);  // i
 
 // Throws "<where>: expected shape [a, b, *], got [...]"; kAny matches any extent.
 inline constexpr size_t kAny = static_cast<size_t>(-1);
-void require_shape(const Array& array, const std::vector<size_t>& expected, const std::string& where);
+void require_shape(const Array& array, const std::vector<size_t>& expected,
+                   const std::string& where);
 // Throws naming the first non-finite element's index.
 void require_finite(std::span<const float> values, const std::string& where);
 void require_finite(std::span<const double> values, const std::string& where);

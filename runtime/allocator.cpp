@@ -15,7 +15,9 @@ VkDeviceSize align_up(VkDeviceSize value, VkDeviceSize alignment) {
   return (value + alignment - 1) / alignment * alignment;
 }
 
-std::string mib(VkDeviceSize bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+std::string mib(VkDeviceSize bytes) {
+  return std::to_string(bytes >> 20) + " MiB";
+}
 
 }  // namespace
 
@@ -40,7 +42,8 @@ uint32_t Allocator::choose_type(uint32_t type_bits, MemoryUse use) const {
   constexpr VkMemoryPropertyFlags kMappable =
       VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
   // Preference lists, best first.
-  std::vector<std::pair<VkMemoryPropertyFlags, VkMemoryPropertyFlags>> wanted;  // (required, avoided)
+  std::vector<std::pair<VkMemoryPropertyFlags, VkMemoryPropertyFlags>>
+      wanted;  // (required, avoided)
   if (use == MemoryUse::Host) {
     wanted = {{kMappable | VK_MEMORY_PROPERTY_HOST_CACHED_BIT, 0}, {kMappable, 0}};
   } else if (device_.info().unified_memory) {
@@ -72,7 +75,8 @@ Allocator::Block Allocator::new_block(uint32_t type, VkDeviceSize size) {
   block.size = size;
   VkResult result = vkAllocateMemory(device_.handle(), &info, nullptr, &block.memory);
   if (result != VK_SUCCESS)
-    throw std::runtime_error("vkAllocateMemory of " + mib(size) + " failed: " + vk_result_name(result));
+    throw std::runtime_error("vkAllocateMemory of " + mib(size) +
+                             " failed: " + vk_result_name(result));
   if (memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
     VKG_VK(vkMapMemory, device_.handle(), block.memory, 0, VK_WHOLE_SIZE, 0, &block.mapped);
   block.free[0] = size;
@@ -129,7 +133,8 @@ void Allocator::release(const Allocation& a) {
   Block& block = blocks_[a.memory_type][a.block];
   in_use_ -= a.size;
   auto [it, inserted] = block.free.emplace(a.offset, a.size);
-  if (auto next = std::next(it); next != block.free.end() && it->first + it->second == next->first) {
+  if (auto next = std::next(it);
+      next != block.free.end() && it->first + it->second == next->first) {
     it->second += next->second;
     block.free.erase(next);
   }

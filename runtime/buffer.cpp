@@ -31,8 +31,9 @@ uint32_t texel_size(VkFormat format) {
 
 void check_range(VkDeviceSize size, VkDeviceSize bytes, VkDeviceSize offset, const char* what) {
   if (offset > size || bytes > size - offset)
-    throw std::out_of_range(std::string(what) + " of " + std::to_string(bytes) + " bytes at offset " +
-                            std::to_string(offset) + " overruns a buffer of " + std::to_string(size));
+    throw std::out_of_range(std::string(what) + " of " + std::to_string(bytes) +
+                            " bytes at offset " + std::to_string(offset) +
+                            " overruns a buffer of " + std::to_string(size));
 }
 
 }  // namespace
@@ -59,9 +60,13 @@ Buffer::Buffer(Device& device, VkDeviceSize bytes, MemoryUse use) : device_(&dev
   }
 }
 
-Buffer::~Buffer() { destroy(); }
+Buffer::~Buffer() {
+  destroy();
+}
 
-Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }
+Buffer::Buffer(Buffer&& other) noexcept {
+  *this = std::move(other);
+}
 
 Buffer& Buffer::operator=(Buffer&& other) noexcept {
   if (this != &other) {

@@ -14,11 +14,16 @@ namespace {
 
 int type_rank(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -28,7 +33,8 @@ std::string lower(std::string s) {
 }
 
 DeviceInfo describe(VkPhysicalDevice physical, uint32_t index) {
-  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceSubgroupProperties subgroup{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
   VkPhysicalDeviceMaintenance3Properties maintenance3{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
   subgroup.pNext = &maintenance3;
@@ -89,11 +95,16 @@ uint32_t compute_graphics_family(VkPhysicalDevice physical) {
 
 std::string DeviceInfo::type_name() const {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
-    default: return "other";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "CPU";
+    default:
+      return "other";
   }
 }
 
@@ -105,8 +116,9 @@ std::string DeviceInfo::api_version_string() const {
 
 std::string DeviceInfo::driver_version_string() const {
   if (vendor_id == 0x10DE)  // NVIDIA packs 10.8.8.6 bits
-    return std::to_string(driver_version >> 22) + "." + std::to_string((driver_version >> 14) & 0xff) +
-           "." + std::to_string((driver_version >> 6) & 0xff);
+    return std::to_string(driver_version >> 22) + "." +
+           std::to_string((driver_version >> 14) & 0xff) + "." +
+           std::to_string((driver_version >> 6) & 0xff);
   return std::to_string(VK_API_VERSION_MAJOR(driver_version)) + "." +
          std::to_string(VK_API_VERSION_MINOR(driver_version)) + "." +
          std::to_string(VK_API_VERSION_PATCH(driver_version));
@@ -136,7 +148,8 @@ uint32_t choose_device(const std::vector<DeviceInfo>& devices) {
     std::string have;
     for (const DeviceInfo& d : devices)
       have += (have.empty() ? "" : ", ") + std::to_string(d.index) + " '" + d.name + "'";
-    throw std::runtime_error("VKG_DEVICE=" + want + " matches no Vulkan device (devices: " + have + ")");
+    throw std::runtime_error("VKG_DEVICE=" + want + " matches no Vulkan device (devices: " + have +
+                             ")");
   }
   const DeviceInfo* best = nullptr;
   for (const DeviceInfo& d : devices) {

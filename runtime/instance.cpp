@@ -32,7 +32,8 @@ bool layer_available(const char* name) {
 Instance::Instance() {
   bool validate = env_flag("VKG_VALIDATION");
   if (validate && !layer_available(kValidationLayer)) {
-    std::fprintf(stderr, "warning: VKG_VALIDATION=1 but %s is not installed (vulkan-validationlayers)\n",
+    std::fprintf(stderr,
+                 "warning: VKG_VALIDATION=1 but %s is not installed (vulkan-validationlayers)\n",
                  kValidationLayer);
     validate = false;
   }

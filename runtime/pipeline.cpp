@@ -14,8 +14,9 @@ namespace vkg {
 namespace {
 
 VkDescriptorType descriptor_type(Binding b) {
-  return b == Binding::TexelFloat || b == Binding::TexelFloat4 ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                                               : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  return b == Binding::TexelFloat || b == Binding::TexelFloat4
+             ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+             : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
 
 std::filesystem::path cache_folder() {
@@ -39,7 +40,9 @@ bool header_matches(const std::string& blob, const VkPhysicalDeviceProperties& p
 
 }  // namespace
 
-bool binding_writes(Binding b) { return b == Binding::Write || b == Binding::ReadWrite; }
+bool binding_writes(Binding b) {
+  return b == Binding::Write || b == Binding::ReadWrite;
+}
 
 Pipeline::Pipeline(Device& device, VkPipelineCache cache, PipelineDesc desc)
     : device_(device), desc_(std::move(desc)) {

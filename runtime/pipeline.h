@@ -18,19 +18,19 @@ class Device;
 // What a shader's binding i (set 0) is, and how the shader accesses it. The recorder
 // derives barriers from the access.
 enum class Binding : uint8_t {
-  Read,          // readonly SSBO
-  Write,         // writeonly SSBO
-  ReadWrite,     // SSBO
-  TexelFloat,    // uniform texel buffer, R32_SFLOAT view (samplerBuffer, one float a texel)
-  TexelFloat4,   // uniform texel buffer, R32G32B32A32_SFLOAT view (4 floats a texel)
+  Read,         // readonly SSBO
+  Write,        // writeonly SSBO
+  ReadWrite,    // SSBO
+  TexelFloat,   // uniform texel buffer, R32_SFLOAT view (samplerBuffer, one float a texel)
+  TexelFloat4,  // uniform texel buffer, R32G32B32A32_SFLOAT view (4 floats a texel)
 };
 
 bool binding_writes(Binding b);
 
 struct PipelineDesc {
-  std::string shader;              // embedded shader name, "gemm.comp"
-  std::vector<Binding> bindings;   // binding i of descriptor set 0
-  std::vector<uint32_t> constants; // specialization constant id i = constants[i]
+  std::string shader;               // embedded shader name, "gemm.comp"
+  std::vector<Binding> bindings;    // binding i of descriptor set 0
+  std::vector<uint32_t> constants;  // specialization constant id i = constants[i]
   uint32_t push_bytes = 0;
 
   auto operator<=>(const PipelineDesc&) const = default;

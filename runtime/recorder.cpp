@@ -87,8 +87,8 @@ void Recording::track(Op& op, const std::vector<Access>& accesses) {
   pending_.insert(pending_.end(), accesses.begin(), accesses.end());
 }
 
-void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers, Groups groups,
-                         const void* push, uint32_t push_bytes, std::string label) {
+void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers,
+                         Groups groups, const void* push, uint32_t push_bytes, std::string label) {
   const PipelineDesc& desc = pipeline.desc();
   if (buffers.size() != desc.bindings.size())
     throw std::invalid_argument(desc.shader + ": " + std::to_string(buffers.size()) +
@@ -115,17 +115,21 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
   for (uint32_t i = 0; i < buffers.size(); ++i) {
     const BufferRange& r = buffers[i];
     Binding kind = desc.bindings[i];
-    if (!r.buffer->valid()) throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) + " is an empty buffer");
+    if (!r.buffer->valid())
+      throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) +
+                                  " is an empty buffer");
     if (r.offset + r.size > r.buffer->size())
-      throw std::out_of_range(desc.shader + ": binding " + std::to_string(i) + " range overruns its buffer");
+      throw std::out_of_range(desc.shader + ": binding " + std::to_string(i) +
+                              " range overruns its buffer");
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = op.set;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
     if (kind == Binding::TexelFloat || kind == Binding::TexelFloat4) {
       if (r.offset != 0)
-        throw std::invalid_argument(desc.shader + ": texel binding " + std::to_string(i) +
-                                    " must start at offset 0 (pass element offsets as push constants)");
+        throw std::invalid_argument(
+            desc.shader + ": texel binding " + std::to_string(i) +
+            " must start at offset 0 (pass element offsets as push constants)");
       views[i] = r.buffer->texel_view(kind == Binding::TexelFloat ? VK_FORMAT_R32_SFLOAT
                                                                   : VK_FORMAT_R32G32B32A32_SFLOAT);
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
@@ -139,16 +143,18 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       writes[i].pBufferInfo = &infos[i];
     }
-    accesses.push_back({r.buffer->handle(), r.offset, r.offset + r.size, binding_writes(kind), false});
+    accesses.push_back(
+        {r.buffer->handle(), r.offset, r.offset + r.size, binding_writes(kind), false});
   }
-  vkUpdateDescriptorSets(device_.handle(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  vkUpdateDescriptorSets(device_.handle(), static_cast<uint32_t>(writes.size()), writes.data(), 0,
+                         nullptr);
   track(op, accesses);
   ops_.push_back(std::move(op));
   ++dispatches_;
 }
 
-void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset,
-                     VkDeviceSize dst_offset) {
+void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes,
+                     VkDeviceSize src_offset, VkDeviceSize dst_offset) {
   if (src_offset + bytes > src.size() || dst_offset + bytes > dst.size())
     throw std::out_of_range("Recording::copy: range overruns a buffer");
   if (bytes == 0) return;
@@ -167,7 +173,8 @@ void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, V
 void Recording::fill(const Buffer& dst, uint32_t word, VkDeviceSize offset, VkDeviceSize bytes) {
   if (bytes == VK_WHOLE_SIZE) bytes = dst.size() - offset;
   if (offset % 4 || bytes % 4 || offset + bytes > dst.size())
-    throw std::invalid_argument("Recording::fill: range must be 4-byte aligned and inside the buffer");
+    throw std::invalid_argument(
+        "Recording::fill: range must be 4-byte aligned and inside the buffer");
   if (bytes == 0) return;
   Op op{Kind::Fill};
   op.label = "fill";
@@ -209,7 +216,8 @@ void Recording::encode() {
   for (uint32_t i = 0; i < ops_.size(); ++i) {
     const Op& op = ops_[i];
     if (op.barrier_before)
-      memory_barrier(cmd_, op.src_stages, kAllWrites | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+      memory_barrier(cmd_, op.src_stages,
+                     kAllWrites | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT,
                      op.dst_stages, kAllAccess);
     switch (op.kind) {
       case Kind::Dispatch:
@@ -235,8 +243,8 @@ void Recording::encode() {
     }
     if (profile_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, i + 1);
   }
-  memory_barrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, kAllWrites,
-                 VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  memory_barrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                 kAllWrites, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
   VKG_VK(vkEndCommandBuffer, cmd_);
   encoded_ = true;
 }
@@ -249,10 +257,12 @@ void Recording::submit() {
   submit.pCommandBuffers = &cmd_;
   VKG_VK(vkQueueSubmit, device_.queue(), 1, &submit, fence_);
   auto timeout = gpu_timeout();
-  VkResult result = vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE, static_cast<uint64_t>(timeout.count()));
+  VkResult result = vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE,
+                                    static_cast<uint64_t>(timeout.count()));
   if (result == VK_TIMEOUT)
-    throw std::runtime_error("the GPU did not finish a recording of " + std::to_string(ops_.size()) +
-                             " commands within " + std::to_string(timeout.count() / 1000000000) +
+    throw std::runtime_error("the GPU did not finish a recording of " +
+                             std::to_string(ops_.size()) + " commands within " +
+                             std::to_string(timeout.count() / 1000000000) +
                              " s (hang? raise VKG_GPU_TIMEOUT for very long work)");
   vk_check(result, "vkWaitForFences");
 }
@@ -261,9 +271,9 @@ std::vector<Recording::Timing> Recording::timings() const {
   std::vector<Timing> out;
   if (!profile_ || !encoded_) return out;
   std::vector<uint64_t> stamps(ops_.size() + 1);
-  VkResult result = vkGetQueryPoolResults(device_.handle(), queries_, 0, static_cast<uint32_t>(stamps.size()),
-                                          stamps.size() * sizeof(uint64_t), stamps.data(), sizeof(uint64_t),
-                                          VK_QUERY_RESULT_64_BIT);
+  VkResult result = vkGetQueryPoolResults(
+      device_.handle(), queries_, 0, static_cast<uint32_t>(stamps.size()),
+      stamps.size() * sizeof(uint64_t), stamps.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT);
   if (result != VK_SUCCESS) return out;
   double period_ms = device_.info().timestamp_period_ns * 1e-6;
   for (size_t i = 0; i < ops_.size(); ++i)

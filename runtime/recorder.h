@@ -20,8 +20,10 @@ class Device;
 
 // A byte range of a buffer bound to one shader binding (or touched by a copy/fill).
 struct BufferRange {
-  BufferRange(const Buffer& b) : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design
-  BufferRange(const Buffer& b, VkDeviceSize off, VkDeviceSize bytes) : buffer(&b), offset(off), size(bytes) {}
+  BufferRange(const Buffer& b)
+      : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design
+  BufferRange(const Buffer& b, VkDeviceSize off, VkDeviceSize bytes)
+      : buffer(&b), offset(off), size(bytes) {}
   const Buffer* buffer;
   VkDeviceSize offset;
   VkDeviceSize size;
@@ -49,7 +51,8 @@ class Recording {
   void copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
             VkDeviceSize dst_offset = 0);
   // Fills with a repeated 32-bit word (0 for zeroing; float bits for a float fill).
-  void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0, VkDeviceSize bytes = VK_WHOLE_SIZE);
+  void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0,
+            VkDeviceSize bytes = VK_WHOLE_SIZE);
 
   // Encodes on first use, then submits and waits. Every call replays the same commands.
   void submit();
@@ -58,6 +61,7 @@ class Recording {
   size_t dispatch_count() const { return dispatches_; }
   size_t command_count() const { return ops_.size(); }
   bool profiling() const { return profile_; }
+  Device& device() const { return device_; }
 
   struct Timing {
     std::string label;

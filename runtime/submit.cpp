@@ -26,7 +26,8 @@ void submit_and_wait(Device& device, VkCommandBuffer cmd, const char* what) {
   VkResult result = vkQueueSubmit(device.queue(), 1, &submit, fence);
   if (result == VK_SUCCESS) {
     auto timeout = gpu_timeout();
-    result = vkWaitForFences(device.handle(), 1, &fence, VK_TRUE, static_cast<uint64_t>(timeout.count()));
+    result = vkWaitForFences(device.handle(), 1, &fence, VK_TRUE,
+                             static_cast<uint64_t>(timeout.count()));
     if (result == VK_TIMEOUT) {
       vkDestroyFence(device.handle(), fence, nullptr);
       throw std::runtime_error(std::string(what) + ": the GPU did not finish within " +

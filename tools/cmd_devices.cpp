@@ -16,14 +16,15 @@ void add_devices(CLI::App& app) {
       std::printf("%s %u: %s (%s)\n", d.index == chosen ? "*" : " ", d.index, d.name.c_str(),
                   d.type_name().c_str());
       std::printf("    Vulkan %s, driver %s, subgroup %u, shared memory %u KiB\n",
-                  d.api_version_string().c_str(), d.driver_version_string().c_str(), d.subgroup_size,
-                  d.max_shared_memory / 1024);
+                  d.api_version_string().c_str(), d.driver_version_string().c_str(),
+                  d.subgroup_size, d.max_shared_memory / 1024);
       std::printf("    max workgroup %u x %u x %u (%u invocations), storage buffer range %u MiB\n",
                   d.max_workgroup_size[0], d.max_workgroup_size[1], d.max_workgroup_size[2],
                   d.max_workgroup_invocations, d.max_storage_buffer_range >> 20);
-      std::printf("    texel buffer %u elements, push constants %u B, unified memory %s, timestamps %s\n",
-                  d.max_texel_buffer_elements, d.max_push_constants, d.unified_memory ? "yes" : "no",
-                  d.timestamps ? "yes" : "no");
+      std::printf(
+          "    texel buffer %u elements, push constants %u B, unified memory %s, timestamps %s\n",
+          d.max_texel_buffer_elements, d.max_push_constants, d.unified_memory ? "yes" : "no",
+          d.timestamps ? "yes" : "no");
     }
     std::printf("chosen: %u %s (set VKG_DEVICE=<index|name> to override)\n", chosen,
                 devices[chosen].name.c_str());

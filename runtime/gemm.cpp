@@ -1,0 +1,107 @@
+#include "runtime/gemm.h"
+
+#include <stdexcept>
+
+#include "runtime/device.h"
+
+namespace vkg {
+namespace {
+
+struct Push {
+  uint32_t m, n, k;
+  uint32_t lda, ldb, ldc;
+  uint32_t offset_a, offset_b, offset_c;
+  uint32_t stride_a, stride_b, stride_c;
+  float alpha, beta;
+};
+
+GemmShape resolved(GemmShape s) {
+  if (!s.lda) s.lda = s.trans_a ? s.m : s.k;
+  if (!s.ldb) s.ldb = s.trans_b ? s.k : s.n;
+  if (!s.ldc) s.ldc = s.n;
+  return s;
+}
+
+// Elements a batched row-major operand of rows x cols (row stride ld) reaches.
+uint64_t extent(uint32_t offset, uint32_t batch, uint32_t stride, uint32_t rows, uint32_t cols,
+                uint32_t ld) {
+  return uint64_t(offset) + uint64_t(batch - 1) * stride + uint64_t(rows - 1) * ld + cols;
+}
+
+void check_operand(const char* name, uint64_t needed, const Buffer& buffer, uint32_t ld,
+                   uint32_t cols) {
+  if (ld < cols)
+    throw std::invalid_argument(std::string("gemm: ld") + name + " = " + std::to_string(ld) +
+                                " is smaller than its row of " + std::to_string(cols));
+  if (needed * 4 > buffer.size())
+    throw std::invalid_argument(std::string("gemm: operand ") + name + " needs " +
+                                std::to_string(needed) + " floats, its buffer holds " +
+                                std::to_string(buffer.size() / 4));
+}
+
+bool aligned4(uint32_t ld, uint32_t offset, uint32_t stride, uint32_t batch) {
+  return ld % 4 == 0 && offset % 4 == 0 && (batch == 1 || stride % 4 == 0);
+}
+
+}  // namespace
+
+GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b) {
+  GemmShape s = resolved(shape);
+  const DeviceInfo& info = device.info();
+  GemmPlan plan;
+  plan.texel = a.size() / 4 <= info.max_texel_buffer_elements &&
+               b.size() / 4 <= info.max_texel_buffer_elements;
+  if (plan.texel) {
+    plan.vec_a = aligned4(s.lda, s.offset_a, s.stride_a, s.batch) && (!s.trans_a || s.m % 4 == 0);
+    plan.vec_b = aligned4(s.ldb, s.offset_b, s.stride_b, s.batch) && (s.trans_b || s.n % 4 == 0);
+  }
+  if (info.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    // CPU drivers: big register blocks; smaller ones when the output is too small to give
+    // every core several workgroups.
+    bool small = uint64_t(s.m) * s.n * s.batch < 256 * 256;
+    plan.tile_m = plan.tile_n = small ? 4 : 16;
+    plan.local_x = small ? 8 : 16;
+    plan.local_y = 8;
+  } else {
+    plan.tile_m = plan.tile_n = 4;
+    plan.local_x = plan.local_y = 16;
+  }
+  return plan;
+}
+
+void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const Buffer& b,
+                 const Buffer& c, std::string label) {
+  GemmShape s = resolved(shape);
+  if (s.m == 0 || s.n == 0 || s.k == 0 || s.batch == 0)
+    throw std::invalid_argument("gemm: M, N, K and batch must be at least 1");
+  check_operand(
+      "A",
+      extent(s.offset_a, s.batch, s.stride_a, s.trans_a ? s.k : s.m, s.trans_a ? s.m : s.k, s.lda),
+      a, s.lda, s.trans_a ? s.m : s.k);
+  check_operand(
+      "B",
+      extent(s.offset_b, s.batch, s.stride_b, s.trans_b ? s.n : s.k, s.trans_b ? s.k : s.n, s.ldb),
+      b, s.ldb, s.trans_b ? s.k : s.n);
+  check_operand("C", extent(s.offset_c, s.batch, s.stride_c, s.m, s.n, s.ldc), c, s.ldc, s.n);
+
+  Device& device = rec.device();
+  GemmPlan plan = plan_gemm(device, s, a, b);
+  PipelineDesc desc;
+  desc.shader = plan.texel ? "gemm.comp" : "gemm_ssbo.comp";
+  Binding input = plan.texel ? Binding::TexelFloat : Binding::Read;
+  desc.bindings = {plan.vec_a ? Binding::TexelFloat4 : input,
+                   plan.vec_b ? Binding::TexelFloat4 : input, Binding::ReadWrite};
+  desc.constants = {plan.local_x, plan.local_y, plan.tile_m, plan.tile_n, plan.k_unroll,
+                    s.trans_a,    s.trans_b,    plan.vec_a,  plan.vec_b};
+  desc.push_bytes = sizeof(Push);
+  const Pipeline& pipeline = device.pipelines().get(desc);
+
+  Push push{s.m,        s.n,        s.k,        s.lda,      s.ldb,      s.ldc,   s.offset_a,
+            s.offset_b, s.offset_c, s.stride_a, s.stride_b, s.stride_c, s.alpha, s.beta};
+  uint32_t block_n = plan.tile_n * plan.local_x;
+  uint32_t block_m = plan.tile_m * plan.local_y;
+  Groups groups{(s.n + block_n - 1) / block_n, (s.m + block_m - 1) / block_m, s.batch};
+  rec.dispatch(pipeline, {a, b, c}, groups, push, label.empty() ? "gemm" : std::move(label));
+}
+
+}  // namespace vkg

@@ -1,0 +1,40 @@
+#pragma once
+// C = alpha * op(A) * op(B) + beta * C on the device, batched with element strides.
+// Matrices are row-major float32; op(X) is X or its transpose. beta == 0 never reads C.
+#include <cstdint>
+#include <string>
+
+#include "runtime/buffer.h"
+#include "runtime/recorder.h"
+
+namespace vkg {
+
+struct GemmShape {
+  uint32_t m = 1, n = 1, k = 1;
+  bool trans_a = false;                // A is stored K x M instead of M x K
+  bool trans_b = false;                // B is stored N x K instead of K x N
+  uint32_t lda = 0, ldb = 0, ldc = 0;  // row strides in elements; 0 = packed
+  uint32_t batch = 1;
+  uint32_t stride_a = 0, stride_b = 0, stride_c = 0;  // elements between batch entries
+  uint32_t offset_a = 0, offset_b = 0, offset_c = 0;  // elements
+  float alpha = 1.0f, beta = 0.0f;
+
+  uint64_t flops() const { return 2ull * m * n * k * batch; }
+};
+
+// Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
+struct GemmPlan {
+  bool texel = true;                  // operands through texel buffers (else storage buffers)
+  bool vec_a = false, vec_b = false;  // 4-float texel fetches along the contiguous axis
+  uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
+  uint32_t local_x = 16, local_y = 8;
+};
+
+GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b);
+
+// Validates the shape against the buffers (throws naming the operand) and records one
+// dispatch.
+void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const Buffer& b,
+                 const Buffer& c, std::string label = {});
+
+}  // namespace vkg

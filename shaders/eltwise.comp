@@ -1,0 +1,17 @@
+#version 450
+// y = leaky_relu(x) = x > 0 ? x : slope * x (slope 0 gives ReLU).
+layout(local_size_x = 256) in;
+layout(binding = 0) readonly buffer In { float x[]; };
+layout(binding = 1) writeonly buffer Out { float y[]; };
+layout(push_constant) uniform Params {
+  uint count;
+  float slope;
+} p;
+
+void main() {
+  uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
+    float v = x[i];
+    y[i] = v > 0.0 ? v : p.slope * v;
+  }
+}

@@ -1,0 +1,15 @@
+#version 450
+// Sets count floats from offset to one value (recorder fills only repeat a 32-bit word;
+// this kernel also takes per-dispatch values through push constants).
+layout(local_size_x = 256) in;
+layout(binding = 0) writeonly buffer Out { float data[]; };
+layout(push_constant) uniform Fill {
+  uint offset;
+  uint count;
+  float value;
+} p;
+
+void main() {
+  uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) data[p.offset + i] = p.value;
+}

@@ -1,0 +1,56 @@
+// LeakyReLU / ReLU forward and backward over lengths around the 256-wide workgroup and
+// past the 1024-group grid-stride cap.
+#include "nn/ops/eltwise.h"
+#include "nn/reference/eltwise.h"
+#include "tests/conformance/families.h"
+
+namespace vkg::conformance {
+namespace {
+
+// Inputs kept away from 0, where the derivative jumps.
+std::vector<float> away_from_zero(size_t n, uint32_t seed) {
+  std::vector<float> x = random_floats(n, seed, -2.0f, 2.0f);
+  for (float& v : x)
+    if (v > -0.05f && v < 0.05f) v = v < 0 ? v - 0.05f : v + 0.05f;
+  return x;
+}
+
+}  // namespace
+
+std::vector<Case> eltwise_cases() {
+  std::vector<Case> cases;
+  const Tolerance tol{1e-7, 1e-6};
+  for (uint32_t n : {1u, 3u, 7u, 13u, 17u, 33u, 255u, 256u, 257u, 1000u, 300001u})
+    for (float slope : {0.2f, 0.0f}) {
+      std::string name = "n=" + std::to_string(n) + " slope=" + std::to_string(slope);
+      cases.push_back({"leaky_relu", name, tol, [n, slope](Device& device, const Tolerance& t) {
+                         std::vector<float> x = away_from_zero(n, n);
+                         Buffer gx = Buffer::of<float>(device, x), gy(device, n * 4);
+                         Recording rec(device);
+                         nn::record_leaky_relu(rec, gx, gy, n, slope);
+                         rec.submit();
+                         return compare(gy.download<float>(), nn::reference::leaky_relu(x, slope),
+                                        t);
+                       }});
+      for (bool accumulate : {false, true})
+        cases.push_back(
+            {"leaky_relu_backward", name + (accumulate ? " accumulate" : ""), tol,
+             [n, slope, accumulate](Device& device, const Tolerance& t) {
+               std::vector<float> x = away_from_zero(n, n + 1);
+               std::vector<float> dy = random_floats(n, n + 2);
+               std::vector<float> prior = random_floats(n, n + 3);
+               Buffer gx = Buffer::of<float>(device, x), gdy = Buffer::of<float>(device, dy);
+               Buffer gdx = Buffer::of<float>(device, prior);
+               Recording rec(device);
+               nn::record_leaky_relu_backward(rec, gx, gdy, gdx, n, slope, accumulate);
+               rec.submit();
+               auto want = nn::reference::leaky_relu_backward(
+                   x, dy, slope,
+                   accumulate ? std::span<const float>(prior) : std::span<const float>());
+               return compare(gdx.download<float>(), want, t);
+             }});
+    }
+  return cases;
+}
+
+}  // namespace vkg::conformance

@@ -1,0 +1,13 @@
+#pragma once
+// Each kernel family's cases; registry.cpp concatenates them.
+#include <vector>
+
+#include "tests/conformance/conformance.h"
+
+namespace vkg::conformance {
+
+std::vector<Case> fill_cases();
+std::vector<Case> gemm_cases();
+std::vector<Case> eltwise_cases();
+
+}  // namespace vkg::conformance

@@ -1,0 +1,129 @@
+// GEMM over awkward shapes: every size around the 4/8/16 tile edges in M, N and K, both
+// transposes, alpha/beta, padded leading dimensions, batches with offsets, and exact
+// small-integer products.
+#include <cmath>
+#include <limits>
+
+#include "runtime/gemm.h"
+#include "runtime/reference/gemm.h"
+#include "tests/conformance/families.h"
+
+namespace vkg::conformance {
+namespace {
+
+enum class Inputs { Random, SmallInts };
+
+size_t operand_size(uint32_t offset, uint32_t batch, uint32_t stride, uint32_t rows, uint32_t ld) {
+  return size_t(offset) + size_t(batch - 1) * stride + size_t(rows) * ld;
+}
+
+Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol, uint32_t seed) {
+  uint32_t lda = s.lda ? s.lda : (s.trans_a ? s.m : s.k);
+  uint32_t ldb = s.ldb ? s.ldb : (s.trans_b ? s.k : s.n);
+  uint32_t ldc = s.ldc ? s.ldc : s.n;
+  size_t na = operand_size(s.offset_a, s.batch, s.stride_a, s.trans_a ? s.k : s.m, lda);
+  size_t nb = operand_size(s.offset_b, s.batch, s.stride_b, s.trans_b ? s.n : s.k, ldb);
+  size_t nc = operand_size(s.offset_c, s.batch, s.stride_c, s.m, ldc);
+  auto make = [&](size_t n, uint32_t salt) {
+    return inputs == Inputs::SmallInts ? random_small_ints(n, seed + salt)
+                                       : random_floats(n, seed + salt);
+  };
+  std::vector<float> a = make(na, 1), b = make(nb, 2), c = make(nc, 3);
+  if (s.beta == 0.0f)  // beta == 0 must not read C: poison it
+    for (float& x : c) x = std::numeric_limits<float>::quiet_NaN();
+
+  Buffer ga = Buffer::of<float>(device, a), gb = Buffer::of<float>(device, b),
+         gc = Buffer::of<float>(device, c);
+  Recording rec(device);
+  record_gemm(rec, s, ga, gb, gc);
+  rec.submit();
+  std::vector<float> got = gc.download<float>();
+
+  std::vector<double> scale;
+  std::vector<double> want = reference::gemm(s, a, b, c, &scale);
+  // Elements outside the output matrix keep their value (NaN stays NaN): compare only C.
+  std::vector<float> got_c;
+  std::vector<double> want_c, scale_c;
+  for (uint32_t batch = 0; batch < s.batch; ++batch)
+    for (uint32_t i = 0; i < s.m; ++i)
+      for (uint32_t j = 0; j < s.n; ++j) {
+        size_t at = s.offset_c + size_t(batch) * s.stride_c + size_t(i) * ldc + j;
+        got_c.push_back(got[at]);
+        want_c.push_back(want[at]);
+        scale_c.push_back(scale[at]);
+      }
+  return compare(got_c, want_c, tol, scale_c);
+}
+
+std::string describe(const GemmShape& s) {
+  std::string text = "m=" + std::to_string(s.m) + " n=" + std::to_string(s.n) +
+                     " k=" + std::to_string(s.k) + " ta=" + std::to_string(s.trans_a) +
+                     " tb=" + std::to_string(s.trans_b);
+  if (s.alpha != 1.0f || s.beta != 0.0f)
+    text += " alpha=" + std::to_string(s.alpha) + " beta=" + std::to_string(s.beta);
+  if (s.batch > 1) text += " batch=" + std::to_string(s.batch);
+  if (s.lda || s.ldb || s.ldc) text += " padded";
+  return text;
+}
+
+}  // namespace
+
+std::vector<Case> gemm_cases() {
+  const uint32_t sizes[] = {1, 3, 7, 13, 17, 33, 64, 65, 129};
+  const Tolerance tol{1e-6, 1e-4};
+  std::vector<Case> cases;
+  uint32_t seed = 100;
+  auto add = [&](const std::string& kernel, GemmShape s, Inputs inputs, Tolerance t) {
+    uint32_t case_seed = seed++;
+    cases.push_back(
+        {kernel, describe(s), t, [s, inputs, case_seed](Device& d, const Tolerance& tl) {
+           return run_gemm(d, s, inputs, tl, case_seed);
+         }});
+  };
+  for (int ta = 0; ta < 2; ++ta)
+    for (int tb = 0; tb < 2; ++tb) {
+      for (uint32_t m : sizes)
+        for (uint32_t n : sizes)
+          for (uint32_t k : {1u, 13u, 65u})
+            add("gemm", {m, n, k, bool(ta), bool(tb)}, Inputs::Random, tol);
+      for (uint32_t k : sizes)
+        for (auto [m, n] : {std::pair{7u, 33u}, {64u, 65u}, {129u, 17u}, {64u, 64u}})
+          add("gemm", {m, n, k, bool(ta), bool(tb)}, Inputs::Random, tol);
+      // alpha and beta, including beta with C read back.
+      for (auto [m, n, k] : {std::tuple{17u, 33u, 65u}, {64u, 64u, 64u}, {3u, 129u, 7u}}) {
+        GemmShape s{m, n, k, bool(ta), bool(tb)};
+        s.alpha = 1.5f;
+        s.beta = -0.5f;
+        add("gemm", s, Inputs::Random, tol);
+        s.alpha = -2.0f;
+        s.beta = 1.0f;
+        add("gemm", s, Inputs::Random, tol);
+      }
+      // Padded leading dimensions (aligned and not), batches with offsets and strides.
+      for (uint32_t pad : {3u, 4u}) {
+        GemmShape s{33, 65, 17, bool(ta), bool(tb)};
+        s.lda = (ta ? s.m : s.k) + pad;
+        s.ldb = (tb ? s.k : s.n) + pad;
+        s.ldc = s.n + pad;
+        s.batch = 3;
+        s.offset_a = pad * 4;
+        s.offset_b = pad * 8;
+        s.offset_c = pad;
+        s.stride_a = s.lda * (ta ? s.k : s.m) + pad * 4;
+        s.stride_b = s.ldb * (tb ? s.n : s.k) + pad * 4;
+        s.stride_c = s.ldc * s.m + pad;
+        s.beta = 0.25f;
+        add("gemm", s, Inputs::Random, tol);
+      }
+      // Small integers: every product and partial sum is exact in float32.
+      for (auto [m, n, k] :
+           {std::tuple{13u, 17u, 33u}, {64u, 65u, 129u}, {1u, 1u, 1u}, {129u, 64u, 8u}})
+        add("gemm_exact", {m, n, k, bool(ta), bool(tb)}, Inputs::SmallInts, Tolerance{0, 0});
+    }
+  // Large enough to take the big CPU tile and several workgroups in both directions.
+  add("gemm", {300, 520, 96}, Inputs::Random, tol);
+  add("gemm", {256, 512, 64, true, true}, Inputs::Random, tol);
+  return cases;
+}
+
+}  // namespace vkg::conformance
