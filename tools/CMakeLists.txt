@@ -1,5 +1,12 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(vkgesture vkgesture.cpp ${command_sources})
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+add_executable(vkgesture vkgesture.cpp ${command_sources} ${bench_sources})
+# The Eigen baseline runs at the host CPU's best (AVX-512 where present) on all cores.
+# GCC 12 reports false maybe-uninitialized warnings inside its AVX-512 intrinsics headers.
+find_package(OpenMP REQUIRED)
+set_source_files_properties(bench/eigen_baseline.cpp PROPERTIES
+  COMPILE_OPTIONS "-march=native;-fopenmp;-Wno-maybe-uninitialized")
+target_link_libraries(vkgesture PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 vkg_target_defaults(vkgesture)
 target_link_libraries(vkgesture PRIVATE CLI11::CLI11 benchmark::benchmark)
 foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_fitting vkg_render)

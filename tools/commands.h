@@ -6,5 +6,7 @@
 namespace vkg::cli {
 
 void add_devices(CLI::App& app);
+void add_conformance(CLI::App& app);
+void add_bench(CLI::App& app);
 
 }  // namespace vkg::cli

@@ -1,0 +1,32 @@
+#pragma once
+// `vkgesture bench`: Google Benchmark runs, then a table that sets each GPU row beside its
+// CPU baseline from the same run. Each suite registers its benchmarks and comparisons.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "runtime/device.h"
+
+namespace vkg::bench {
+
+// One table row: the rate counter `counter` of benchmark `ours` against `baseline`.
+struct Comparison {
+  std::string row;
+  std::string ours;
+  std::string baseline;  // empty: no baseline for this row
+  std::string counter;   // "GFLOP/s", "frames/s", ...
+};
+
+Device& device();
+void add_comparison(Comparison comparison);
+const std::vector<Comparison>& comparisons();
+
+// Rate counter helper: value per second of measured time.
+inline benchmark::Counter rate(double per_iteration) {
+  return benchmark::Counter(per_iteration, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void register_gemm_benchmarks();
+
+}  // namespace vkg::bench

@@ -1,0 +1,20 @@
+#pragma once
+// The CPU baseline: Eigen's float GEMM on all cores. Its source is built with -march=native
+// and OpenMP, kept apart so the rest of the binary stays portable.
+#include <memory>
+
+namespace vkg::bench {
+
+class EigenGemm {
+ public:
+  EigenGemm(int m, int n, int k, bool trans_a, bool trans_b);
+  ~EigenGemm();
+  void run();
+  static int threads();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vkg::bench
