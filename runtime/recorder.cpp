@@ -126,20 +126,18 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
     if (kind == Binding::TexelFloat || kind == Binding::TexelFloat4) {
-      if (r.offset != 0)
-        throw std::invalid_argument(
-            desc.shader + ": texel binding " + std::to_string(i) +
-            " must start at offset 0 (pass element offsets as push constants)");
       views[i] = r.buffer->texel_view(kind == Binding::TexelFloat ? VK_FORMAT_R32_SFLOAT
                                                                   : VK_FORMAT_R32G32B32A32_SFLOAT);
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
       writes[i].pTexelBufferView = &views[i];
     } else {
-      if (r.offset % info.min_storage_buffer_offset_alignment)
-        throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) + " offset " +
-                                    std::to_string(r.offset) + " is not a multiple of " +
-                                    std::to_string(info.min_storage_buffer_offset_alignment));
-      infos[i] = {r.buffer->handle(), r.offset, std::max<VkDeviceSize>(r.size, 4)};
+      if (r.buffer->size() > info.max_storage_buffer_range)
+        throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) +
+                                    " is a buffer of " + std::to_string(r.buffer->size()) +
+                                    " bytes, over the device's storage "
+                                    "buffer range of " +
+                                    std::to_string(info.max_storage_buffer_range));
+      infos[i] = {r.buffer->handle(), 0, VK_WHOLE_SIZE};
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       writes[i].pBufferInfo = &infos[i];
     }

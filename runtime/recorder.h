@@ -18,7 +18,9 @@ namespace vkg {
 
 class Device;
 
-// A byte range of a buffer bound to one shader binding (or touched by a copy/fill).
+// The bytes of a buffer that one binding (or a copy/fill) touches. Shaders always see the
+// whole buffer and index it with element offsets from push constants; the range tells the
+// recorder what is read or written, so that disjoint slices of one buffer need no barrier.
 struct BufferRange {
   BufferRange(const Buffer& b)
       : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design

@@ -6,12 +6,13 @@ layout(binding = 1) writeonly buffer Out { float y[]; };
 layout(push_constant) uniform Params {
   uint count;
   float slope;
+  uint offset_x, offset_y;  // elements
 } p;
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
-    float v = x[i];
-    y[i] = v > 0.0 ? v : p.slope * v;
+    float v = x[p.offset_x + i];
+    y[p.offset_y + i] = v > 0.0 ? v : p.slope * v;
   }
 }

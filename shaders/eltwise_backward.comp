@@ -9,12 +9,15 @@ layout(binding = 2) buffer GradIn { float dx[]; };
 layout(push_constant) uniform Params {
   uint count;
   float slope;
+  uint offset_x, offset_dy, offset_dx;  // elements
 } p;
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
-    float g = x[i] > 0.0 ? dy[i] : p.slope * dy[i];
-    dx[i] = ACCUMULATE ? dx[i] + g : g;
+    float d = dy[p.offset_dy + i];
+    float g = x[p.offset_x + i] > 0.0 ? d : p.slope * d;
+    uint at = p.offset_dx + i;
+    dx[at] = ACCUMULATE ? dx[at] + g : g;
   }
 }

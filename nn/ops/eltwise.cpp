@@ -1,24 +1,17 @@
 #include "nn/ops/eltwise.h"
 
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 
 #include "runtime/device.h"
 
 namespace vkg::nn {
 namespace {
 
-struct Push {
-  uint32_t count;
-  float slope;
-};
-
-void check(const char* op, const BufferRange& r, uint32_t count, const char* name) {
-  if (uint64_t(count) * 4 > r.size)
-    throw std::invalid_argument(std::string(op) + ": " + name + " holds " +
-                                std::to_string(r.size / 4) + " floats, needs " +
-                                std::to_string(count));
+void same_size(const char* op, const Tensor& a, const Tensor& b, const char* name) {
+  if (a.numel() != b.numel())
+    throw std::invalid_argument(std::string(op) + ": " + name + " has " +
+                                std::to_string(b.numel()) + " elements, x has " +
+                                std::to_string(a.numel()));
 }
 
 Groups groups_for(uint32_t count) {
@@ -27,25 +20,34 @@ Groups groups_for(uint32_t count) {
 
 }  // namespace
 
-void record_leaky_relu(Recording& rec, BufferRange x, BufferRange y, uint32_t count, float slope) {
-  check("leaky_relu", x, count, "x");
-  check("leaky_relu", y, count, "y");
+void record_leaky_relu(Recording& rec, const Tensor& x, const Tensor& y, float slope) {
+  same_size("leaky_relu", x, y, "y");
+  struct {
+    uint32_t count;
+    float slope;
+    uint32_t offset_x, offset_y;
+  } push{x.numel(), slope, x.offset, y.offset};
   const Pipeline& pipeline = rec.device().pipelines().get(
-      {"eltwise.comp", {Binding::Read, Binding::Write}, {}, sizeof(Push)});
-  rec.dispatch(pipeline, {x, y}, groups_for(count), Push{count, slope}, "leaky_relu");
+      {"eltwise.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
+  rec.dispatch(pipeline, {x.range(), y.range()}, groups_for(x.numel()), push, "leaky_relu");
 }
 
-void record_leaky_relu_backward(Recording& rec, BufferRange x, BufferRange dy, BufferRange dx,
-                                uint32_t count, float slope, bool accumulate) {
-  check("leaky_relu_backward", x, count, "x");
-  check("leaky_relu_backward", dy, count, "dy");
-  check("leaky_relu_backward", dx, count, "dx");
+void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& dy, const Tensor& dx,
+                                float slope, bool accumulate) {
+  same_size("leaky_relu_backward", x, dy, "dy");
+  same_size("leaky_relu_backward", x, dx, "dx");
+  struct {
+    uint32_t count;
+    float slope;
+    uint32_t offset_x, offset_dy, offset_dx;
+  } push{x.numel(), slope, x.offset, dy.offset, dx.offset};
   const Pipeline& pipeline =
       rec.device().pipelines().get({"eltwise_backward.comp",
                                     {Binding::Read, Binding::Read, Binding::ReadWrite},
                                     {accumulate},
-                                    sizeof(Push)});
-  rec.dispatch(pipeline, {x, dy, dx}, groups_for(count), Push{count, slope}, "leaky_relu_backward");
+                                    sizeof(push)});
+  rec.dispatch(pipeline, {x.range(), dy.range(), dx.range()}, groups_for(x.numel()), push,
+               "leaky_relu_backward");
 }
 
 }  // namespace vkg::nn

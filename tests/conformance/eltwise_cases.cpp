@@ -15,6 +15,34 @@ std::vector<float> away_from_zero(size_t n, uint32_t seed) {
   return x;
 }
 
+Result run_forward(Device& device, uint32_t n, float slope, const Tolerance& tol) {
+  std::vector<float> x = away_from_zero(n, n);
+  // The output lives at an odd offset inside a larger buffer.
+  Buffer gx = Buffer::of<float>(device, x), gy(device, (n + 8) * 4);
+  Recording rec(device);
+  nn::record_leaky_relu(rec, nn::Tensor(gx, {n}), nn::Tensor(gy, {n}, 3), slope);
+  rec.submit();
+  std::vector<float> y = gy.download<float>();
+  return compare(std::span(y).subspan(3, n), nn::reference::leaky_relu(x, slope), tol);
+}
+
+Result run_backward(Device& device, uint32_t n, float slope, bool accumulate,
+                    const Tolerance& tol) {
+  std::vector<float> x = away_from_zero(n, n + 1);
+  std::vector<float> dy = random_floats(n, n + 2);
+  std::vector<float> prior = random_floats(n, n + 3);
+  Buffer gx = Buffer::of<float>(device, x), gdy = Buffer::of<float>(device, dy);
+  Buffer gdx = Buffer::of<float>(device, prior);
+  Recording rec(device);
+  nn::record_leaky_relu_backward(rec, nn::Tensor(gx, {n}), nn::Tensor(gdy, {n}),
+                                 nn::Tensor(gdx, {n}), slope, accumulate);
+  rec.submit();
+  std::span<const float> added =
+      accumulate ? std::span<const float>(prior) : std::span<const float>();
+  return compare(gdx.download<float>(), nn::reference::leaky_relu_backward(x, dy, slope, added),
+                 tol);
+}
+
 }  // namespace
 
 std::vector<Case> eltwise_cases() {
@@ -23,32 +51,14 @@ std::vector<Case> eltwise_cases() {
   for (uint32_t n : {1u, 3u, 7u, 13u, 17u, 33u, 255u, 256u, 257u, 1000u, 300001u})
     for (float slope : {0.2f, 0.0f}) {
       std::string name = "n=" + std::to_string(n) + " slope=" + std::to_string(slope);
-      cases.push_back({"leaky_relu", name, tol, [n, slope](Device& device, const Tolerance& t) {
-                         std::vector<float> x = away_from_zero(n, n);
-                         Buffer gx = Buffer::of<float>(device, x), gy(device, n * 4);
-                         Recording rec(device);
-                         nn::record_leaky_relu(rec, gx, gy, n, slope);
-                         rec.submit();
-                         return compare(gy.download<float>(), nn::reference::leaky_relu(x, slope),
-                                        t);
+      cases.push_back({"leaky_relu", name, tol, [n, slope](Device& d, const Tolerance& t) {
+                         return run_forward(d, n, slope, t);
                        }});
       for (bool accumulate : {false, true})
-        cases.push_back(
-            {"leaky_relu_backward", name + (accumulate ? " accumulate" : ""), tol,
-             [n, slope, accumulate](Device& device, const Tolerance& t) {
-               std::vector<float> x = away_from_zero(n, n + 1);
-               std::vector<float> dy = random_floats(n, n + 2);
-               std::vector<float> prior = random_floats(n, n + 3);
-               Buffer gx = Buffer::of<float>(device, x), gdy = Buffer::of<float>(device, dy);
-               Buffer gdx = Buffer::of<float>(device, prior);
-               Recording rec(device);
-               nn::record_leaky_relu_backward(rec, gx, gdy, gdx, n, slope, accumulate);
-               rec.submit();
-               auto want = nn::reference::leaky_relu_backward(
-                   x, dy, slope,
-                   accumulate ? std::span<const float>(prior) : std::span<const float>());
-               return compare(gdx.download<float>(), want, t);
-             }});
+        cases.push_back({"leaky_relu_backward", name + (accumulate ? " accumulate" : ""), tol,
+                         [n, slope, accumulate](Device& d, const Tolerance& t) {
+                           return run_backward(d, n, slope, accumulate, t);
+                         }});
     }
   return cases;
 }
