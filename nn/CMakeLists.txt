@@ -1,3 +1,7 @@
-add_library(vkg_nn ops/eltwise.cpp reference/eltwise.cpp)
+file(GLOB nn_sources CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/ops/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+add_library(vkg_nn ${nn_sources})
 vkg_target_defaults(vkg_nn)
 target_link_libraries(vkg_nn PUBLIC vkg_runtime Eigen3::Eigen)
