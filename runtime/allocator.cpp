@@ -114,11 +114,12 @@ Allocation Allocator::allocate(const VkMemoryRequirements& req, MemoryUse use) {
 
   if (size <= kBlockSize / 4) {
     for (uint32_t i = 0; i < per_type.size(); ++i)
-      if (per_type[i].memory && per_type[i].size == kBlockSize)
+      if (per_type[i].memory && !per_type[i].dedicated)
         if (auto a = take(i)) return *a;
   }
   VkDeviceSize block_size = size <= kBlockSize / 4 ? kBlockSize : size;
   Block block = new_block(type, block_size);
+  block.dedicated = size > kBlockSize / 4;
   for (uint32_t i = 0; i < per_type.size(); ++i)
     if (!per_type[i].memory) {
       per_type[i] = std::move(block);
@@ -147,7 +148,7 @@ void Allocator::release(const Allocation& a) {
     }
   }
   // A block of its own goes back to the driver as soon as it is empty.
-  if (block.size != kBlockSize && it->first == 0 && it->second == block.size) {
+  if (block.dedicated && it->first == 0 && it->second == block.size) {
     vkFreeMemory(device_.handle(), block.memory, nullptr);
     block = Block{};
   }

@@ -44,6 +44,7 @@ class Allocator {
     VkDeviceMemory memory = VK_NULL_HANDLE;
     VkDeviceSize size = 0;
     void* mapped = nullptr;
+    bool dedicated = false;                     // holds one large buffer; freed when that goes
     std::map<VkDeviceSize, VkDeviceSize> free;  // offset -> size, coalesced
   };
 

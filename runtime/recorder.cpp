@@ -1,6 +1,7 @@
 #include "runtime/recorder.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "runtime/device.h"
@@ -19,6 +20,24 @@ VkPipelineStageFlags stage_of(bool transfer) {
   return transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
 }
 
+// The writes the stages in `stages` can make (what a barrier must make available).
+VkAccessFlags writes_of(VkPipelineStageFlags stages) {
+  VkAccessFlags a = 0;
+  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT) a |= VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT) a |= VK_ACCESS_TRANSFER_WRITE_BIT;
+  return a;
+}
+
+// Every access the stages in `stages` can make (what a barrier must make visible).
+VkAccessFlags accesses_of(VkPipelineStageFlags stages) {
+  VkAccessFlags a = 0;
+  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT)
+    a |= VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT)
+    a |= VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  return a;
+}
+
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags src_access,
                     VkPipelineStageFlags dst, VkAccessFlags dst_access) {
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -34,6 +53,9 @@ Recording::Recording(Device& device, bool profile)
 
 Recording::~Recording() {
   VkDevice d = device_.handle();
+  if (in_flight_ &&
+      vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS)
+    return;
   if (fence_) vkDestroyFence(d, fence_, nullptr);
   if (queries_) vkDestroyQueryPool(d, queries_, nullptr);
   if (cmd_) vkFreeCommandBuffers(d, device_.command_pool(), 1, &cmd_);
@@ -214,9 +236,8 @@ void Recording::encode() {
   for (uint32_t i = 0; i < ops_.size(); ++i) {
     const Op& op = ops_[i];
     if (op.barrier_before)
-      memory_barrier(cmd_, op.src_stages,
-                     kAllWrites | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT,
-                     op.dst_stages, kAllAccess);
+      memory_barrier(cmd_, op.src_stages, writes_of(op.src_stages), op.dst_stages,
+                     accesses_of(op.dst_stages));
     switch (op.kind) {
       case Kind::Dispatch:
         if (bound != op.pipeline) {
@@ -248,21 +269,27 @@ void Recording::encode() {
 }
 
 void Recording::submit() {
+  if (in_flight_)
+    throw std::runtime_error("Recording::submit: the previous submission never completed");
   if (!encoded_) encode();
   VKG_VK(vkResetFences, device_.handle(), 1, &fence_);
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
   VKG_VK(vkQueueSubmit, device_.queue(), 1, &submit, fence_);
+  in_flight_ = true;
   auto timeout = gpu_timeout();
-  VkResult result = vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE,
-                                    static_cast<uint64_t>(timeout.count()));
-  if (result == VK_TIMEOUT)
+  VkResult result =
+      vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE, uint64_t(timeout.count()));
+  if (result == VK_TIMEOUT) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof(seconds), "%g", double(timeout.count()) * 1e-9);
     throw std::runtime_error("the GPU did not finish a recording of " +
-                             std::to_string(ops_.size()) + " commands within " +
-                             std::to_string(timeout.count() / 1000000000) +
+                             std::to_string(ops_.size()) + " commands within " + seconds +
                              " s (hang? raise VKG_GPU_TIMEOUT for very long work)");
+  }
   vk_check(result, "vkWaitForFences");
+  in_flight_ = false;
 }
 
 std::vector<Recording::Timing> Recording::timings() const {

@@ -38,6 +38,8 @@ struct Groups {
 class Recording {
  public:
   explicit Recording(Device& device, bool profile = false);
+  // Waits for a submission still in flight; if it never completes, its objects are left
+  // alive rather than destroyed under the GPU's feet.
   ~Recording();
   Recording(const Recording&) = delete;
   Recording& operator=(const Recording&) = delete;
@@ -110,6 +112,7 @@ class Recording {
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   bool encoded_ = false;
+  bool in_flight_ = false;  // submitted and not yet seen complete (a reported hang)
   size_t barriers_ = 0;
   size_t dispatches_ = 0;
 };

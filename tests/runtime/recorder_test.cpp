@@ -1,0 +1,158 @@
+#include "runtime/recorder.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "nn/ops/eltwise.h"
+#include "runtime/fill.h"
+#include "runtime/gemm.h"
+#include "tests/common/test_device.h"
+
+namespace vkg {
+namespace {
+
+using nn::Tensor;
+using testing_support::device;
+
+TEST(Recorder, DependentChainGetsBarriersAndTheRightResult) {
+  Device& d = device();
+  Buffer x(d, 64 * 4), y(d, 64 * 4), z(d, 64 * 4);
+  Recording rec(d);
+  record_fill(rec, x, 2.0f, 0, 64);                                    // write x
+  nn::record_leaky_relu(rec, Tensor(x, {64}), Tensor(y, {64}), 0.2f);  // read x (RAW)
+  record_fill(rec, x, -3.0f, 0, 64);                                   // write x again (WAR)
+  nn::record_leaky_relu(rec, Tensor(x, {64}), Tensor(z, {64}), 0.2f);  // read x (RAW)
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 3u);
+  for (float v : y.download<float>()) ASSERT_EQ(v, 2.0f);
+  for (float v : z.download<float>()) ASSERT_FLOAT_EQ(v, -0.6f);
+}
+
+TEST(Recorder, WriteAfterWriteGetsABarrier) {
+  Device& d = device();
+  Buffer x(d, 16 * 4);
+  Recording rec(d);
+  record_fill(rec, x, 1.0f, 0, 16);
+  record_fill(rec, x, 5.0f, 0, 16);
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  for (float v : x.download<float>()) ASSERT_EQ(v, 5.0f);
+}
+
+TEST(Recorder, ReadOnlyPairAndDisjointWritesNeedNoBarrier) {
+  Device& d = device();
+  std::vector<float> values(32, -1.0f);
+  Buffer x = Buffer::of<float>(d, values), out(d, 64 * 4);
+  Recording rec(d);
+  // Both read x; they write the two halves of one buffer.
+  nn::record_leaky_relu(rec, Tensor(x, {32}), Tensor(out, {32}, 0), 0.5f);
+  nn::record_leaky_relu(rec, Tensor(x, {32}), Tensor(out, {32}, 32), 0.25f);
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 0u);
+  std::vector<float> got = out.download<float>();
+  EXPECT_EQ(got[0], -0.5f);
+  EXPECT_EQ(got[63], -0.25f);
+}
+
+TEST(Recorder, CopiesAndFillsAreTracked) {
+  Device& d = device();
+  Buffer a(d, 256), b(d, 256);
+  Recording rec(d);
+  rec.fill(a, 0x40400000);  // 3.0f
+  rec.copy(a, b, 128, 0, 128);
+  rec.fill(a, 0);  // write after the copy's read
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 2u);
+  std::vector<float> got = b.download<float>();
+  EXPECT_EQ(got[32], 3.0f);
+  EXPECT_EQ(got[63], 3.0f);
+  for (float v : a.download<float>()) ASSERT_EQ(v, 0.0f);
+}
+
+TEST(Recorder, ReplayingOneRecordingEqualsSeparateSubmits) {
+  Device& d = device();
+  const uint32_t n = 1000;
+  std::vector<float> x(n), dy(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    x[i] = (i % 3 == 0) ? -1.0f : 1.0f;
+    dy[i] = 0.001f * float(i % 17) - 0.004f;
+  }
+  Buffer gx = Buffer::of<float>(d, x), gdy = Buffer::of<float>(d, dy);
+  std::vector<float> zeros(n, 0.0f);
+  Buffer replayed = Buffer::of<float>(d, zeros), separate = Buffer::of<float>(d, zeros);
+
+  Recording once(d);
+  nn::record_leaky_relu_backward(once, Tensor(gx, {n}), Tensor(gdy, {n}), Tensor(replayed, {n}),
+                                 0.2f, true);
+  for (int i = 0; i < 100; ++i) once.submit();
+  for (int i = 0; i < 100; ++i) {
+    Recording each(d);
+    nn::record_leaky_relu_backward(each, Tensor(gx, {n}), Tensor(gdy, {n}), Tensor(separate, {n}),
+                                   0.2f, true);
+    each.submit();
+  }
+  std::vector<float> a = replayed.download<float>(), b = separate.download<float>();
+  EXPECT_EQ(a, b);
+  EXPECT_NEAR(a[1], 100 * dy[1], 1e-5);
+  EXPECT_NEAR(a[0], 100 * 0.2f * dy[0], 1e-5);
+}
+
+TEST(Recorder, AddingAfterSubmitIsRefused) {
+  Device& d = device();
+  Buffer x(d, 64);
+  Recording rec(d);
+  rec.fill(x, 0);
+  rec.submit();
+  EXPECT_THROW(rec.fill(x, 1), std::logic_error);
+}
+
+TEST(Recorder, ProfilingGivesOneTimingPerCommand) {
+  Device& d = device();
+  if (!d.info().timestamps) GTEST_SKIP() << "device has no timestamps";
+  Buffer a(d, 128 * 128 * 4), b(d, 128 * 128 * 4), c(d, 128 * 128 * 4);
+  Recording rec(d, true);
+  rec.fill(a, 0);
+  rec.fill(b, 0);
+  record_gemm(rec, {128, 128, 128}, a, b, c, "gemm 128");
+  rec.submit();
+  auto timings = rec.timings();
+  ASSERT_EQ(timings.size(), 3u);
+  EXPECT_EQ(timings[2].label, "gemm 128");
+  for (const auto& t : timings) EXPECT_GE(t.milliseconds, 0.0);
+}
+
+TEST(Recorder, MismatchedBindingsAndPushSizesAreClearErrors) {
+  Device& d = device();
+  Buffer x(d, 64);
+  const Pipeline& fill = d.pipelines().get({"fill.comp", {Binding::Write}, {}, 12});
+  Recording rec(d);
+  struct {
+    uint32_t a, b;
+    float c;
+  } push{0, 1, 0};
+  EXPECT_THROW(rec.dispatch(fill, {x, x}, {1}, push), std::invalid_argument);
+  EXPECT_THROW(rec.dispatch(fill, {x}, {1}, uint32_t(0)), std::invalid_argument);
+}
+
+TEST(Recorder, AHangIsReportedNotWaitedForever) {
+  Device& d = device();
+  const uint32_t n = 1024;
+  Buffer a(d, n * n * 4), b(d, n * n * 4), c(d, n * n * 4);
+  Recording rec(d);
+  rec.fill(a, 0);
+  rec.fill(b, 0);
+  record_gemm(rec, {n, n, n}, a, b, c);
+  setenv("VKG_GPU_TIMEOUT", "0.000001", 1);
+  try {
+    rec.submit();
+    ADD_FAILURE() << "a 2 GFLOP GEMM finished within 1 us";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("did not finish"), std::string::npos) << e.what();
+  }
+  unsetenv("VKG_GPU_TIMEOUT");
+  EXPECT_THROW(rec.submit(), std::runtime_error);  // still in flight
+}
+
+}  // namespace
+}  // namespace vkg
