@@ -6,6 +6,7 @@
 
 #include "runtime/device.h"
 #include "runtime/error.h"
+#include "runtime/profile.h"
 #include "runtime/submit.h"
 
 namespace vkg {
@@ -49,7 +50,8 @@ void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags
 }  // namespace
 
 Recording::Recording(Device& device, bool profile)
-    : device_(device), profile_(profile && device.info().timestamps) {}
+    : device_(device),
+      profile_((profile || Profile::global().enabled()) && device.info().timestamps) {}
 
 Recording::~Recording() {
   VkDevice d = device_.handle();
@@ -290,6 +292,8 @@ void Recording::submit() {
   }
   vk_check(result, "vkWaitForFences");
   in_flight_ = false;
+  if (profile_ && Profile::global().enabled())
+    for (const Timing& t : timings()) Profile::global().add(t.label, t.milliseconds);
 }
 
 std::vector<Recording::Timing> Recording::timings() const {

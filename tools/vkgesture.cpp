@@ -3,6 +3,7 @@
 #include <exception>
 #include <string>
 
+#include "runtime/profile.h"
 #include "tools/commands.h"
 
 namespace {
@@ -20,6 +21,11 @@ int main(int argc, char** argv) {
   CLI::App app{"vkgesture: speech-driven gesture video synthesis on Vulkan compute"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vkgesture 0.1");
+  bool profile = false;
+  app.add_flag("--profile", profile, "Print GPU time per dispatch label at exit");
+  app.parse_complete_callback([&profile] {
+    if (profile) vkg::Profile::global().enable();
+  });
   vkg::cli::add_devices(app);
   vkg::cli::add_conformance(app);
   vkg::cli::add_bench(app);
@@ -33,5 +39,6 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return 1;
   }
+  if (profile) vkg::Profile::global().print(stdout);
   return 0;
 }
