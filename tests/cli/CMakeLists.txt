@@ -6,4 +6,4 @@ vkg_add_cli_failure_test(cli_conformance_no_match REGEX "no conformance case mat
 add_test(NAME cli_profile_table COMMAND vkgesture --profile conformance --filter fill)
 set_tests_properties(cli_profile_table PROPERTIES PASS_REGULAR_EXPRESSION "GPU time by dispatch.*\nfill +14 ")
 add_test(NAME cli_devices_lists_the_chosen_device COMMAND vkgesture devices)
-set_tests_properties(cli_devices_lists_the_chosen_device PROPERTIES PASS_REGULAR_EXPRESSION "\n\\* 0: .*chosen: ")
+set_tests_properties(cli_devices_lists_the_chosen_device PROPERTIES PASS_REGULAR_EXPRESSION "\\* [0-9]+: .*chosen: [0-9]+ ")
