@@ -127,7 +127,8 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
   Op op{Kind::Dispatch};
   op.pipeline = &pipeline;
   op.groups = groups;
-  op.label = label.empty() ? desc.shader : std::move(label);
+  op.label = std::move(label);
+  if (op.label.empty()) op.label = desc.shader;
   op.push_bytes = push_bytes;
   if (push_bytes) std::memcpy(op.push.data(), push, push_bytes);
   op.set = allocate_set(pipeline.set_layout());
