@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers vulkan-tools
+  libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers
   libglm-dev libeigen3-dev libopencv-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libsndfile1-dev libzip-dev ffmpeg espeak-ng
 )
