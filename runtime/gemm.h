@@ -23,7 +23,7 @@ struct GemmShape {
 };
 
 // Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
-struct GemmPlan {
+struct GemmPlan {                     // tile sizes must be multiples of 4
   bool texel = true;                  // operands through texel buffers (else storage buffers)
   bool vec_a = false, vec_b = false;  // 4-float texel fetches along the contiguous axis
   uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
@@ -33,8 +33,9 @@ struct GemmPlan {
 GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b);
 
 // Validates the shape against the buffers (throws naming the operand) and records one
-// dispatch.
+// dispatch, with plan_gemm's choice unless `plan` forces one (the conformance suite runs
+// every variant on every device).
 void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const Buffer& b,
-                 const Buffer& c, std::string label = {});
+                 const Buffer& c, std::string label = {}, const GemmPlan* plan = nullptr);
 
 }  // namespace vkg

@@ -3,6 +3,7 @@
 // small-integer products.
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "runtime/gemm.h"
 #include "runtime/reference/gemm.h"
@@ -17,7 +18,8 @@ size_t operand_size(uint32_t offset, uint32_t batch, uint32_t stride, uint32_t r
   return size_t(offset) + size_t(batch - 1) * stride + size_t(rows) * ld;
 }
 
-Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol, uint32_t seed) {
+Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol, uint32_t seed,
+                const std::optional<GemmPlan>& forced = std::nullopt) {
   uint32_t lda = s.lda ? s.lda : (s.trans_a ? s.m : s.k);
   uint32_t ldb = s.ldb ? s.ldb : (s.trans_b ? s.k : s.n);
   uint32_t ldc = s.ldc ? s.ldc : s.n;
@@ -35,7 +37,13 @@ Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol
   Buffer ga = Buffer::of<float>(device, a), gb = Buffer::of<float>(device, b),
          gc = Buffer::of<float>(device, c);
   Recording rec(device);
-  record_gemm(rec, s, ga, gb, gc);
+  std::optional<GemmPlan> plan = forced;
+  if (plan) {  // keep the forced tile, with the vector loads this shape allows
+    GemmPlan natural = plan_gemm(device, s, ga, gb);
+    plan->vec_a = plan->texel && natural.vec_a;
+    plan->vec_b = plan->texel && natural.vec_b;
+  }
+  record_gemm(rec, s, ga, gb, gc, {}, plan ? &*plan : nullptr);
   rec.submit();
   std::vector<float> got = gc.download<float>();
 
@@ -120,6 +128,32 @@ std::vector<Case> gemm_cases() {
            {std::tuple{13u, 17u, 33u}, {64u, 65u, 129u}, {1u, 1u, 1u}, {129u, 64u, 8u}})
         add("gemm_exact", {m, n, k, bool(ta), bool(tb)}, Inputs::SmallInts, Tolerance{0, 0});
     }
+  // Every kernel variant, whatever this device would choose: the GPU tile, the big and
+  // small CPU tiles, an odd local size, and the storage-buffer fallback.
+  const std::pair<const char*, GemmPlan> plans[] = {
+      {"gpu4x4", {true, false, false, 4, 4, 8, 16, 16}},
+      {"cpu16x16", {true, false, false, 16, 16, 8, 16, 8}},
+      {"cpu4x4", {true, false, false, 4, 4, 8, 8, 8}},
+      {"tile8x12k4", {true, false, false, 8, 12, 4, 3, 5}},
+      {"ssbo", {false, false, false, 8, 8, 8, 8, 8}},
+  };
+  for (const auto& [plan_name, plan] : plans)
+    for (int ta = 0; ta < 2; ++ta)
+      for (int tb = 0; tb < 2; ++tb)
+        for (auto [m, n, k] : {std::tuple{1u, 1u, 1u},
+                               {7u, 13u, 3u},
+                               {17u, 65u, 33u},
+                               {129u, 64u, 65u},
+                               {64u, 129u, 8u}}) {
+          GemmShape s{m, n, k, bool(ta), bool(tb)};
+          s.beta = 0.5f;
+          uint32_t case_seed = seed++;
+          GemmPlan p = plan;
+          cases.push_back({std::string("gemm_") + plan_name, describe(s), tol,
+                           [s, p, case_seed](Device& d, const Tolerance& tl) {
+                             return run_gemm(d, s, Inputs::Random, tl, case_seed, p);
+                           }});
+        }
   // Large enough to take the big CPU tile and several workgroups in both directions.
   add("gemm", {300, 520, 96}, Inputs::Random, tol);
   add("gemm", {256, 512, 64, true, true}, Inputs::Random, tol);
