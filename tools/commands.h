@@ -6,5 +6,6 @@
 namespace vkg::cli {
 
 void add_devices(CLI::App& app);
+void add_features(CLI::App& app);
 
 }  // namespace vkg::cli

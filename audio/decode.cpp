@@ -1,0 +1,107 @@
+#include "audio/decode.h"
+
+#include <sndfile.h>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace vkg::audio {
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
+  throw std::runtime_error(path.string() + ": " + what);
+}
+
+uint32_t le32(const char* p) {
+  auto b = [p](int i) { return static_cast<uint32_t>(static_cast<unsigned char>(p[i])); };
+  return b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24;
+}
+
+// libsndfile quietly shortens a WAV whose data chunk runs past the end of the file (it only
+// notes it in its log), which would turn a cut-off download into a shorter clip without a
+// word. The chunk walk below finds the declared data size and compares it with the file.
+void check_wav_length(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[12];
+  if (!in.read(header, sizeof header) || std::string(header, 4) != "RIFF") return;
+  const uint64_t file_size = std::filesystem::file_size(path);
+  uint64_t at = sizeof header;
+  char chunk[8];
+  while (at + sizeof chunk <= file_size && in.seekg(static_cast<std::streamoff>(at)) &&
+         in.read(chunk, sizeof chunk)) {
+    uint32_t size = le32(chunk + 4);
+    at += sizeof chunk;
+    if (std::string(chunk, 4) == "data") {
+      // Streaming writers leave 0 or 0xFFFFFFFF there because they cannot seek back.
+      bool placeholder = size == 0 || size == 0xFFFFFFFFu;
+      if (!placeholder && at + size > file_size)
+        fail(path, "truncated: the header declares " + std::to_string(size) +
+                       " bytes of audio but the file holds " + std::to_string(file_size - at));
+      return;
+    }
+    at += size + (size & 1);
+  }
+}
+
+struct SndfileCloser {
+  void operator()(SNDFILE* file) const { sf_close(file); }
+};
+
+}  // namespace
+
+Audio decode(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  if (std::filesystem::file_size(path, ec) == 0) fail(path, "the file is empty (0 bytes)");
+
+  SF_INFO info{};
+  std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
+  if (!file) fail(path, std::string("not a readable audio file (") + sf_strerror(nullptr) + ")");
+  if (info.channels < 1 || info.samplerate < 1)
+    fail(path, "invalid channel count or sample rate in the header");
+  int major = info.format & SF_FORMAT_TYPEMASK;
+  if (major == SF_FORMAT_WAV || major == SF_FORMAT_WAVEX) check_wav_length(path);
+
+  Audio audio;
+  audio.sample_rate = info.samplerate;
+  audio.channels = info.channels;
+  if (info.frames > 0 && info.frames < SF_COUNT_MAX)
+    audio.samples.reserve(static_cast<size_t>(info.frames));
+  const sf_count_t block = 16384;
+  std::vector<float> interleaved(static_cast<size_t>(block * info.channels));
+  const float scale = 1.0f / static_cast<float>(info.channels);
+  sf_count_t got;
+  while ((got = sf_readf_float(file.get(), interleaved.data(), block)) > 0) {
+    for (sf_count_t i = 0; i < got; ++i) {
+      const float* frame = interleaved.data() + i * info.channels;
+      float sum = 0;
+      for (int c = 0; c < info.channels; ++c) sum += frame[c];
+      audio.samples.push_back(sum * scale);
+    }
+  }
+  if (sf_error(file.get()) != SF_ERR_NO_ERROR)
+    fail(path, std::string("decoding failed: ") + sf_strerror(file.get()));
+  // Compressed formats state their length up front; a shortfall means the file was cut off.
+  auto read = static_cast<sf_count_t>(audio.samples.size());
+  if (info.frames > read && info.frames < SF_COUNT_MAX)
+    fail(path, "truncated: the header declares " + std::to_string(info.frames) +
+                   " samples but only " + std::to_string(read) + " could be decoded");
+  if (audio.samples.empty()) fail(path, "the file holds no audio samples");
+  for (size_t i = 0; i < audio.samples.size(); ++i)
+    if (!std::isfinite(audio.samples[i]))
+      fail(path, "non-finite sample at index " + std::to_string(i));
+  return audio;
+}
+
+bool is_silent(const Audio& audio) {
+  const float threshold = 1e-4f;
+  for (float s : audio.samples)
+    if (std::fabs(s) >= threshold) return false;
+  return true;
+}
+
+}  // namespace vkg::audio

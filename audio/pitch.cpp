@@ -1,0 +1,103 @@
+#include "audio/pitch.h"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "audio/analysis.h"
+#include "audio/framing.h"
+
+namespace vkg::audio {
+namespace {
+
+constexpr int kWindow = 640;    // 40 ms
+constexpr int kFftSize = 1024;  // >= window + max lag, so the circular correlation never wraps
+constexpr int kMinLag = kSpeechRate / 400;
+constexpr int kMaxLag = kSpeechRate / 60 + 1;
+constexpr double kReferenceHz = 150;
+constexpr float kVoicedThreshold = 0.5f;
+// Mean-square level (about -70 dBFS) below which correlations are damped towards zero, so
+// that near-silence does not look periodic.
+constexpr double kNoiseFloor = 1e-7;
+// Among NCCF peaks this close to the best one, the shortest lag wins: a periodic signal also
+// correlates at two and three periods, and those must not read as an octave down.
+constexpr double kPeakTolerance = 0.05;
+constexpr int kBlockFrames = 256;
+
+// Picks the period from one frame's autocorrelation; `x` is the mean-removed window.
+PitchFrame estimate(const float* x, const float* acf) {
+  double cum[kWindow + 1];
+  cum[0] = 0;
+  for (int i = 0; i < kWindow; ++i) cum[i + 1] = cum[i] + double{x[i]} * x[i];
+  double nccf[kMaxLag + 2];
+  for (int lag = kMinLag - 1; lag <= kMaxLag + 1; ++lag) {
+    double head = cum[kWindow - lag];
+    double tail = cum[kWindow] - cum[lag];
+    double floor = (kWindow - lag) * kNoiseFloor;
+    nccf[lag] = acf[lag] / std::sqrt(head * tail + floor * floor);
+  }
+  int chosen = kMinLag;
+  for (int lag = kMinLag; lag <= kMaxLag; ++lag)
+    if (nccf[lag] > nccf[chosen]) chosen = lag;
+  const double best = nccf[chosen];
+  for (int lag = kMinLag; lag <= kMaxLag; ++lag) {
+    bool peak = nccf[lag] >= nccf[lag - 1] && nccf[lag] >= nccf[lag + 1];
+    if (peak && nccf[lag] >= best - kPeakTolerance) {
+      chosen = lag;
+      break;
+    }
+  }
+  // A parabola through the peak and its neighbours places the period between samples.
+  double a = nccf[chosen - 1], b = nccf[chosen], c = nccf[chosen + 1];
+  double curvature = a - 2 * b + c;
+  double shift = curvature < 0 ? std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5) : 0.0;
+  double f0 = kSpeechRate / (chosen + shift);
+  return {static_cast<float>(std::log2(f0 / kReferenceHz)),
+          static_cast<float>(std::clamp(b, 0.0, 1.0))};
+}
+
+void bridge_unvoiced(std::vector<PitchFrame>& frames) {
+  const size_t n = frames.size();
+  size_t previous = n;  // last voiced frame seen, n while there is none
+  for (size_t i = 0; i <= n; ++i) {
+    if (i < n && frames[i].voicing < kVoicedThreshold) continue;
+    size_t gap_begin = previous == n ? 0 : previous + 1;
+    float from = previous == n ? (i < n ? frames[i].log_pitch : 0.0f) : frames[previous].log_pitch;
+    float to = i < n ? frames[i].log_pitch : from;
+    for (size_t k = gap_begin; k < i; ++k) {
+      float w = static_cast<float>(k + 1 - gap_begin) / static_cast<float>(i + 1 - gap_begin);
+      frames[k].log_pitch = from + w * (to - from);
+    }
+    previous = i;
+  }
+}
+
+}  // namespace
+
+std::vector<PitchFrame> track_pitch(std::span<const float> speech, size_t frames, int hop) {
+  std::vector<PitchFrame> out(frames);
+  cv::Mat windows, spectrum, power, acf;
+  for (size_t first = 0; first < frames; first += kBlockFrames) {
+    const int rows = static_cast<int>(std::min<size_t>(kBlockFrames, frames - first));
+    windows = cv::Mat::zeros(rows, kFftSize, CV_32F);
+    for (int r = 0; r < rows; ++r) {
+      float* row = windows.ptr<float>(r);
+      int64_t centre = static_cast<int64_t>(first + r) * hop;
+      copy_window(speech, centre - kWindow / 2, std::span<float>(row, kWindow));
+      double mean = 0;
+      for (int i = 0; i < kWindow; ++i) mean += row[i];
+      mean /= kWindow;
+      for (int i = 0; i < kWindow; ++i) row[i] -= static_cast<float>(mean);
+    }
+    cv::dft(windows, spectrum, cv::DFT_ROWS);
+    cv::mulSpectrums(spectrum, spectrum, power, cv::DFT_ROWS, true);
+    cv::dft(power, acf, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_ROWS | cv::DFT_REAL_OUTPUT);
+    for (int r = 0; r < rows; ++r)
+      out[first + r] = estimate(windows.ptr<float>(r), acf.ptr<float>(r));
+  }
+  bridge_unvoiced(out);
+  return out;
+}
+
+}  // namespace vkg::audio

@@ -1,0 +1,106 @@
+// vkgesture features: the network's speech input, 29 values per video frame, as .npy.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "audio/decode.h"
+#include "audio/features.h"
+#include "audio/import.h"
+#include "io/npy.h"
+#include "tools/commands.h"
+
+namespace vkg::cli {
+namespace {
+
+struct FeaturesArgs {
+  std::filesystem::path input;
+  std::filesystem::path output;
+  double fps = 30;
+  double feature_fps = 0;  // 0: not given
+  bool normalize = false;
+};
+
+bool is_npy(const std::filesystem::path& path) {
+  return path.extension() == ".npy";
+}
+
+std::string statistics(const audio::FeatureTrack& track) {
+  double sum = 0, sum_sq = 0, lo = INFINITY, hi = -INFINITY;
+  for (float v : track.values) {
+    sum += v;
+    sum_sq += double{v} * v;
+    lo = std::min<double>(lo, v);
+    hi = std::max<double>(hi, v);
+  }
+  const double n = static_cast<double>(track.values.size());
+  const double mean = sum / n;
+  char text[160];
+  std::snprintf(text, sizeof text, "mean %.3f, std %.3f, range [%.3f, %.3f]", mean,
+                std::sqrt(std::max(0.0, sum_sq / n - mean * mean)), lo, hi);
+  return text;
+}
+
+void run(const FeaturesArgs& args) {
+  audio::FeatureOptions options{args.fps, args.normalize};
+  audio::FeatureTrack track;
+  std::string source;
+  double duration = 0;
+  if (is_npy(args.input)) {
+    if (args.feature_fps == 0)
+      throw std::runtime_error(args.input.string() +
+                               ": give --feature-fps, the frame rate of the imported features");
+    track = audio::import_features(args.input, args.feature_fps, options);
+    duration =
+        static_cast<double>(audio::read_feature_file(args.input, args.feature_fps).frames()) /
+        args.feature_fps;
+    char text[80];
+    std::snprintf(text, sizeof text, "imported at %g fps", args.feature_fps);
+    source = text;
+  } else {
+    if (args.feature_fps != 0)
+      throw std::runtime_error("--feature-fps applies to imported .npy features, not to audio (" +
+                               args.input.string() + ")");
+    audio::Audio decoded = audio::decode(args.input);
+    track = audio::speech_features(decoded, options, args.input.string());
+    duration = decoded.duration();
+    char text[80];
+    std::snprintf(text, sizeof text, "%d Hz, %d channel%s", decoded.sample_rate, decoded.channels,
+                  decoded.channels == 1 ? "" : "s");
+    source = text;
+  }
+  if (track.frames() == 0) {
+    char text[120];
+    std::snprintf(text, sizeof text, ": %.3f s is shorter than half a frame at %g fps", duration,
+                  args.fps);
+    throw std::runtime_error(args.input.string() + text);
+  }
+  io::write_npy(args.output, io::make_array(std::span<const float>(track.values),
+                                            {track.frames(), audio::kFeatureDims}));
+  std::printf("%s: %zu frames at %g fps, %.3f s (%s)%s, %s\n", args.output.string().c_str(),
+              track.frames(), args.fps, duration, source.c_str(),
+              args.normalize ? ", normalised" : "", statistics(track).c_str());
+}
+
+}  // namespace
+
+void add_features(CLI::App& app) {
+  auto args = std::make_shared<FeaturesArgs>();
+  auto* cmd = app.add_subcommand(
+      "features", "Speech features for the network: 29 values per video frame, as .npy [T,29]");
+  cmd->add_option("input", args->input,
+                  "Speech audio (WAV, FLAC, OGG, ...) or .npy [T,29] features to import")
+      ->required();
+  cmd->add_option("--out", args->output, "Output .npy (float32 [frames, 29])")->required();
+  cmd->add_option("--fps", args->fps, "Video frame rate; a clip of d seconds gets round(d*fps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--normalize", args->normalize, "Per-utterance mean/variance normalisation");
+  cmd->add_option("--feature-fps", args->feature_fps,
+                  "Frame rate of imported .npy features (DeepSpeech: 50)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace vkg::cli
