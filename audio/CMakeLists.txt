@@ -1,4 +1,5 @@
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+# GLOBAL: the tests write their WAV fixtures with libsndfile too.
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
 find_package(OpenCV REQUIRED COMPONENTS core)
 
 add_library(vkg_audio

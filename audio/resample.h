@@ -1,11 +1,12 @@
 #pragma once
 // Band-limited sample-rate conversion by a Kaiser-windowed sinc, evaluated exactly for the
-// rational ratio between the two rates (polyphase). Linear interpolation would alias the
-// 4-8 kHz band of a 44.1 kHz recording down into the speech band, so it is not used here.
+// rational ratio between the two rates (polyphase). Linear interpolation would fold the
+// 8-22 kHz content of a 44.1 kHz recording back into the speech band, so it is not used.
 //
-// The low-pass keeps 95% of the lower Nyquist frequency (7.6 kHz when going to 16 kHz),
-// spans 64 zero crossings each side and has about 90 dB stop-band attenuation; at 16 kHz
-// the pass band is flat to within 1e-4 up to about 7.2 kHz.
+// The low-pass cuts at 95% of the lower Nyquist frequency (7.6 kHz when going to 16 kHz) and
+// spans 64 zero crossings each side. Measured (tests/audio/resample_test.cpp): tones up to
+// 7 kHz come through within 1e-5 of full scale, and everything above the new Nyquist is
+// attenuated by more than 100 dB.
 #include <span>
 #include <vector>
 
