@@ -5,6 +5,13 @@
 #include <stdexcept>
 
 namespace vkg::audio {
+namespace {
+
+// In the features' own units (nepers of energy, octaves of pitch, DeepSpeech logits): a
+// dimension that varies less than this over an utterance carries nothing but rounding.
+constexpr double kMinStd = 1e-3;
+
+}  // namespace
 
 void normalize(FeatureTrack& track) {
   const size_t frames = track.frames();
@@ -18,7 +25,7 @@ void normalize(FeatureTrack& track) {
       sum_sq += centred * centred;
     }
     const double std_dev = std::sqrt(sum_sq / static_cast<double>(frames));
-    const double scale = std_dev > 1e-6 ? 1 / std_dev : 1;
+    const double scale = std_dev > kMinStd ? 1 / std_dev : 1;
     for (size_t i = 0; i < frames; ++i) {
       float& v = track.values[i * kFeatureDims + d];
       v = static_cast<float>((v - mean) * scale);
