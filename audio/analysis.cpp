@@ -19,7 +19,7 @@ constexpr int kFftSize = 512;
 constexpr int kBins = kFftSize / 2 + 1;
 constexpr int kMelBands = 40;
 constexpr double kLowHz = 20;
-constexpr double kHighHz = 7600;  // below the resampler's roll-off, so every input rate agrees
+constexpr double kHighHz = 7600;
 constexpr float kPreEmphasis = 0.97f;
 // Band energies are scaled so that white noise of variance s puts s in every bin; 1e-9 is
 // about what 16-bit quantisation noise leaves in a band.

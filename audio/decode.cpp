@@ -55,7 +55,8 @@ struct SndfileCloser {
 
 Audio decode(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  if (!std::filesystem::exists(path, ec)) fail(path, "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "not a regular file");
   if (std::filesystem::file_size(path, ec) == 0) fail(path, "the file is empty (0 bytes)");
 
   SF_INFO info{};

@@ -28,12 +28,15 @@ FeatureTrack read_feature_file(const std::filesystem::path& path, double rate) {
   return track;
 }
 
-FeatureTrack import_features(const std::filesystem::path& path, double rate,
-                             const FeatureOptions& options) {
-  FeatureTrack track = read_feature_file(path, rate);
-  Clock clock(options.fps, rate, static_cast<int64_t>(track.frames()));
+FeatureTrack to_video_rate(FeatureTrack track, const FeatureOptions& options) {
+  Clock clock(options.fps, track.rate, static_cast<int64_t>(track.frames()));
   if (options.normalize) normalize(track);
   return resample_track(track, clock);
+}
+
+FeatureTrack import_features(const std::filesystem::path& path, double rate,
+                             const FeatureOptions& options) {
+  return to_video_rate(read_feature_file(path, rate), options);
 }
 
 }  // namespace vkg::audio

@@ -12,7 +12,11 @@ namespace vkg::audio {
 // Throws naming the file otherwise.
 FeatureTrack read_feature_file(const std::filesystem::path& path, double rate);
 
-// The clip is taken to last T / rate seconds, so it gets round(T / rate * fps) frames.
+// Normalised if asked, then resampled to options.fps. The clip is taken to last
+// frames / rate seconds, so it gets round(frames / rate * fps) frames.
+FeatureTrack to_video_rate(FeatureTrack track, const FeatureOptions& options);
+
+// read_feature_file() then to_video_rate().
 FeatureTrack import_features(const std::filesystem::path& path, double rate,
                              const FeatureOptions& options);
 

@@ -1,9 +1,12 @@
 // vkgesture features: the network's speech input, 29 values per video frame, as .npy.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "audio/decode.h"
 #include "audio/features.h"
@@ -51,10 +54,9 @@ void run(const FeaturesArgs& args) {
     if (args.feature_fps == 0)
       throw std::runtime_error(args.input.string() +
                                ": give --feature-fps, the frame rate of the imported features");
-    track = audio::import_features(args.input, args.feature_fps, options);
-    duration =
-        static_cast<double>(audio::read_feature_file(args.input, args.feature_fps).frames()) /
-        args.feature_fps;
+    audio::FeatureTrack imported = audio::read_feature_file(args.input, args.feature_fps);
+    duration = static_cast<double>(imported.frames()) / args.feature_fps;
+    track = audio::to_video_rate(std::move(imported), options);
     char text[80];
     std::snprintf(text, sizeof text, "imported at %g fps", args.feature_fps);
     source = text;
