@@ -7,9 +7,10 @@
 namespace vkg::audio {
 
 struct PitchFrame {
-  // log2(F0 / 150 Hz): one unit per octave, 0 in the middle of the search range. Frames that
-  // are not voiced take the value interpolated between the nearest voiced frames (held at the
-  // ends, 0 when nothing is voiced), so the track never jumps to an arbitrary code value.
+  // log2(F0 / 150 Hz): one unit per octave, 0 in the middle of the search range, median-
+  // filtered over 50 ms of voiced frames. Frames that are not voiced (or voiced alone) take
+  // the value interpolated between the nearest voiced frames (held at the ends, 0 when
+  // nothing is voiced), so the track never jumps to an arbitrary code value.
   float log_pitch = 0;
   // The NCCF peak, in [0, 1]: near 1 for a periodic voice, near 0 for noise and silence.
   float voicing = 0;

@@ -168,6 +168,19 @@ TEST(Features, NoiseIsUnvoicedAndPitchIsBridged) {
   EXPECT_NEAR(at(f, 40, kLogPitch), std::log2(200 / 150.0), 0.01);
 }
 
+// At the end of a phrase the 40 ms pitch window still sees the voice after the frame's own
+// instant has gone quiet; neither that nor the silence after may move the pitch.
+TEST(Features, PitchHoldsSteadyThroughAnOffset) {
+  Signal s = [](double t) { return t < 0.5 ? testing::harmonics(100, 4000, 0.4)(t) : 0.0; };
+  FeatureTrack f = features_of(testing::sample(s, 16000, 1.0), 16000);
+  for (size_t t = 1; t < f.frames(); ++t) {
+    EXPECT_NEAR(at(f, t, kLogPitch), std::log2(100 / 150.0), 0.01) << t;
+    if (t / 30.0 > 0.5 + 0.0125) {
+      EXPECT_LT(at(f, t, kVoicing), 0.01) << t;
+    }
+  }
+}
+
 // A slow sweep looks, at each instant, like a steady tone at its momentary frequency.
 TEST(Features, ChirpSpectrumFollowsItsFrequency) {
   const double seconds = 4, from = 300, to = 6000;

@@ -93,6 +93,18 @@ TEST(Speech, EnergyFollowsPhrasesAndPauses) {
   for (size_t i = 0; i + 1 < phrases.size(); ++i)
     for (size_t t = phrases[i].end + 3; t + 3 < phrases[i + 1].begin; ++t)
       EXPECT_LT(voicing[t], 0.3) << t;
+
+  // espeak-ng's default voice speaks at 70-200 Hz, and its pitch glides: no octave jumps.
+  for (size_t t = 0; t < f.frames(); ++t) {
+    double hz = 150 * std::exp2(f.values[t * kFeatureDims + kLogPitch]);
+    EXPECT_GT(hz, 70) << t;
+    EXPECT_LT(hz, 200) << t;
+    if (t > 0) {
+      double step =
+          f.values[t * kFeatureDims + kLogPitch] - f.values[(t - 1) * kFeatureDims + kLogPitch];
+      EXPECT_LT(std::fabs(step), 0.5) << t;
+    }
+  }
 }
 
 }  // namespace
