@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "audio/analysis.h"
 #include "audio/framing.h"
@@ -37,8 +39,8 @@ PitchFrame estimate(const float* x, const float* acf, double centre_power) {
   for (int lag = kMinLag - 1; lag <= kMaxLag + 1; ++lag) {
     double head = cum[kWindow - lag];
     double tail = cum[kWindow] - cum[lag];
-    double floor = (kWindow - lag) * kNoiseFloor;
-    nccf[lag] = acf[lag] / std::sqrt(head * tail + floor * floor);
+    double damping = (kWindow - lag) * kNoiseFloor;
+    nccf[lag] = acf[lag] / std::sqrt(head * tail + damping * damping);
   }
   int chosen = kMinLag;
   for (int lag = kMinLag; lag <= kMaxLag; ++lag)
