@@ -8,5 +8,6 @@ namespace vkg::cli {
 void add_devices(CLI::App& app);
 void add_conformance(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_features(CLI::App& app);
 
 }  // namespace vkg::cli

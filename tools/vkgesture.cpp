@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   vkg::cli::add_devices(app);
   vkg::cli::add_conformance(app);
   vkg::cli::add_bench(app);
+  vkg::cli::add_features(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
