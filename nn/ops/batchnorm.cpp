@@ -1,0 +1,135 @@
+#include "nn/ops/batchnorm.h"
+
+#include "runtime/device.h"
+
+namespace vkg::nn {
+namespace {
+
+struct Layout {
+  uint32_t batch, channels, spatial;
+};
+
+// N x C x (spatial axes): rank 3 for BatchNorm1d, 4 for BatchNorm2d.
+Layout layout_of(const char* op, const Tensor& x) {
+  if (x.rank() != 3 && x.rank() != 4)
+    throw std::invalid_argument(std::string(op) + ": x has shape " + x.shape_string() +
+                                ", expected N x C x T or N x C x H x W");
+  Layout l{x.dim(0), x.dim(1), 1};
+  for (uint32_t i = 2; i < x.rank(); ++i) l.spatial *= x.dim(i);
+  if (l.batch * l.spatial == 0 || l.channels == 0)
+    throw std::invalid_argument(std::string(op) + ": x has shape " + x.shape_string() +
+                                ", which is empty");
+  return l;
+}
+
+void expect_channels(const char* op, const BatchNormTensors& bn, uint32_t c) {
+  expect_shape(op, "gamma", bn.gamma, {c});
+  expect_shape(op, "beta", bn.beta, {c});
+  expect_shape(op, "running_mean", bn.running_mean, {c});
+  expect_shape(op, "running_var", bn.running_var, {c});
+}
+
+struct ForwardPush {
+  uint32_t batch, channels, spatial;
+  uint32_t offset_x, offset_y, offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;
+  float eps, momentum;
+};
+
+}  // namespace
+
+void record_batchnorm_train(Recording& rec, const Tensor& x, const Tensor& y,
+                            const BatchNormTensors& bn, const Tensor& saved,
+                            const BatchNormOptions& options) {
+  const char* op = "batchnorm_train";
+  Layout l = layout_of(op, x);
+  expect_shape(op, "y", y, x.shape);
+  expect_channels(op, bn, l.channels);
+  expect_shape(op, "saved", saved, {2 * l.channels});
+  if (l.batch * l.spatial < 2)
+    throw std::invalid_argument(std::string(op) + ": x has shape " + x.shape_string() +
+                                ": training needs more than one value per channel");
+  ForwardPush push{l.batch,
+                   l.channels,
+                   l.spatial,
+                   x.offset,
+                   y.offset,
+                   bn.gamma.offset,
+                   bn.beta.offset,
+                   bn.running_mean.offset,
+                   bn.running_var.offset,
+                   saved.offset,
+                   options.eps,
+                   options.momentum};
+  using B = Binding;
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"batchnorm.comp",
+       {B::Read, B::Write, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::Write},
+       {1},
+       sizeof(push)});
+  rec.dispatch(pipeline,
+               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
+                bn.running_var.range(), saved.range()},
+               {l.channels}, push, "batchnorm_train");
+}
+
+void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
+                           const BatchNormTensors& bn, const BatchNormOptions& options) {
+  const char* op = "batchnorm_eval";
+  Layout l = layout_of(op, x);
+  expect_shape(op, "y", y, x.shape);
+  expect_channels(op, bn, l.channels);
+  ForwardPush push{l.batch,
+                   l.channels,
+                   l.spatial,
+                   x.offset,
+                   y.offset,
+                   bn.gamma.offset,
+                   bn.beta.offset,
+                   bn.running_mean.offset,
+                   bn.running_var.offset,
+                   0,
+                   options.eps,
+                   options.momentum};
+  using B = Binding;
+  // The saved-stats binding is unused in eval mode; x stands in for it as a read.
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"batchnorm.comp",
+       {B::Read, B::Write, B::Read, B::Read, B::Read, B::Read, B::Read},
+       {0},
+       sizeof(push)});
+  rec.dispatch(pipeline,
+               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
+                bn.running_var.range(), x.range()},
+               {l.channels}, push, "batchnorm_eval");
+}
+
+void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy,
+                               const Tensor& gamma, const Tensor& saved, const Tensor& dx,
+                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate) {
+  const char* op = "batchnorm_backward";
+  Layout l = layout_of(op, x);
+  expect_shape(op, "dy", dy, x.shape);
+  expect_shape(op, "dx", dx, x.shape);
+  expect_shape(op, "gamma", gamma, {l.channels});
+  expect_shape(op, "saved", saved, {2 * l.channels});
+  expect_shape(op, "dgamma", dgamma, {l.channels});
+  expect_shape(op, "dbeta", dbeta, {l.channels});
+  struct {
+    uint32_t batch, channels, spatial;
+    uint32_t offset_x, offset_dy, offset_gamma, offset_saved, offset_dx, offset_dgamma,
+        offset_dbeta;
+  } push{l.batch,      l.channels,   l.spatial, x.offset,      dy.offset,
+         gamma.offset, saved.offset, dx.offset, dgamma.offset, dbeta.offset};
+  using B = Binding;
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"batchnorm_backward.comp",
+       {B::Read, B::Read, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::ReadWrite},
+       {accumulate},
+       sizeof(push)});
+  rec.dispatch(pipeline,
+               {x.range(), dy.range(), gamma.range(), saved.range(), dx.range(), dgamma.range(),
+                dbeta.range()},
+               {l.channels}, push, "batchnorm_backward");
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,38 @@
+#pragma once
+// BatchNorm1d (x: N x C x T) and BatchNorm2d (x: N x C x H x W) with PyTorch semantics:
+// affine, eps 1e-5 and momentum 0.1 by default. Training mode normalises with the batch
+// mean and biased variance over N and the spatial axes, updates the running stats with
+// the unbiased variance (running = (1 - momentum) * running + momentum * batch), and saves
+// the batch mean and 1/sqrt(var + eps) (2C floats: means, then invstds) for the backward
+// pass. Eval mode normalises with the running stats. One workgroup per channel, reductions
+// in a fixed order (deterministic).
+#include "nn/tensor.h"
+
+namespace vkg::nn {
+
+struct BatchNormTensors {
+  Tensor gamma, beta;                // C each (weight, bias)
+  Tensor running_mean, running_var;  // C each
+};
+
+struct BatchNormOptions {
+  float eps = 1e-5f;
+  float momentum = 0.1f;
+};
+
+// x and y: N x C x spatial...; saved: 2C. Throws when N * spatial == 1 (PyTorch refuses a
+// training batch with one value per channel: its unbiased variance is undefined).
+void record_batchnorm_train(Recording& rec, const Tensor& x, const Tensor& y,
+                            const BatchNormTensors& bn, const Tensor& saved,
+                            const BatchNormOptions& options = {});
+void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
+                           const BatchNormTensors& bn, const BatchNormOptions& options = {});
+
+// Training-mode backward from the x and saved stats of record_batchnorm_train: dx is
+// written (or added when accumulate); dgamma and dbeta (C each) are always added to, as
+// parameter gradients accumulate in the zeroed flat gradient buffer.
+void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy,
+                               const Tensor& gamma, const Tensor& saved, const Tensor& dx,
+                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate = false);
+
+}  // namespace vkg::nn

@@ -1,0 +1,54 @@
+#include "nn/ops/interp.h"
+
+#include "nn/ops/launch.h"
+#include "runtime/device.h"
+
+namespace vkg::nn {
+namespace {
+
+struct Push {
+  uint32_t rows, n_in, n_out;
+  uint32_t offset_src, offset_dst;
+};
+
+// `in` is the tensor read (x, or dy for the backward pass), `out` the one written.
+Push check(const char* op, const char* in_name, const Tensor& in, const char* out_name,
+           const Tensor& out, bool backward) {
+  if (in.rank() != 3)
+    throw std::invalid_argument(std::string(op) + ": " + in_name + " has shape " +
+                                in.shape_string() + ", expected N x C x T");
+  if (out.rank() != 3 || out.dim(0) != in.dim(0) || out.dim(1) != in.dim(1))
+    throw std::invalid_argument(std::string(op) + ": " + out_name + " has shape " +
+                                out.shape_string() + ", expected [" + std::to_string(in.dim(0)) +
+                                ", " + std::to_string(in.dim(1)) + ", T]");
+  uint32_t n_in = backward ? out.dim(2) : in.dim(2);
+  uint32_t n_out = backward ? in.dim(2) : out.dim(2);
+  if (n_in == 0 || n_out == 0) throw std::invalid_argument(std::string(op) + ": empty time axis");
+  // The shaders evaluate source positions like (2t + 1) * n_in in 32-bit signed integers.
+  uint64_t longest = std::max(n_in, n_out);
+  if ((2 * longest + 3) * longest >= (1ull << 31))
+    throw std::invalid_argument(std::string(op) + ": time lengths " + std::to_string(n_in) +
+                                " -> " + std::to_string(n_out) + " are too long");
+  return {in.dim(0) * in.dim(1), n_in, n_out, in.offset, out.offset};
+}
+
+}  // namespace
+
+void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y) {
+  Push push = check("interpolate_linear", "x", x, "y", y, false);
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"interp.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
+  rec.dispatch(pipeline, {x.range(), y.range()}, grid_stride_groups(uint64_t(y.numel())), push,
+               "interpolate_linear");
+}
+
+void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
+                                        bool accumulate) {
+  Push push = check("interpolate_linear_backward", "dy", dy, "dx", dx, true);
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"interp_backward.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(push)});
+  rec.dispatch(pipeline, {dy.range(), dx.range()}, grid_stride_groups(uint64_t(dx.numel())), push,
+               "interpolate_linear_backward");
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,111 @@
+#include "nn/ops/loss.h"
+
+#include "runtime/device.h"
+
+namespace vkg::nn {
+namespace {
+
+// The loss.comp modes (its MODE specialization constant).
+enum class Mode : uint32_t { L1 = 0, Mse = 1, VelocityL1 = 2, FirstFrameL1 = 3, SquaredTo = 4 };
+
+struct Push {
+  uint32_t count, time, terms;
+  uint32_t offset_pred, offset_target, offset_value, offset_grad;
+  float scale, weight, constant;
+};
+
+void check_common(const char* op, const Tensor& pred, const Tensor& value, const Tensor& grad) {
+  if (pred.numel() == 0) throw std::invalid_argument(std::string(op) + ": pred is empty");
+  if (value.numel() != 1)
+    throw std::invalid_argument(std::string(op) + ": value has shape " + value.shape_string() +
+                                ", expected one element");
+  expect_shape(op, "grad", grad, pred.shape);
+}
+
+void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const Tensor& pred,
+              const Tensor& target, const Tensor& value, const Tensor& grad, const Push& push) {
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"loss.comp",
+       {Binding::Read, Binding::Read, Binding::ReadWrite, Binding::ReadWrite},
+       {static_cast<uint32_t>(mode), add_value},
+       sizeof(Push)});
+  rec.dispatch(pipeline, {pred.range(), target.range(), value.range(), grad.range()}, {1}, push,
+               op);
+}
+
+void elementwise(Recording& rec, const char* op, Mode mode, const Tensor& pred,
+                 const Tensor& target, const Tensor& value, const Tensor& grad, float weight) {
+  check_common(op, pred, value, grad);
+  expect_shape(op, "target", target, pred.shape);
+  Push push{pred.numel(), 1,           pred.numel(), pred.offset, target.offset,
+            value.offset, grad.offset, 1.0f,         weight,      0.0f};
+  dispatch(rec, op, mode, false, pred, target, value, grad, push);
+}
+
+// mean(scale * (pred - constant)^2), written or added to value.
+void squared_to(Recording& rec, const char* op, const Tensor& pred, float constant,
+                const Tensor& value, const Tensor& grad, float scale, float weight,
+                bool add_value) {
+  check_common(op, pred, value, grad);
+  Push push{pred.numel(), 1,           pred.numel(), pred.offset, pred.offset,
+            value.offset, grad.offset, scale,        weight,      constant};
+  dispatch(rec, op, Mode::SquaredTo, add_value, pred, pred, value, grad, push);
+}
+
+void expect_sequence(const char* op, const Tensor& pred, uint32_t min_time) {
+  if (pred.rank() != 3 || pred.dim(2) < min_time)
+    throw std::invalid_argument(std::string(op) + ": pred has shape " + pred.shape_string() +
+                                ", expected N x C x T with T >= " + std::to_string(min_time));
+}
+
+}  // namespace
+
+void record_l1_loss(Recording& rec, const Tensor& pred, const Tensor& target, const Tensor& value,
+                    const Tensor& grad, float weight) {
+  elementwise(rec, "l1_loss", Mode::L1, pred, target, value, grad, weight);
+}
+
+void record_mse_loss(Recording& rec, const Tensor& pred, const Tensor& target, const Tensor& value,
+                     const Tensor& grad, float weight) {
+  elementwise(rec, "mse_loss", Mode::Mse, pred, target, value, grad, weight);
+}
+
+void record_velocity_l1_loss(Recording& rec, const Tensor& pred, const Tensor& target,
+                             const Tensor& value, const Tensor& grad, float weight) {
+  const char* op = "velocity_l1_loss";
+  expect_sequence(op, pred, 2);
+  check_common(op, pred, value, grad);
+  expect_shape(op, "target", target, pred.shape);
+  uint32_t rows = pred.dim(0) * pred.dim(1), time = pred.dim(2);
+  Push push{pred.numel(),  time,         rows * (time - 1), pred.offset,
+            target.offset, value.offset, grad.offset,       1.0f,
+            weight,        0.0f};
+  dispatch(rec, op, Mode::VelocityL1, false, pred, target, value, grad, push);
+}
+
+void record_first_frame_l1_loss(Recording& rec, const Tensor& pred, const Tensor& target,
+                                const Tensor& value, const Tensor& grad, float weight) {
+  const char* op = "first_frame_l1_loss";
+  expect_sequence(op, pred, 1);
+  check_common(op, pred, value, grad);
+  expect_shape(op, "target", target, {pred.dim(0), pred.dim(1)});
+  uint32_t rows = pred.dim(0) * pred.dim(1);
+  Push push{rows,         pred.dim(2), rows, pred.offset, target.offset,
+            value.offset, grad.offset, 1.0f, weight,      0.0f};
+  dispatch(rec, op, Mode::FirstFrameL1, false, pred, target, value, grad, push);
+}
+
+void record_lsgan_generator_loss(Recording& rec, const Tensor& d_fake, const Tensor& value,
+                                 const Tensor& grad_fake, float weight) {
+  squared_to(rec, "lsgan_generator_loss", d_fake, 1.0f, value, grad_fake, 1.0f, weight, false);
+}
+
+void record_lsgan_discriminator_loss(Recording& rec, const Tensor& d_real, const Tensor& d_fake,
+                                     const Tensor& value, const Tensor& grad_real,
+                                     const Tensor& grad_fake, float weight) {
+  // The real half writes the value, the fake half adds to it; the recorder orders the two.
+  squared_to(rec, "lsgan_discriminator_loss", d_real, 1.0f, value, grad_real, 0.5f, weight, false);
+  squared_to(rec, "lsgan_discriminator_loss", d_fake, 0.0f, value, grad_fake, 0.5f, weight, true);
+}
+
+}  // namespace vkg::nn

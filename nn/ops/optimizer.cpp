@@ -1,0 +1,108 @@
+#include "nn/ops/optimizer.h"
+
+#include <cmath>
+
+#include "nn/ops/launch.h"
+#include "runtime/device.h"
+
+namespace vkg::nn {
+namespace {
+
+// The Step blocks of adam.comp and sgd.comp.
+struct AdamStep {
+  uint32_t t;
+  float step_size;              // lr / (1 - beta1^t)
+  float bias_correction2_sqrt;  // sqrt(1 - beta2^t)
+};
+struct SgdStep {
+  uint32_t t;
+  float lr;
+};
+
+void expect_same(const char* op, const Tensor& params, const char* name, const Tensor& t) {
+  if (t.buffer == nullptr || t.numel() != params.numel())
+    throw std::invalid_argument(std::string(op) + ": " + name + " has " +
+                                (t.buffer ? std::to_string(t.numel()) : "no") +
+                                " elements, params has " + std::to_string(params.numel()));
+}
+
+template <typename Step>
+void write_step(Buffer& state, const Step& step) {
+  std::memcpy(state.data(), &step, sizeof(step));
+}
+
+}  // namespace
+
+Adam::Adam(Device& device, const AdamOptions& options)
+    : options_(options), state_(device, sizeof(AdamStep), MemoryUse::Host) {
+  write_step(state_, AdamStep{0, 0.0f, 1.0f});
+}
+
+void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, const Tensor& m,
+                  const Tensor& v) const {
+  expect_same("adam", params, "grads", grads);
+  expect_same("adam", params, "m", m);
+  expect_same("adam", params, "v", v);
+  struct {
+    uint32_t count, offset_param, offset_grad, offset_m, offset_v;
+    float beta1, beta2, eps, weight_decay;
+  } push{params.numel(), params.offset, grads.offset,         m.offset, v.offset, options_.beta1,
+         options_.beta2, options_.eps,  options_.weight_decay};
+  using B = Binding;
+  const Pipeline& pipeline =
+      rec.device().pipelines().get({"adam.comp",
+                                    {B::ReadWrite, B::Read, B::ReadWrite, B::ReadWrite, B::Read},
+                                    {},
+                                    sizeof(push)});
+  rec.dispatch(pipeline, {params.range(), grads.range(), m.range(), v.range(), state_},
+               grid_stride_groups(params.numel()), push, "adam");
+}
+
+void Adam::advance() {
+  ++step_;
+  double bc1 = 1.0 - std::pow(double(options_.beta1), double(step_));
+  double bc2 = 1.0 - std::pow(double(options_.beta2), double(step_));
+  write_step(state_, AdamStep{step_, float(options_.lr / bc1), float(std::sqrt(bc2))});
+}
+
+void Adam::set_completed_steps(uint32_t completed) {
+  step_ = completed;
+}
+
+Sgd::Sgd(Device& device, const SgdOptions& options)
+    : options_(options), state_(device, sizeof(SgdStep), MemoryUse::Host) {
+  write_step(state_, SgdStep{0, 0.0f});
+}
+
+void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
+                 const Tensor& buffer) const {
+  expect_same("sgd", params, "grads", grads);
+  bool momentum = options_.momentum != 0.0f;
+  if (momentum) expect_same("sgd", params, "momentum buffer", buffer);
+  // Without momentum the buffer binding is unused; the gradient stands in for it as a read.
+  const Tensor& b = momentum ? buffer : grads;
+  struct {
+    uint32_t count, offset_param, offset_grad, offset_buf;
+    float momentum, weight_decay;
+  } push{params.numel(), params.offset,     grads.offset,
+         b.offset,       options_.momentum, options_.weight_decay};
+  using B = Binding;
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"sgd.comp",
+       {B::ReadWrite, B::Read, momentum ? B::ReadWrite : B::Read, B::Read},
+       {momentum},
+       sizeof(push)});
+  rec.dispatch(pipeline, {params.range(), grads.range(), b.range(), state_},
+               grid_stride_groups(params.numel()), push, "sgd");
+}
+
+void Sgd::advance() {
+  ++step_;
+  write_step(state_, SgdStep{step_, options_.lr});
+}
+
+void Sgd::set_completed_steps(uint32_t completed) {
+  step_ = completed;
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,70 @@
+#version 450
+// Mean-reduced losses of a prediction against a target, in one workgroup so that the sum
+// is reduced in a fixed order (deterministic; the loss tensors are small). The loss value
+// scale * (sum of terms) / terms is written to value[offset_value] (added when ADD_VALUE,
+// so two halves of a loss can share one element), and weight * d(value)/d(pred) is added
+// to grad.
+//   L1                   terms |pred - target| over all elements
+//   MSE                  (pred - target)^2
+//   VELOCITY_L1          |(pred[t+1] - pred[t]) - (target[t+1] - target[t])| along the last
+//                        axis (length `time`); each element gathers the two it is part of
+//   FIRST_FRAME_L1       |pred[r, 0] - target[r]|: pred rows x time, target a vector of rows
+//   SQUARED_TO_CONSTANT  (pred - constant)^2 (least-squares GAN terms; target unused)
+#extension GL_GOOGLE_include_directive : require
+#include "workgroup_sum.glsl"
+
+layout(local_size_x = 256) in;
+layout(constant_id = 0) const uint MODE = 0;
+layout(constant_id = 1) const bool ADD_VALUE = false;
+const uint L1 = 0, MSE = 1, VELOCITY_L1 = 2, FIRST_FRAME_L1 = 3, SQUARED_TO_CONSTANT = 4;
+
+layout(binding = 0) readonly buffer Pred { float pred[]; };
+layout(binding = 1) readonly buffer Target { float target[]; };
+layout(binding = 2) buffer Value { float value[]; };
+layout(binding = 3) buffer Grad { float grad[]; };
+layout(push_constant) uniform Params {
+  uint count;  // elements visited: numel(pred), or rows for FIRST_FRAME_L1
+  uint time;   // last-axis length (VELOCITY_L1, FIRST_FRAME_L1)
+  uint terms;  // the mean's denominator
+  uint offset_pred, offset_target, offset_value, offset_grad;
+  float scale, weight, constant;
+} p;
+
+void main() {
+  uint l = gl_LocalInvocationID.x;
+  float per_term = p.scale / float(p.terms);
+  float k = p.weight * per_term;
+  float s = 0.0;
+  for (uint i = l; i < p.count; i += 256) {
+    uint ip = p.offset_pred + i, it = p.offset_target + i, ig = p.offset_grad + i;
+    if (MODE == L1) {
+      float d = pred[ip] - target[it];
+      s += abs(d);
+      grad[ig] += k * sign(d);
+    } else if (MODE == MSE || MODE == SQUARED_TO_CONSTANT) {
+      float d = pred[ip] - (MODE == MSE ? target[it] : p.constant);
+      s += d * d;
+      grad[ig] += k * 2.0 * d;
+    } else if (MODE == VELOCITY_L1) {
+      uint t = i % p.time;
+      float g = 0.0;
+      if (t + 1 < p.time) {
+        float v = (pred[ip + 1] - pred[ip]) - (target[it + 1] - target[it]);
+        s += abs(v);
+        g -= sign(v);
+      }
+      if (t > 0) g += sign((pred[ip] - pred[ip - 1]) - (target[it] - target[it - 1]));
+      grad[ig] += k * g;
+    } else {  // FIRST_FRAME_L1: i is a row
+      uint e = i * p.time;
+      float d = pred[p.offset_pred + e] - target[it];
+      s += abs(d);
+      grad[p.offset_grad + e] += k * sign(d);
+    }
+  }
+  float total = workgroup_sum(s);
+  if (l == 0) {
+    float v = total * per_term;
+    value[p.offset_value] = ADD_VALUE ? value[p.offset_value] + v : v;
+  }
+}
