@@ -9,5 +9,10 @@ namespace vkg::conformance {
 std::vector<Case> fill_cases();
 std::vector<Case> gemm_cases();
 std::vector<Case> eltwise_cases();
+std::vector<Case> batchnorm_cases();
+std::vector<Case> interp_cases();
+std::vector<Case> concat_cases();
+std::vector<Case> loss_cases();
+std::vector<Case> optimizer_cases();
 
 }  // namespace vkg::conformance

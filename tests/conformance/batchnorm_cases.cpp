@@ -1,0 +1,183 @@
+// BatchNorm1d/2d training forward (output, saved stats, running stats), eval forward and
+// training backward over awkward batch / channel / length combinations. Inputs have a
+// non-zero mean so that a one-pass variance would show its cancellation error.
+#include <cmath>
+
+#include "nn/ops/batchnorm.h"
+#include "nn/reference/batchnorm.h"
+#include "nn/reference/widen.h"
+#include "tests/conformance/families.h"
+#include "tests/conformance/placed.h"
+
+namespace vkg::conformance {
+namespace {
+
+using nn::reference::widen;
+
+nn::reference::BatchNormShape layout(const std::vector<uint32_t>& shape) {
+  nn::reference::BatchNormShape s{shape[0], shape[1], 1};
+  for (size_t i = 2; i < shape.size(); ++i) s.spatial *= shape[i];
+  return s;
+}
+
+struct Params {
+  std::vector<float> gamma, beta, mean, var;
+  explicit Params(uint32_t c, uint32_t seed)
+      : gamma(random_floats(c, seed, 0.5f, 1.5f)),
+        beta(random_floats(c, seed + 1)),
+        mean(random_floats(c, seed + 2)),
+        var(random_floats(c, seed + 3, 0.5f, 2.0f)) {}
+};
+
+Result run_train(Device& device, const std::vector<uint32_t>& shape, const Tolerance& tol) {
+  auto s = layout(shape);
+  uint32_t c = s.channels;
+  std::vector<float> x = random_floats(s.size(), s.size() + c, -1.0f, 3.0f);
+  Params p(c, c);
+  Placed gx(device, x, shape), gy(device, std::vector<float>(x.size()), shape, 7);
+  Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}, 1), rm(device, p.mean, {c}, 2),
+      rv(device, p.var, {c}, 4), saved(device, std::vector<float>(2 * c), {2 * c}, 6);
+  Recording rec(device);
+  nn::record_batchnorm_train(rec, gx.tensor(), gy.tensor(),
+                             {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()},
+                             saved.tensor());
+  rec.submit();
+  auto want = nn::reference::batchnorm_train(widen(x), s, widen(p.gamma), widen(p.beta),
+                                             widen(p.mean), widen(p.var));
+  Result r = compare(gy.read(), want.y, tol);
+  r.merge(compare(saved.read(), want.saved, tol));
+  r.merge(compare(rm.read(), want.running_mean, tol));
+  r.merge(compare(rv.read(), want.running_var, tol));
+  return r;
+}
+
+Result run_eval(Device& device, const std::vector<uint32_t>& shape, const Tolerance& tol) {
+  auto s = layout(shape);
+  uint32_t c = s.channels;
+  std::vector<float> x = random_floats(s.size(), s.size() + 2 * c, -1.0f, 3.0f);
+  Params p(c, c + 5);
+  Placed gx(device, x, shape), gy(device, std::vector<float>(x.size()), shape, 1);
+  Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}), rm(device, p.mean, {c}),
+      rv(device, p.var, {c});
+  Recording rec(device);
+  nn::record_batchnorm_eval(rec, gx.tensor(), gy.tensor(),
+                            {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()});
+  rec.submit();
+  Result r = compare(gy.read(),
+                     nn::reference::batchnorm_eval(widen(x), s, widen(p.gamma), widen(p.beta),
+                                                   widen(p.mean), widen(p.var)),
+                     tol);
+  // Eval mode must leave the running stats alone.
+  r.merge(compare(rm.read(), widen(p.mean), {0, 0}));
+  r.merge(compare(rv.read(), widen(p.var), {0, 0}));
+  return r;
+}
+
+// The backward kernel reads the saved stats of the forward kernel, so both run; the
+// reference recomputes the statistics from x in double. dx carries cancellation between
+// dy and the two mean terms, so it is judged against the magnitudes of those terms, and
+// dgamma / dbeta against the sums of |term|.
+Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool accumulate,
+                    const Tolerance& tol) {
+  auto s = layout(shape);
+  uint32_t c = s.channels;
+  size_t n = s.size();
+  std::vector<float> x = random_floats(n, n + 3 * c, -1.0f, 3.0f);
+  std::vector<float> dy = random_floats(n, n + 4 * c);
+  std::vector<float> prior_dx = random_floats(n, n + 5 * c);
+  std::vector<float> prior_dgamma = random_floats(c, c + 6), prior_dbeta = random_floats(c, c + 7);
+  Params p(c, c + 9);
+  Placed gx(device, x, shape), gy(device, std::vector<float>(n), shape), gdy(device, dy, shape, 5);
+  Placed gdx(device, prior_dx, shape, 2);
+  Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}), rm(device, p.mean, {c}),
+      rv(device, p.var, {c}), saved(device, std::vector<float>(2 * c), {2 * c});
+  Placed dgamma(device, prior_dgamma, {c}, 1), dbeta(device, prior_dbeta, {c}, 4);
+  Recording rec(device);
+  nn::record_batchnorm_train(rec, gx.tensor(), gy.tensor(),
+                             {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()},
+                             saved.tensor());
+  nn::record_batchnorm_backward(rec, gx.tensor(), gdy.tensor(), gamma.tensor(), saved.tensor(),
+                                gdx.tensor(), dgamma.tensor(), dbeta.tensor(), accumulate);
+  rec.submit();
+
+  std::vector<double> xd = widen(x), dyd = widen(dy);
+  auto want = nn::reference::batchnorm_backward(xd, dyd, s, widen(p.gamma));
+  auto fwd = nn::reference::batchnorm_train(xd, s, widen(p.gamma), widen(p.beta), widen(p.mean),
+                                            widen(p.var));
+  std::vector<double> dx_scale(n), dgamma_scale(c, 0.0), dbeta_scale(c, 0.0);
+  std::vector<double> sum_abs_dy(c, 0.0), sum_abs_dy_xhat(c, 0.0);
+  auto xhat = [&](uint32_t ch, size_t k) { return (xd[k] - fwd.saved[ch]) * fwd.saved[c + ch]; };
+  for (uint32_t b = 0; b < s.batch; ++b)
+    for (uint32_t ch = 0; ch < c; ++ch)
+      for (uint32_t i = 0; i < s.spatial; ++i) {
+        size_t k = (size_t(b) * c + ch) * s.spatial + i;
+        sum_abs_dy[ch] += std::abs(dyd[k]);
+        sum_abs_dy_xhat[ch] += std::abs(dyd[k] * xhat(ch, k));
+      }
+  double count = double(s.batch) * s.spatial;
+  for (uint32_t b = 0; b < s.batch; ++b)
+    for (uint32_t ch = 0; ch < c; ++ch)
+      for (uint32_t i = 0; i < s.spatial; ++i) {
+        size_t k = (size_t(b) * c + ch) * s.spatial + i;
+        dx_scale[k] = std::abs(p.gamma[ch] * fwd.saved[c + ch]) *
+                          (std::abs(dyd[k]) + sum_abs_dy[ch] / count +
+                           std::abs(xhat(ch, k)) * sum_abs_dy_xhat[ch] / count) +
+                      (accumulate ? std::abs(prior_dx[k]) : 0.0);
+        if (accumulate) want.dx[k] += prior_dx[k];
+      }
+  for (uint32_t ch = 0; ch < c; ++ch) {
+    want.dgamma[ch] += prior_dgamma[ch];
+    want.dbeta[ch] += prior_dbeta[ch];
+    dgamma_scale[ch] = sum_abs_dy_xhat[ch] + std::abs(prior_dgamma[ch]);
+    dbeta_scale[ch] = sum_abs_dy[ch] + std::abs(prior_dbeta[ch]);
+  }
+  Result r = compare(gdx.read(), want.dx, tol, dx_scale);
+  r.merge(compare(dgamma.read(), want.dgamma, tol, dgamma_scale));
+  r.merge(compare(dbeta.read(), want.dbeta, tol, dbeta_scale));
+  return r;
+}
+
+}  // namespace
+
+std::vector<Case> batchnorm_cases() {
+  // N x C x T (BatchNorm1d) covering batch 1 and 3, channels 1..257, lengths 1..128, and
+  // N x C x H x W (BatchNorm2d) shapes like the audio encoder's.
+  const std::vector<std::vector<uint32_t>> shapes = {
+      {1, 1, 2},     {3, 1, 1},  {3, 3, 7},    {1, 13, 64},  {3, 32, 65},   {1, 257, 7},
+      {3, 257, 128}, {3, 13, 2}, {1, 32, 128}, {3, 3, 7, 5}, {1, 13, 2, 1}, {3, 32, 64, 13}};
+  const Tolerance tol{1e-6, 1e-4};
+  std::vector<Case> cases;
+  for (const auto& shape : shapes) {
+    std::string name = shape_name(shape);
+    cases.push_back({"batchnorm_train", name, tol,
+                     [shape](Device& d, const Tolerance& t) { return run_train(d, shape, t); }});
+    cases.push_back({"batchnorm_eval", name, tol,
+                     [shape](Device& d, const Tolerance& t) { return run_eval(d, shape, t); }});
+    for (bool accumulate : {false, true})
+      cases.push_back({"batchnorm_backward", name + (accumulate ? " accumulate" : ""), tol,
+                       [shape, accumulate](Device& d, const Tolerance& t) {
+                         return run_backward(d, shape, accumulate, t);
+                       }});
+  }
+  // A training batch of one value per channel is refused, as PyTorch refuses it.
+  cases.push_back({"batchnorm_train", "1x4x1 rejected", tol, [](Device& d, const Tolerance&) {
+                     Result r;
+                     r.elements = 1;
+                     Placed x(d, std::vector<float>(4), {1, 4, 1}),
+                         y(d, std::vector<float>(4), {1, 4, 1}), v(d, std::vector<float>(4), {4}),
+                         s(d, std::vector<float>(8), {8});
+                     Recording rec(d);
+                     try {
+                       nn::record_batchnorm_train(rec, x.tensor(), y.tensor(),
+                                                  {v.tensor(), v.tensor(), v.tensor(), v.tensor()},
+                                                  s.tensor());
+                       r.failures = 1;
+                       r.first_failure = "a 1x4x1 training batch was accepted";
+                     } catch (const std::invalid_argument&) {
+                     }
+                     return r;
+                   }});
+  return cases;
+}
+
+}  // namespace vkg::conformance

@@ -1,0 +1,113 @@
+// Adam and SGD: ONE recording replayed for 10 steps, with new gradients written into the
+// gradient buffer before each submit (as the training loop writes a batch), against 10
+// steps of the double reference. Parameters, moments and momentum buffers are compared.
+#include "nn/ops/optimizer.h"
+#include "nn/reference/optimizer.h"
+#include "nn/reference/widen.h"
+#include "tests/conformance/families.h"
+#include "tests/conformance/placed.h"
+
+namespace vkg::conformance {
+namespace {
+
+using nn::reference::widen;
+
+constexpr uint32_t kSteps = 10;
+
+std::vector<float> gradient(uint32_t n, uint32_t step) {
+  return random_floats(n, 1000 + step);
+}
+
+Result run_adam(Device& device, uint32_t n, const nn::AdamOptions& options, const Tolerance& tol) {
+  std::vector<float> params = random_floats(n, n);
+  std::vector<float> zeros(n, 0.0f);
+  // Parameters, gradients and moments share one buffer, as the flat buffers of a model
+  // might: the four views are disjoint.
+  std::vector<float> all(4 * size_t(n) + 3, 0.0f);
+  std::copy(params.begin(), params.end(), all.begin() + 1);
+  Placed flat(device, all, {uint32_t(all.size())}, 0, 0);
+  nn::Tensor whole = flat.tensor();
+  nn::Tensor p(*whole.buffer, {n}, 1), g(*whole.buffer, {n}, n + 2),
+      m(*whole.buffer, {n}, 2 * n + 2), v(*whole.buffer, {n}, 3 * n + 3);
+  nn::Adam adam(device, options);
+  Recording rec(device);
+  adam.record(rec, p, g, m, v);
+
+  std::vector<double> rp = widen(params), rm(n, 0.0), rv(n, 0.0);
+  for (uint32_t step = 1; step <= kSteps; ++step) {
+    std::vector<float> grad = gradient(n, step);
+    flat.write(grad, g.offset);
+    adam.advance();
+    rec.submit();
+    nn::reference::adam_step(rp, widen(grad), rm, rv, step, options);
+  }
+  std::vector<float> got = flat.read();
+  auto slice = [&](const nn::Tensor& t) {
+    return std::vector<float>(got.begin() + t.offset, got.begin() + t.offset + n);
+  };
+  Result r = compare(slice(p), rp, tol);
+  r.merge(compare(slice(m), rm, tol));
+  r.merge(compare(slice(v), rv, tol));
+  return r;
+}
+
+Result run_sgd(Device& device, uint32_t n, const nn::SgdOptions& options, const Tolerance& tol) {
+  std::vector<float> params = random_floats(n, n + 1);
+  Placed gp(device, params, {n}, 2), gg(device, std::vector<float>(n), {n}, 3),
+      gb(device, std::vector<float>(n, 123.0f), {n}, 1);  // the first step must not read b
+  nn::Sgd sgd(device, options);
+  Recording rec(device);
+  if (options.momentum != 0.0f)
+    sgd.record(rec, gp.tensor(), gg.tensor(), gb.tensor());
+  else
+    sgd.record(rec, gp.tensor(), gg.tensor());
+  std::vector<double> rp = widen(params), rb(n, 0.0);
+  for (uint32_t step = 1; step <= kSteps; ++step) {
+    std::vector<float> grad = gradient(n, step);
+    gg.write(grad);
+    sgd.advance();
+    rec.submit();
+    nn::reference::sgd_step(rp, widen(grad), rb, step, options);
+  }
+  Result r = compare(gp.read(), rp, tol);
+  if (options.momentum != 0.0f) r.merge(compare(gb.read(), rb, tol));
+  return r;
+}
+
+}  // namespace
+
+std::vector<Case> optimizer_cases() {
+  const Tolerance tol{1e-6, 1e-4};
+  std::vector<Case> cases;
+  struct AdamCase {
+    const char* name;
+    nn::AdamOptions options;
+  };
+  const AdamCase adams[] = {{"defaults", {}},
+                            {"lr=1e-4 betas=0.5,0.999", {1e-4f, 0.5f, 0.999f, 1e-8f, 0.0f}},
+                            {"weight_decay=0.01", {1e-3f, 0.9f, 0.999f, 1e-8f, 0.01f}}};
+  for (uint32_t n : {1u, 257u, 100003u})
+    for (const AdamCase& a : adams) {
+      nn::AdamOptions options = a.options;
+      cases.push_back(
+          {"adam", "n=" + std::to_string(n) + " " + a.name, tol,
+           [n, options](Device& d, const Tolerance& t) { return run_adam(d, n, options, t); }});
+    }
+  struct SgdCase {
+    const char* name;
+    nn::SgdOptions options;
+  };
+  const SgdCase sgds[] = {{"momentum=0", {0.1f, 0.0f, 0.0f}},
+                          {"momentum=0.9", {0.05f, 0.9f, 0.0f}},
+                          {"momentum=0.5 weight_decay=0.1", {0.05f, 0.5f, 0.1f}}};
+  for (uint32_t n : {1u, 257u, 100003u})
+    for (const SgdCase& s : sgds) {
+      nn::SgdOptions options = s.options;
+      cases.push_back(
+          {"sgd", "n=" + std::to_string(n) + " " + s.name, tol,
+           [n, options](Device& d, const Tolerance& t) { return run_sgd(d, n, options, t); }});
+    }
+  return cases;
+}
+
+}  // namespace vkg::conformance

@@ -1,0 +1,52 @@
+#pragma once
+// Test inputs placed inside larger device buffers at odd element offsets, so that every
+// kernel is exercised with non-zero tensor offsets and neighbours it must not touch.
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "nn/tensor.h"
+#include "runtime/buffer.h"
+
+namespace vkg::conformance {
+
+class Placed {
+ public:
+  Placed(Device& device, std::span<const float> values, std::vector<uint32_t> shape,
+         uint32_t offset = 3, uint32_t after = 5)
+      : offset_(offset), count_(static_cast<uint32_t>(values.size())), shape_(std::move(shape)) {
+    std::vector<float> all(offset + values.size() + after, 0.0f);
+    std::copy(values.begin(), values.end(), all.begin() + offset);
+    buffer_ = Buffer::of<float>(device, all);
+  }
+  Placed(const Placed&) = delete;
+  Placed& operator=(const Placed&) = delete;
+
+  nn::Tensor tensor() const { return nn::Tensor(buffer_, shape_, offset_); }
+  // Overwrites values from element `at` of the tensor (as a step writes its batch).
+  void write(std::span<const float> values, uint32_t at = 0) {
+    buffer_.upload(values, uint64_t(offset_ + at) * 4);
+  }
+  std::vector<float> read() const {
+    std::vector<float> all = buffer_.download<float>();
+    return std::vector<float>(all.begin() + offset_, all.begin() + offset_ + count_);
+  }
+
+ private:
+  uint32_t offset_, count_;
+  std::vector<uint32_t> shape_;
+  Buffer buffer_;
+};
+
+inline std::string shape_name(std::span<const uint32_t> shape) {
+  std::string s;
+  for (size_t i = 0; i < shape.size(); ++i) {
+    if (i) s += 'x';
+    s += std::to_string(shape[i]);
+  }
+  return s;
+}
+
+}  // namespace vkg::conformance
