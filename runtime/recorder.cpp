@@ -15,6 +15,17 @@ constexpr VkAccessFlags kAllWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRAN
 constexpr VkAccessFlags kAllAccess = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
                                      VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
 
+// The access kinds among `access` that `stages` can perform: a barrier may name only those
+// (VUID-vkCmdPipelineBarrier-srcAccessMask-02815 / dstAccessMask-02816).
+VkAccessFlags supported(VkPipelineStageFlags stages, VkAccessFlags access) {
+  VkAccessFlags allowed = 0;
+  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT)
+    allowed |= VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT)
+    allowed |= VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  return access & allowed;
+}
+
 VkPipelineStageFlags stage_of(bool transfer) {
   return transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
 }
@@ -214,9 +225,8 @@ void Recording::encode() {
   for (uint32_t i = 0; i < ops_.size(); ++i) {
     const Op& op = ops_[i];
     if (op.barrier_before)
-      memory_barrier(cmd_, op.src_stages,
-                     kAllWrites | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT,
-                     op.dst_stages, kAllAccess);
+      memory_barrier(cmd_, op.src_stages, supported(op.src_stages, kAllAccess), op.dst_stages,
+                     supported(op.dst_stages, kAllAccess));
     switch (op.kind) {
       case Kind::Dispatch:
         if (bound != op.pipeline) {
