@@ -18,7 +18,8 @@ layout(binding = 4) readonly buffer Step {
 layout(push_constant) uniform Params {
   uint count;
   uint offset_param, offset_grad, offset_m, offset_v;
-  float beta1, beta2, eps, weight_decay;
+  float beta1, one_minus_beta1, beta2, one_minus_beta2;  // 1 - beta formed in double
+  float eps, weight_decay;
 } p;
 
 void main() {
@@ -29,8 +30,8 @@ void main() {
   for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
     float w = param[p.offset_param + i];
     float g = grad[p.offset_grad + i] + p.weight_decay * w;
-    float mi = p.beta1 * m[p.offset_m + i] + (1.0 - p.beta1) * g;
-    float vi = p.beta2 * v[p.offset_v + i] + (1.0 - p.beta2) * g * g;
+    float mi = p.beta1 * m[p.offset_m + i] + p.one_minus_beta1 * g;
+    float vi = p.beta2 * v[p.offset_v + i] + p.one_minus_beta2 * g * g;
     m[p.offset_m + i] = mi;
     v[p.offset_v + i] = vi;
     param[p.offset_param + i] = w - step_size * mi / (sqrt(vi) / bc2_sqrt + p.eps);

@@ -43,11 +43,13 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
   expect_same("adam", params, "grads", grads);
   expect_same("adam", params, "m", m);
   expect_same("adam", params, "v", v);
+  const AdamOptions& o = options_;
   struct {
     uint32_t count, offset_param, offset_grad, offset_m, offset_v;
-    float beta1, beta2, eps, weight_decay;
-  } push{params.numel(), params.offset, grads.offset,         m.offset, v.offset, options_.beta1,
-         options_.beta2, options_.eps,  options_.weight_decay};
+    float beta1, one_minus_beta1, beta2, one_minus_beta2, eps, weight_decay;
+  } push{params.numel(),     params.offset,  grads.offset,         m.offset,
+         v.offset,           float(o.beta1), float(1 - o.beta1),   float(o.beta2),
+         float(1 - o.beta2), float(o.eps),   float(o.weight_decay)};
   using B = Binding;
   const Pipeline& pipeline =
       rec.device().pipelines().get({"adam.comp",
@@ -60,8 +62,8 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
 
 void Adam::advance() {
   ++step_;
-  double bc1 = 1.0 - std::pow(double(options_.beta1), double(step_));
-  double bc2 = 1.0 - std::pow(double(options_.beta2), double(step_));
+  double bc1 = 1.0 - std::pow(options_.beta1, double(step_));
+  double bc2 = 1.0 - std::pow(options_.beta2, double(step_));
   write_step(state_, AdamStep{step_, float(options_.lr / bc1), float(std::sqrt(bc2))});
 }
 
@@ -77,15 +79,19 @@ Sgd::Sgd(Device& device, const SgdOptions& options)
 void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
                  const Tensor& buffer) const {
   expect_same("sgd", params, "grads", grads);
-  bool momentum = options_.momentum != 0.0f;
+  bool momentum = options_.momentum != 0.0;
   if (momentum) expect_same("sgd", params, "momentum buffer", buffer);
   // Without momentum the buffer binding is unused; the gradient stands in for it as a read.
   const Tensor& b = momentum ? buffer : grads;
   struct {
     uint32_t count, offset_param, offset_grad, offset_buf;
     float momentum, weight_decay;
-  } push{params.numel(), params.offset,     grads.offset,
-         b.offset,       options_.momentum, options_.weight_decay};
+  } push{params.numel(),
+         params.offset,
+         grads.offset,
+         b.offset,
+         float(options_.momentum),
+         float(options_.weight_decay)};
   using B = Binding;
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"sgd.comp",
@@ -98,7 +104,7 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
 
 void Sgd::advance() {
   ++step_;
-  write_step(state_, SgdStep{step_, options_.lr});
+  write_step(state_, SgdStep{step_, float(options_.lr)});
 }
 
 void Sgd::set_completed_steps(uint32_t completed) {

@@ -15,11 +15,13 @@
 
 namespace vkg::nn {
 
+// Hyperparameters are doubles, as PyTorch's Python floats: 1 - beta is formed in double
+// before it is rounded to the kernel's float, so 1 - 0.999 is 0.001 to float precision.
 struct AdamOptions {
-  float lr = 1e-3f;
-  float beta1 = 0.9f, beta2 = 0.999f;
-  float eps = 1e-8f;
-  float weight_decay = 0.0f;  // L2: added to the gradient, as torch.optim.Adam (not AdamW)
+  double lr = 1e-3;
+  double beta1 = 0.9, beta2 = 0.999;
+  double eps = 1e-8;
+  double weight_decay = 0.0;  // L2: added to the gradient, as torch.optim.Adam (not AdamW)
 };
 
 class Adam {
@@ -35,7 +37,7 @@ class Adam {
   // Resuming: the next advance() makes step `completed + 1`.
   void set_completed_steps(uint32_t completed);
   uint32_t step() const { return step_; }
-  void set_lr(float lr) { options_.lr = lr; }
+  void set_lr(double lr) { options_.lr = lr; }
   const AdamOptions& options() const { return options_; }
 
  private:
@@ -45,9 +47,9 @@ class Adam {
 };
 
 struct SgdOptions {
-  float lr = 1e-2f;
-  float momentum = 0.0f;  // b = momentum * b + g (b = g on the first step); 0: no buffer
-  float weight_decay = 0.0f;
+  double lr = 1e-2;
+  double momentum = 0.0;  // b = momentum * b + g (b = g on the first step); 0: no buffer
+  double weight_decay = 0.0;
 };
 
 class Sgd {
@@ -61,7 +63,7 @@ class Sgd {
   void advance();
   void set_completed_steps(uint32_t completed);
   uint32_t step() const { return step_; }
-  void set_lr(float lr) { options_.lr = lr; }
+  void set_lr(double lr) { options_.lr = lr; }
   const SgdOptions& options() const { return options_; }
 
  private:

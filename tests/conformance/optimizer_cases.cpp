@@ -57,7 +57,7 @@ Result run_sgd(Device& device, uint32_t n, const nn::SgdOptions& options, const 
       gb(device, std::vector<float>(n, 123.0f), {n}, 1);  // the first step must not read b
   nn::Sgd sgd(device, options);
   Recording rec(device);
-  if (options.momentum != 0.0f)
+  if (options.momentum != 0.0)
     sgd.record(rec, gp.tensor(), gg.tensor(), gb.tensor());
   else
     sgd.record(rec, gp.tensor(), gg.tensor());
@@ -70,7 +70,7 @@ Result run_sgd(Device& device, uint32_t n, const nn::SgdOptions& options, const 
     nn::reference::sgd_step(rp, widen(grad), rb, step, options);
   }
   Result r = compare(gp.read(), rp, tol);
-  if (options.momentum != 0.0f) r.merge(compare(gb.read(), rb, tol));
+  if (options.momentum != 0.0) r.merge(compare(gb.read(), rb, tol));
   return r;
 }
 
@@ -84,8 +84,8 @@ std::vector<Case> optimizer_cases() {
     nn::AdamOptions options;
   };
   const AdamCase adams[] = {{"defaults", {}},
-                            {"lr=1e-4 betas=0.5,0.999", {1e-4f, 0.5f, 0.999f, 1e-8f, 0.0f}},
-                            {"weight_decay=0.01", {1e-3f, 0.9f, 0.999f, 1e-8f, 0.01f}}};
+                            {"lr=1e-4 betas=0.5,0.999", {1e-4, 0.5, 0.999, 1e-8, 0.0}},
+                            {"weight_decay=0.01", {1e-3, 0.9, 0.999, 1e-8, 0.01}}};
   for (uint32_t n : {1u, 257u, 100003u})
     for (const AdamCase& a : adams) {
       nn::AdamOptions options = a.options;
@@ -97,9 +97,9 @@ std::vector<Case> optimizer_cases() {
     const char* name;
     nn::SgdOptions options;
   };
-  const SgdCase sgds[] = {{"momentum=0", {0.1f, 0.0f, 0.0f}},
-                          {"momentum=0.9", {0.05f, 0.9f, 0.0f}},
-                          {"momentum=0.5 weight_decay=0.1", {0.05f, 0.5f, 0.1f}}};
+  const SgdCase sgds[] = {{"momentum=0", {0.1, 0.0, 0.0}},
+                          {"momentum=0.9", {0.05, 0.9, 0.0}},
+                          {"momentum=0.5 weight_decay=0.1", {0.05, 0.5, 0.1}}};
   for (uint32_t n : {1u, 257u, 100003u})
     for (const SgdCase& s : sgds) {
       nn::SgdOptions options = s.options;

@@ -1,0 +1,204 @@
+// BatchNorm: a hand-computed batch of four numbers (training and eval), the backward
+// kernel against central finite differences of the CPU forward reference, and
+// bit-identical replays.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nn/ops/batchnorm.h"
+#include "nn/reference/batchnorm.h"
+#include "nn/reference/widen.h"
+#include "tests/common/finite_difference.h"
+#include "tests/common/test_device.h"
+#include "tests/conformance/conformance.h"
+#include "tests/conformance/placed.h"
+
+namespace vkg::nn {
+namespace {
+
+using conformance::Placed;
+using conformance::random_floats;
+using reference::widen;
+using testing_support::device;
+
+// The device tensors of one BatchNorm layer and its gradients.
+struct Layer {
+  Placed gamma, beta, running_mean, running_var, saved, dgamma, dbeta;
+  Layer(std::vector<float> g, std::vector<float> b, std::vector<float> rm, std::vector<float> rv)
+      : gamma(device(), g, {uint32_t(g.size())}),
+        beta(device(), b, {uint32_t(g.size())}),
+        running_mean(device(), rm, {uint32_t(g.size())}),
+        running_var(device(), rv, {uint32_t(g.size())}),
+        saved(device(), std::vector<float>(2 * g.size()), {uint32_t(2 * g.size())}),
+        dgamma(device(), std::vector<float>(g.size()), {uint32_t(g.size())}),
+        dbeta(device(), std::vector<float>(g.size()), {uint32_t(g.size())}) {}
+  BatchNormTensors tensors() const {
+    return {gamma.tensor(), beta.tensor(), running_mean.tensor(), running_var.tensor()};
+  }
+};
+
+TEST(BatchNorm, FourKnownNumbersInTraining) {
+  // x = 1, 2, 3, 4 in one channel (N=1, C=1, T=4), gamma 2, beta 0.5:
+  //   mean = 10 / 4 = 2.5
+  //   biased var = (1.5^2 + 0.5^2 + 0.5^2 + 1.5^2) / 4 = 5 / 4 = 1.25
+  //   invstd = 1 / sqrt(1.25 + 1e-5) = 0.894423...
+  //   y = 2 * (x - 2.5) * invstd + 0.5 = -2.18327084, -0.39442361, 1.39442361, 3.18327084
+  //   unbiased var = 5 / 3; running_mean = 0.9 * 0 + 0.1 * 2.5 = 0.25,
+  //   running_var = 0.9 * 1 + 0.1 * 5/3 = 1.06666667
+  Layer bn({2.0f}, {0.5f}, {0.0f}, {1.0f});
+  Placed x(device(), std::vector<float>{1, 2, 3, 4}, {1, 1, 4}),
+      y(device(), std::vector<float>(4), {1, 1, 4});
+  Recording rec(device());
+  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor());
+  rec.submit();
+  std::vector<float> got = y.read();
+  const double want[] = {-2.1832708399378538, -0.394423613312618, 1.394423613312618,
+                         3.1832708399378538};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << i;
+  EXPECT_NEAR(bn.running_mean.read()[0], 0.25, 1e-7);
+  EXPECT_NEAR(bn.running_var.read()[0], 0.9 + 0.1 * 5.0 / 3.0, 1e-7);
+  EXPECT_NEAR(bn.saved.read()[0], 2.5, 1e-7);
+  EXPECT_NEAR(bn.saved.read()[1], 1.0 / std::sqrt(1.25 + 1e-5), 1e-6);
+
+  // A uniform upstream gradient dy = 1 only shifts y's mean, which normalisation removes:
+  //   dbeta = sum dy = 4, dgamma = sum xhat = 0, dx = 0.
+  Placed dy(device(), std::vector<float>{1, 1, 1, 1}, {1, 1, 4}),
+      dx(device(), std::vector<float>(4, 9.0f), {1, 1, 4});
+  Recording back(device());
+  record_batchnorm_backward(back, x.tensor(), dy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
+                            dx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+  back.submit();
+  for (float v : dx.read()) EXPECT_NEAR(v, 0.0, 1e-6);
+  EXPECT_NEAR(bn.dbeta.read()[0], 4.0, 1e-6);
+  EXPECT_NEAR(bn.dgamma.read()[0], 0.0, 1e-6);
+}
+
+TEST(BatchNorm, FourKnownNumbersInEval) {
+  // Running mean 1, running var 3: y = 2 * (x - 1) / sqrt(3 + 1e-5) + 0.5
+  //   = 0.5, 1.65469861, 2.80939723, 3.96409584; running stats untouched.
+  Layer bn({2.0f}, {0.5f}, {1.0f}, {3.0f});
+  Placed x(device(), std::vector<float>{1, 2, 3, 4}, {1, 1, 4}),
+      y(device(), std::vector<float>(4), {1, 1, 4});
+  Recording rec(device());
+  record_batchnorm_eval(rec, x.tensor(), y.tensor(), bn.tensors());
+  rec.submit();
+  const double want[] = {0.5, 1.6546986138831654, 2.809397227766331, 3.9640958416494962};
+  std::vector<float> got = y.read();
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << i;
+  EXPECT_EQ(bn.running_mean.read()[0], 1.0f);
+  EXPECT_EQ(bn.running_var.read()[0], 3.0f);
+}
+
+TEST(BatchNorm, StatisticsOverBatchAndSpatialAxesOfA2dInput) {
+  // N=2, C=2, H=1, W=2: channel 0 holds {0, 2} and {4, 6} -> mean 3; channel 1 holds
+  // {1, 1} and {1, 1} -> mean 1, var 0, so y = beta there.
+  Layer bn({1.0f, 1.0f}, {0.0f, -7.0f}, {0.0f, 0.0f}, {1.0f, 1.0f});
+  Placed x(device(), std::vector<float>{0, 2, 1, 1, 4, 6, 1, 1}, {2, 2, 1, 2}),
+      y(device(), std::vector<float>(8), {2, 2, 1, 2});
+  Recording rec(device());
+  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor());
+  rec.submit();
+  std::vector<float> s = bn.saved.read();
+  EXPECT_NEAR(s[0], 3.0, 1e-6);
+  EXPECT_NEAR(s[1], 1.0, 1e-6);
+  EXPECT_NEAR(s[2], 1.0 / std::sqrt(5.0 + 1e-5), 1e-6);  // var (9 + 1 + 1 + 9) / 4 = 5
+  std::vector<float> got = y.read();
+  EXPECT_NEAR(got[2], -7.0, 1e-6);
+  EXPECT_NEAR(got[7], -7.0, 1e-6);
+}
+
+// The GPU backward (dx, dgamma, dbeta for dy = w) against central differences of the
+// double reference forward on L = sum w * y; the reference backward is checked too.
+void check_backward(const std::vector<uint32_t>& shape) {
+  reference::BatchNormShape s{shape[0], shape[1], 1};
+  for (size_t i = 2; i < shape.size(); ++i) s.spatial *= shape[i];
+  uint32_t c = s.channels;
+  std::vector<float> x = random_floats(s.size(), 3, -1.0f, 2.0f);
+  std::vector<float> gamma = random_floats(c, 4, 0.5f, 1.5f), beta = random_floats(c, 5);
+  std::vector<double> w = testing_support::loss_weights(s.size(), 6);
+  std::vector<float> wf(w.begin(), w.end());
+  std::vector<double> wd(wf.begin(), wf.end());  // the float weights the GPU sees
+
+  Layer bn(gamma, beta, std::vector<float>(c, 0.0f), std::vector<float>(c, 1.0f));
+  Placed gx(device(), x, shape), gy(device(), std::vector<float>(s.size()), shape),
+      gdy(device(), wf, shape), gdx(device(), std::vector<float>(s.size()), shape);
+  Recording rec(device());
+  record_batchnorm_train(rec, gx.tensor(), gy.tensor(), bn.tensors(), bn.saved.tensor());
+  record_batchnorm_backward(rec, gx.tensor(), gdy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
+                            gdx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+  rec.submit();
+
+  std::vector<double> xd = widen(x), gd = widen(gamma), bd = widen(beta);
+  std::vector<double> zeros(c, 0.0), ones(c, 1.0);
+  auto loss = [&](std::span<const double> xs, std::span<const double> gs,
+                  std::span<const double> bs) {
+    return testing_support::weighted_sum(reference::batchnorm_train(xs, s, gs, bs, zeros, ones).y,
+                                         wd);
+  };
+  auto gpu_dx = widen(gdx.read()), gpu_dgamma = widen(bn.dgamma.read()),
+       gpu_dbeta = widen(bn.dbeta.read());
+  auto fx = [&](std::span<const double> v) { return loss(v, gd, bd); };
+  auto fg = [&](std::span<const double> v) { return loss(xd, v, bd); };
+  auto fb = [&](std::span<const double> v) { return loss(xd, gd, v); };
+  auto ref = reference::batchnorm_backward(xd, wd, s, gd);
+
+  auto dx = testing_support::check_gradient(fx, xd, gpu_dx);
+  auto dg = testing_support::check_gradient(fg, gd, gpu_dgamma);
+  auto db = testing_support::check_gradient(fb, bd, gpu_dbeta);
+  EXPECT_LT(dx.max_rel_error, 1e-3) << "dx, abs " << dx.max_abs_error;
+  EXPECT_LT(dg.max_rel_error, 1e-3) << "dgamma, abs " << dg.max_abs_error;
+  EXPECT_LT(db.max_rel_error, 1e-3) << "dbeta, abs " << db.max_abs_error;
+  EXPECT_LT(testing_support::check_gradient(fx, xd, ref.dx).max_rel_error, 1e-6);
+  EXPECT_LT(testing_support::check_gradient(fg, gd, ref.dgamma).max_rel_error, 1e-6);
+  EXPECT_LT(testing_support::check_gradient(fb, bd, ref.dbeta).max_rel_error, 1e-6);
+  std::printf("batchnorm %s: finite-difference max rel error dx %.2e, dgamma %.2e, dbeta %.2e\n",
+              conformance::shape_name(shape).c_str(), dx.max_rel_error, dg.max_rel_error,
+              db.max_rel_error);
+}
+
+TEST(BatchNorm, BackwardMatchesFiniteDifferences1d) {
+  check_backward({3, 4, 5});
+}
+TEST(BatchNorm, BackwardMatchesFiniteDifferences2d) {
+  check_backward({2, 3, 2, 3});
+}
+TEST(BatchNorm, BackwardMatchesFiniteDifferencesBatchOfTwoValues) {
+  check_backward({1, 2, 2});
+}
+
+TEST(BatchNorm, ReplaysAreBitIdentical) {
+  // Fixed-order reductions: the same inputs give the same bits on every replay.
+  std::vector<uint32_t> shape = {3, 5, 257};
+  size_t n = 3 * 5 * 257;
+  Layer bn(std::vector<float>(5, 1.0f), std::vector<float>(5, 0.0f), std::vector<float>(5, 0.0f),
+           std::vector<float>(5, 1.0f));
+  Placed x(device(), random_floats(n, 8), shape), y(device(), std::vector<float>(n), shape),
+      dy(device(), random_floats(n, 9), shape), dx(device(), std::vector<float>(n), shape);
+  Recording rec(device());
+  rec.fill(*bn.dgamma.tensor().buffer, 0);
+  rec.fill(*bn.dbeta.tensor().buffer, 0);
+  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor());
+  record_batchnorm_backward(rec, x.tensor(), dy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
+                            dx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+  rec.submit();
+  auto first = std::make_tuple(bn.saved.read(), dx.read(), bn.dgamma.read(), bn.dbeta.read());
+  rec.submit();
+  EXPECT_EQ(first, std::make_tuple(bn.saved.read(), dx.read(), bn.dgamma.read(), bn.dbeta.read()));
+}
+
+TEST(BatchNorm, RejectsMismatchedShapes) {
+  Layer bn({1, 1, 1}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1});
+  Placed x(device(), std::vector<float>(24), {2, 3, 4}),
+      y(device(), std::vector<float>(24), {2, 4, 3}), flat(device(), std::vector<float>(24), {24});
+  Recording rec(device());
+  EXPECT_THROW(record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor()),
+               std::invalid_argument);
+  EXPECT_THROW(record_batchnorm_eval(rec, flat.tensor(), flat.tensor(), bn.tensors()),
+               std::invalid_argument);
+  Layer wrong({1, 1}, {0, 0}, {0, 0}, {1, 1});
+  EXPECT_THROW(record_batchnorm_eval(rec, x.tensor(), x.tensor(), wrong.tensors()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vkg::nn
