@@ -46,6 +46,7 @@ class Adam {
   Buffer state_;
 };
 
+// torch.optim.SGD with dampening 0 and without Nesterov momentum (their defaults).
 struct SgdOptions {
   double lr = 1e-2;
   double momentum = 0.0;  // b = momentum * b + g (b = g on the first step); 0: no buffer

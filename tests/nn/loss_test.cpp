@@ -191,22 +191,35 @@ TEST(Loss, GradientsMatchFiniteDifferences) {
       [](S p, S t) { return reference::lsgan_discriminator_loss(p, t).value; });
 }
 
-TEST(Loss, ReplaysAreBitIdentical) {
+TEST(Loss, LossesAccumulateIntoOneZeroedGradientAndReplayBitIdentically) {
+  // The training-step pattern: one fill zeroes the gradient, two losses add into it (the
+  // recorder orders them), and every replay reproduces the same bits.
   std::vector<uint32_t> shape = {16, 35, 128};
   size_t n = 16 * 35 * 128;
-  Placed p(device(), conformance::random_floats(n, 31), shape),
-      t(device(), conformance::random_floats(n, 32), shape),
-      g(device(), std::vector<float>(n), shape), v(device(), std::vector<float>(1), {1});
+  std::vector<float> pred = conformance::random_floats(n, 31), target(n);
+  std::vector<float> step = conformance::random_floats(n, 32, 0.1f, 0.5f);
+  for (size_t i = 0; i < n; ++i) target[i] = pred[i] + (i % 3 ? step[i] : -step[i]);
+  Placed p(device(), pred, shape), t(device(), target, shape),
+      g(device(), std::vector<float>(n, 5.0f), shape), v(device(), std::vector<float>(2), {2});
+  Tensor values = v.tensor();
   Recording rec(device());
   rec.fill(*g.tensor().buffer, 0);
-  record_l1_loss(rec, p.tensor(), t.tensor(), v.tensor(), g.tensor());
-  record_velocity_l1_loss(rec, p.tensor(), t.tensor(), v.tensor(), g.tensor());
+  record_l1_loss(rec, p.tensor(), t.tensor(), Tensor(*values.buffer, {1}, values.offset),
+                 g.tensor(), 1.0f);
+  record_velocity_l1_loss(rec, p.tensor(), t.tensor(),
+                          Tensor(*values.buffer, {1}, values.offset + 1), g.tensor(), 0.5f);
   rec.submit();
-  float first = v.read()[0];
-  std::vector<float> grad = g.read();
+  std::vector<double> pd = widen(pred), td = widen(target);
+  auto l1 = reference::l1_loss(pd, td);
+  auto velocity = reference::velocity_l1_loss(pd, td, 128);
+  std::vector<float> grad = g.read(), value = v.read();
+  EXPECT_NEAR(value[0], l1.value, 1e-6 * l1.value);
+  EXPECT_NEAR(value[1], velocity.value, 1e-6 * velocity.value);
+  for (size_t i = 0; i < n; ++i)
+    ASSERT_NEAR(grad[i], l1.grad[i] + 0.5 * velocity.grad[i], 1e-9) << "element " << i;
   for (int i = 0; i < 3; ++i) {
     rec.submit();
-    EXPECT_EQ(v.read()[0], first);
+    EXPECT_EQ(v.read(), value);
     EXPECT_EQ(g.read(), grad);
   }
 }
