@@ -1,6 +1,7 @@
 #include "nn/ops/optimizer.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
