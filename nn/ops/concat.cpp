@@ -1,5 +1,7 @@
 #include "nn/ops/concat.h"
 
+#include <algorithm>
+
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
 
@@ -10,6 +12,15 @@ struct RowCopy {
   uint32_t rows, row_length;
   uint32_t src_offset, src_stride, dst_offset, dst_stride;
 };
+
+// The bytes a row copy touches in one of its tensors: from its first row's start to its last
+// row's end. For a batch of one this is just the part's slice of y, so copies into disjoint
+// slices need no barrier between them.
+BufferRange rows_range(const Buffer& buffer, uint32_t offset, uint32_t stride, const RowCopy& c) {
+  if (c.rows == 0 || c.row_length == 0) return {buffer, uint64_t(offset) * 4, 0};
+  uint64_t first = offset, end = uint64_t(offset) + uint64_t(c.rows - 1) * stride + c.row_length;
+  return {buffer, first * 4, (end - first) * 4};
+}
 
 // Checks that the parts stack along dim 1 into `whole` and returns, per part, the copy
 // between its rows (C_i * inner) and its slice of the whole's rows (C * inner).
@@ -56,9 +67,11 @@ void record_concat(Recording& rec, const std::vector<Tensor>& parts, const Tenso
   std::vector<RowCopy> copies = plan("concat", parts, y, true);
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"concat.comp", {Binding::Read, Binding::ReadWrite}, {false}, sizeof(RowCopy)});
-  for (size_t i = 0; i < parts.size(); ++i)
-    rec.dispatch(pipeline, {parts[i].range(), y.range()},
-                 grid_stride_groups(uint64_t(parts[i].numel())), copies[i], "concat");
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const RowCopy& c = copies[i];
+    rec.dispatch(pipeline, {parts[i].range(), rows_range(*y.buffer, c.dst_offset, c.dst_stride, c)},
+                 grid_stride_groups(uint64_t(parts[i].numel())), c, "concat");
+  }
 }
 
 void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& parts,
@@ -66,9 +79,11 @@ void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& pa
   std::vector<RowCopy> copies = plan("split", parts, y, false);
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"concat.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(RowCopy)});
-  for (size_t i = 0; i < parts.size(); ++i)
-    rec.dispatch(pipeline, {y.range(), parts[i].range()},
-                 grid_stride_groups(uint64_t(parts[i].numel())), copies[i], "split");
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const RowCopy& c = copies[i];
+    rec.dispatch(pipeline, {rows_range(*y.buffer, c.src_offset, c.src_stride, c), parts[i].range()},
+                 grid_stride_groups(uint64_t(parts[i].numel())), c, "split");
+  }
 }
 
 void record_repeat_time(Recording& rec, const Tensor& x, const Tensor& y) {

@@ -39,6 +39,23 @@ TEST(Concat, ChannelsInterleavePerBatchEntry) {
   EXPECT_EQ(db.read(), (std::vector<float>{5, 6, 7, 8, 9, 10, 11, 12}));
 }
 
+TEST(Concat, PartsOfOneBatchEntryNeedNoBarrierBetweenThem) {
+  // With N = 1 each part's copy writes only its own slice of y, so the recorder sees
+  // disjoint ranges; with N = 2 the slices interleave and the copies are ordered.
+  for (uint32_t n : {1u, 2u}) {
+    Placed a(device(), std::vector<float>(n * 4, 1.0f), {n, 2, 2}),
+        b(device(), std::vector<float>(n * 6, 2.0f), {n, 3, 2}),
+        y(device(), std::vector<float>(n * 10), {n, 5, 2});
+    Recording rec(device());
+    record_concat(rec, {a.tensor(), b.tensor()}, y.tensor());
+    EXPECT_EQ(rec.barrier_count(), n == 1 ? 0u : 1u) << "N = " << n;
+    rec.submit();
+    std::vector<float> row = {1, 1, 1, 1, 2, 2, 2, 2, 2, 2}, want;
+    for (uint32_t i = 0; i < n; ++i) want.insert(want.end(), row.begin(), row.end());
+    EXPECT_EQ(y.read(), want);
+  }
+}
+
 TEST(Concat, RepeatOverTimeAndItsSum) {
   // x = [[7, -1]] (N=1, C=2), T=3: y = [[7 7 7], [-1 -1 -1]].
   Placed x(device(), std::vector<float>{7, -1}, {1, 2}),

@@ -54,6 +54,12 @@ TEST(Interpolate, FourToTwo) {
   EXPECT_EQ(interpolate_backward({1, 10}, 4), (std::vector<float>{0.5f, 0.5f, 5, 5}));
 }
 
+TEST(Interpolate, EqualLengthsAreTheIdentity) {
+  // T_in = T_out: s(t) = (t + 0.5) - 0.5 = t exactly, lambda = 0.
+  EXPECT_EQ(interpolate({4, -1, 2.5f}, 3), (std::vector<float>{4, -1, 2.5f}));
+  EXPECT_EQ(interpolate_backward({4, -1, 2.5f}, 3), (std::vector<float>{4, -1, 2.5f}));
+}
+
 TEST(Interpolate, OneSampleBroadcastsAndManyCollapse) {
   EXPECT_EQ(interpolate({7}, 3), (std::vector<float>{7, 7, 7}));
   // 3 -> 1: s = 0.5 * 3 - 0.5 = 1, the middle sample.
