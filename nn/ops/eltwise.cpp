@@ -1,7 +1,6 @@
 #include "nn/ops/eltwise.h"
 
-#include <algorithm>
-
+#include "nn/ops/launch.h"
 #include "runtime/device.h"
 
 namespace vkg::nn {
@@ -12,10 +11,6 @@ void same_size(const char* op, const Tensor& a, const Tensor& b, const char* nam
     throw std::invalid_argument(std::string(op) + ": " + name + " has " +
                                 std::to_string(b.numel()) + " elements, x has " +
                                 std::to_string(a.numel()));
-}
-
-Groups groups_for(uint32_t count) {
-  return {std::clamp<uint32_t>((count + 255) / 256, 1, 1024)};
 }
 
 }  // namespace
@@ -29,7 +24,7 @@ void record_leaky_relu(Recording& rec, const Tensor& x, const Tensor& y, float s
   } push{x.numel(), slope, x.offset, y.offset};
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"eltwise.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), y.range()}, groups_for(x.numel()), push, "leaky_relu");
+  rec.dispatch(pipeline, {x.range(), y.range()}, grid_stride_groups(x.numel()), push, "leaky_relu");
 }
 
 void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& dy, const Tensor& dx,
@@ -46,7 +41,7 @@ void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& d
                                     {Binding::Read, Binding::Read, Binding::ReadWrite},
                                     {accumulate},
                                     sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), dy.range(), dx.range()}, groups_for(x.numel()), push,
+  rec.dispatch(pipeline, {x.range(), dy.range(), dx.range()}, grid_stride_groups(x.numel()), push,
                "leaky_relu_backward");
 }
 
