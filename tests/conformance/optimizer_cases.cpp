@@ -1,6 +1,8 @@
 // Adam and SGD: ONE recording replayed for 10 steps, with new gradients written into the
 // gradient buffer before each submit (as the training loop writes a batch), against 10
 // steps of the double reference. Parameters, moments and momentum buffers are compared.
+#include <cmath>
+
 #include "nn/ops/optimizer.h"
 #include "nn/reference/optimizer.h"
 #include "nn/reference/widen.h"
@@ -20,7 +22,6 @@ std::vector<float> gradient(uint32_t n, uint32_t step) {
 
 Result run_adam(Device& device, uint32_t n, const nn::AdamOptions& options, const Tolerance& tol) {
   std::vector<float> params = random_floats(n, n);
-  std::vector<float> zeros(n, 0.0f);
   // Parameters, gradients and moments share one buffer, as the flat buffers of a model
   // might: the four views are disjoint.
   std::vector<float> all(4 * size_t(n) + 3, 0.0f);
@@ -33,20 +34,30 @@ Result run_adam(Device& device, uint32_t n, const nn::AdamOptions& options, cons
   Recording rec(device);
   adam.record(rec, p, g, m, v);
 
+  // A parameter that crosses 0 carries the rounding of the steps that moved it: each element
+  // is judged against |p0| + sum |step|, and m against the same recurrence on |g|.
   std::vector<double> rp = widen(params), rm(n, 0.0), rv(n, 0.0);
+  std::vector<double> p_scale(n), m_scale(n, 0.0);
+  for (uint32_t i = 0; i < n; ++i) p_scale[i] = std::abs(rp[i]);
   for (uint32_t step = 1; step <= kSteps; ++step) {
     std::vector<float> grad = gradient(n, step);
     flat.write(grad, g.offset);
     adam.advance();
     rec.submit();
+    std::vector<double> before = rp;
     nn::reference::adam_step(rp, widen(grad), rm, rv, step, options);
+    for (uint32_t i = 0; i < n; ++i) {
+      p_scale[i] += std::abs(rp[i] - before[i]);
+      double g_abs = std::abs(grad[i]) + options.weight_decay * std::abs(before[i]);
+      m_scale[i] = options.beta1 * m_scale[i] + (1 - options.beta1) * g_abs;
+    }
   }
   std::vector<float> got = flat.read();
   auto slice = [&](const nn::Tensor& t) {
     return std::vector<float>(got.begin() + t.offset, got.begin() + t.offset + n);
   };
-  Result r = compare(slice(p), rp, tol);
-  r.merge(compare(slice(m), rm, tol));
+  Result r = compare(slice(p), rp, tol, p_scale);
+  r.merge(compare(slice(m), rm, tol, m_scale));
   r.merge(compare(slice(v), rv, tol));
   return r;
 }
@@ -61,16 +72,25 @@ Result run_sgd(Device& device, uint32_t n, const nn::SgdOptions& options, const 
     sgd.record(rec, gp.tensor(), gg.tensor(), gb.tensor());
   else
     sgd.record(rec, gp.tensor(), gg.tensor());
+  // Scales as for Adam: |p0| + sum |step| for p, the momentum recurrence on |g| for b.
   std::vector<double> rp = widen(params), rb(n, 0.0);
+  std::vector<double> p_scale(n), b_scale(n, 0.0);
+  for (uint32_t i = 0; i < n; ++i) p_scale[i] = std::abs(rp[i]);
   for (uint32_t step = 1; step <= kSteps; ++step) {
     std::vector<float> grad = gradient(n, step);
     gg.write(grad);
     sgd.advance();
     rec.submit();
+    std::vector<double> before = rp;
     nn::reference::sgd_step(rp, widen(grad), rb, step, options);
+    for (uint32_t i = 0; i < n; ++i) {
+      double g_abs = std::abs(grad[i]) + options.weight_decay * std::abs(before[i]);
+      b_scale[i] = (step == 1 ? 0.0 : options.momentum * b_scale[i]) + g_abs;
+      p_scale[i] += std::abs(rp[i] - before[i]);
+    }
   }
-  Result r = compare(gp.read(), rp, tol);
-  if (options.momentum != 0.0) r.merge(compare(gb.read(), rb, tol));
+  Result r = compare(gp.read(), rp, tol, p_scale);
+  if (options.momentum != 0.0) r.merge(compare(gb.read(), rb, tol, b_scale));
   return r;
 }
 
