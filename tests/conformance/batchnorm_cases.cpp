@@ -1,6 +1,7 @@
 // BatchNorm1d/2d training forward (output, saved stats, running stats), eval forward and
 // training backward over awkward batch / channel / length combinations. Inputs have a
 // non-zero mean so that a one-pass variance would show its cancellation error.
+#include <algorithm>
 #include <cmath>
 
 #include "nn/ops/batchnorm.h"
@@ -44,10 +45,42 @@ Result run_train(Device& device, const std::vector<uint32_t>& shape, const Toler
   rec.submit();
   auto want = nn::reference::batchnorm_train(widen(x), s, widen(p.gamma), widen(p.beta),
                                              widen(p.mean), widen(p.var));
-  Result r = compare(gy.read(), want.y, tol);
-  r.merge(compare(saved.read(), want.saved, tol));
-  r.merge(compare(rm.read(), want.running_mean, tol));
-  r.merge(compare(rv.read(), want.running_var, tol));
+  // Scales from the rounding each output really carries: x - mean is rounded at the size
+  // of |x| + |mean|, so a channel whose values lie close together (two values, say) has a
+  // variance, invstd and normalised output whose error is that rounding over its spread.
+  // cond = (max |x| + |mean|) * invstd is that amplification (about 3 for spread data).
+  size_t n = x.size();
+  std::vector<double> y_scale(n), saved_scale(2 * c), rm_scale(c), rv_scale(c);
+  std::vector<double> mean_abs(c, 0.0), max_abs(c, 0.0);
+  auto channel_of = [&](size_t k) { return uint32_t((k / s.spatial) % c); };
+  for (size_t k = 0; k < n; ++k) {
+    uint32_t ch = channel_of(k);
+    mean_abs[ch] += std::abs(x[k]) / (double(s.batch) * s.spatial);
+    max_abs[ch] = std::max(max_abs[ch], double(std::abs(x[k])));
+  }
+  std::vector<double> cond(c);
+  const double momentum = nn::BatchNormOptions{}.momentum;
+  for (uint32_t ch = 0; ch < c; ++ch) {
+    double mean = want.saved[ch], invstd = want.saved[c + ch];
+    cond[ch] = (max_abs[ch] + std::abs(mean)) * invstd;
+    double var = 1 / (invstd * invstd);  // biased var + eps, near enough for a scale
+    double count = double(s.batch) * s.spatial;
+    saved_scale[ch] = mean_abs[ch];
+    saved_scale[c + ch] = invstd * cond[ch];
+    rm_scale[ch] = (1 - momentum) * std::abs(p.mean[ch]) + momentum * mean_abs[ch];
+    rv_scale[ch] = (1 - momentum) * p.var[ch] + momentum * var * count / (count - 1) * 2 * cond[ch];
+  }
+  for (size_t k = 0; k < n; ++k) {
+    uint32_t ch = channel_of(k);
+    double invstd = want.saved[c + ch], g = std::abs(p.gamma[ch]);
+    double xhat = (x[k] - want.saved[ch]) * invstd;
+    y_scale[k] = g * invstd * (std::abs(x[k]) + std::abs(want.saved[ch])) +
+                 g * std::abs(xhat) * cond[ch] + std::abs(p.beta[ch]);
+  }
+  Result r = compare(gy.read(), want.y, tol, y_scale);
+  r.merge(compare(saved.read(), want.saved, tol, saved_scale));
+  r.merge(compare(rm.read(), want.running_mean, tol, rm_scale));
+  r.merge(compare(rv.read(), want.running_var, tol, rv_scale));
   return r;
 }
 
@@ -63,10 +96,18 @@ Result run_eval(Device& device, const std::vector<uint32_t>& shape, const Tolera
   nn::record_batchnorm_eval(rec, gx.tensor(), gy.tensor(),
                             {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()});
   rec.submit();
+  // x - running_mean is rounded at the size of |x| + |running_mean|.
+  std::vector<double> scale(x.size());
+  for (size_t k = 0; k < x.size(); ++k) {
+    uint32_t ch = uint32_t((k / s.spatial) % c);
+    scale[k] = std::abs(p.gamma[ch]) / std::sqrt(p.var[ch] + 1e-5) *
+                   (std::abs(x[k]) + std::abs(p.mean[ch])) +
+               std::abs(p.beta[ch]);
+  }
   Result r = compare(gy.read(),
                      nn::reference::batchnorm_eval(widen(x), s, widen(p.gamma), widen(p.beta),
                                                    widen(p.mean), widen(p.var)),
-                     tol);
+                     tol, scale);
   // Eval mode must leave the running stats alone.
   r.merge(compare(rm.read(), widen(p.mean), {0, 0}));
   r.merge(compare(rv.read(), widen(p.var), {0, 0}));
