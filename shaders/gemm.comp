@@ -12,7 +12,7 @@ float fetch_b(uint i);
 vec4 fetch_a4(uint i4);
 vec4 fetch_b4(uint i4);
 
-#include "gemm_tile.glsl"
+#include "gemm_matrix.glsl"
 
 float fetch_a(uint i) { return VEC_A ? texelFetch(A, int(i >> 2))[i & 3u] : texelFetch(A, int(i)).x; }
 float fetch_b(uint i) { return VEC_B ? texelFetch(B, int(i >> 2))[i & 3u] : texelFetch(B, int(i)).x; }

@@ -11,7 +11,7 @@ float fetch_b(uint i);
 vec4 fetch_a4(uint i4);
 vec4 fetch_b4(uint i4);
 
-#include "gemm_tile.glsl"
+#include "gemm_matrix.glsl"
 
 float fetch_a(uint i) { return A[i]; }
 float fetch_b(uint i) { return B[i]; }
