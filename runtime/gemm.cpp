@@ -45,6 +45,22 @@ bool aligned4(uint32_t ld, uint32_t offset, uint32_t stride, uint32_t batch) {
 
 }  // namespace
 
+GemmTile plan_gemm_tile(const Device& device, uint64_t outputs) {
+  GemmTile tile;
+  if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    // CPU drivers: big register blocks; smaller ones when the output is too small to give
+    // every core several workgroups.
+    bool small = outputs < 256 * 256;
+    tile.tile_m = tile.tile_n = small ? 4 : 16;
+    tile.local_x = small ? 8 : 16;
+    tile.local_y = 8;
+  } else {
+    tile.tile_m = tile.tile_n = 4;
+    tile.local_x = tile.local_y = 16;
+  }
+  return tile;
+}
+
 GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b) {
   GemmShape s = resolved(shape);
   const DeviceInfo& info = device.info();
@@ -55,17 +71,12 @@ GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a
     plan.vec_a = aligned4(s.lda, s.offset_a, s.stride_a, s.batch) && (!s.trans_a || s.m % 4 == 0);
     plan.vec_b = aligned4(s.ldb, s.offset_b, s.stride_b, s.batch) && (s.trans_b || s.n % 4 == 0);
   }
-  if (info.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-    // CPU drivers: big register blocks; smaller ones when the output is too small to give
-    // every core several workgroups.
-    bool small = uint64_t(s.m) * s.n * s.batch < 256 * 256;
-    plan.tile_m = plan.tile_n = small ? 4 : 16;
-    plan.local_x = small ? 8 : 16;
-    plan.local_y = 8;
-  } else {
-    plan.tile_m = plan.tile_n = 4;
-    plan.local_x = plan.local_y = 16;
-  }
+  GemmTile tile = plan_gemm_tile(device, uint64_t(s.m) * s.n * s.batch);
+  plan.tile_m = tile.tile_m;
+  plan.tile_n = tile.tile_n;
+  plan.k_unroll = tile.k_unroll;
+  plan.local_x = tile.local_x;
+  plan.local_y = tile.local_y;
   return plan;
 }
 

@@ -32,6 +32,16 @@ struct GemmPlan {
 
 GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b);
 
+// The register tile and local size of gemm_tile.glsl for an output of `outputs` elements
+// (M x N x batch) on this device; every kernel built on the tile uses the same choice.
+struct GemmTile {
+  uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
+  uint32_t local_x = 16, local_y = 8;
+  uint32_t block_m() const { return tile_m * local_y; }  // output rows per workgroup
+  uint32_t block_n() const { return tile_n * local_x; }  // output columns per workgroup
+};
+GemmTile plan_gemm_tile(const Device& device, uint64_t outputs);
+
 // Validates the shape against the buffers (throws naming the operand) and records one
 // dispatch.
 void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const Buffer& b,

@@ -1,0 +1,360 @@
+#include "nn/ops/conv.h"
+
+#include <stdexcept>
+
+#include "runtime/device.h"
+#include "runtime/fastdiv.h"
+#include "runtime/gemm.h"
+
+namespace vkg::nn {
+namespace {
+
+// Every convolution here is a Conv2d-shaped problem: x N x C x H x W, kernel KH x KW, output
+// N x O x OH x OW (Conv1d and Linear use H = 1 and 1 x 1 kernels).
+struct Geometry {
+  uint32_t n, c, h, w;
+  uint32_t o, oh, ow;
+  uint32_t kh, kw;
+  uint32_t stride_h, stride_w;
+  uint32_t pad_top, pad_left;
+};
+
+bool has(const Tensor& t) { return t.buffer != nullptr; }
+
+void check_texel_limit(const Device& device, const char* op, const char* name, const Tensor& t) {
+  uint64_t floats = t.buffer->size() / 4;
+  if (floats > device.info().max_texel_buffer_elements)
+    throw std::invalid_argument(std::string(op) + ": the buffer of " + name + " holds " +
+                                std::to_string(floats) +
+                                " floats, more than this device's texel-buffer limit of " +
+                                std::to_string(device.info().max_texel_buffer_elements));
+}
+
+void check_bias(const char* op, const Tensor& bias, uint32_t channels) {
+  if (has(bias)) expect_shape(op, "bias", bias, {channels});
+}
+
+void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t rank) {
+  if (t.rank() != rank)
+    throw std::invalid_argument(std::string(op) + ": " + name + " has shape " + t.shape_string() +
+                                ", expected rank " + std::to_string(rank));
+}
+
+Tensor view4(const Tensor& t, uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  return t.view({a, b, c, d});
+}
+
+Groups tile_groups(const GemmTile& tile, uint32_t rows, uint32_t columns, uint32_t z = 1) {
+  return {(columns + tile.block_n() - 1) / tile.block_n(),
+          (rows + tile.block_m() - 1) / tile.block_m(), z};
+}
+
+// conv.comp: y (+)= conv(x, w) + bias.
+void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
+                   const Tensor& bias, const Tensor& y, const Geometry& g, bool accumulate) {
+  Device& device = rec.device();
+  check_texel_limit(device, op, "x", x);
+  check_texel_limit(device, op, "weight", w);
+  if (has(bias)) check_texel_limit(device, op, "bias", bias);
+  struct {
+    uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
+    int32_t pad_top, pad_left;
+    uint32_t offset_x, offset_w, offset_b, offset_y;
+  } push{g.n,
+         g.c,
+         g.h,
+         g.w,
+         g.o,
+         g.oh,
+         g.ow,
+         g.stride_h,
+         g.stride_w,
+         int32_t(g.pad_top),
+         int32_t(g.pad_left),
+         x.offset,
+         w.offset,
+         has(bias) ? bias.offset : 0,
+         y.offset};
+  uint32_t k = g.c * g.kh * g.kw;
+  bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
+  uint32_t columns = g.n * g.oh * g.ow;
+  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * columns);
+  const Pipeline& pipeline = device.pipelines().get(
+      {"conv.comp",
+       {Binding::TexelFloat, vec_w ? Binding::TexelFloat4 : Binding::TexelFloat,
+        Binding::TexelFloat, Binding::ReadWrite},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_w,
+        has(bias), accumulate},
+       sizeof(push)});
+  // Without a bias the weight stands in for the unused binding.
+  BufferRange bias_range = has(bias) ? bias.range() : w.range();
+  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
+               tile_groups(tile, g.o, columns), push, op);
+}
+
+// conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
+// KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
+void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
+                             const Tensor& bias, const Tensor& y, const Geometry& g,
+                             bool accumulate) {
+  Device& device = rec.device();
+  check_texel_limit(device, op, "input", x);
+  check_texel_limit(device, op, "weight", w);
+  if (has(bias)) check_texel_limit(device, op, "bias", bias);
+  struct {
+    uint32_t n, c, h, w, o, oh, ow, pad_top, pad_left;
+    uint32_t offset_x, offset_w, offset_b, offset_y;
+  } push{g.n,      g.c,      g.h,       g.w,      g.o,      g.oh,     g.ow,
+         g.pad_top, g.pad_left, x.offset, w.offset, has(bias) ? bias.offset : 0, y.offset};
+  uint32_t phases = g.stride_h * g.stride_w;
+  uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
+                     ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
+  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * g.n * g.oh * g.ow);
+  const Pipeline& pipeline = device.pipelines().get(
+      {"conv_transpose.comp",
+       {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw,
+        g.stride_h, g.stride_w, has(bias), accumulate},
+       sizeof(push)});
+  BufferRange bias_range = has(bias) ? bias.range() : w.range();
+  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
+               tile_groups(tile, g.o, columns, phases), push, op);
+}
+
+// conv_weight_grad.comp: dw += dL/dw of y = conv(x, w) for the gradient dy of y.
+void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const Tensor& dy,
+                          const Tensor& dw, const Geometry& g) {
+  Device& device = rec.device();
+  check_texel_limit(device, op, "x", x);
+  check_texel_limit(device, op, "dy", dy);
+  uint32_t p = g.oh * g.ow;
+  FastDivisor by_p = fast_divisor(p), by_ow = fast_divisor(g.ow);
+  struct {
+    uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
+    int32_t pad_top, pad_left;
+    uint32_t offset_x, offset_dy, offset_dw;
+    uint32_t mul_p, shifts_p, mul_ow, shifts_ow;
+  } push{g.n,
+         g.c,
+         g.h,
+         g.w,
+         g.o,
+         g.oh,
+         g.ow,
+         g.stride_h,
+         g.stride_w,
+         int32_t(g.pad_top),
+         int32_t(g.pad_left),
+         x.offset,
+         dy.offset,
+         dw.offset,
+         by_p.multiplier,
+         by_p.shifts,
+         by_ow.multiplier,
+         by_ow.shifts};
+  bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
+  uint32_t columns = g.c * g.kh * g.kw;
+  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * columns);
+  const Pipeline& pipeline = device.pipelines().get(
+      {"conv_weight_grad.comp",
+       {Binding::TexelFloat, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat,
+        Binding::ReadWrite},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy},
+       sizeof(push)});
+  rec.dispatch(pipeline, {x.range(), dy.range(), dw.range()}, tile_groups(tile, g.o, columns),
+               push, op);
+}
+
+// The geometry of a Conv2d from x and w, checking the shapes of x, w, and the output.
+Geometry conv2d_geometry(const char* op, const Tensor& x, const Tensor& w, const Tensor& y,
+                         const char* y_name, const Conv2dParams& q) {
+  expect_rank(op, "x", x, 4);
+  expect_rank(op, "weight", w, 4);
+  if (q.stride_h == 0 || q.stride_w == 0)
+    throw std::invalid_argument(std::string(op) + ": stride must be at least 1");
+  Geometry g{};
+  g.n = x.dim(0);
+  g.c = x.dim(1);
+  g.h = x.dim(2);
+  g.w = x.dim(3);
+  g.o = w.dim(0);
+  g.kh = w.dim(2);
+  g.kw = w.dim(3);
+  expect_shape(op, "weight", w, {g.o, g.c, g.kh, g.kw});
+  g.oh = conv_output_size(g.h, g.kh, q.stride_h, q.pad_top, q.pad_bottom);
+  g.ow = conv_output_size(g.w, g.kw, q.stride_w, q.pad_left, q.pad_right);
+  expect_shape(op, y_name, y, {g.n, g.o, g.oh, g.ow});
+  g.stride_h = q.stride_h;
+  g.stride_w = q.stride_w;
+  g.pad_top = q.pad_top;
+  g.pad_left = q.pad_left;
+  return g;
+}
+
+Conv2dParams as_2d(const Conv1dParams& q) {
+  return {1, q.stride, 0, 0, q.pad_left, q.pad_right};
+}
+
+void expect_rank3(const char* op, const Tensor& x, const Tensor& w, const Tensor& y,
+                  const char* x_name, const char* y_name) {
+  expect_rank(op, x_name, x, 3);
+  expect_rank(op, "weight", w, 3);
+  expect_rank(op, y_name, y, 3);
+}
+
+Tensor as_4d(const Tensor& t) { return view4(t, t.dim(0), t.dim(1), 1, t.dim(2)); }
+
+}  // namespace
+
+uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uint32_t pad_lo,
+                          uint32_t pad_hi) {
+  uint64_t padded = uint64_t(length) + pad_lo + pad_hi;
+  if (kernel == 0 || stride == 0 || padded < kernel)
+    throw std::invalid_argument("conv: kernel " + std::to_string(kernel) +
+                                " does not fit an input of " + std::to_string(length) +
+                                " padded by (" + std::to_string(pad_lo) + ", " +
+                                std::to_string(pad_hi) + ")");
+  return static_cast<uint32_t>((padded - kernel) / stride + 1);
+}
+
+uint32_t conv_transpose_output_size(uint32_t length, uint32_t kernel, uint32_t stride,
+                                    uint32_t padding) {
+  int64_t out = (int64_t(length) - 1) * stride - 2 * int64_t(padding) + kernel;
+  if (length == 0 || kernel == 0 || stride == 0 || out <= 0)
+    throw std::invalid_argument("conv_transpose: input " + std::to_string(length) + ", kernel " +
+                                std::to_string(kernel) + ", stride " + std::to_string(stride) +
+                                ", padding " + std::to_string(padding) + " give no output");
+  return static_cast<uint32_t>(out);
+}
+
+void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv2dParams& params, bool accumulate) {
+  Geometry g = conv2d_geometry("conv2d", x, w, y, "y", params);
+  check_bias("conv2d", bias, g.o);
+  dispatch_conv(rec, "conv2d", x, w, bias, y, g, accumulate);
+}
+
+void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                 const Tensor& dx, const Conv2dParams& params, bool accumulate) {
+  const char* op = "conv2d_backward_data";
+  Geometry g = conv2d_geometry(op, dx, w, dy, "dy", params);
+  // dx = conv_transpose(dy, w): input channels O, output channels C, and the forward
+  // geometry's stride and padding (the weight O x C x kH x kW is read as in x out).
+  Geometry t = g;
+  t.c = g.o;
+  t.h = g.oh;
+  t.w = g.ow;
+  t.o = g.c;
+  t.oh = g.h;
+  t.ow = g.w;
+  dispatch_conv_transpose(rec, op, dy, w, Tensor(), dx, t, accumulate);
+}
+
+void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                   const Tensor& dw, const Tensor& db,
+                                   const Conv2dParams& params) {
+  const char* op = "conv2d_backward_weight";
+  Geometry g = conv2d_geometry(op, x, dw, dy, "dy", params);
+  check_bias(op, db, g.o);
+  dispatch_weight_grad(rec, op, x, dy, dw, g);
+  if (has(db)) record_bias_backward(rec, dy.view({g.n, g.o, g.oh * g.ow}), db);
+}
+
+void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv1dParams& params, bool accumulate) {
+  const char* op = "conv1d";
+  expect_rank3(op, x, w, y, "x", "y");
+  Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
+  check_bias(op, bias, g.o);
+  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+}
+
+void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                 const Tensor& dx, const Conv1dParams& params, bool accumulate) {
+  expect_rank3("conv1d_backward_data", dx, w, dy, "dx", "dy");
+  record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_2d(params), accumulate);
+}
+
+void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                   const Tensor& dw, const Tensor& db,
+                                   const Conv1dParams& params) {
+  expect_rank3("conv1d_backward_weight", x, dw, dy, "x", "dy");
+  record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_2d(params));
+}
+
+namespace {
+
+// ConvTranspose1d x N x I x L, w I x O x k, y N x O x L_out as the transposed-conv geometry.
+Geometry conv_transpose1d_geometry(const char* op, const Tensor& x, const Tensor& w,
+                                   const Tensor& y, const char* x_name, const char* y_name,
+                                   const ConvTranspose1dParams& q) {
+  expect_rank3(op, x, w, y, x_name, y_name);
+  Geometry g{};
+  g.n = x.dim(0);
+  g.c = x.dim(1);
+  g.h = 1;
+  g.w = x.dim(2);
+  g.o = w.dim(1);
+  g.kh = 1;
+  g.kw = w.dim(2);
+  expect_shape(op, "weight", w, {g.c, g.o, g.kw});
+  g.oh = 1;
+  g.ow = conv_transpose_output_size(g.w, g.kw, q.stride, q.padding);
+  expect_shape(op, y_name, y, {g.n, g.o, g.ow});
+  g.stride_h = 1;
+  g.stride_w = q.stride;
+  g.pad_top = 0;
+  g.pad_left = q.padding;
+  return g;
+}
+
+}  // namespace
+
+void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                             const Tensor& y, const ConvTranspose1dParams& params,
+                             bool accumulate) {
+  const char* op = "conv_transpose1d";
+  Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
+  check_bias(op, bias, g.o);
+  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+}
+
+void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                           const Tensor& dx, const ConvTranspose1dParams& params,
+                                           bool accumulate) {
+  const char* op = "conv_transpose1d_backward_data";
+  Geometry t = conv_transpose1d_geometry(op, dx, w, dy, "dx", "dy", params);
+  // dx = conv1d(dy, w) with the weight I x O x k read as out x in, same stride and padding.
+  Geometry g{t.n, t.o, 1, t.ow, t.c, 1, t.w, 1, t.kw, 1, t.stride_w, 0, t.pad_left};
+  dispatch_conv(rec, op, as_4d(dy), as_4d(w), Tensor(), as_4d(dx), g, accumulate);
+}
+
+void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                             const Tensor& dw, const Tensor& db,
+                                             const ConvTranspose1dParams& params) {
+  const char* op = "conv_transpose1d_backward_weight";
+  Geometry t = conv_transpose1d_geometry(op, x, dw, dy, "x", "dy", params);
+  check_bias(op, db, t.o);
+  // dw[i][o][j] += sum x[n][i][l] dy[n][o][l * stride - padding + j]: the weight gradient of
+  // the conv1d dy -> x (channels O -> I), with x in the role of that conv's output gradient.
+  Geometry g{t.n, t.o, 1, t.ow, t.c, 1, t.w, 1, t.kw, 1, t.stride_w, 0, t.pad_left};
+  dispatch_weight_grad(rec, op, as_4d(dy), as_4d(x), as_4d(dw), g);
+  if (has(db)) record_bias_backward(rec, dy, db);
+}
+
+void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
+  const char* op = "bias_backward";
+  if (dy.rank() < 2)
+    throw std::invalid_argument(std::string(op) + ": dy has shape " + dy.shape_string() +
+                                ", expected N x O or N x O x T");
+  uint32_t t = dy.numel() / (dy.dim(0) * dy.dim(1));
+  expect_shape(op, "db", db, {dy.dim(1)});
+  struct {
+    uint32_t n, o, t, offset_dy, offset_db;
+  } push{dy.dim(0), dy.dim(1), t, dy.offset, db.offset};
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"conv_bias_grad.comp", {Binding::Read, Binding::ReadWrite}, {}, sizeof(push)});
+  rec.dispatch(pipeline, {dy.range(), db.range()}, Groups{(dy.dim(1) + 63) / 64}, push, op);
+}
+
+}  // namespace vkg::nn

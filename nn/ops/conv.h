@@ -1,0 +1,69 @@
+#pragma once
+// Convolutions with PyTorch semantics and layouts, forward and backward, as implicit GEMMs
+// on the GEMM register tile (shaders/conv*.comp):
+//   Conv2d           x N x C x H x W, weight O x C x kH x kW, bias O -> y N x O x OH x OW
+//   Conv1d           x N x C x T,     weight O x C x k,       bias O -> y N x O x T_out
+//   ConvTranspose1d  x N x I x L,     weight I x O x k,       bias O -> y N x O x L_out
+// A bias Tensor with no buffer means "no bias". Backward passes take dy (the gradient of
+// y) and ACCUMULATE into dw and db (gradients live in one buffer zeroed once per step);
+// dx is written, or added to when `accumulate` is set. Nothing uses float atomics: the
+// reductions over batch and time run inside one invocation in a fixed order.
+#include "nn/tensor.h"
+
+namespace vkg::nn {
+
+// Zero padding per side (PyTorch pads time in audio.c3 by (1, 2)).
+struct Conv2dParams {
+  uint32_t stride_h = 1, stride_w = 1;
+  uint32_t pad_top = 0, pad_bottom = 0, pad_left = 0, pad_right = 0;
+};
+
+struct Conv1dParams {
+  uint32_t stride = 1;
+  uint32_t pad_left = 0, pad_right = 0;  // PyTorch's padding=p is (p, p)
+};
+
+struct ConvTranspose1dParams {
+  uint32_t stride = 1;
+  uint32_t padding = 0;
+};
+
+// floor((length + pad_lo + pad_hi - kernel) / stride) + 1; throws when the kernel does not
+// fit the padded input.
+uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uint32_t pad_lo,
+                          uint32_t pad_hi);
+// (length - 1) * stride - 2 * padding + kernel (output_padding 0); throws when not positive.
+uint32_t conv_transpose_output_size(uint32_t length, uint32_t kernel, uint32_t stride,
+                                    uint32_t padding);
+
+void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv2dParams& params, bool accumulate = false);
+void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                 const Tensor& dx, const Conv2dParams& params,
+                                 bool accumulate = false);
+// dw += dL/dw, db += dL/db (db may have no buffer: no bias).
+void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                   const Tensor& dw, const Tensor& db, const Conv2dParams& params);
+
+void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv1dParams& params, bool accumulate = false);
+void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                 const Tensor& dx, const Conv1dParams& params,
+                                 bool accumulate = false);
+void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                   const Tensor& dw, const Tensor& db, const Conv1dParams& params);
+
+void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                             const Tensor& y, const ConvTranspose1dParams& params,
+                             bool accumulate = false);
+void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
+                                           const Tensor& dx, const ConvTranspose1dParams& params,
+                                           bool accumulate = false);
+void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
+                                             const Tensor& dw, const Tensor& db,
+                                             const ConvTranspose1dParams& params);
+
+// db += sum over n and t of dy (N x O x T, or N x O for a linear layer).
+void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db);
+
+}  // namespace vkg::nn

@@ -1,0 +1,105 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Convolution (PyTorch Conv2d; Conv1d and Linear are its H = 1 and 1 x 1 cases) as an
+// implicit GEMM on the register tile, with no im2col buffer:
+//   y[n][o][oh][ow] (+)= bias[o] + sum_{c,kh,kw} w[o][c][kh][kw] * x[n][c][ih][iw],
+//   ih = oh * stride_h - pad_top + kh,  iw = ow * stride_w - pad_left + kw,
+// where x outside the input reads as zero (zero padding, any amount per side: the host
+// sizes the output). GEMM rows are output channels (A = the weight, O x C*KH*KW row-major),
+// columns are (n, oh, ow) with the batch folded in so that short outputs still fill tiles,
+// and k runs over (c, kh, kw). Also the backward-data pass of ConvTranspose (weight I x O x k
+// read as O x I x k).
+
+#include "gemm_tile.glsl"
+
+layout(constant_id = 5) const uint KH = 1;
+layout(constant_id = 6) const uint KW = 1;
+layout(constant_id = 7) const bool VEC_W = false;  // 4-float fetches of weight rows
+layout(constant_id = 8) const bool BIAS = false;
+layout(constant_id = 9) const bool ACCUMULATE = false;
+
+layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F
+layout(binding = 2) uniform samplerBuffer Bias;
+layout(binding = 3) buffer Out { float Y[]; };
+
+layout(push_constant) uniform Shape {
+  uint N, C, H, W;  // input
+  uint O, OH, OW;   // output
+  uint stride_h, stride_w;
+  int pad_top, pad_left;
+  uint offset_x, offset_w, offset_b, offset_y;  // elements
+} p;
+
+const uint KK = KH * KW;
+
+uint row_w[TM];  // weight row of each output channel
+int col_h[TN];   // top-left input position of each output column
+int col_w[TN];
+int col_x[TN];   // element index of x[n][0][col_h][col_w] (may lie before the tensor)
+
+// x for depth k and column j of this block; the depth split is by constants (cheap).
+float load_x(uint k, uint j) {
+  uint c = k / KK, r = k % KK;
+  uint kh = r / KW, kw = r % KW;
+  bool inside = uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
+  int at = col_x[j] + int(c * p.H * p.W + kh * p.W + kw);
+  float v = texelFetch(X, inside ? at : 0).x;
+  return inside ? v : 0.0;
+}
+
+void tile_load(uint k0) {
+  for (uint i = 0; i < TM; ++i) {
+    uint at = row_w[i] + k0;
+    if (VEC_W) {
+      for (uint q = 0; q < KU / 4; ++q) {
+        vec4 v = texelFetch(Wt, int((at >> 2) + q));
+        tile_a[i][4 * q] = v.x; tile_a[i][4 * q + 1] = v.y;
+        tile_a[i][4 * q + 2] = v.z; tile_a[i][4 * q + 3] = v.w;
+      }
+    } else {
+      for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = texelFetch(Wt, int(at + kk)).x;
+    }
+  }
+  for (uint kk = 0; kk < KU; ++kk)
+    for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+}
+
+void tile_load_one(uint k) {
+  for (uint i = 0; i < TM; ++i) {
+    uint at = row_w[i] + k;
+    tile_a[i][0] = VEC_W ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
+  }
+  for (uint j = 0; j < TN; ++j) tile_b[0][j / 4][j % 4] = load_x(k, j);
+}
+
+void main() {
+  uint m0 = tile_m0(), n0 = tile_n0();
+  uint P = p.OH * p.OW, columns = p.N * P;
+  if (m0 >= p.O || n0 >= columns) return;
+  uint K = p.C * KK;
+  for (uint i = 0; i < TM; ++i) row_w[i] = p.offset_w + min(m0 + i, p.O - 1) * K;
+  for (uint j = 0; j < TN; ++j) {
+    uint column = min(n0 + j, columns - 1);
+    uint n = column / P, q = column % P;
+    col_h[j] = int((q / p.OW) * p.stride_h) - p.pad_top;
+    col_w[j] = int((q % p.OW) * p.stride_w) - p.pad_left;
+    col_x[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_h[j] * int(p.W) + col_w[j];
+  }
+
+  tile_multiply(K);
+
+  for (uint i = 0; i < TM; ++i) {
+    uint o = m0 + i;
+    if (o >= p.O) break;
+    float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
+    for (uint j = 0; j < TN; ++j) {
+      uint column = n0 + j;
+      if (column >= columns) break;
+      uint n = column / P, q = column % P;
+      uint at = p.offset_y + (n * p.O + o) * P + q;
+      float value = tile_acc[i][j / 4][j % 4] + bias;
+      Y[at] = ACCUMULATE ? Y[at] + value : value;
+    }
+  }
+}

@@ -1,0 +1,110 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Transposed convolution (PyTorch ConvTranspose2d/1d) as an implicit GEMM on the register
+// tile; it is also the backward-data pass of every convolution (Conv2d, Conv1d, Linear):
+//   y[n][o][oy][ox] (+)= bias[o] + sum over (c, iy, ix, kh, kw) with
+//   oy = iy * SH - pad_top + kh and ox = ix * SW - pad_left + kw of x[n][c][iy][ix] * w[c][o][kh][kw]
+// with x N x C x H x W and w C x O x KH x KW; the host gives the output size.
+// Only the kernel taps with kh = (oy + pad_top) mod SH (mod SH) reach an output row, so the
+// outputs are split into SH * SW phases of equal (oy + pad_top) mod SH and
+// (ox + pad_left) mod SW, one per gl_WorkGroupID.z. Within a phase the mapping is a dense
+// GEMM over k = (c, a, b) with kh = ry + SH * a, kw = rx + SW * b, iy = qy - a, ix = qx - b
+// (qy = (oy + pad_top) / SH): no multiply is spent on taps that cannot contribute.
+
+#include "gemm_tile.glsl"
+
+layout(constant_id = 5) const uint KH = 1;
+layout(constant_id = 6) const uint KW = 1;
+layout(constant_id = 7) const uint SH = 1;
+layout(constant_id = 8) const uint SW = 1;
+layout(constant_id = 9) const bool BIAS = false;
+layout(constant_id = 10) const bool ACCUMULATE = false;
+
+layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 1) uniform samplerBuffer Wt;
+layout(binding = 2) uniform samplerBuffer Bias;
+layout(binding = 3) buffer Out { float Y[]; };
+
+layout(push_constant) uniform Shape {
+  uint N, C, H, W;  // input
+  uint O, OH, OW;   // output
+  uint pad_top, pad_left;
+  uint offset_x, offset_w, offset_b, offset_y;  // elements
+} p;
+
+const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
+const uint AW = (KW + SW - 1) / SW;
+const uint AA = AH * AW;
+
+uint ry, rx;     // this workgroup's phase
+uint row_w[TM];  // w[0][o][0][0] of each output channel
+int col_y[TN];   // qy, qx of each output column
+int col_x[TN];
+int col_at[TN];  // element index of x[n][0][qy][qx] (may lie outside the tensor)
+
+float load_w(uint k, uint i) {
+  uint c = k / AA, r = k % AA;
+  uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
+  bool inside = kh < KH && kw < KW;
+  uint at = row_w[i] + c * p.O * KH * KW + kh * KW + kw;
+  float v = texelFetch(Wt, int(inside ? at : 0u)).x;
+  return inside ? v : 0.0;
+}
+
+float load_x(uint k, uint j) {
+  uint c = k / AA, r = k % AA;
+  uint a = r / AW, b = r % AW;
+  bool inside = uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
+  int at = col_at[j] + int(c * p.H * p.W) - int(a * p.W + b);
+  float v = texelFetch(X, inside ? at : 0).x;
+  return inside ? v : 0.0;
+}
+
+void tile_load(uint k0) {
+  for (uint i = 0; i < TM; ++i)
+    for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = load_w(k0 + kk, i);
+  for (uint kk = 0; kk < KU; ++kk)
+    for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+}
+
+void tile_load_one(uint k) {
+  for (uint i = 0; i < TM; ++i) tile_a[i][0] = load_w(k, i);
+  for (uint j = 0; j < TN; ++j) tile_b[0][j / 4][j % 4] = load_x(k, j);
+}
+
+void main() {
+  ry = gl_WorkGroupID.z / SW;
+  rx = gl_WorkGroupID.z % SW;
+  // The first output row and column of this phase, and how many there are.
+  uint oy0 = (ry + SH - p.pad_top % SH) % SH, ox0 = (rx + SW - p.pad_left % SW) % SW;
+  uint UH = oy0 < p.OH ? (p.OH - oy0 + SH - 1) / SH : 0;
+  uint UW = ox0 < p.OW ? (p.OW - ox0 + SW - 1) / SW : 0;
+  uint U = UH * UW, columns = p.N * U;
+  uint m0 = tile_m0(), n0 = tile_n0();
+  if (m0 >= p.O || n0 >= columns) return;
+  for (uint i = 0; i < TM; ++i) row_w[i] = p.offset_w + min(m0 + i, p.O - 1) * KH * KW;
+  for (uint j = 0; j < TN; ++j) {
+    uint column = min(n0 + j, columns - 1);
+    uint n = column / U, u = column % U;
+    col_y[j] = int((oy0 + SH * (u / UW) + p.pad_top) / SH);
+    col_x[j] = int((ox0 + SW * (u % UW) + p.pad_left) / SW);
+    col_at[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_y[j] * int(p.W) + col_x[j];
+  }
+
+  tile_multiply(p.C * AA);
+
+  for (uint i = 0; i < TM; ++i) {
+    uint o = m0 + i;
+    if (o >= p.O) break;
+    float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
+    for (uint j = 0; j < TN; ++j) {
+      uint column = n0 + j;
+      if (column >= columns) break;
+      uint n = column / U, u = column % U;
+      uint oy = oy0 + SH * (u / UW), ox = ox0 + SW * (u % UW);
+      uint at = p.offset_y + ((n * p.O + o) * p.OH + oy) * p.OW + ox;
+      float value = tile_acc[i][j / 4][j % 4] + bias;
+      Y[at] = ACCUMULATE ? Y[at] + value : value;
+    }
+  }
+}
