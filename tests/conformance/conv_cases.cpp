@@ -1,0 +1,296 @@
+// Conv2d, Conv1d, ConvTranspose1d and Linear, forward and both backward passes, over the
+// network's layer shapes (some with fewer channels to keep the CPU reference quick) and
+// awkward ones: batch 1 and 3, channels 1 .. 257, lengths 1 .. 128, asymmetric padding,
+// strides above the kernel, both GEMM tile sizes. Tensors sit at aligned and odd offsets
+// inside larger buffers; accumulating variants start from random prior values.
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "nn/ops/conv.h"
+#include "nn/ops/linear.h"
+#include "nn/reference/conv.h"
+#include "tests/conformance/families.h"
+
+namespace vkg::conformance {
+namespace {
+
+using nn::reference::ConvShape;
+
+enum class Op { Conv2d, Conv1d, ConvTranspose1d, Linear };
+enum class Pass { Forward, Data, Weight };
+
+struct Spec {
+  Op op;
+  ConvShape shape;
+  nn::Conv2dParams conv2d;
+  nn::Conv1dParams conv1d;
+  nn::ConvTranspose1dParams transpose;
+};
+
+// PyTorch shapes of x, weight and y for the op.
+std::vector<uint32_t> x_shape(const Spec& c) {
+  const ConvShape& s = c.shape;
+  switch (c.op) {
+    case Op::Conv2d: return {s.n, s.c, s.h, s.w};
+    case Op::Linear: return {s.n, s.c};
+    default: return {s.n, s.c, s.w};
+  }
+}
+std::vector<uint32_t> w_shape(const Spec& c) {
+  const ConvShape& s = c.shape;
+  switch (c.op) {
+    case Op::Conv2d: return {s.o, s.c, s.kh, s.kw};
+    case Op::Conv1d: return {s.o, s.c, s.kw};
+    case Op::ConvTranspose1d: return {s.c, s.o, s.kw};
+    default: return {s.o, s.c};
+  }
+}
+std::vector<uint32_t> y_shape(const Spec& c) {
+  const ConvShape& s = c.shape;
+  switch (c.op) {
+    case Op::Conv2d: return {s.n, s.o, s.oh, s.ow};
+    case Op::Linear: return {s.n, s.o};
+    default: return {s.n, s.o, s.ow};
+  }
+}
+
+// A tensor's values at `offset` inside a buffer with a few spare floats after it.
+struct Placed {
+  Buffer buffer;
+  nn::Tensor tensor;
+  std::vector<float> values;
+  uint32_t offset;
+};
+
+Placed place(Device& device, std::vector<float> values, std::vector<uint32_t> shape,
+             uint32_t offset) {
+  std::vector<float> all(offset + values.size() + 5, 0.25f);
+  std::copy(values.begin(), values.end(), all.begin() + offset);
+  Placed p{Buffer::of<float>(device, all), {}, std::move(values), offset};
+  p.tensor = nn::Tensor(p.buffer, std::move(shape), offset);
+  return p;
+}
+
+std::vector<float> region(const Placed& p) {
+  std::vector<float> all = p.buffer.download<float>();
+  return {all.begin() + p.offset, all.begin() + p.offset + p.values.size()};
+}
+
+void add_prior(std::vector<double>& want, std::vector<double>& scale,
+               const std::vector<float>& prior) {
+  for (size_t i = 0; i < want.size(); ++i) {
+    want[i] += prior[i];
+    scale[i] += std::abs(prior[i]);
+  }
+}
+
+Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t offset,
+           uint32_t seed, const Tolerance& tol) {
+  namespace ref = nn::reference;
+  const ConvShape& s = c.shape;
+  bool transposed = c.op == Op::ConvTranspose1d;
+  std::vector<float> x = random_floats(s.x_size(), seed + 1);
+  std::vector<float> w = random_floats(s.w_size(), seed + 2);
+  std::vector<float> b = random_floats(s.o, seed + 3);
+  std::vector<float> y = random_floats(s.y_size(), seed + 4);  // dy, or y's prior value
+  std::vector<float> prior_x = random_floats(s.x_size(), seed + 5);
+  std::vector<float> prior_w = random_floats(s.w_size(), seed + 6);
+  std::vector<float> prior_b = random_floats(s.o, seed + 7);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Outputs that are written (not accumulated) start as NaN: a kernel that reads them fails.
+  auto poisoned = [&](const std::vector<float>& prior, bool keep) {
+    return keep ? prior : std::vector<float>(prior.size(), nan);
+  };
+
+  Recording rec(device);
+  std::vector<double> scale;
+  if (pass == Pass::Forward) {
+    Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
+    Placed gb = place(device, b, {s.o}, offset + 1);
+    Placed gy = place(device, poisoned(y, accumulate), y_shape(c), offset + 2);
+    switch (c.op) {
+      case Op::Conv2d:
+        nn::record_conv2d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv2d, accumulate);
+        break;
+      case Op::Conv1d:
+        nn::record_conv1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv1d, accumulate);
+        break;
+      case Op::ConvTranspose1d:
+        nn::record_conv_transpose1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.transpose,
+                                    accumulate);
+        break;
+      case Op::Linear:
+        nn::record_linear(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, accumulate);
+        break;
+    }
+    rec.submit();
+    std::vector<double> want =
+        transposed ? ref::conv_transpose<float>(s, x, w, b, &scale) : ref::conv<float>(s, x, w, b, &scale);
+    if (accumulate) add_prior(want, scale, y);
+    return compare(region(gy), want, tol, scale);
+  }
+  if (pass == Pass::Data) {
+    Placed gdy = place(device, y, y_shape(c), offset), gw = place(device, w, w_shape(c), offset);
+    Placed gdx = place(device, poisoned(prior_x, accumulate), x_shape(c), offset + 3);
+    switch (c.op) {
+      case Op::Conv2d:
+        nn::record_conv2d_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, c.conv2d,
+                                        accumulate);
+        break;
+      case Op::Conv1d:
+        nn::record_conv1d_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, c.conv1d,
+                                        accumulate);
+        break;
+      case Op::ConvTranspose1d:
+        nn::record_conv_transpose1d_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor,
+                                                  c.transpose, accumulate);
+        break;
+      case Op::Linear:
+        nn::record_linear_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, accumulate);
+        break;
+    }
+    rec.submit();
+    std::vector<double> want = transposed ? ref::conv_transpose_backward_data<float>(s, y, w, &scale)
+                                          : ref::conv_backward_data<float>(s, y, w, &scale);
+    if (accumulate) add_prior(want, scale, prior_x);
+    return compare(region(gdx), want, tol, scale);
+  }
+  // Weight and bias gradients always accumulate.
+  Placed gx = place(device, x, x_shape(c), offset), gdy = place(device, y, y_shape(c), offset);
+  Placed gdw = place(device, prior_w, w_shape(c), offset + 1);
+  Placed gdb = place(device, prior_b, {s.o}, offset + 2);
+  switch (c.op) {
+    case Op::Conv2d:
+      nn::record_conv2d_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor,
+                                        c.conv2d);
+      break;
+    case Op::Conv1d:
+      nn::record_conv1d_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor,
+                                        c.conv1d);
+      break;
+    case Op::ConvTranspose1d:
+      nn::record_conv_transpose1d_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor,
+                                                  gdb.tensor, c.transpose);
+      break;
+    case Op::Linear:
+      nn::record_linear_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor);
+      break;
+  }
+  rec.submit();
+  std::vector<double> want_w = transposed ? ref::conv_transpose_backward_weight<float>(s, x, y, &scale)
+                                          : ref::conv_backward_weight<float>(s, x, y, &scale);
+  add_prior(want_w, scale, prior_w);
+  Result r = compare(region(gdw), want_w, tol, scale);
+  std::vector<double> scale_b;
+  std::vector<double> want_b = nn::reference::bias_backward<float>(s.n, s.o, s.oh * s.ow, y, &scale_b);
+  add_prior(want_b, scale_b, prior_b);
+  r.merge(compare(region(gdb), want_b, tol, scale_b));
+  return r;
+}
+
+Spec conv2d(uint32_t n, uint32_t c, uint32_t h, uint32_t w, uint32_t o, uint32_t kh, uint32_t kw,
+            nn::Conv2dParams p) {
+  return {Op::Conv2d, nn::reference::conv2d_shape(n, c, h, w, o, kh, kw, p), p, {}, {}};
+}
+Spec conv1d(uint32_t n, uint32_t c, uint32_t t, uint32_t o, uint32_t k, nn::Conv1dParams p) {
+  return {Op::Conv1d, nn::reference::conv1d_shape(n, c, t, o, k, p), {}, p, {}};
+}
+Spec conv_transpose1d(uint32_t n, uint32_t i, uint32_t l, uint32_t o, uint32_t k,
+                      nn::ConvTranspose1dParams p) {
+  return {Op::ConvTranspose1d, nn::reference::conv_transpose1d_shape(n, i, l, o, k, p), {}, {}, p};
+}
+Spec linear(uint32_t n, uint32_t i, uint32_t o) {
+  return {Op::Linear, nn::reference::linear_shape(n, i, o), {}, {}, {}};
+}
+
+std::string describe(const Spec& c) {
+  const ConvShape& s = c.shape;
+  auto str = [](uint32_t v) { return std::to_string(v); };
+  switch (c.op) {
+    case Op::Conv2d:
+      return "n=" + str(s.n) + " c=" + str(s.c) + " " + str(s.h) + "x" + str(s.w) + " o=" +
+             str(s.o) + " k=" + str(s.kh) + "x" + str(s.kw) + " s=" + str(s.stride_h) + "," +
+             str(s.stride_w) + " pad=" + str(c.conv2d.pad_top) + "," + str(c.conv2d.pad_bottom) +
+             "," + str(c.conv2d.pad_left) + "," + str(c.conv2d.pad_right);
+    case Op::Conv1d:
+      return "n=" + str(s.n) + " c=" + str(s.c) + " t=" + str(s.w) + " o=" + str(s.o) +
+             " k=" + str(s.kw) + " s=" + str(s.stride_w) + " pad=" + str(c.conv1d.pad_left) +
+             "," + str(c.conv1d.pad_right);
+    case Op::ConvTranspose1d:
+      return "n=" + str(s.n) + " i=" + str(s.c) + " l=" + str(s.w) + " o=" + str(s.o) +
+             " k=" + str(s.kw) + " s=" + str(s.stride_w) + " p=" + str(s.pad_left);
+    default: return "n=" + str(s.n) + " i=" + str(s.c) + " o=" + str(s.o);
+  }
+}
+
+}  // namespace
+
+std::vector<Case> conv_cases() {
+  const Tolerance tol{1e-6, 1e-4};
+  std::vector<Spec> specs = {
+      // audio.c1 .. c4 (c3 exactly; c2 and c4 with fewer channels), then awkward shapes.
+      conv2d(1, 1, 128, 29, 32, 4, 4, {2, 2, 1, 1, 0, 0}),
+      conv2d(1, 32, 64, 13, 33, 4, 4, {2, 2, 1, 1, 0, 0}),
+      conv2d(1, 128, 32, 5, 256, 4, 4, {1, 1, 1, 2, 0, 0}),
+      conv2d(3, 32, 32, 2, 13, 3, 1, {1, 1, 1, 1, 0, 0}),
+      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}),
+      conv2d(1, 1, 1, 1, 1, 1, 1, {}),
+      conv2d(3, 13, 65, 2, 32, 4, 1, {3, 1, 2, 0, 0, 1}),
+      conv2d(1, 7, 9, 9, 7, 5, 5, {2, 2, 3, 3, 3, 3}),
+      conv2d(3, 3, 66, 29, 32, 4, 4, {1, 1, 1, 1, 1, 1}),  // the 16 x 16 tile
+      // U-Net down, decoders, discriminator, then awkward shapes.
+      conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
+      conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
+      conv1d(1, 288, 64, 35, 3, {1, 1, 1}),
+      conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
+      conv1d(3, 138, 64, 64, 4, {2, 1, 1}),
+      conv1d(3, 256, 16, 1, 4, {1, 0, 0}),
+      conv1d(1, 1, 1, 1, 1, {1, 0, 0}),
+      conv1d(3, 3, 2, 3, 3, {1, 1, 1}),
+      conv1d(1, 13, 7, 3, 5, {3, 2, 1}),
+      conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
+      // U-Net up (fewer output channels), then awkward shapes.
+      conv_transpose1d(3, 256, 8, 32, 4, {2, 1}),
+      conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
+      conv_transpose1d(3, 13, 7, 3, 3, {1, 0}),
+      conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
+      conv_transpose1d(3, 1, 1, 1, 1, {1, 0}),
+      conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
+      conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),  // stride above the kernel: outputs with no tap
+      conv_transpose1d(3, 32, 128, 257, 4, {2, 1}),  // the 16 x 16 tile
+      // pose MLP, then awkward shapes.
+      linear(1, 59, 128),
+      linear(3, 128, 128),
+      linear(3, 128, 32),
+      linear(1, 1, 1),
+      linear(3, 13, 257),
+      linear(17, 65, 7),
+      linear(300, 33, 257),  // the 16 x 16 tile
+  };
+  std::vector<Case> cases;
+  uint32_t seed = 3000;
+  for (size_t index = 0; index < specs.size(); ++index) {
+    const Spec& spec = specs[index];
+    static const char* names[] = {"conv2d", "conv1d", "conv_transpose1d", "linear"};
+    std::string kernel = names[int(spec.op)];
+    // Alternate 4-aligned offsets (vector fetches) and odd ones, plain and accumulating.
+    uint32_t offset = index % 2 ? 3 : 4;
+    bool accumulate = index % 3 == 1;
+    std::string name = describe(spec) + (offset % 4 ? " odd offset" : "");
+    auto add = [&](const std::string& suffix, Pass pass, bool acc) {
+      uint32_t case_seed = seed;
+      seed += 10;
+      cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
+                       [spec, pass, acc, offset, case_seed](Device& d, const Tolerance& t) {
+                         return run(d, spec, pass, acc, offset, case_seed, t);
+                       }});
+    };
+    add("", Pass::Forward, accumulate);
+    add("_backward_data", Pass::Data, !accumulate);
+    add("_backward_weight", Pass::Weight, true);
+  }
+  return cases;
+}
+
+}  // namespace vkg::conformance
