@@ -19,7 +19,9 @@ struct Geometry {
   uint32_t pad_top, pad_left;
 };
 
-bool has(const Tensor& t) { return t.buffer != nullptr; }
+bool has(const Tensor& t) {
+  return t.buffer != nullptr;
+}
 
 void check_texel_limit(const Device& device, const char* op, const char* name, const Tensor& t) {
   uint64_t floats = t.buffer->size() / 4;
@@ -104,8 +106,9 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   struct {
     uint32_t n, c, h, w, o, oh, ow, pad_top, pad_left;
     uint32_t offset_x, offset_w, offset_b, offset_y;
-  } push{g.n,      g.c,      g.h,       g.w,      g.o,      g.oh,     g.ow,
-         g.pad_top, g.pad_left, x.offset, w.offset, has(bias) ? bias.offset : 0, y.offset};
+  } push{g.n,     g.c,       g.h,        g.w,      g.o,      g.oh,
+         g.ow,    g.pad_top, g.pad_left, x.offset, w.offset, has(bias) ? bias.offset : 0,
+         y.offset};
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
@@ -113,8 +116,8 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose.comp",
        {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw,
-        g.stride_h, g.stride_w, has(bias), accumulate},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
+        g.stride_w, has(bias), accumulate},
        sizeof(push)});
   BufferRange bias_range = has(bias) ? bias.range() : w.range();
   rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
@@ -161,8 +164,8 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
         Binding::ReadWrite},
        {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy},
        sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), dy.range(), dw.range()}, tile_groups(tile, g.o, columns),
-               push, op);
+  rec.dispatch(pipeline, {x.range(), dy.range(), dw.range()}, tile_groups(tile, g.o, columns), push,
+               op);
 }
 
 // The geometry of a Conv2d from x and w, checking the shapes of x, w, and the output.
@@ -202,7 +205,18 @@ void expect_rank3(const char* op, const Tensor& x, const Tensor& w, const Tensor
   expect_rank(op, y_name, y, 3);
 }
 
-Tensor as_4d(const Tensor& t) { return view4(t, t.dim(0), t.dim(1), 1, t.dim(2)); }
+// Checks a Conv1d's shapes in its own (3-d) terms before it runs as a Conv2d with H = 1.
+void check_conv1d(const char* op, const Tensor& x, const Tensor& w, const Tensor& y,
+                  const char* x_name, const char* y_name, const Conv1dParams& q) {
+  expect_rank3(op, x, w, y, x_name, y_name);
+  expect_shape(op, "weight", w, {w.dim(0), x.dim(1), w.dim(2)});
+  uint32_t t = conv_output_size(x.dim(2), w.dim(2), q.stride, q.pad_left, q.pad_right);
+  expect_shape(op, y_name, y, {x.dim(0), w.dim(0), t});
+}
+
+Tensor as_4d(const Tensor& t) {
+  return view4(t, t.dim(0), t.dim(1), 1, t.dim(2));
+}
 
 }  // namespace
 
@@ -251,8 +265,7 @@ void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor&
 }
 
 void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
-                                   const Tensor& dw, const Tensor& db,
-                                   const Conv2dParams& params) {
+                                   const Tensor& dw, const Tensor& db, const Conv2dParams& params) {
   const char* op = "conv2d_backward_weight";
   Geometry g = conv2d_geometry(op, x, dw, dy, "dy", params);
   check_bias(op, db, g.o);
@@ -263,7 +276,7 @@ void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const Conv1dParams& params, bool accumulate) {
   const char* op = "conv1d";
-  expect_rank3(op, x, w, y, "x", "y");
+  check_conv1d(op, x, w, y, "x", "y", params);
   Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
   check_bias(op, bias, g.o);
   dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
@@ -271,14 +284,13 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
 
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv1dParams& params, bool accumulate) {
-  expect_rank3("conv1d_backward_data", dx, w, dy, "dx", "dy");
+  check_conv1d("conv1d_backward_data", dx, w, dy, "dx", "dy", params);
   record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_2d(params), accumulate);
 }
 
 void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
-                                   const Tensor& dw, const Tensor& db,
-                                   const Conv1dParams& params) {
-  expect_rank3("conv1d_backward_weight", x, dw, dy, "x", "dy");
+                                   const Tensor& dw, const Tensor& db, const Conv1dParams& params) {
+  check_conv1d("conv1d_backward_weight", x, dw, dy, "x", "dy", params);
   record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_2d(params));
 }
 

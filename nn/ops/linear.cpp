@@ -14,7 +14,9 @@ void expect_matrix(const char* op, const char* name, const Tensor& t) {
 }
 
 // N x F as the N x F x 1 x 1 tensor of a 1 x 1 convolution.
-Tensor as_4d(const Tensor& t) { return t.view({t.dim(0), t.dim(1), 1, 1}); }
+Tensor as_4d(const Tensor& t) {
+  return t.view({t.dim(0), t.dim(1), 1, 1});
+}
 
 void check(const char* op, const Tensor& x, const Tensor& w, const Tensor& y, const char* x_name,
            const char* y_name) {

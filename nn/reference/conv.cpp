@@ -89,9 +89,8 @@ std::vector<double> backward_data(const ConvShape& s, std::span<const T> dy, std
 
 // Backward to w: dw[wi] = sum over terms of dy[yi] * x[xi].
 template <typename T, typename Terms>
-std::vector<double> backward_weight(const ConvShape& s, std::span<const T> x,
-                                    std::span<const T> dy, std::vector<double>* scale,
-                                    Terms terms) {
+std::vector<double> backward_weight(const ConvShape& s, std::span<const T> x, std::span<const T> dy,
+                                    std::vector<double>* scale, Terms terms) {
   std::vector<double> dw(s.w_size(), 0.0), mag(s.w_size(), 0.0);
   terms(s, [&](size_t yi, size_t xi, size_t wi) {
     double v = double(dy[yi]) * double(x[xi]);
@@ -104,11 +103,15 @@ std::vector<double> backward_weight(const ConvShape& s, std::span<const T> x,
 
 struct ConvTerms {
   template <typename Term>
-  void operator()(const ConvShape& s, Term term) const { conv_terms(s, term); }
+  void operator()(const ConvShape& s, Term term) const {
+    conv_terms(s, term);
+  }
 };
 struct ConvTransposeTerms {
   template <typename Term>
-  void operator()(const ConvShape& s, Term term) const { conv_transpose_terms(s, term); }
+  void operator()(const ConvShape& s, Term term) const {
+    conv_transpose_terms(s, term);
+  }
 };
 
 }  // namespace
@@ -181,8 +184,7 @@ std::vector<double> conv_transpose(const ConvShape& s, std::span<const T> x, std
 }
 template <typename T>
 std::vector<double> conv_transpose_backward_data(const ConvShape& s, std::span<const T> dy,
-                                                 std::span<const T> w,
-                                                 std::vector<double>* scale) {
+                                                 std::span<const T> w, std::vector<double>* scale) {
   return backward_data(s, dy, w, scale, ConvTransposeTerms{});
 }
 template <typename T>
@@ -207,20 +209,20 @@ std::vector<double> bias_backward(uint32_t n, uint32_t o, uint32_t t, std::span<
   return db;
 }
 
-#define VKG_CONV_REFERENCE(T)                                                                    \
-  template std::vector<double> conv<T>(const ConvShape&, std::span<const T>, std::span<const T>, \
-                                       std::span<const T>, std::vector<double>*);                \
-  template std::vector<double> conv_backward_data<T>(const ConvShape&, std::span<const T>,       \
-                                                     std::span<const T>, std::vector<double>*);  \
-  template std::vector<double> conv_backward_weight<T>(const ConvShape&, std::span<const T>,     \
+#define VKG_CONV_REFERENCE(T)                                                                     \
+  template std::vector<double> conv<T>(const ConvShape&, std::span<const T>, std::span<const T>,  \
+                                       std::span<const T>, std::vector<double>*);                 \
+  template std::vector<double> conv_backward_data<T>(const ConvShape&, std::span<const T>,        \
+                                                     std::span<const T>, std::vector<double>*);   \
+  template std::vector<double> conv_backward_weight<T>(const ConvShape&, std::span<const T>,      \
                                                        std::span<const T>, std::vector<double>*); \
-  template std::vector<double> conv_transpose<T>(const ConvShape&, std::span<const T>,           \
-                                                 std::span<const T>, std::span<const T>,         \
-                                                 std::vector<double>*);                          \
-  template std::vector<double> conv_transpose_backward_data<T>(                                  \
-      const ConvShape&, std::span<const T>, std::span<const T>, std::vector<double>*);           \
-  template std::vector<double> conv_transpose_backward_weight<T>(                                \
-      const ConvShape&, std::span<const T>, std::span<const T>, std::vector<double>*);           \
+  template std::vector<double> conv_transpose<T>(const ConvShape&, std::span<const T>,            \
+                                                 std::span<const T>, std::span<const T>,          \
+                                                 std::vector<double>*);                           \
+  template std::vector<double> conv_transpose_backward_data<T>(                                   \
+      const ConvShape&, std::span<const T>, std::span<const T>, std::vector<double>*);            \
+  template std::vector<double> conv_transpose_backward_weight<T>(                                 \
+      const ConvShape&, std::span<const T>, std::span<const T>, std::vector<double>*);            \
   template std::vector<double> bias_backward<T>(uint32_t, uint32_t, uint32_t, std::span<const T>, \
                                                 std::vector<double>*);
 VKG_CONV_REFERENCE(float)

@@ -32,26 +32,36 @@ struct Spec {
 std::vector<uint32_t> x_shape(const Spec& c) {
   const ConvShape& s = c.shape;
   switch (c.op) {
-    case Op::Conv2d: return {s.n, s.c, s.h, s.w};
-    case Op::Linear: return {s.n, s.c};
-    default: return {s.n, s.c, s.w};
+    case Op::Conv2d:
+      return {s.n, s.c, s.h, s.w};
+    case Op::Linear:
+      return {s.n, s.c};
+    default:
+      return {s.n, s.c, s.w};
   }
 }
 std::vector<uint32_t> w_shape(const Spec& c) {
   const ConvShape& s = c.shape;
   switch (c.op) {
-    case Op::Conv2d: return {s.o, s.c, s.kh, s.kw};
-    case Op::Conv1d: return {s.o, s.c, s.kw};
-    case Op::ConvTranspose1d: return {s.c, s.o, s.kw};
-    default: return {s.o, s.c};
+    case Op::Conv2d:
+      return {s.o, s.c, s.kh, s.kw};
+    case Op::Conv1d:
+      return {s.o, s.c, s.kw};
+    case Op::ConvTranspose1d:
+      return {s.c, s.o, s.kw};
+    default:
+      return {s.o, s.c};
   }
 }
 std::vector<uint32_t> y_shape(const Spec& c) {
   const ConvShape& s = c.shape;
   switch (c.op) {
-    case Op::Conv2d: return {s.n, s.o, s.oh, s.ow};
-    case Op::Linear: return {s.n, s.o};
-    default: return {s.n, s.o, s.ow};
+    case Op::Conv2d:
+      return {s.n, s.o, s.oh, s.ow};
+    case Op::Linear:
+      return {s.n, s.o};
+    default:
+      return {s.n, s.o, s.ow};
   }
 }
 
@@ -125,8 +135,8 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
         break;
     }
     rec.submit();
-    std::vector<double> want =
-        transposed ? ref::conv_transpose<float>(s, x, w, b, &scale) : ref::conv<float>(s, x, w, b, &scale);
+    std::vector<double> want = transposed ? ref::conv_transpose<float>(s, x, w, b, &scale)
+                                          : ref::conv<float>(s, x, w, b, &scale);
     if (accumulate) add_prior(want, scale, y);
     return compare(region(gy), want, tol, scale);
   }
@@ -151,8 +161,9 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
         break;
     }
     rec.submit();
-    std::vector<double> want = transposed ? ref::conv_transpose_backward_data<float>(s, y, w, &scale)
-                                          : ref::conv_backward_data<float>(s, y, w, &scale);
+    std::vector<double> want = transposed
+                                   ? ref::conv_transpose_backward_data<float>(s, y, w, &scale)
+                                   : ref::conv_backward_data<float>(s, y, w, &scale);
     if (accumulate) add_prior(want, scale, prior_x);
     return compare(region(gdx), want, tol, scale);
   }
@@ -178,12 +189,14 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
       break;
   }
   rec.submit();
-  std::vector<double> want_w = transposed ? ref::conv_transpose_backward_weight<float>(s, x, y, &scale)
-                                          : ref::conv_backward_weight<float>(s, x, y, &scale);
+  std::vector<double> want_w = transposed
+                                   ? ref::conv_transpose_backward_weight<float>(s, x, y, &scale)
+                                   : ref::conv_backward_weight<float>(s, x, y, &scale);
   add_prior(want_w, scale, prior_w);
   Result r = compare(region(gdw), want_w, tol, scale);
   std::vector<double> scale_b;
-  std::vector<double> want_b = nn::reference::bias_backward<float>(s.n, s.o, s.oh * s.ow, y, &scale_b);
+  std::vector<double> want_b =
+      nn::reference::bias_backward<float>(s.n, s.o, s.oh * s.ow, y, &scale_b);
   add_prior(want_b, scale_b, prior_b);
   r.merge(compare(region(gdb), want_b, tol, scale_b));
   return r;
@@ -209,18 +222,20 @@ std::string describe(const Spec& c) {
   auto str = [](uint32_t v) { return std::to_string(v); };
   switch (c.op) {
     case Op::Conv2d:
-      return "n=" + str(s.n) + " c=" + str(s.c) + " " + str(s.h) + "x" + str(s.w) + " o=" +
-             str(s.o) + " k=" + str(s.kh) + "x" + str(s.kw) + " s=" + str(s.stride_h) + "," +
-             str(s.stride_w) + " pad=" + str(c.conv2d.pad_top) + "," + str(c.conv2d.pad_bottom) +
-             "," + str(c.conv2d.pad_left) + "," + str(c.conv2d.pad_right);
+      return "n=" + str(s.n) + " c=" + str(s.c) + " " + str(s.h) + "x" + str(s.w) +
+             " o=" + str(s.o) + " k=" + str(s.kh) + "x" + str(s.kw) + " s=" + str(s.stride_h) +
+             "," + str(s.stride_w) + " pad=" + str(c.conv2d.pad_top) + "," +
+             str(c.conv2d.pad_bottom) + "," + str(c.conv2d.pad_left) + "," +
+             str(c.conv2d.pad_right);
     case Op::Conv1d:
       return "n=" + str(s.n) + " c=" + str(s.c) + " t=" + str(s.w) + " o=" + str(s.o) +
-             " k=" + str(s.kw) + " s=" + str(s.stride_w) + " pad=" + str(c.conv1d.pad_left) +
-             "," + str(c.conv1d.pad_right);
+             " k=" + str(s.kw) + " s=" + str(s.stride_w) + " pad=" + str(c.conv1d.pad_left) + "," +
+             str(c.conv1d.pad_right);
     case Op::ConvTranspose1d:
       return "n=" + str(s.n) + " i=" + str(s.c) + " l=" + str(s.w) + " o=" + str(s.o) +
              " k=" + str(s.kw) + " s=" + str(s.stride_w) + " p=" + str(s.pad_left);
-    default: return "n=" + str(s.n) + " i=" + str(s.c) + " o=" + str(s.o);
+    default:
+      return "n=" + str(s.n) + " i=" + str(s.c) + " o=" + str(s.o);
   }
 }
 
@@ -234,39 +249,25 @@ std::vector<Case> conv_cases() {
       conv2d(1, 32, 64, 13, 33, 4, 4, {2, 2, 1, 1, 0, 0}),
       conv2d(1, 128, 32, 5, 256, 4, 4, {1, 1, 1, 2, 0, 0}),
       conv2d(3, 32, 32, 2, 13, 3, 1, {1, 1, 1, 1, 0, 0}),
-      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}),
-      conv2d(1, 1, 1, 1, 1, 1, 1, {}),
+      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}), conv2d(1, 1, 1, 1, 1, 1, 1, {}),
       conv2d(3, 13, 65, 2, 32, 4, 1, {3, 1, 2, 0, 0, 1}),
       conv2d(1, 7, 9, 9, 7, 5, 5, {2, 2, 3, 3, 3, 3}),
       conv2d(3, 3, 66, 29, 32, 4, 4, {1, 1, 1, 1, 1, 1}),  // the 16 x 16 tile
       // U-Net down, decoders, discriminator, then awkward shapes.
-      conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
-      conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
-      conv1d(1, 288, 64, 35, 3, {1, 1, 1}),
-      conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
-      conv1d(3, 138, 64, 64, 4, {2, 1, 1}),
-      conv1d(3, 256, 16, 1, 4, {1, 0, 0}),
-      conv1d(1, 1, 1, 1, 1, {1, 0, 0}),
-      conv1d(3, 3, 2, 3, 3, {1, 1, 1}),
-      conv1d(1, 13, 7, 3, 5, {3, 2, 1}),
-      conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
+      conv1d(3, 32, 128, 32, 4, {2, 1, 1}), conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
+      conv1d(1, 288, 64, 35, 3, {1, 1, 1}), conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
+      conv1d(3, 138, 64, 64, 4, {2, 1, 1}), conv1d(3, 256, 16, 1, 4, {1, 0, 0}),
+      conv1d(1, 1, 1, 1, 1, {1, 0, 0}), conv1d(3, 3, 2, 3, 3, {1, 1, 1}),
+      conv1d(1, 13, 7, 3, 5, {3, 2, 1}), conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
       // U-Net up (fewer output channels), then awkward shapes.
-      conv_transpose1d(3, 256, 8, 32, 4, {2, 1}),
-      conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
-      conv_transpose1d(3, 13, 7, 3, 3, {1, 0}),
-      conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
-      conv_transpose1d(3, 1, 1, 1, 1, {1, 0}),
-      conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
-      conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),  // stride above the kernel: outputs with no tap
+      conv_transpose1d(3, 256, 8, 32, 4, {2, 1}), conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
+      conv_transpose1d(3, 13, 7, 3, 3, {1, 0}), conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
+      conv_transpose1d(3, 1, 1, 1, 1, {1, 0}), conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
+      conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),       // stride above the kernel: outputs with no tap
       conv_transpose1d(3, 32, 128, 257, 4, {2, 1}),  // the 16 x 16 tile
       // pose MLP, then awkward shapes.
-      linear(1, 59, 128),
-      linear(3, 128, 128),
-      linear(3, 128, 32),
-      linear(1, 1, 1),
-      linear(3, 13, 257),
-      linear(17, 65, 7),
-      linear(300, 33, 257),  // the 16 x 16 tile
+      linear(1, 59, 128), linear(3, 128, 128), linear(3, 128, 32), linear(1, 1, 1),
+      linear(3, 13, 257), linear(17, 65, 7), linear(300, 33, 257),  // the 16 x 16 tile
   };
   std::vector<Case> cases;
   uint32_t seed = 3000;
