@@ -64,6 +64,7 @@ void add_bench(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([filter, min_time] {
     bench::register_gemm_benchmarks();
+    bench::register_conv_benchmarks();
     std::string filter_flag =
         "--benchmark_filter=" + (filter->empty() ? std::string(".") : *filter);
     std::string time_flag = "--benchmark_min_time=" + std::to_string(*min_time);
@@ -76,7 +77,7 @@ void add_bench(CLI::App& app) {
     bench::CollectingReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
 
-    std::printf("\n%-36s %14s %14s %8s\n", "row", "vkgesture", "CPU baseline", "ratio");
+    std::printf("\n%-36s %14s %14s %8s\n", "row", "vkgesture", "baseline", "ratio");
     for (const bench::Comparison& c : bench::comparisons()) {
       auto ours = reporter.rates.find(c.ours);
       if (ours == reporter.rates.end()) continue;
