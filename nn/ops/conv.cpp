@@ -94,6 +94,40 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
                tile_groups(tile, g.o, columns), push, op);
 }
 
+// conv_transpose_narrow.comp: conv_transpose for inputs narrower than the taps a phase
+// has along x, where conv_transpose.comp would mostly multiply zeros.
+void dispatch_conv_transpose_narrow(Recording& rec, const char* op, const Tensor& x,
+                                    const Tensor& w, const Tensor& bias, const Tensor& y,
+                                    const Geometry& g, bool accumulate) {
+  Device& device = rec.device();
+  struct {
+    uint32_t n, c, h, o, oh, ow, pad_top, pad_left;
+    uint32_t offset_x, offset_w, offset_b, offset_y;
+  } push{g.n,
+         g.c,
+         g.h,
+         g.o,
+         g.oh,
+         g.ow,
+         g.pad_top,
+         g.pad_left,
+         x.offset,
+         w.offset,
+         has(bias) ? bias.offset : 0,
+         y.offset};
+  uint32_t rows = g.o * g.ow, columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h);
+  GemmTile tile = plan_gemm_tile(device, uint64_t(rows) * g.n * g.oh);
+  const Pipeline& pipeline = device.pipelines().get(
+      {"conv_transpose_narrow.comp",
+       {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
+        g.stride_w, g.w, has(bias), accumulate},
+       sizeof(push)});
+  BufferRange bias_range = has(bias) ? bias.range() : w.range();
+  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
+               tile_groups(tile, rows, columns, g.stride_h), push, op);
+}
+
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
 void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
@@ -103,6 +137,10 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   check_texel_limit(device, op, "input", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
+  if (g.w < (g.kw + g.stride_w - 1) / g.stride_w) {
+    dispatch_conv_transpose_narrow(rec, op, x, w, bias, y, g, accumulate);
+    return;
+  }
   struct {
     uint32_t n, c, h, w, o, oh, ow, pad_top, pad_left;
     uint32_t offset_x, offset_w, offset_b, offset_y;

@@ -1,8 +1,9 @@
 // Conv2d, Conv1d, ConvTranspose1d and Linear, forward and both backward passes, over the
 // network's layer shapes (some with fewer channels to keep the CPU reference quick) and
 // awkward ones: batch 1 and 3, channels 1 .. 257, lengths 1 .. 128, asymmetric padding,
-// strides above the kernel, both GEMM tile sizes. Tensors sit at aligned and odd offsets
-// inside larger buffers; accumulating variants start from random prior values.
+// strides above the kernel, inputs narrower than the kernel, both GEMM tile sizes. Tensors sit at
+// aligned and odd offsets inside larger buffers; accumulating variants start from random prior
+// values.
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -253,6 +254,7 @@ std::vector<Case> conv_cases() {
       conv2d(3, 13, 65, 2, 32, 4, 1, {3, 1, 2, 0, 0, 1}),
       conv2d(1, 7, 9, 9, 7, 5, 5, {2, 2, 3, 3, 3, 3}),
       conv2d(3, 3, 66, 29, 32, 4, 4, {1, 1, 1, 1, 1, 1}),  // the 16 x 16 tile
+      conv2d(3, 5, 9, 6, 6, 3, 7, {2, 2, 1, 0, 3, 3}),     // dy narrower than the kernel
       // U-Net down, decoders, discriminator, then awkward shapes.
       conv1d(3, 32, 128, 32, 4, {2, 1, 1}), conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
       conv1d(1, 288, 64, 35, 3, {1, 1, 1}), conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
@@ -265,6 +267,7 @@ std::vector<Case> conv_cases() {
       conv_transpose1d(3, 1, 1, 1, 1, {1, 0}), conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
       conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),       // stride above the kernel: outputs with no tap
       conv_transpose1d(3, 32, 128, 257, 4, {2, 1}),  // the 16 x 16 tile
+      conv_transpose1d(3, 5, 2, 4, 5, {2, 1}),       // input narrower than the kernel
       // pose MLP, then awkward shapes.
       linear(1, 59, 128), linear(3, 128, 128), linear(3, 128, 32), linear(1, 1, 1),
       linear(3, 13, 257), linear(17, 65, 7), linear(300, 33, 257),  // the 16 x 16 tile
