@@ -32,17 +32,25 @@ layout(push_constant) uniform Shape {
 } p;
 
 const uint KK = KH * KW;
+// Up to 32 taps, which of them fall inside the input is one bit each per column, set up
+// once: a shift and a test per element instead of two range checks.
+const bool TAP_MASK = KK <= 32;
 
 uint row_w[TM];  // weight row of each output channel
 int col_h[TN];   // top-left input position of each output column
 int col_w[TN];
 int col_x[TN];   // element index of x[n][0][col_h][col_w] (may lie before the tensor)
+uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
+
+bool tap_inside(uint j, uint kh, uint kw) {
+  return uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
+}
 
 // x for depth k and column j of this block; the depth split is by constants (cheap).
 float load_x(uint k, uint j) {
   uint c = k / KK, r = k % KK;
   uint kh = r / KW, kw = r % KW;
-  bool inside = uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
+  bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, kh, kw);
   int at = col_x[j] + int(c * p.H * p.W + kh * p.W + kw);
   float v = texelFetch(X, inside ? at : 0).x;
   return inside ? v : 0.0;
@@ -85,6 +93,10 @@ void main() {
     col_h[j] = int((q / p.OW) * p.stride_h) - p.pad_top;
     col_w[j] = int((q % p.OW) * p.stride_w) - p.pad_left;
     col_x[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_h[j] * int(p.W) + col_w[j];
+    col_taps[j] = 0;
+    if (TAP_MASK)
+      for (uint r = 0; r < KK; ++r)
+        if (tap_inside(j, r / KW, r % KW)) col_taps[j] |= 1u << r;
   }
 
   tile_multiply(K);

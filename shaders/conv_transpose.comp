@@ -35,12 +35,20 @@ layout(push_constant) uniform Shape {
 const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
 const uint AW = (KW + SW - 1) / SW;
 const uint AA = AH * AW;
+// Up to 32 taps per phase, which of them read inside the input is one bit each per column
+// (as in conv.comp).
+const bool TAP_MASK = AA <= 32;
 
 uint ry, rx;     // this workgroup's phase
 uint row_w[TM];  // w[0][o][0][0] of each output channel
 int col_y[TN];   // qy, qx of each output column
 int col_x[TN];
 int col_at[TN];  // element index of x[n][0][qy][qx] (may lie outside the tensor)
+uint col_taps[TN];  // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
+
+bool tap_inside(uint j, uint a, uint b) {
+  return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
+}
 
 float load_w(uint k, uint i) {
   uint c = k / AA, r = k % AA;
@@ -54,7 +62,7 @@ float load_w(uint k, uint i) {
 float load_x(uint k, uint j) {
   uint c = k / AA, r = k % AA;
   uint a = r / AW, b = r % AW;
-  bool inside = uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
+  bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, a, b);
   int at = col_at[j] + int(c * p.H * p.W) - int(a * p.W + b);
   float v = texelFetch(X, inside ? at : 0).x;
   return inside ? v : 0.0;
@@ -89,6 +97,10 @@ void main() {
     col_y[j] = int((oy0 + SH * (u / UW) + p.pad_top) / SH);
     col_x[j] = int((ox0 + SW * (u % UW) + p.pad_left) / SW);
     col_at[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_y[j] * int(p.W) + col_x[j];
+    col_taps[j] = 0;
+    if (TAP_MASK)
+      for (uint r = 0; r < AA; ++r)
+        if (tap_inside(j, r / AW, r % AW)) col_taps[j] |= 1u << r;
   }
 
   tile_multiply(p.C * AA);

@@ -244,34 +244,53 @@ std::string describe(const Spec& c) {
 
 std::vector<Case> conv_cases() {
   const Tolerance tol{1e-6, 1e-4};
+  // One case a line (clang-format would pack them).
+  // clang-format off
   std::vector<Spec> specs = {
       // audio.c1 .. c4 (c3 exactly; c2 and c4 with fewer channels), then awkward shapes.
       conv2d(1, 1, 128, 29, 32, 4, 4, {2, 2, 1, 1, 0, 0}),
       conv2d(1, 32, 64, 13, 33, 4, 4, {2, 2, 1, 1, 0, 0}),
       conv2d(1, 128, 32, 5, 256, 4, 4, {1, 1, 1, 2, 0, 0}),
       conv2d(3, 32, 32, 2, 13, 3, 1, {1, 1, 1, 1, 0, 0}),
-      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}), conv2d(1, 1, 1, 1, 1, 1, 1, {}),
+      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}),
+      conv2d(1, 1, 1, 1, 1, 1, 1, {}),
       conv2d(3, 13, 65, 2, 32, 4, 1, {3, 1, 2, 0, 0, 1}),
-      conv2d(1, 7, 9, 9, 7, 5, 5, {2, 2, 3, 3, 3, 3}),
+      conv2d(1, 7, 9, 9, 7, 6, 6, {2, 2, 3, 3, 3, 3}),     // more than 32 taps
       conv2d(3, 3, 66, 29, 32, 4, 4, {1, 1, 1, 1, 1, 1}),  // the 16 x 16 tile
       conv2d(3, 5, 9, 6, 6, 3, 7, {2, 2, 1, 0, 3, 3}),     // dy narrower than the kernel
       // U-Net down, decoders, discriminator, then awkward shapes.
-      conv1d(3, 32, 128, 32, 4, {2, 1, 1}), conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
-      conv1d(1, 288, 64, 35, 3, {1, 1, 1}), conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
-      conv1d(3, 138, 64, 64, 4, {2, 1, 1}), conv1d(3, 256, 16, 1, 4, {1, 0, 0}),
-      conv1d(1, 1, 1, 1, 1, {1, 0, 0}), conv1d(3, 3, 2, 3, 3, {1, 1, 1}),
-      conv1d(1, 13, 7, 3, 5, {3, 2, 1}), conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
+      conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
+      conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
+      conv1d(1, 288, 64, 35, 3, {1, 1, 1}),
+      conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
+      conv1d(3, 138, 64, 64, 4, {2, 1, 1}),
+      conv1d(3, 256, 16, 1, 4, {1, 0, 0}),
+      conv1d(1, 1, 1, 1, 1, {1, 0, 0}),
+      conv1d(3, 3, 2, 3, 3, {1, 1, 1}),
+      conv1d(1, 13, 7, 3, 5, {3, 2, 1}),
+      conv1d(1, 3, 40, 2, 33, {1, 0, 0}),     // more than 32 taps
+      conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
       // U-Net up (fewer output channels), then awkward shapes.
-      conv_transpose1d(3, 256, 8, 32, 4, {2, 1}), conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
-      conv_transpose1d(3, 13, 7, 3, 3, {1, 0}), conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
-      conv_transpose1d(3, 1, 1, 1, 1, {1, 0}), conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
+      conv_transpose1d(3, 256, 8, 32, 4, {2, 1}),
+      conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
+      conv_transpose1d(3, 13, 7, 3, 3, {1, 0}),
+      conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
+      conv_transpose1d(3, 1, 1, 1, 1, {1, 0}),
+      conv_transpose1d(1, 7, 2, 7, 4, {2, 1}),
       conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),       // stride above the kernel: outputs with no tap
       conv_transpose1d(3, 32, 128, 257, 4, {2, 1}),  // the 16 x 16 tile
       conv_transpose1d(3, 5, 2, 4, 5, {2, 1}),       // input narrower than the kernel
       // pose MLP, then awkward shapes.
-      linear(1, 59, 128), linear(3, 128, 128), linear(3, 128, 32), linear(1, 1, 1),
-      linear(3, 13, 257), linear(17, 65, 7), linear(300, 33, 257),  // the 16 x 16 tile
+      linear(1, 59, 128),
+      linear(3, 128, 128),
+      linear(3, 128, 32),
+      linear(1, 1, 1),
+      linear(3, 13, 257),
+      linear(17, 65, 7),
+      linear(300, 33, 257),  // the 16 x 16 tile
   };
+  // clang-format on
+
   std::vector<Case> cases;
   uint32_t seed = 3000;
   for (size_t index = 0; index < specs.size(); ++index) {
