@@ -19,9 +19,12 @@ layout(constant_id = 7) const uint SH = 1;
 layout(constant_id = 8) const uint SW = 1;
 layout(constant_id = 9) const bool BIAS = false;
 layout(constant_id = 10) const bool ACCUMULATE = false;
+// KH * KW == 4 with 4-aligned weights and AA dividing KU (ConvTranspose1d and Conv1d
+// backward-data with kernel 4): one 4-float fetch brings all taps of a (c, o) pair.
+layout(constant_id = 11) const bool VEC_TAPS = false;
 
 layout(binding = 0) uniform samplerBuffer X;
-layout(binding = 1) uniform samplerBuffer Wt;
+layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS, else R32F
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
@@ -54,8 +57,8 @@ float load_w(uint k, uint i) {
   uint c = k / AA, r = k % AA;
   uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
   bool inside = kh < KH && kw < KW;
-  uint at = row_w[i] + c * p.O * KH * KW + kh * KW + kw;
-  float v = texelFetch(Wt, int(inside ? at : 0u)).x;
+  uint at = inside ? row_w[i] + c * p.O * KH * KW + kh * KW + kw : 0u;
+  float v = VEC_TAPS ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
   return inside ? v : 0.0;
 }
 
@@ -69,8 +72,20 @@ float load_x(uint k, uint j) {
 }
 
 void tile_load(uint k0) {
-  for (uint i = 0; i < TM; ++i)
-    for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = load_w(k0 + kk, i);
+  if (VEC_TAPS) {
+    for (uint i = 0; i < TM; ++i)
+      for (uint cc = 0; cc < KU / AA; ++cc) {
+        uint c = k0 / AA + cc;
+        vec4 taps = texelFetch(Wt, int((row_w[i] + c * p.O * 4) >> 2));
+        for (uint r = 0; r < AA; ++r) {
+          uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
+          tile_a[i][cc * AA + r] = kh < KH && kw < KW ? taps[kh * KW + kw] : 0.0;
+        }
+      }
+  } else {
+    for (uint i = 0; i < TM; ++i)
+      for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = load_w(k0 + kk, i);
+  }
   for (uint kk = 0; kk < KU; ++kk)
     for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
 }

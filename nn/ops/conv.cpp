@@ -151,11 +151,14 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
   GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * g.n * g.oh * g.ow);
+  uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
+  bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose.comp",
-       {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
+       {Binding::TexelFloat, vec_taps ? Binding::TexelFloat4 : Binding::TexelFloat,
+        Binding::TexelFloat, Binding::ReadWrite},
        {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
-        g.stride_w, has(bias), accumulate},
+        g.stride_w, has(bias), accumulate, vec_taps},
        sizeof(push)});
   BufferRange bias_range = has(bias) ? bias.range() : w.range();
   rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
