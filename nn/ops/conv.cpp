@@ -46,6 +46,21 @@ Tensor view4(const Tensor& t, uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
   return t.view({a, b, c, d});
 }
 
+// The GEMM's tile, made twice as tall on CPU drivers when the output still gives several
+// workgroups: gathered operands cost more per element than the GEMM's plain fetches, and a
+// taller block uses each gathered column value for 32 rows instead of 16.
+GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns) {
+  GemmTile tile = plan_gemm_tile(device, uint64_t(rows) * columns);
+  if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && tile.tile_m == 16) {
+    GemmTile tall = tile;
+    tall.tile_m = 32;
+    uint64_t groups = uint64_t((rows + tall.block_m() - 1) / tall.block_m()) *
+                      ((columns + tall.block_n() - 1) / tall.block_n());
+    if (groups >= 4) return tall;
+  }
+  return tile;
+}
+
 Groups tile_groups(const GemmTile& tile, uint32_t rows, uint32_t columns, uint32_t z = 1) {
   return {(columns + tile.block_n() - 1) / tile.block_n(),
           (rows + tile.block_m() - 1) / tile.block_m(), z};
@@ -80,7 +95,7 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
-  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * columns);
+  GemmTile tile = plan_conv_tile(device, g.o, columns);
   const Pipeline& pipeline = device.pipelines().get(
       {"conv.comp",
        {Binding::TexelFloat, vec_w ? Binding::TexelFloat4 : Binding::TexelFloat,
@@ -116,7 +131,7 @@ void dispatch_conv_transpose_narrow(Recording& rec, const char* op, const Tensor
          has(bias) ? bias.offset : 0,
          y.offset};
   uint32_t rows = g.o * g.ow, columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h);
-  GemmTile tile = plan_gemm_tile(device, uint64_t(rows) * g.n * g.oh);
+  GemmTile tile = plan_conv_tile(device, rows, g.n * g.oh);
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose_narrow.comp",
        {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
@@ -150,7 +165,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
-  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * g.n * g.oh * g.ow);
+  GemmTile tile = plan_conv_tile(device, g.o, g.n * g.oh * g.ow);
   uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   const Pipeline& pipeline = device.pipelines().get(
@@ -198,7 +213,7 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
          by_ow.shifts};
   bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
   uint32_t columns = g.c * g.kh * g.kw;
-  GemmTile tile = plan_gemm_tile(device, uint64_t(g.o) * columns);
+  GemmTile tile = plan_conv_tile(device, g.o, columns);
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_weight_grad.comp",
        {Binding::TexelFloat, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat,
