@@ -17,6 +17,9 @@ layout(constant_id = 6) const uint KW = 1;
 layout(constant_id = 7) const bool VEC_W = false;  // 4-float fetches of weight rows
 layout(constant_id = 8) const bool BIAS = false;
 layout(constant_id = 9) const bool ACCUMULATE = false;
+// KH * KW <= 32: which taps fall inside the input is one bit each per column, set up once,
+// a shift and a test per element instead of two range checks.
+layout(constant_id = 10) const bool TAP_MASK = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F
@@ -32,9 +35,6 @@ layout(push_constant) uniform Shape {
 } p;
 
 const uint KK = KH * KW;
-// Up to 32 taps, which of them fall inside the input is one bit each per column, set up
-// once: a shift and a test per element instead of two range checks.
-const bool TAP_MASK = KK <= 32;
 
 uint row_w[TM];  // weight row of each output channel
 int col_h[TN];   // top-left input position of each output column

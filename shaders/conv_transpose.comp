@@ -22,6 +22,11 @@ layout(constant_id = 10) const bool ACCUMULATE = false;
 // KH * KW == 4 with 4-aligned weights and AA dividing KU (ConvTranspose1d and Conv1d
 // backward-data with kernel 4): one 4-float fetch brings all taps of a (c, o) pair.
 layout(constant_id = 11) const bool VEC_TAPS = false;
+// The strides divide the kernel: every phase has exactly AH x AW real taps.
+layout(constant_id = 12) const bool ALL_TAPS = false;
+// AH * AW <= 32: which taps read inside the input is one bit each per column (as in
+// conv.comp).
+layout(constant_id = 13) const bool TAP_MASK = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS, else R32F
@@ -38,9 +43,6 @@ layout(push_constant) uniform Shape {
 const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
 const uint AW = (KW + SW - 1) / SW;
 const uint AA = AH * AW;
-// Up to 32 taps per phase, which of them read inside the input is one bit each per column
-// (as in conv.comp).
-const bool TAP_MASK = AA <= 32;
 
 uint ry, rx;     // this workgroup's phase
 uint row_w[TM];  // w[0][o][0][0] of each output channel
@@ -56,7 +58,7 @@ bool tap_inside(uint j, uint a, uint b) {
 float load_w(uint k, uint i) {
   uint c = k / AA, r = k % AA;
   uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
-  bool inside = kh < KH && kw < KW;
+  bool inside = ALL_TAPS || (kh < KH && kw < KW);
   uint at = inside ? row_w[i] + c * p.O * KH * KW + kh * KW + kw : 0u;
   float v = VEC_TAPS ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
   return inside ? v : 0.0;
@@ -79,7 +81,7 @@ void tile_load(uint k0) {
         vec4 taps = texelFetch(Wt, int((row_w[i] + c * p.O * 4) >> 2));
         for (uint r = 0; r < AA; ++r) {
           uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
-          tile_a[i][cc * AA + r] = kh < KH && kw < KW ? taps[kh * KW + kw] : 0.0;
+          tile_a[i][cc * AA + r] = ALL_TAPS || (kh < KH && kw < KW) ? taps[kh * KW + kw] : 0.0;
         }
       }
   } else {

@@ -101,7 +101,7 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
        {Binding::TexelFloat, vec_w ? Binding::TexelFloat4 : Binding::TexelFloat,
         Binding::TexelFloat, Binding::ReadWrite},
        {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_w,
-        has(bias), accumulate},
+        has(bias), accumulate, g.kh * g.kw <= 32},
        sizeof(push)});
   // Without a bias the weight stands in for the unused binding.
   BufferRange bias_range = has(bias) ? bias.range() : w.range();
@@ -167,13 +167,14 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
   GemmTile tile = plan_conv_tile(device, g.o, g.n * g.oh * g.ow);
   uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
+  bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose.comp",
        {Binding::TexelFloat, vec_taps ? Binding::TexelFloat4 : Binding::TexelFloat,
         Binding::TexelFloat, Binding::ReadWrite},
        {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
-        g.stride_w, has(bias), accumulate, vec_taps},
+        g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32},
        sizeof(push)});
   BufferRange bias_range = has(bias) ? bias.range() : w.range();
   rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
