@@ -27,9 +27,13 @@ layout(constant_id = 12) const bool ALL_TAPS = false;
 // AH * AW <= 32: which taps read inside the input is one bit each per column (as in
 // conv.comp).
 layout(constant_id = 13) const bool TAP_MASK = false;
+// One phase (unit strides), O % 4 == 0, 4-aligned weights and KU a multiple of KH * KW:
+// the taps of four consecutive output channels for one input channel, w[c][o .. o+3][..],
+// are 4 * KH * KW consecutive floats, so KH * KW 4-float fetches bring them all.
+layout(constant_id = 14) const bool VEC_ROWS = false;
 
 layout(binding = 0) uniform samplerBuffer X;
-layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS, else R32F
+layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS or VEC_ROWS
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
@@ -46,6 +50,7 @@ const uint AA = AH * AW;
 
 uint ry, rx;     // this workgroup's phase
 uint row_w[TM];  // w[0][o][0][0] of each output channel
+uint row4_w[TM / 4];  // the same for each group of 4 rows, kept inside the weight (VEC_ROWS)
 int col_y[TN];   // qy, qx of each output column
 int col_x[TN];
 int col_at[TN];  // element index of x[n][0][qy][qx] (may lie outside the tensor)
@@ -60,7 +65,7 @@ float load_w(uint k, uint i) {
   uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
   bool inside = ALL_TAPS || (kh < KH && kw < KW);
   uint at = inside ? row_w[i] + c * p.O * KH * KW + kh * KW + kw : 0u;
-  float v = VEC_TAPS ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
+  float v = VEC_TAPS || VEC_ROWS ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
   return inside ? v : 0.0;
 }
 
@@ -82,6 +87,16 @@ void tile_load(uint k0) {
         for (uint r = 0; r < AA; ++r) {
           uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
           tile_a[i][cc * AA + r] = ALL_TAPS || (kh < KH && kw < KW) ? taps[kh * KW + kw] : 0.0;
+        }
+      }
+  } else if (VEC_ROWS) {
+    for (uint g = 0; g < TM / 4; ++g)
+      for (uint cc = 0; cc < KU / AA; ++cc) {
+        uint at4 = (row4_w[g] + (k0 / AA + cc) * p.O * AA) >> 2;
+        for (uint f = 0; f < AA; ++f) {
+          vec4 v = texelFetch(Wt, int(at4 + f));
+          for (uint e = 0; e < 4; ++e)  // float 4f + e is row (4f + e) / AA, tap (4f + e) % AA
+            tile_a[4 * g + (4 * f + e) / AA][cc * AA + (4 * f + e) % AA] = v[e];
         }
       }
   } else {
@@ -108,6 +123,8 @@ void main() {
   uint m0 = tile_m0(), n0 = tile_n0();
   if (m0 >= p.O || n0 >= columns) return;
   for (uint i = 0; i < TM; ++i) row_w[i] = p.offset_w + min(m0 + i, p.O - 1) * KH * KW;
+  if (VEC_ROWS)
+    for (uint g = 0; g < TM / 4; ++g) row4_w[g] = p.offset_w + min(m0 + 4 * g, p.O - 4) * AA;
   for (uint j = 0; j < TN; ++j) {
     uint column = min(n0 + j, columns - 1);
     uint n = column / U, u = column % U;

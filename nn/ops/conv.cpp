@@ -169,12 +169,17 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
   bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
+  // Whole channels of taps per k block: 12 k for 3 or 6 taps.
+  uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
+  bool vec_rows =
+      !vec_taps && phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
+  if (vec_rows) tile.k_unroll = rows_unroll;
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose.comp",
-       {Binding::TexelFloat, vec_taps ? Binding::TexelFloat4 : Binding::TexelFloat,
+       {Binding::TexelFloat, vec_taps || vec_rows ? Binding::TexelFloat4 : Binding::TexelFloat,
         Binding::TexelFloat, Binding::ReadWrite},
        {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
-        g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32},
+        g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32, vec_rows},
        sizeof(push)});
   BufferRange bias_range = has(bias) ? bias.range() : w.range();
   rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},

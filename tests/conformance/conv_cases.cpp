@@ -258,6 +258,8 @@ std::vector<Case> conv_cases() {
       conv2d(1, 7, 9, 9, 7, 6, 6, {2, 2, 3, 3, 3, 3}),     // more than 32 taps
       conv2d(3, 3, 66, 29, 32, 4, 4, {1, 1, 1, 1, 1, 1}),  // the 16 x 16 tile
       conv2d(3, 5, 9, 6, 6, 3, 7, {2, 2, 1, 0, 3, 3}),     // dy narrower than the kernel
+      conv2d(3, 8, 9, 7, 5, 3, 2, {1, 1, 1, 1, 0, 1}),     // 6 taps, 4-float weight rows
+      conv2d(1, 4, 5, 5, 3, 1, 1, {}),
       // U-Net down, decoders, discriminator, then awkward shapes.
       conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
       conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
