@@ -1,5 +1,6 @@
 #include "nn/ops/conv.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "runtime/device.h"
@@ -173,7 +174,11 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
   bool vec_rows =
       !vec_taps && phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
-  if (vec_rows) tile.k_unroll = rows_unroll;
+  if (vec_rows) {
+    tile.k_unroll = rows_unroll;
+    // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
+    if (rows_unroll > 8) tile.tile_m = std::min(tile.tile_m, 16u);
+  }
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_transpose.comp",
        {Binding::TexelFloat, vec_taps || vec_rows ? Binding::TexelFloat4 : Binding::TexelFloat,
