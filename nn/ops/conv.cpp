@@ -43,10 +43,6 @@ void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t ran
                                 ", expected rank " + std::to_string(rank));
 }
 
-Tensor view4(const Tensor& t, uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
-  return t.view({a, b, c, d});
-}
-
 // The GEMM's tile, made twice as tall on CPU drivers when the output still gives several
 // workgroups: gathered operands cost more per element than the GEMM's plain fetches, and a
 // taller block uses each gathered column value for 32 rows instead of 16.
@@ -281,8 +277,9 @@ void check_conv1d(const char* op, const Tensor& x, const Tensor& w, const Tensor
   expect_shape(op, y_name, y, {x.dim(0), w.dim(0), t});
 }
 
+// N x C x T as the N x C x 1 x T tensor of a Conv2d.
 Tensor as_4d(const Tensor& t) {
-  return view4(t, t.dim(0), t.dim(1), 1, t.dim(2));
+  return t.view({t.dim(0), t.dim(1), 1, t.dim(2)});
 }
 
 }  // namespace
