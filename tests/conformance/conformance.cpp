@@ -79,11 +79,11 @@ std::vector<KernelSummary> run_cases(Device& device, const std::string& filter) 
 }
 
 void print_table(const std::vector<KernelSummary>& summaries) {
-  std::printf("%-28s %6s %12s %12s  %-22s %s\n", "kernel", "cases", "max abs err", "max rel err",
+  std::printf("%-34s %6s %12s %12s  %-22s %s\n", "kernel", "cases", "max abs err", "max rel err",
               "tolerance", "result");
   for (const KernelSummary& s : summaries) {
     std::printf(
-        "%-28s %6zu %12.3e %12.3e  %-22s %s\n", s.kernel.c_str(), s.cases, s.worst.max_abs,
+        "%-34s %6zu %12.3e %12.3e  %-22s %s\n", s.kernel.c_str(), s.cases, s.worst.max_abs,
         s.worst.max_rel, s.tolerance.str().c_str(),
         s.failed_cases ? ("FAIL (" + std::to_string(s.failed_cases) + ")").c_str() : "pass");
     for (size_t i = 0; i < std::min<size_t>(s.failures.size(), 5); ++i)
