@@ -36,10 +36,10 @@ layout(push_constant) uniform Shape {
 
 const uint KK = KH * KW;
 
-uint row_w[TM];  // weight row of each output channel
-int col_h[TN];   // top-left input position of each output column
+uint row_w[TM];     // weight row of each output channel
+int col_h[TN];      // top-left input position of each output column
 int col_w[TN];
-int col_x[TN];   // element index of x[n][0][col_h][col_w] (may lie before the tensor)
+int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before the tensor)
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
 
 bool tap_inside(uint j, uint kh, uint kw) {

@@ -2,14 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 // Transposed convolution (PyTorch ConvTranspose2d/1d) as an implicit GEMM on the register
 // tile; it is also the backward-data pass of every convolution (Conv2d, Conv1d, Linear):
-//   y[n][o][oy][ox] (+)= bias[o] + sum over (c, iy, ix, kh, kw) with
-//   oy = iy * SH - pad_top + kh and ox = ix * SW - pad_left + kw of x[n][c][iy][ix] * w[c][o][kh][kw]
-// with x N x C x H x W and w C x O x KH x KW; the host gives the output size.
-// Only the kernel taps with kh = (oy + pad_top) mod SH (mod SH) reach an output row, so the
-// outputs are split into SH * SW phases of equal (oy + pad_top) mod SH and
-// (ox + pad_left) mod SW, one per gl_WorkGroupID.z. Within a phase the mapping is a dense
-// GEMM over k = (c, a, b) with kh = ry + SH * a, kw = rx + SW * b, iy = qy - a, ix = qx - b
-// (qy = (oy + pad_top) / SH): no multiply is spent on taps that cannot contribute.
+//   y[n][o][oy][ox] (+)= bias[o] + sum of x[n][c][iy][ix] * w[c][o][kh][kw]
+//   over oy = iy * SH - pad_top + kh, ox = ix * SW - pad_left + kw,
+// x N x C x H x W, w C x O x KH x KW; the host gives the output size. An output row oy only
+// meets the taps kh congruent to oy + pad_top modulo SH, so the outputs are split into
+// SH * SW phases (ry, rx) = ((oy + pad_top) mod SH, (ox + pad_left) mod SW), one per
+// gl_WorkGroupID.z. Within a phase the mapping is a dense GEMM: rows o, columns (n, oy, ox),
+// k = (c, a, b) with kh = ry + SH * a, kw = rx + SW * b, iy = qy - a, ix = qx - b and
+// qy = (oy + pad_top) / SH: no multiply is spent on taps that cannot reach the output.
 
 #include "gemm_tile.glsl"
 
@@ -48,13 +48,13 @@ const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
 const uint AW = (KW + SW - 1) / SW;
 const uint AA = AH * AW;
 
-uint ry, rx;     // this workgroup's phase
-uint row_w[TM];  // w[0][o][0][0] of each output channel
+uint ry, rx;          // this workgroup's phase
+uint row_w[TM];       // w[0][o][0][0] of each output channel
 uint row4_w[TM / 4];  // the same for each group of 4 rows, kept inside the weight (VEC_ROWS)
-int col_y[TN];   // qy, qx of each output column
+int col_y[TN];        // qy, qx of each output column
 int col_x[TN];
-int col_at[TN];  // element index of x[n][0][qy][qx] (may lie outside the tensor)
-uint col_taps[TN];  // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
+int col_at[TN];       // element index of x[n][0][qy][qx] (may lie outside the tensor)
+uint col_taps[TN];    // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
 
 bool tap_inside(uint j, uint a, uint b) {
   return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
