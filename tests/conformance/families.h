@@ -6,9 +6,9 @@
 
 namespace vkg::conformance {
 
+std::vector<Case> conv_cases();
 std::vector<Case> fill_cases();
 std::vector<Case> gemm_cases();
 std::vector<Case> eltwise_cases();
-std::vector<Case> conv_cases();
 
 }  // namespace vkg::conformance

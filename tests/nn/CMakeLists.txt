@@ -1,3 +1,4 @@
-# The nn suite: every *_test.cpp here is one executable's source.
+# nn op tests: hand-computed cases, finite-difference checks of the backward kernels, and
+# optimizer replays. Every *_test.cpp here joins the one nn_test executable.
 file(GLOB nn_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-vkg_add_test(nn_test SOURCES ${nn_test_sources} LIBS vkg_nn vkg_test_common)
+vkg_add_test(nn_test SOURCES ${nn_test_sources} LIBS vkg_nn vkg_conformance vkg_test_common)
