@@ -6,6 +6,7 @@
 
 namespace vkg::conformance {
 
+std::vector<Case> conv_cases();
 std::vector<Case> fill_cases();
 std::vector<Case> gemm_cases();
 std::vector<Case> eltwise_cases();
