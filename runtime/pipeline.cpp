@@ -157,6 +157,12 @@ void PipelineCache::save() const {
   io::write_file_atomic(path, std::as_bytes(std::span(blob)));
 }
 
+std::set<std::string> PipelineCache::shaders() const {
+  std::set<std::string> names;
+  for (const auto& [desc, pipeline] : pipelines_) names.insert(desc.shader);
+  return names;
+}
+
 const Pipeline& PipelineCache::get(const PipelineDesc& desc) {
   auto it = pipelines_.find(desc);
   if (it == pipelines_.end())

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,8 @@ class PipelineCache {
 
   const Pipeline& get(const PipelineDesc& desc);
   size_t size() const { return pipelines_.size(); }
+  // Names of the shaders that have at least one pipeline.
+  std::set<std::string> shaders() const;
   void save() const;
 
  private:

@@ -20,8 +20,8 @@ struct GradientCheck {
 // Compares analytic[i] with (L(x + h e_i) - L(x - h e_i)) / 2h at up to `samples` indices
 // (all when x is small), chosen deterministically.
 inline GradientCheck check_gradient(const std::function<double(std::span<const double>)>& loss,
-                                    std::vector<double> x, std::span<const double> analytic, double h = 1e-4,
-                                    size_t samples = 48, uint32_t seed = 7) {
+                                    std::vector<double> x, std::span<const double> analytic,
+                                    double h = 1e-4, size_t samples = 48, uint32_t seed = 7) {
   std::vector<size_t> indices(x.size());
   std::iota(indices.begin(), indices.end(), 0);
   if (indices.size() > samples) {

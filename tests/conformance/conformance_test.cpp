@@ -3,6 +3,8 @@
 
 #include <cctype>
 
+#include "runtime/pipeline.h"
+#include "runtime/spirv.h"
 #include "tests/common/test_device.h"
 #include "tests/conformance/conformance.h"
 
@@ -28,6 +30,23 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Conformance, ::testing::ValuesIn(all_cases()), case_name);
+
+// After a full run, every embedded compute shader must have been built by some case: a
+// kernel no case reaches is a kernel nobody checks. Some are reached only through an op's
+// variants, e.g. conv_transpose_narrow (Conv2d backward-data where the output is narrower
+// than the kernel), conv_weight_grad and conv_bias_grad (every *_backward_weight),
+// interp_backward, repeat_backward, and gemm_ssbo (the forced storage-buffer plan).
+void check_every_shader_ran(Device& device) {
+  if (::testing::GTEST_FLAG(filter) != "*") return;  // a partial run proves nothing
+  auto built = device.pipelines().shaders();
+  for (const EmbeddedShader& shader : embedded_shaders()) {
+    std::string name = shader.name;
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".comp") continue;
+    EXPECT_TRUE(built.count(name)) << name << " is embedded but no conformance case runs it";
+  }
+}
+
+const bool registered = (testing_support::at_teardown(check_every_shader_ran), true);
 
 }  // namespace
 }  // namespace vkg::conformance
