@@ -6,5 +6,7 @@
 namespace vkg::cli {
 
 void add_devices(CLI::App& app);
+void add_make_model(CLI::App& app);
+void add_skin(CLI::App& app);
 
 }  // namespace vkg::cli

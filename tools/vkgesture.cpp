@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "vkgesture 0.1");
   vkg::cli::add_devices(app);
+  vkg::cli::add_make_model(app);
+  vkg::cli::add_skin(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,142 @@
+#include "body/model.h"
+
+#include <stdexcept>
+
+#include "body/joint_map.h"
+#include "io/npz.h"
+
+namespace vkg::body {
+namespace {
+
+using io::kAny;
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw std::runtime_error(where + ": " + what);
+}
+
+std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
+                                const std::vector<size_t>& shape, io::Array* raw = nullptr) {
+  io::Array array = npz.read(key);
+  io::require_shape(array, shape, npz.where(key));
+  if (array.dtype[1] != 'f')
+    fail(npz.where(key), "expected float32 or float64, got dtype '" + array.dtype + "'");
+  std::vector<double> values = io::to_double(array, npz.where(key));
+  io::require_finite(values, npz.where(key));
+  if (raw) *raw = std::move(array);
+  return values;
+}
+
+std::vector<int64_t> read_ints(const io::NpzReader& npz, const std::string& key,
+                               const std::vector<size_t>& shape) {
+  io::Array array = npz.read(key);
+  io::require_shape(array, shape, npz.where(key));
+  return io::to_int(array, npz.where(key));
+}
+
+std::vector<uint32_t> checked_indices(const io::NpzReader& npz, const std::string& key,
+                                      const std::vector<int64_t>& values, int64_t limit,
+                                      const std::string& what) {
+  std::vector<uint32_t> out(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (values[i] < 0 || values[i] >= limit)
+      fail(npz.where(key), "element " + std::to_string(i) + " = " + std::to_string(values[i]) +
+                               " is not a valid " + what + " index (0.." +
+                               std::to_string(limit - 1) + ")");
+    out[i] = static_cast<uint32_t>(values[i]);
+  }
+  return out;
+}
+
+// The official files store the root's parent as -1 (int) or 4294967295 (uint32).
+std::array<int, kJoints> read_parents(const io::NpzReader& npz) {
+  std::vector<int64_t> table = read_ints(npz, "kintree_table", {2, kJoints});
+  std::array<int, kJoints> parents{};
+  if (table[0] != -1 && table[0] != 4294967295LL)
+    fail(npz.where("kintree_table"),
+         "root parent is " + std::to_string(table[0]) + ", expected -1 or 4294967295");
+  parents[0] = -1;
+  for (int i = 1; i < kJoints; ++i) {
+    if (table[i] < 0 || table[i] >= i)
+      fail(npz.where("kintree_table"), "joint " + std::to_string(i) + " has parent " +
+                                           std::to_string(table[i]) +
+                                           "; parents must precede their children");
+    parents[i] = static_cast<int>(table[i]);
+  }
+  return parents;
+}
+
+void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model& model) {
+  const std::string where = npz.where("shapedirs");
+  io::Array array = npz.read("shapedirs");
+  io::require_shape(array, {size_t(model.num_vertices), 3, kAny}, where);
+  size_t columns = array.shape[2];
+  size_t expression_offset;
+  if (columns == 400)
+    expression_offset = 300;
+  else if (columns == 20)
+    expression_offset = 10;
+  else
+    fail(where, "expected 400 (300 shape + 100 expression) or 20 (10 + 10) columns, got " +
+                    std::to_string(columns));
+  size_t body_columns = expression_offset, expression_columns = columns - expression_offset;
+  if (options.num_betas < 0 || size_t(options.num_betas) > body_columns)
+    fail(where, "asked for " + std::to_string(options.num_betas) +
+                    " shape coefficients, file has " + std::to_string(body_columns));
+  if (options.num_expression < 0 || size_t(options.num_expression) > expression_columns)
+    fail(where, "asked for " + std::to_string(options.num_expression) +
+                    " expression coefficients, file has " + std::to_string(expression_columns));
+  if (array.dtype[1] != 'f')
+    fail(where, "expected float32 or float64, got dtype '" + array.dtype + "'");
+  std::vector<double> all = io::to_double(array, where);
+  io::require_finite(all, where);
+  model.num_betas = options.num_betas;
+  model.num_expression = options.num_expression;
+  size_t used = size_t(model.num_betas + model.num_expression);
+  size_t rows = size_t(model.num_vertices) * 3;
+  model.shapedirs.resize(rows * used);
+  for (size_t r = 0; r < rows; ++r) {
+    const double* src = all.data() + r * columns;
+    double* dst = model.shapedirs.data() + r * used;
+    for (int l = 0; l < model.num_betas; ++l) dst[l] = src[l];
+    for (int l = 0; l < model.num_expression; ++l)
+      dst[model.num_betas + l] = src[expression_offset + l];
+  }
+}
+
+}  // namespace
+
+Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
+  io::NpzReader npz(path);
+  Model model;
+  model.source = path.string();
+
+  model.v_template = read_floats(npz, "v_template", {kAny, 3});
+  model.num_vertices = static_cast<int>(model.v_template.size() / 3);
+  // The 127-joint set reads fixed SMPL-X vertex ids (joint_map.h).
+  if (model.num_vertices <= kHighestVertexJointId)
+    fail(npz.where("v_template"), "has " + std::to_string(model.num_vertices) +
+                                      " vertices; the SMPL-X vertex joints need at least " +
+                                      std::to_string(kHighestVertexJointId + 1));
+  const size_t V = size_t(model.num_vertices);
+
+  model.faces = checked_indices(npz, "f", read_ints(npz, "f", {kAny, 3}), int64_t(V), "vertex");
+  read_shapedirs(npz, options, model);
+  model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
+  model.j_regressor = read_floats(npz, "J_regressor", {size_t(kJoints), V});
+  model.weights = read_floats(npz, "weights", {V, size_t(kJoints)});
+  model.parents = read_parents(npz);
+  const char* side_suffix[2] = {"l", "r"};
+  for (int s = 0; s < 2; ++s) {
+    model.hand_components[s] = read_floats(npz, std::string("hands_components") + side_suffix[s],
+                                           {size_t(kHandPose), size_t(kHandPose)});
+    model.hand_mean[s] =
+        read_floats(npz, std::string("hands_mean") + side_suffix[s], {size_t(kHandPose)});
+  }
+  model.landmark_faces = checked_indices(npz, "lmk_faces_idx",
+                                         read_ints(npz, "lmk_faces_idx", {size_t(kFaceLandmarks)}),
+                                         int64_t(model.num_faces()), "face");
+  model.landmark_bary = read_floats(npz, "lmk_bary_coords", {model.landmark_faces.size(), 3});
+  return model;
+}
+
+}  // namespace vkg::body

@@ -1,0 +1,4 @@
+#include "tools/commands.h"
+namespace vkg::cli {
+void add_skin(CLI::App&) {}
+}
