@@ -197,14 +197,23 @@ std::vector<double> joint_regressor(const Shape& s) {
 
 // ---- blend shapes ----------------------------------------------------------------------
 
-Vector3d sine_field(const Vector3d& p, Random& random, double amplitude) {
-  Vector3d out;
-  for (int c = 0; c < 3; ++c) {
-    Vector3d k = random.unit() * (4 + 4 * random.uniform());
-    out[c] = amplitude * std::sin(k.dot(p) + 2 * kPi * random.uniform());
+// A smooth random displacement field: one plane wave of 4..8 rad/m per axis.
+struct SineField {
+  std::array<Vector3d, 3> wave;
+  std::array<double, 3> phase;
+  double amplitude;
+  SineField(Random& random, double amplitude_) : amplitude(amplitude_) {
+    for (int c = 0; c < 3; ++c) {
+      wave[c] = random.unit() * (4 + 4 * random.uniform());
+      phase[c] = 2 * kPi * random.uniform();
+    }
   }
-  return out;
-}
+  Vector3d operator()(const Vector3d& p) const {
+    Vector3d out;
+    for (int c = 0; c < 3; ++c) out[c] = amplitude * std::sin(wave[c].dot(p) + phase[c]);
+    return out;
+  }
+};
 
 // shapedirs as (V*3) x 20: 10 smooth whole-body fields, then 10 fields local to the face.
 std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
@@ -212,6 +221,10 @@ std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
   std::vector<double> dirs(size_t(V) * 3 * L, 0.0);
   const Vector3d pelvis = s.joints[0], head = s.head_center;
   const double face_z = head.z() + s.head_radii.z();
+  Random random(seed * 7919u + 1);
+  const SineField body_field(random, 0.01);
+  std::vector<SineField> face_fields;
+  for (int l = 15; l < L; ++l) face_fields.emplace_back(random, 0.004);
   for (int v = 0; v < V; ++v) {
     const Vector3d& p = s.vertices[v];
     const Component& c = s.components[s.component_of[v]];
@@ -229,8 +242,7 @@ std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
     double arm =
         smoothstep(0.18, 0.26, std::abs(p.x())) * (1 - smoothstep(0.62, 0.70, std::abs(p.x())));
     f[8] = arm * Vector3d(0, 0.06 * (p.y() - 0.16), 0.06 * (p.z() + 0.03));
-    Random body_random(seed * 7919u + 1);
-    f[9] = sine_field(p, body_random, 0.01);
+    f[9] = body_field(p);
     if (c.part == Part::Head) {
       const double sx = p.x() > 0 ? 1 : -1;
       f[10] =
@@ -244,8 +256,7 @@ std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
               bump((p - Vector3d(0.045 * sx, 0.35, face_z - 0.03)).norm(), 0.02);
       double face = bump((p - Vector3d(0, 0.36, face_z - 0.01)).norm(), 0.05) *
                     smoothstep(head.z(), face_z - 0.04, p.z());
-      Random face_random(seed * 104729u + 2);
-      for (int l = 15; l < L; ++l) f[l] = face * sine_field(p, face_random, 0.004);
+      for (int l = 15; l < L; ++l) f[l] = face * face_fields[l - 15](p);
     }
     for (int c3 = 0; c3 < 3; ++c3)
       for (int l = 0; l < L; ++l) dirs[(size_t(v) * 3 + c3) * L + l] = f[l][c3];
@@ -254,9 +265,11 @@ std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
 }
 
 // posedirs as (V*3) x 486: a smooth bulge around each joint, one random direction per
-// entry of that joint's (R - I), on the vertices the joint or its parent moves.
-std::vector<double> pose_bases(const Shape& s, const std::vector<double>& weights, uint32_t seed) {
-  std::vector<double> dirs(size_t(V) * 3 * kPoseFeatures, 0.0);
+// entry of that joint's (R - I), on the vertices the joint or its parent moves. Written in
+// float32 and straight into the final vertex order (`where`): it is 61 MB.
+std::vector<float> pose_bases(const Shape& s, const std::vector<double>& weights,
+                              const std::vector<int>& where, uint32_t seed) {
+  std::vector<float> dirs(size_t(V) * 3 * kPoseFeatures, 0.0f);
   Random random(seed * 31337u + 3);
   for (int j = 1; j < kJoints; ++j) {
     double sigma = 0.06, amplitude = 0.004;
@@ -273,7 +286,8 @@ std::vector<double> pose_bases(const Shape& s, const std::vector<double>& weight
       if (g == 0) continue;
       for (int e = 0; e < 9; ++e)
         for (int c = 0; c < 3; ++c)
-          dirs[(size_t(v) * 3 + c) * kPoseFeatures + 9 * (j - 1) + e] = g * direction[e][c];
+          dirs[(size_t(where[v]) * 3 + c) * kPoseFeatures + 9 * (j - 1) + e] =
+              float(g * direction[e][c]);
     }
   }
   return dirs;
@@ -443,7 +457,6 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   std::vector<double> weights = skinning_weights(s);
   std::vector<double> regressor = joint_regressor(s);
   std::vector<double> shapedirs = shape_bases(s, seed);
-  std::vector<double> posedirs = pose_bases(s, weights, seed);
   std::vector<double> hand_components[2], hand_mean[2];
   hand_bases(seed, hand_components, hand_mean);
   std::vector<uint32_t> lmk_faces;
@@ -453,6 +466,7 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   const std::vector<int> order = vertex_order(vertex_joint_sources(s));
   std::vector<int> where(V);
   for (int n = 0; n < V; ++n) where[order[n]] = n;
+  const std::vector<float> posedirs = pose_bases(s, weights, where, seed);
   auto reorder_rows = [&](const std::vector<double>& m, size_t row) {
     std::vector<double> out(m.size());
     for (int n = 0; n < V; ++n)
@@ -489,7 +503,7 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
       {"f", u32(faces, {F, 3})},
       {"shapedirs", f32(reorder_rows(shapedirs, 3 * (kBodyShapes + kExpressions)),
                         {nv, 3, size_t(kBodyShapes + kExpressions)})},
-      {"posedirs", f32(reorder_rows(posedirs, 3 * np), {nv, 3, np})},
+      {"posedirs", io::make_array(std::span<const float>(posedirs), {nv, 3, np})},
       {"J_regressor", f32(regressor_new, {nj, nv})},
       {"weights", f32(reorder_rows(weights, nj), {nv, nj})},
       {"kintree_table", u32(kintree, {2, nj})},

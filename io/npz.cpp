@@ -112,7 +112,8 @@ void write_npz(const std::filesystem::path& path,
       fail("cannot add " + key);
     }
     zip_int32_t method = compression == NpzCompression::Deflated ? ZIP_CM_DEFLATE : ZIP_CM_STORE;
-    if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 0) != 0)
+    // Level 1: model files are mostly zeros, which the fastest level already squeezes.
+    if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 1) != 0)
       fail("cannot set compression of " + key);
   }
   if (zip_close(archive) != 0) fail("cannot write archive");

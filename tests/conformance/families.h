@@ -9,5 +9,6 @@ namespace vkg::conformance {
 std::vector<Case> fill_cases();
 std::vector<Case> gemm_cases();
 std::vector<Case> eltwise_cases();
+std::vector<Case> skin_cases();
 
 }  // namespace vkg::conformance

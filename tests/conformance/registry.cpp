@@ -4,7 +4,7 @@ namespace vkg::conformance {
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (auto family : {fill_cases, gemm_cases, eltwise_cases}) {
+  for (auto family : {fill_cases, gemm_cases, eltwise_cases, skin_cases}) {
     auto more = family();
     cases.insert(cases.end(), std::make_move_iterator(more.begin()),
                  std::make_move_iterator(more.end()));
