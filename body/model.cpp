@@ -15,14 +15,13 @@ using io::kAny;
 }
 
 std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
-                                const std::vector<size_t>& shape, io::Array* raw = nullptr) {
+                                const std::vector<size_t>& shape) {
   io::Array array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   if (array.dtype[1] != 'f')
     fail(npz.where(key), "expected float32 or float64, got dtype '" + array.dtype + "'");
   std::vector<double> values = io::to_double(array, npz.where(key));
   io::require_finite(values, npz.where(key));
-  if (raw) *raw = std::move(array);
   return values;
 }
 
@@ -107,6 +106,10 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
 
 Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
   io::NpzReader npz(path);
+  for (const char* key : {"v_template", "f", "shapedirs", "posedirs", "J_regressor", "weights",
+                          "kintree_table", "hands_componentsl", "hands_componentsr", "hands_meanl",
+                          "hands_meanr", "lmk_faces_idx", "lmk_bary_coords"})
+    if (!npz.contains(key)) fail(path.string(), "missing key '" + std::string(key) + "'");
   Model model;
   model.source = path.string();
 
@@ -121,7 +124,6 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
 
   model.faces = checked_indices(npz, "f", read_ints(npz, "f", {kAny, 3}), int64_t(V), "vertex");
   read_shapedirs(npz, options, model);
-  model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   model.j_regressor = read_floats(npz, "J_regressor", {size_t(kJoints), V});
   model.weights = read_floats(npz, "weights", {V, size_t(kJoints)});
   model.parents = read_parents(npz);
@@ -136,6 +138,8 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
                                          read_ints(npz, "lmk_faces_idx", {size_t(kFaceLandmarks)}),
                                          int64_t(model.num_faces()), "face");
   model.landmark_bary = read_floats(npz, "lmk_bary_coords", {model.landmark_faces.size(), 3});
+  // The largest array last: every cheaper check has passed by then.
+  model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   return model;
 }
 

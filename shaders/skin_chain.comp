@@ -5,35 +5,20 @@
 // and the posed joints (translation added).
 layout(local_size_x = 64) in;
 
-layout(binding = 0) readonly buffer Poses {
-  float poses[];
-};  // [T, 165] axis-angle
-layout(binding = 1) readonly buffer RestJoints {
-  float J[];
-};  // [T, joint_stride]
-layout(binding = 2) readonly buffer Translation {
-  float trans[];
-};  // [T, 3]
-layout(binding = 3) readonly buffer Parents {
-  int parents[];
-};  // [55]
-layout(binding = 4) writeonly buffer Coefficients {
-  float coeffs[];
-};  // [T, coeff_stride]
-layout(binding = 5) writeonly buffer Transforms {
-  vec4 A[];
-};  // [T, 55, 3] rows of 3x4
-layout(binding = 6) writeonly buffer PosedJoints {
-  float joints[];
-};  // [T, 127, 3]
+layout(binding = 0) readonly buffer Poses { float poses[]; };  // [T, 165] axis-angle
+layout(binding = 1) readonly buffer RestJoints { float J[]; };  // [T, joint_stride]
+layout(binding = 2) readonly buffer Translation { float trans[]; };  // [T, 3]
+layout(binding = 3) readonly buffer Parents { int parents[]; };  // [55]
+layout(binding = 4) writeonly buffer Coefficients { float coeffs[]; };  // [T, coeff_stride]
+layout(binding = 5) writeonly buffer Transforms { vec4 A[]; };  // [T, 55, 3] rows of 3x4
+layout(binding = 6) writeonly buffer PosedJoints { float joints[]; };  // [T, 127, 3]
 
 layout(push_constant) uniform Push {
   uint frames;
   uint joint_stride;
   uint coeff_stride;
   uint feature_offset;
-}
-p;
+} p;
 
 const int kJoints = 55;
 const int kAllJoints = 127;

@@ -4,25 +4,16 @@
 // reference and translated last.
 layout(local_size_x = 64) in;
 
-layout(binding = 0) readonly buffer Vertices {
-  float vertices[];
-};  // [T, V, 6]
-layout(binding = 1) readonly buffer Points {
-  uint points[];
-};  // [72, 6]: ids, weight bits
-layout(binding = 2) readonly buffer Translation {
-  float trans[];
-};  // [T, 3]
-layout(binding = 3) writeonly buffer PosedJoints {
-  float joints[];
-};  // [T, 127, 3]
+layout(binding = 0) readonly buffer Vertices { float vertices[]; };  // [T, V, 6]
+layout(binding = 1) readonly buffer Points { uint points[]; };  // [72, 6]: ids, weight bits
+layout(binding = 2) readonly buffer Translation { float trans[]; };  // [T, 3]
+layout(binding = 3) writeonly buffer PosedJoints { float joints[]; };  // [T, 127, 3]
 
 layout(push_constant) uniform Push {
   uint vertex_count;
   uint point_count;
   uint first_joint;
-}
-p;
+} p;
 
 void main() {
   uint k = gl_GlobalInvocationID.x, t = gl_GlobalInvocationID.y;

@@ -4,23 +4,14 @@
 // Every vertex gathers on its own, so the result is deterministic without atomics.
 layout(local_size_x = 64) in;
 
-layout(binding = 0) buffer Vertices {
-  float vertices[];
-};  // [T, V, 6]: reads xyz, writes n
-layout(binding = 1) readonly buffer FaceOffsets {
-  uint face_offsets[];
-};  // [V + 1]
-layout(binding = 2) readonly buffer VertexFaces {
-  uint vertex_faces[];
-};
-layout(binding = 3) readonly buffer Faces {
-  uint faces[];
-};  // [F, 3]
+layout(binding = 0) buffer Vertices { float vertices[]; };  // [T, V, 6]: reads xyz, writes n
+layout(binding = 1) readonly buffer FaceOffsets { uint face_offsets[]; };  // [V + 1]
+layout(binding = 2) readonly buffer VertexFaces { uint vertex_faces[]; };
+layout(binding = 3) readonly buffer Faces { uint faces[]; };  // [F, 3]
 
 layout(push_constant) uniform Push {
   uint vertex_count;
-}
-p;
+} p;
 
 vec3 position(uint frame_base, uint v) {
   uint o = frame_base + 6u * v;

@@ -5,28 +5,17 @@
 // vertex buffer [T, V, 6] (position xyz, normal xyz).
 layout(local_size_x = 64) in;
 
-layout(binding = 0) readonly buffer Posed {
-  float v_posed[];
-};                                            // [T, row_stride]
+layout(binding = 0) readonly buffer Posed { float v_posed[]; };  // [T, row_stride]
 layout(binding = 1) uniform samplerBuffer A;  // [T, 55, 3] vec4 rows
-layout(binding = 2) readonly buffer WeightOffsets {
-  uint weight_offsets[];
-};  // [V + 1]
-layout(binding = 3) readonly buffer Weights {
-  uvec2 weights[];
-};  // (joint, float bits)
-layout(binding = 4) readonly buffer Translation {
-  float trans[];
-};  // [T, 3]
-layout(binding = 5) writeonly buffer Vertices {
-  float vertices[];
-};  // [T, V, 6]
+layout(binding = 2) readonly buffer WeightOffsets { uint weight_offsets[]; };  // [V + 1]
+layout(binding = 3) readonly buffer Weights { uvec2 weights[]; };  // (joint, float bits)
+layout(binding = 4) readonly buffer Translation { float trans[]; };  // [T, 3]
+layout(binding = 5) writeonly buffer Vertices { float vertices[]; };  // [T, V, 6]
 
 layout(push_constant) uniform Push {
   uint vertex_count;
   uint row_stride;
-}
-p;
+} p;
 
 void main() {
   uint v = gl_GlobalInvocationID.x, t = gl_GlobalInvocationID.y;

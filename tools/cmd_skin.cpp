@@ -1,4 +1,80 @@
+// vkgesture skin: posed vertices [T,V,3] and the 127 joints [T,127,3] of a motion, on the
+// GPU (render/skinning.h) or with the CPU reference (body/lbs.h, --cpu).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "body/lbs.h"
+#include "body/model.h"
+#include "body/motion.h"
+#include "io/npy.h"
+#include "render/skinning.h"
+#include "runtime/device.h"
 #include "tools/commands.h"
+
 namespace vkg::cli {
-void add_skin(CLI::App&) {}
+namespace {
+
+struct Options {
+  std::string model, motion, out, joints;
+  bool cpu = false;
+  uint32_t batch = 128;
+};
+
+void run(const Options& o) {
+  body::Model model = body::load_model(o.model);
+  body::Motion motion = body::read_motion(o.motion, model.num_betas, model.num_expression);
+  const size_t T = size_t(motion.frames), V = size_t(model.num_vertices);
+  std::vector<body::FrameParams<double>> frames;
+  for (int t = 0; t < motion.frames; ++t) frames.push_back(motion.frame(model, t));
+
+  std::vector<float> vertices, joints;
+  vertices.reserve(T * V * 3);
+  joints.reserve(T * body::kAllJoints * 3);
+  auto start = std::chrono::steady_clock::now();
+  if (o.cpu) {
+    for (const auto& f : frames) {
+      body::Posed<double> posed = body::lbs(model, f);
+      vertices.insert(vertices.end(), posed.vertices.begin(), posed.vertices.end());
+      joints.insert(joints.end(), posed.joints.begin(), posed.joints.end());
+    }
+  } else {
+    Device device;
+    render::GpuSkinning gpu(device, model, std::min<uint32_t>(o.batch, uint32_t(T)));
+    for (size_t first = 0; first < T; first += gpu.max_batch()) {
+      uint32_t count = uint32_t(std::min<size_t>(gpu.max_batch(), T - first));
+      gpu.skin(std::span(frames).subspan(first, count));
+      auto v = gpu.download_positions(count), j = gpu.download_joints(count);
+      vertices.insert(vertices.end(), v.begin(), v.end());
+      joints.insert(joints.end(), j.begin(), j.end());
+    }
+  }
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  io::write_npy(o.out, io::make_array(std::span<const float>(vertices), {T, V, 3}));
+  if (!o.joints.empty())
+    io::write_npy(o.joints,
+                  io::make_array(std::span<const float>(joints), {T, size_t(body::kAllJoints), 3}));
+  std::printf("skinned %zu frames x %zu vertices on the %s in %.2f s -> %s%s%s\n", T, V,
+              o.cpu ? "CPU (reference)" : "GPU", seconds, o.out.c_str(),
+              o.joints.empty() ? "" : ", ", o.joints.c_str());
 }
+
+}  // namespace
+
+void add_skin(CLI::App& app) {
+  auto* cmd = app.add_subcommand("skin", "Pose a body model with a motion: vertices and joints");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
+  cmd->add_option("--motion", o->motion, "Motion .npz (poses, trans, betas, expressions)")
+      ->required();
+  cmd->add_option("--out", o->out, "Posed vertices .npy, float32 [T, V, 3]")->required();
+  cmd->add_option("--joints", o->joints, "Posed joints .npy, float32 [T, 127, 3]");
+  cmd->add_flag("--cpu", o->cpu, "Use the CPU reference instead of the GPU");
+  cmd->add_option("--batch", o->batch, "Frames per GPU batch")->check(CLI::Range(1u, 4096u));
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace vkg::cli

@@ -1,0 +1,148 @@
+// The procedural model has the SMPL-X layout and puts things where SMPL-X has them.
+#include "body/procedural.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "body/joint_map.h"
+#include "body/lbs.h"
+#include "tests/body/procedural_fixture.h"
+
+namespace vkg::body {
+namespace {
+
+using testing_support::procedural_model;
+
+std::array<double, 3> vertex(const Model& m, int v) {
+  return {m.v_template[3 * v], m.v_template[3 * v + 1], m.v_template[3 * v + 2]};
+}
+
+TEST(Procedural, HasTheSmplxLayout) {
+  const Model& m = procedural_model();
+  EXPECT_EQ(m.num_vertices, 10475);
+  EXPECT_EQ(m.num_faces(), 2 * 10475 - 4 * 23);
+  for (int j = 0; j < kJoints; ++j) EXPECT_EQ(m.parents[j], kSmplxParents[j]);
+  EXPECT_EQ(m.num_landmarks(), 51);
+}
+
+TEST(Procedural, RegressorReproducesTheRestJoints) {
+  const Model& m = procedural_model();
+  std::vector<double> J = regress_joints(m, m.v_template);
+  std::vector<double> rest = procedural_rest_joints();
+  for (int i = 0; i < 3 * kJoints; ++i) EXPECT_NEAR(J[i], rest[i], 2e-6) << i / 3;
+}
+
+TEST(Procedural, WeightsAreSmoothPartitionsOfUnity) {
+  const Model& m = procedural_model();
+  for (int v = 0; v < m.num_vertices; ++v) {
+    double sum = 0;
+    int nonzero = 0;
+    for (int j = 0; j < kJoints; ++j) {
+      double w = m.weights[size_t(v) * kJoints + j];
+      ASSERT_GE(w, 0.0);
+      sum += w;
+      nonzero += w != 0;
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-6) << v;
+    ASSERT_LE(nonzero, 4) << v;
+  }
+}
+
+TEST(Procedural, VertexJointsSitAtTheirAnatomicalPlaces) {
+  const Model& m = procedural_model();
+  std::vector<double> J = procedural_rest_joints();
+  auto at = [&](int k) { return vertex(m, kVertexJointIds[k]); };
+  // Nose: the front-most point of the head, on the midline.
+  auto nose = at(0);
+  EXPECT_NEAR(nose[0], 0, 0.01);
+  for (int v = 0; v < m.num_vertices; ++v)
+    if (m.v_template[3 * v + 1] > 0.25) {
+      ASSERT_LE(m.v_template[3 * v + 2], nose[2]);
+    }
+  // Eyes in front of the eye joints, right eye at -x; ears at the sides of the head.
+  for (int k : {1, 2}) {
+    int joint = k == 1 ? 24 : 23;
+    EXPECT_NEAR(at(k)[0], J[3 * joint], 1e-6);
+    EXPECT_GT(at(k)[2], J[3 * joint + 2]);
+  }
+  EXPECT_LT(at(3)[0], -0.08);
+  EXPECT_GT(at(4)[0], 0.08);
+  EXPECT_NEAR(at(3)[1], J[3 * 23 + 1], 0.03);
+  // Toes at the front of the feet, on the floor; heels at the back. Big toe inside of the
+  // small toe.
+  for (int side : {0, 1}) {
+    double sx = side == 0 ? 1 : -1;
+    auto big = at(5 + 3 * side), small = at(6 + 3 * side), heel = at(7 + 3 * side);
+    EXPECT_GT(big[2], 0.12);
+    EXPECT_GT(small[2], 0.08);
+    EXPECT_LT(heel[2], -0.06);
+    for (auto p : {big, small, heel}) EXPECT_LT(p[1], -1.27);
+    EXPECT_LT(sx * big[0], sx * small[0]);
+  }
+  // Fingertips beyond the last joint of their finger (thumb, index, middle, ring, pinky).
+  const int last_joint[5] = {39, 27, 30, 36, 33};
+  for (int side : {0, 1})
+    for (int k = 0; k < 5; ++k) {
+      int j = last_joint[k] + 15 * side, parent = j - 1;
+      auto tip = at(11 + 5 * side + k);
+      double dir[3], along = 0, length = 0;
+      for (int c = 0; c < 3; ++c) {
+        dir[c] = J[3 * j + c] - J[3 * parent + c];
+        length += dir[c] * dir[c];
+      }
+      for (int c = 0; c < 3; ++c) along += (tip[c] - J[3 * j + c]) * dir[c] / std::sqrt(length);
+      EXPECT_GT(along, 0.01) << "fingertip " << k << " side " << side;
+    }
+}
+
+TEST(Procedural, LandmarksAreOnTheFace) {
+  const Model& m = procedural_model();
+  Posed<double> rest = lbs(m, FrameParams<double>::zero(m));
+  for (int k = 0; k < kFaceLandmarks; ++k) {
+    const double* p = rest.joints.data() + 3 * (kFirstLandmarkJoint + k);
+    EXPECT_LT(std::abs(p[0]), 0.06) << k;
+    EXPECT_GT(p[1], 0.32) << k;
+    EXPECT_LT(p[1], 0.43) << k;
+    EXPECT_GT(p[2], 0.06) << k;  // the front of the head is at z = 0.10
+    double w = 0;
+    for (int q = 0; q < 3; ++q) {
+      EXPECT_GE(m.landmark_bary[3 * k + q], 0.0);
+      w += m.landmark_bary[3 * k + q];
+    }
+    EXPECT_NEAR(w, 1.0, 1e-6);
+  }
+  // Image order: right brow (-x) before left, mouth corners at the ends of the outer lip.
+  EXPECT_LT(rest.joints[3 * 76], rest.joints[3 * 81]);
+  EXPECT_LT(rest.joints[3 * (76 + 31)], rest.joints[3 * (76 + 37)]);
+}
+
+TEST(Procedural, HandBasesAreOrthonormal) {
+  const Model& m = procedural_model();
+  for (int s = 0; s < 2; ++s) {
+    const auto& C = m.hand_components[s];
+    for (int a = 0; a < kHandPose; ++a)
+      for (int b = 0; b < kHandPose; ++b) {
+        double dot = 0;
+        for (int i = 0; i < kHandPose; ++i) dot += C[a * kHandPose + i] * C[b * kHandPose + i];
+        ASSERT_NEAR(dot, a == b ? 1.0 : 0.0, 1e-6);
+      }
+  }
+}
+
+TEST(Procedural, SeedChangesTheBasesNotTheBody) {
+  NpzMembers a = procedural_model_arrays(0), b = procedural_model_arrays(5);
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::string& key = a[i].first;
+    bool same = a[i].second.data == b[i].second.data;
+    if (key == "v_template" || key == "f" || key == "weights" || key == "J_regressor") {
+      EXPECT_TRUE(same) << key;
+    }
+    if (key == "shapedirs" || key == "posedirs" || key == "hands_componentsl") {
+      EXPECT_FALSE(same) << key;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vkg::body
