@@ -73,15 +73,19 @@ void weight_lists(const body::Model& m, std::vector<uint32_t>& offsets,
   }
 }
 
-// The faces around each vertex, in face order.
+// The faces around each vertex, in face order, each as its corners (a, b, c, unused) so
+// that the normals kernel reads one uvec4 per face instead of chasing a face index.
 void vertex_face_lists(const body::Model& m, std::vector<uint32_t>& offsets,
-                       std::vector<uint32_t>& faces) {
+                       std::vector<uint32_t>& corners) {
   offsets.assign(size_t(m.num_vertices) + 1, 0);
   for (uint32_t v : m.faces) ++offsets[v + 1];
   for (size_t v = 0; v < size_t(m.num_vertices); ++v) offsets[v + 1] += offsets[v];
-  faces.assign(m.faces.size(), 0);
+  corners.assign(m.faces.size() * 4, 0);
   std::vector<uint32_t> next(offsets.begin(), offsets.end() - 1);
-  for (size_t i = 0; i < m.faces.size(); ++i) faces[next[m.faces[i]]++] = uint32_t(i / 3);
+  for (size_t i = 0; i < m.faces.size(); ++i) {
+    uint32_t* slot = corners.data() + 4 * size_t(next[m.faces[i]]++);
+    std::copy_n(m.faces.begin() + (i / 3) * 3, 3, slot);
+  }
 }
 
 // Joints 55..126 as three vertex ids and three weights each.
@@ -104,16 +108,18 @@ Buffer upload(Device& device, const std::vector<T>& values) {
 
 }  // namespace
 
-GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch)
-    : device_(device), vertices_(uint32_t(model.num_vertices)) {
+GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch, bool profile)
+    : device_(device), profile_(profile), vertices_(uint32_t(model.num_vertices)) {
   shape_coeffs_ = uint32_t(1 + model.num_shape_coefficients());
   coeff_stride_ = pad4(shape_coeffs_ + kPoseFeatures);
   row_stride_ = pad4(3 * vertices_);
   joint_stride_ = pad4(3 * kJoints);
   const uint64_t per_frame = uint64_t(vertices_) * kSkinnedVertexFloats * 4;
   const uint64_t range = device.info().max_storage_buffer_range;
-  max_batch_ = uint32_t(std::clamp<uint64_t>(std::min<uint64_t>(max_batch, range / per_frame), 1,
-                                             max_batch ? max_batch : 1));
+  const uint64_t texels = device.info().max_texel_buffer_elements;  // the positions' view
+  max_batch_ = uint32_t(
+      std::clamp<uint64_t>(std::min({uint64_t(max_batch), range / per_frame, texels / vertices_}),
+                           1, max_batch ? max_batch : 1));
 
   basis_ = upload(device, blend_basis(model, coeff_stride_, row_stride_));
   joint_basis_ = upload(device, joint_basis(model, joint_stride_));
@@ -127,7 +133,6 @@ GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_
   vertex_face_lists(model, face_offsets, vertex_faces);
   face_offsets_ = upload(device, face_offsets);
   vertex_faces_ = upload(device, vertex_faces);
-  faces_ = upload(device, model.faces);
   std::vector<uint32_t> extra = extra_point_table(model);
   extra_points_ = uint32_t(extra.size() / 6);
   extra_points_buffer_ = upload(device, extra);
@@ -139,6 +144,7 @@ GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_
   rest_joints_ = Buffer(device, B * joint_stride_ * 4);
   transforms_ = Buffer(device, B * kJoints * 12 * 4);
   posed_ = Buffer(device, B * row_stride_ * 4);
+  positions_ = Buffer(device, B * vertices_ * 16);
   out_vertices_ = Buffer(device, B * per_frame);
   out_joints_ = Buffer(device, B * body::kAllJoints * 3 * 4);
   host_coeffs_.assign(size_t(B) * coeff_stride_, 0.0f);
@@ -149,7 +155,7 @@ GpuSkinning::~GpuSkinning() = default;
 Recording& GpuSkinning::recording_for(uint32_t frames) {
   auto& slot = recordings_[frames];
   if (slot) return *slot;
-  slot = std::make_unique<Recording>(device_);
+  slot = std::make_unique<Recording>(device_, profile_);
   Recording& rec = *slot;
   PipelineCache& pipelines = device_.pipelines();
 
@@ -184,7 +190,7 @@ Recording& GpuSkinning::recording_for(uint32_t frames) {
                      {},
                      sizeof(VertexPush)});
   rec.dispatch(skin_pipeline,
-               {posed_, transforms_, weight_offsets_, weights_, translation_, out_vertices_},
+               {posed_, transforms_, weight_offsets_, weights_, translation_, positions_},
                per_vertex, vertex_push, "skin: blend skinning");
 
   struct NormalPush {
@@ -192,21 +198,21 @@ Recording& GpuSkinning::recording_for(uint32_t frames) {
   } normal_push{vertices_};
   const Pipeline& normal_pipeline =
       pipelines.get({"skin_normals.comp",
-                     {Binding::ReadWrite, Binding::Read, Binding::Read, Binding::Read},
+                     {Binding::TexelFloat4, Binding::Read, Binding::Read, Binding::Write},
                      {},
                      sizeof(NormalPush)});
-  rec.dispatch(normal_pipeline, {out_vertices_, face_offsets_, vertex_faces_, faces_}, per_vertex,
-               normal_push, "skin: normals");
+  rec.dispatch(normal_pipeline, {positions_, face_offsets_, vertex_faces_, out_vertices_},
+               per_vertex, normal_push, "skin: normals");
 
   struct JointPush {
     uint32_t vertex_count, point_count, first_joint;
   } joint_push{vertices_, extra_points_, uint32_t(body::kFirstVertexJoint)};
   const Pipeline& joint_pipeline =
       pipelines.get({"skin_joints.comp",
-                     {Binding::Read, Binding::Read, Binding::Read, Binding::Write},
+                     {Binding::TexelFloat4, Binding::Read, Binding::Read, Binding::Write},
                      {},
                      sizeof(JointPush)});
-  rec.dispatch(joint_pipeline, {out_vertices_, extra_points_buffer_, translation_, out_joints_},
+  rec.dispatch(joint_pipeline, {positions_, extra_points_buffer_, translation_, out_joints_},
                {(extra_points_ + 63) / 64, frames}, joint_push, "skin: vertex joints");
   return rec;
 }
@@ -239,6 +245,12 @@ void GpuSkinning::skin(std::span<const body::FrameParams<double>> frames) {
   poses_.upload(poses.data(), poses.size() * 4);
   translation_.upload(translation.data(), translation.size() * 4);
   recording_for(T).submit();
+  last_batch_ = T;
+}
+
+std::vector<Recording::Timing> GpuSkinning::timings() const {
+  auto it = recordings_.find(last_batch_);
+  return it == recordings_.end() ? std::vector<Recording::Timing>{} : it->second->timings();
 }
 
 std::vector<float> GpuSkinning::download_positions(uint32_t frames) const {

@@ -5,7 +5,8 @@
 //   3. v_posed = [1 | betas | expression | pose feature] x [v_template; shapedirs; posedirs]
 //                                                              (one GEMM, [T, V*3])
 //   4. linear blend skinning with each vertex's non-zero weights, + translation
-//   5. per-vertex normals by gathering over each vertex's faces (deterministic)
+//   5. per-vertex normals by gathering over each vertex's faces (deterministic), written
+//      with the positions into the interleaved vertex buffer
 //   6. the 72 vertex joints and face landmarks of the 127-joint set
 // The joint basis is J_regressor applied to the template and to every blend shape, which
 // is the same linear map as regressing the shaped mesh (REFERENCES.md step 2).
@@ -32,8 +33,10 @@ inline constexpr uint32_t kSkinnedVertexFloats = 6;
 
 class GpuSkinning {
  public:
-  // max_batch is clamped so that every buffer fits the device's storage-buffer range.
-  GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch = 128);
+  // max_batch is clamped so that every buffer fits the device's storage-buffer range;
+  // profile records GPU timestamps around each step (see timings()).
+  GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch = 128,
+              bool profile = false);
   ~GpuSkinning();
   GpuSkinning(const GpuSkinning&) = delete;
   GpuSkinning& operator=(const GpuSkinning&) = delete;
@@ -44,6 +47,9 @@ class GpuSkinning {
   // Poses frames.size() <= max_batch() frames into vertices() and joints(); their first
   // frames.size() entries are valid until the next call.
   void skin(std::span<const body::FrameParams<double>> frames);
+
+  // GPU time of each step of the last skin() call (empty unless profiling).
+  std::vector<Recording::Timing> timings() const;
 
   const Buffer& vertices() const { return out_vertices_; }
   const Buffer& joints() const { return out_joints_; }
@@ -57,6 +63,8 @@ class GpuSkinning {
   Recording& recording_for(uint32_t frames);
 
   Device& device_;
+  bool profile_ = false;
+  uint32_t last_batch_ = 0;
   uint32_t vertices_ = 0, max_batch_ = 0;
   uint32_t shape_coeffs_ = 0;  // 1 + betas + expression
   uint32_t coeff_stride_ = 0;  // shape_coeffs_ + 486, padded to 4
@@ -66,9 +74,9 @@ class GpuSkinning {
   std::vector<float> host_coeffs_;
 
   Buffer basis_, joint_basis_, parents_, weight_offsets_, weights_, face_offsets_, vertex_faces_,
-      faces_, extra_points_buffer_;
-  Buffer coeffs_, poses_, translation_, rest_joints_, transforms_, posed_, out_vertices_,
-      out_joints_;
+      extra_points_buffer_;
+  Buffer coeffs_, poses_, translation_, rest_joints_, transforms_, posed_, positions_,
+      out_vertices_, out_joints_;
   std::map<uint32_t, std::unique_ptr<Recording>> recordings_;
 };
 

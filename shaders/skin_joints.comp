@@ -4,7 +4,7 @@
 // reference and translated last.
 layout(local_size_x = 64) in;
 
-layout(binding = 0) readonly buffer Vertices { float vertices[]; };  // [T, V, 6]
+layout(binding = 0) uniform samplerBuffer positions;  // [T, V] vec4
 layout(binding = 1) readonly buffer Points { uint points[]; };  // [72, 6]: ids, weight bits
 layout(binding = 2) readonly buffer Translation { float trans[]; };  // [T, 3]
 layout(binding = 3) writeonly buffer PosedJoints { float joints[]; };  // [T, 127, 3]
@@ -21,9 +21,8 @@ void main() {
   vec3 tr = vec3(trans[3u * t], trans[3u * t + 1u], trans[3u * t + 2u]);
   vec3 sum = vec3(0.0);
   for (uint q = 0u; q < 3u; ++q) {
-    uint o = (t * p.vertex_count + points[6u * k + q]) * 6u;
-    float w = uintBitsToFloat(points[6u * k + 3u + q]);
-    sum += w * (vec3(vertices[o], vertices[o + 1u], vertices[o + 2u]) - tr);
+    vec3 x = texelFetch(positions, int(t * p.vertex_count + points[6u * k + q])).xyz;
+    sum += uintBitsToFloat(points[6u * k + 3u + q]) * (x - tr);
   }
   uint o = (t * 127u + p.first_joint + k) * 3u;
   vec3 j = sum + tr;

@@ -1,40 +1,40 @@
 #version 450
-// Per-vertex normals of the posed mesh: the sum of the (area-weighted) normals of the faces
-// around each vertex, in the fixed order of the precomputed vertex->face list, normalised.
-// Every vertex gathers on its own, so the result is deterministic without atomics.
+// Per-vertex normals of the posed mesh: the sum of the area-weighted normals (b - a) x (c - a)
+// of the faces around each vertex, in the fixed order of the precomputed vertex->face list,
+// normalised. Every vertex gathers on its own, so the result is deterministic without
+// atomics. Writes the interleaved vertex buffer [T, V, 6]: position, then normal.
 layout(local_size_x = 64) in;
 
-layout(binding = 0) buffer Vertices { float vertices[]; };  // [T, V, 6]: reads xyz, writes n
+layout(binding = 0) uniform samplerBuffer positions;  // [T, V] vec4 (xyz, 1)
 layout(binding = 1) readonly buffer FaceOffsets { uint face_offsets[]; };  // [V + 1]
-layout(binding = 2) readonly buffer VertexFaces { uint vertex_faces[]; };
-layout(binding = 3) readonly buffer Faces { uint faces[]; };  // [F, 3]
+layout(binding = 2) readonly buffer VertexFaces { uvec4 corners[]; };  // a, b, c of each face
+layout(binding = 3) writeonly buffer Vertices { float vertices[]; };  // [T, V, 6]
 
 layout(push_constant) uniform Push {
   uint vertex_count;
 } p;
 
-vec3 position(uint frame_base, uint v) {
-  uint o = frame_base + 6u * v;
-  return vec3(vertices[o], vertices[o + 1u], vertices[o + 2u]);
-}
-
 void main() {
   uint v = gl_GlobalInvocationID.x, t = gl_GlobalInvocationID.y;
   if (v >= p.vertex_count) return;
-  uint frame_base = t * p.vertex_count * 6u;
+  int frame = int(t * p.vertex_count);
   vec3 n = vec3(0.0);
   uint end = face_offsets[v + 1u];
   for (uint e = face_offsets[v]; e < end; ++e) {
-    uint f = 3u * vertex_faces[e];
-    vec3 a = position(frame_base, faces[f]);
-    vec3 b = position(frame_base, faces[f + 1u]);
-    vec3 c = position(frame_base, faces[f + 2u]);
+    uvec4 f = corners[e];
+    vec3 a = texelFetch(positions, frame + int(f.x)).xyz;
+    vec3 b = texelFetch(positions, frame + int(f.y)).xyz;
+    vec3 c = texelFetch(positions, frame + int(f.z)).xyz;
     n += cross(b - a, c - a);
   }
   float len = length(n);
   n = len > 0.0 ? n / len : vec3(0.0);
-  uint o = frame_base + 6u * v + 3u;
-  vertices[o] = n.x;
-  vertices[o + 1u] = n.y;
-  vertices[o + 2u] = n.z;
+  vec3 x = texelFetch(positions, frame + int(v)).xyz;
+  uint o = (t * p.vertex_count + v) * 6u;
+  vertices[o] = x.x;
+  vertices[o + 1u] = x.y;
+  vertices[o + 2u] = x.z;
+  vertices[o + 3u] = n.x;
+  vertices[o + 4u] = n.y;
+  vertices[o + 5u] = n.z;
 }

@@ -1,8 +1,8 @@
 #version 450
 // Linear blend skinning: each vertex blends only its non-zero joint transforms (a compact
 // per-vertex list made on upload), applies the blend to its shaped and pose-corrected rest
-// position and adds the frame's translation. Writes the position slots of the interleaved
-// vertex buffer [T, V, 6] (position xyz, normal xyz).
+// position and adds the frame's translation. Writes [T, V] vec4 positions (w = 1), which the
+// normals and joints kernels read through a texel view.
 layout(local_size_x = 64) in;
 
 layout(binding = 0) readonly buffer Posed { float v_posed[]; };  // [T, row_stride]
@@ -10,7 +10,7 @@ layout(binding = 1) uniform samplerBuffer A;  // [T, 55, 3] vec4 rows
 layout(binding = 2) readonly buffer WeightOffsets { uint weight_offsets[]; };  // [V + 1]
 layout(binding = 3) readonly buffer Weights { uvec2 weights[]; };  // (joint, float bits)
 layout(binding = 4) readonly buffer Translation { float trans[]; };  // [T, 3]
-layout(binding = 5) writeonly buffer Vertices { float vertices[]; };  // [T, V, 6]
+layout(binding = 5) writeonly buffer Positions { vec4 positions[]; };  // [T, V]
 
 layout(push_constant) uniform Push {
   uint vertex_count;
@@ -32,8 +32,6 @@ void main() {
   }
   uint q = t * p.row_stride + 3u * v;
   vec4 x = vec4(v_posed[q], v_posed[q + 1u], v_posed[q + 2u], 1.0);
-  uint o = (t * p.vertex_count + v) * 6u;
-  vertices[o] = dot(r0, x) + trans[3u * t];
-  vertices[o + 1u] = dot(r1, x) + trans[3u * t + 1u];
-  vertices[o + 2u] = dot(r2, x) + trans[3u * t + 2u];
+  vec3 tr = vec3(trans[3u * t], trans[3u * t + 1u], trans[3u * t + 2u]);
+  positions[t * p.vertex_count + v] = vec4(vec3(dot(r0, x), dot(r1, x), dot(r2, x)) + tr, 1.0);
 }
