@@ -110,6 +110,7 @@ Buffer upload(Device& device, const std::vector<T>& values) {
 
 GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch, bool profile)
     : device_(device), profile_(profile), vertices_(uint32_t(model.num_vertices)) {
+  num_betas_ = uint32_t(model.num_betas);
   shape_coeffs_ = uint32_t(1 + model.num_shape_coefficients());
   coeff_stride_ = pad4(shape_coeffs_ + kPoseFeatures);
   row_stride_ = pad4(3 * vertices_);
@@ -228,13 +229,13 @@ void GpuSkinning::skin(std::span<const body::FrameParams<double>> frames) {
     const auto& f = frames[t];
     float* row = host_coeffs_.data() + size_t(t) * coeff_stride_;
     row[0] = 1.0f;
-    const size_t betas = shape_coeffs_ - 1 - f.expression.size();
-    if (f.betas.size() != betas || f.betas.size() + f.expression.size() + 1 != shape_coeffs_)
-      throw std::invalid_argument("skinning: frame " + std::to_string(t) + " has " +
-                                  std::to_string(f.betas.size()) + " betas and " +
-                                  std::to_string(f.expression.size()) +
-                                  " expression coefficients, the model uses " +
-                                  std::to_string(shape_coeffs_ - 1) + " in all");
+    const size_t betas = num_betas_;
+    if (f.betas.size() != betas || f.expression.size() != shape_coeffs_ - 1 - betas)
+      throw std::invalid_argument(
+          "skinning: frame " + std::to_string(t) + " has " + std::to_string(f.betas.size()) +
+          " betas and " + std::to_string(f.expression.size()) +
+          " expression coefficients, the model uses " + std::to_string(betas) + " and " +
+          std::to_string(shape_coeffs_ - 1 - betas));
     for (size_t l = 0; l < f.betas.size(); ++l) row[1 + l] = float(f.betas[l]);
     for (size_t l = 0; l < f.expression.size(); ++l) row[1 + betas + l] = float(f.expression[l]);
     const auto pose = body::to_full_pose(f);

@@ -66,6 +66,7 @@ class GpuSkinning {
   bool profile_ = false;
   uint32_t last_batch_ = 0;
   uint32_t vertices_ = 0, max_batch_ = 0;
+  uint32_t num_betas_ = 0;
   uint32_t shape_coeffs_ = 0;  // 1 + betas + expression
   uint32_t coeff_stride_ = 0;  // shape_coeffs_ + 486, padded to 4
   uint32_t row_stride_ = 0;    // 3V padded to 4

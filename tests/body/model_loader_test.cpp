@@ -80,15 +80,10 @@ TEST(ModelLoader, ProceduralRoundTripKeepsEveryValue) {
   EXPECT_EQ(m.posedirs, posedirs);
 }
 
-TEST(ModelLoader, StoredAndDeflatedLoadTheSame) {
-  auto path = scratch_dir() / "stored.npz";
-  io::write_npz(path, procedural_arrays(), io::NpzCompression::Stored);
-  expect_same_model(load_model(path), procedural_model());
-}
-
 // float64 and Fortran order on every array but posedirs (which takes the same path and
-// would make the file 120 MB); the root parent stored as int64 -1.
-TEST(ModelLoader, Float64FortranOrderAndSignedParents) {
+// would make the file 120 MB), the root parent stored as int64 -1, and stored members
+// (the shared fixture is deflated).
+TEST(ModelLoader, Float64FortranOrderSignedParentsStored) {
   NpzMembers members = procedural_arrays();
   for (auto& [key, array] : members) {
     if (key == "posedirs" || array.dtype != "<f4") continue;
@@ -115,14 +110,9 @@ TEST(ModelLoader, Float64FortranOrderAndSignedParents) {
   kintree[0] = -1;
   member(members, "kintree_table") = io::make_array(std::span<const int64_t>(kintree), {2, 55});
   auto path = scratch_dir() / "f8.npz";
-  io::write_npz(path, members, io::NpzCompression::Deflated);
-  Model m = load_model(path);
-  const Model& f4 = procedural_model();
-  EXPECT_EQ(m.parents, f4.parents);
-  EXPECT_EQ(m.v_template, f4.v_template);  // float32 values widen exactly
-  EXPECT_EQ(m.weights, f4.weights);
-  EXPECT_EQ(m.j_regressor, f4.j_regressor);
-  EXPECT_EQ(m.shapedirs, f4.shapedirs);
+  io::write_npz(path, members, io::NpzCompression::Stored);
+  // float32 values widen to the same doubles, whatever the stored dtype and order.
+  expect_same_model(load_model(path), procedural_model());
 }
 
 TEST(ModelLoader, FourHundredColumnShapedirsTakeExpressionsFromColumn300) {

@@ -88,6 +88,8 @@ TEST(GpuSkinning, RejectsMoreFramesThanItsBatchAndWrongCoefficientCounts) {
   auto frames = body::random_frames(model, 1, 1);
   frames[0].betas.pop_back();
   EXPECT_THROW(gpu.skin(frames), std::invalid_argument);
+  frames[0].expression.push_back(0.5);  // right total, wrong split
+  EXPECT_THROW(gpu.skin(frames), std::invalid_argument);
 }
 
 }  // namespace
