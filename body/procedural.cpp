@@ -6,6 +6,7 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string_view>
 #include <tuple>
 
 #include "body/joint_map.h"
@@ -132,9 +133,8 @@ std::vector<double> skinning_weights(const Shape& s) {
 // ---- joint regressor -------------------------------------------------------------------
 
 int host_component(const Shape& s, int j) {
-  const Side side = (j >= 40 || (j < 25 && j > 0 && j % 2 == 0 && j != 6 && j != 12 && j != 22))
-                        ? Side::Right
-                        : Side::Left;
+  const Side side =
+      std::string_view(kSmplxJointNames[j]).starts_with("right") ? Side::Right : Side::Left;
   switch (j) {
     case 0:
     case 3:
@@ -157,15 +157,13 @@ int host_component(const Shape& s, int j) {
     case 22:
       return find_component(s, Part::Head);
     case 23:
-      return find_component(s, Part::Eye, Side::Left);
     case 24:
-      return find_component(s, Part::Eye, Side::Right);
+      return find_component(s, Part::Eye, side);
     default:
       break;
   }
-  if (j < 25) return find_component(s, Part::Arm, j % 2 == 1 ? Side::Left : Side::Right);
-  int finger = ((j - 25) % 15) / 3;
-  return find_component(s, Part::Finger, j < 40 ? Side::Left : Side::Right, finger);
+  if (j < 25) return find_component(s, Part::Arm, side);  // collars, shoulders, elbows, wrists
+  return find_component(s, Part::Finger, side, ((j - 25) % 15) / 3);
 }
 
 // Each joint is the minimum-norm affine combination of the host part's vertices nearest

@@ -247,7 +247,6 @@ void add_neck_and_eyes(Builder& b, const std::array<Vector3d, kJoints>& J) {
 
 void add_limbs(Builder& b, Side side) {
   const int o = side == Side::Left ? 0 : 1;
-  const double sx = side == Side::Left ? 1 : -1;
   {  // Arm from inside the chest to inside the palm; n1 vertical, n2 forward or back.
     TubeSpec arm{mirror({0.06, 0.16, -0.02}, side),
                  mirror({0.725, 0.16, -0.03}, side),
@@ -350,7 +349,6 @@ void add_limbs(Builder& b, Side side) {
     };
     auto& c = b.add(foot, Part::Foot, side);
     c.chain = {{-1.0, 7 + o}, {0.10 - heel_z, 10 + o}};
-    (void)sx;
   }
 }
 

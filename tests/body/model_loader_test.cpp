@@ -150,17 +150,13 @@ TEST(ModelLoader, EveryWrongShapeIsNamed) {
       {"J_regressor", {54, 10475}},    {"weights", {10475, 54}},    {"kintree_table", {3, 55}},
       {"hands_componentsl", {45, 44}}, {"hands_componentsr", {45}}, {"hands_meanl", {44}},
       {"hands_meanr", {45, 1}},        {"lmk_faces_idx", {50}},     {"lmk_bary_coords", {51, 2}},
-      {"posedirs", {10475, 3, 485}}};
+      {"posedirs", {3, 486}}};
   for (const auto& [key, shape] : wrong) {
     NpzMembers members = small_arrays();
     size_t n = 1;
     for (size_t d : shape) n *= d;
     std::vector<float> zeros(n, 0.0f);
     member(members, key) = io::make_array(std::span<const float>(zeros), shape);
-    if (key == "posedirs") {
-      std::vector<float> wrong_size(size_t(10475) * 3 * 485, 0.0f);
-      member(members, key) = io::make_array(std::span<const float>(wrong_size), shape);
-    }
     std::string error = load_error(members, "shape_" + key);
     EXPECT_NE(error.find("shape_" + key + ".npz: " + key + ": expected shape"), std::string::npos)
         << key << ": " << error;

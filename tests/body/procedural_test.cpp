@@ -33,6 +33,27 @@ TEST(Procedural, RegressorReproducesTheRestJoints) {
   for (int i = 0; i < 3 * kJoints; ++i) EXPECT_NEAR(J[i], rest[i], 2e-6) << i / 3;
 }
 
+// Local, so that shape changes move each joint with the flesh around it.
+TEST(Procedural, EachJointIsRegressedFromVerticesNearIt) {
+  const Model& m = procedural_model();
+  std::vector<double> rest = procedural_rest_joints();
+  for (int j = 0; j < kJoints; ++j) {
+    int used = 0;
+    for (int v = 0; v < m.num_vertices; ++v) {
+      if (m.j_regressor[size_t(j) * m.num_vertices + v] == 0) continue;
+      ++used;
+      auto p = vertex(m, v);
+      double d = std::hypot(p[0] - rest[3 * j], p[1] - rest[3 * j + 1], p[2] - rest[3 * j + 2]);
+      ASSERT_LT(d, 0.2) << kSmplxJointNames[j] << " uses vertex " << v;
+      if (std::abs(rest[3 * j]) > 0.03) {  // a thigh reaches just past the midline
+        ASSERT_GT(p[0] * (rest[3 * j] > 0 ? 1 : -1), -0.02)
+            << kSmplxJointNames[j] << " uses the other side";
+      }
+    }
+    EXPECT_GE(used, 16) << kSmplxJointNames[j];
+  }
+}
+
 TEST(Procedural, WeightsAreSmoothPartitionsOfUnity) {
   const Model& m = procedural_model();
   for (int v = 0; v < m.num_vertices; ++v) {
@@ -131,7 +152,8 @@ TEST(Procedural, HandBasesAreOrthonormal) {
 }
 
 TEST(Procedural, SeedChangesTheBasesNotTheBody) {
-  NpzMembers a = procedural_model_arrays(0), b = procedural_model_arrays(5);
+  const NpzMembers& a = testing_support::procedural_arrays();
+  NpzMembers b = procedural_model_arrays(5);
   for (size_t i = 0; i < a.size(); ++i) {
     const std::string& key = a[i].first;
     bool same = a[i].second.data == b[i].second.data;
