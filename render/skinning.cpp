@@ -58,33 +58,33 @@ std::vector<float> joint_basis(const body::Model& m, uint32_t columns) {
   return std::vector<float>(sum.begin(), sum.end());
 }
 
-// Compressed rows: offsets [V + 1] and (joint, weight bits) pairs of the non-zero weights.
+// Compressed rows: offsets [V + 1] and (joint, weight, 0, 0) per non-zero weight.
 void weight_lists(const body::Model& m, std::vector<uint32_t>& offsets,
-                  std::vector<uint32_t>& entries) {
+                  std::vector<float>& entries) {
   offsets.assign(1, 0);
   for (int v = 0; v < m.num_vertices; ++v) {
     for (int j = 0; j < kJoints; ++j) {
       float w = float(m.weights[size_t(v) * kJoints + j]);
       if (w == 0.0f) continue;
-      entries.push_back(uint32_t(j));
-      entries.push_back(float_bits(w));
+      entries.insert(entries.end(), {float(j), w, 0.0f, 0.0f});
     }
-    offsets.push_back(uint32_t(entries.size() / 2));
+    offsets.push_back(uint32_t(entries.size() / 4));
   }
 }
 
 // The faces around each vertex, in face order, each as its corners (a, b, c, unused) so
-// that the normals kernel reads one uvec4 per face instead of chasing a face index.
+// that the normals kernel reads one texel per face instead of chasing a face index. Vertex
+// ids are stored as floats, exact below 2^24.
 void vertex_face_lists(const body::Model& m, std::vector<uint32_t>& offsets,
-                       std::vector<uint32_t>& corners) {
+                       std::vector<float>& corners) {
   offsets.assign(size_t(m.num_vertices) + 1, 0);
   for (uint32_t v : m.faces) ++offsets[v + 1];
   for (size_t v = 0; v < size_t(m.num_vertices); ++v) offsets[v + 1] += offsets[v];
-  corners.assign(m.faces.size() * 4, 0);
+  corners.assign(m.faces.size() * 4, 0.0f);
   std::vector<uint32_t> next(offsets.begin(), offsets.end() - 1);
   for (size_t i = 0; i < m.faces.size(); ++i) {
-    uint32_t* slot = corners.data() + 4 * size_t(next[m.faces[i]]++);
-    std::copy_n(m.faces.begin() + (i / 3) * 3, 3, slot);
+    float* slot = corners.data() + 4 * size_t(next[m.faces[i]]++);
+    for (int k = 0; k < 3; ++k) slot[k] = float(m.faces[(i / 3) * 3 + k]);
   }
 }
 
@@ -117,20 +117,24 @@ GpuSkinning::GpuSkinning(Device& device, const body::Model& model, uint32_t max_
   joint_stride_ = pad4(3 * kJoints);
   const uint64_t per_frame = uint64_t(vertices_) * kSkinnedVertexFloats * 4;
   const uint64_t range = device.info().max_storage_buffer_range;
-  const uint64_t texels = device.info().max_texel_buffer_elements;  // the positions' view
+  // v_posed is the largest per-frame buffer read through a texel view.
+  const uint64_t texels = device.info().max_texel_buffer_elements;
   max_batch_ = uint32_t(
-      std::clamp<uint64_t>(std::min({uint64_t(max_batch), range / per_frame, texels / vertices_}),
+      std::clamp<uint64_t>(std::min({uint64_t(max_batch), range / per_frame, texels / row_stride_}),
                            1, max_batch ? max_batch : 1));
 
   basis_ = upload(device, blend_basis(model, coeff_stride_, row_stride_));
   joint_basis_ = upload(device, joint_basis(model, joint_stride_));
   std::vector<int32_t> parents(model.parents.begin(), model.parents.end());
   parents_ = upload(device, parents);
-  std::vector<uint32_t> offsets, entries;
+  std::vector<uint32_t> offsets;
+  std::vector<float> entries;
   weight_lists(model, offsets, entries);
   weight_offsets_ = upload(device, offsets);
   weights_ = upload(device, entries);
-  std::vector<uint32_t> face_offsets, vertex_faces;
+  if (vertices_ >= (1u << 24)) throw std::invalid_argument("skinning: more than 2^24 vertices");
+  std::vector<uint32_t> face_offsets;
+  std::vector<float> vertex_faces;
   vertex_face_lists(model, face_offsets, vertex_faces);
   face_offsets_ = upload(device, face_offsets);
   vertex_faces_ = upload(device, vertex_faces);
@@ -186,8 +190,8 @@ Recording& GpuSkinning::recording_for(uint32_t frames) {
   } vertex_push{vertices_, row_stride_};
   const Pipeline& skin_pipeline =
       pipelines.get({"skin_vertices.comp",
-                     {Binding::Read, Binding::TexelFloat4, Binding::Read, Binding::Read,
-                      Binding::Read, Binding::Write},
+                     {Binding::TexelFloat, Binding::TexelFloat4, Binding::Read,
+                      Binding::TexelFloat4, Binding::TexelFloat, Binding::Write},
                      {},
                      sizeof(VertexPush)});
   rec.dispatch(skin_pipeline,
@@ -199,7 +203,7 @@ Recording& GpuSkinning::recording_for(uint32_t frames) {
   } normal_push{vertices_};
   const Pipeline& normal_pipeline =
       pipelines.get({"skin_normals.comp",
-                     {Binding::TexelFloat4, Binding::Read, Binding::Read, Binding::Write},
+                     {Binding::TexelFloat4, Binding::Read, Binding::TexelFloat4, Binding::Write},
                      {},
                      sizeof(NormalPush)});
   rec.dispatch(normal_pipeline, {positions_, face_offsets_, vertex_faces_, out_vertices_},

@@ -7,7 +7,9 @@ layout(local_size_x = 64) in;
 
 layout(binding = 0) uniform samplerBuffer positions;  // [T, V] vec4 (xyz, 1)
 layout(binding = 1) readonly buffer FaceOffsets { uint face_offsets[]; };  // [V + 1]
-layout(binding = 2) readonly buffer VertexFaces { uvec4 corners[]; };  // a, b, c of each face
+// The corners a, b, c of each face around each vertex, as floats (exact below 2^24) so that
+// they come through the texel path, which CPU drivers serve much faster than storage loads.
+layout(binding = 2) uniform samplerBuffer corners;
 layout(binding = 3) writeonly buffer Vertices { float vertices[]; };  // [T, V, 6]
 
 layout(push_constant) uniform Push {
@@ -21,10 +23,10 @@ void main() {
   vec3 n = vec3(0.0);
   uint end = face_offsets[v + 1u];
   for (uint e = face_offsets[v]; e < end; ++e) {
-    uvec4 f = corners[e];
-    vec3 a = texelFetch(positions, frame + int(f.x)).xyz;
-    vec3 b = texelFetch(positions, frame + int(f.y)).xyz;
-    vec3 c = texelFetch(positions, frame + int(f.z)).xyz;
+    ivec3 f = ivec3(texelFetch(corners, int(e)).xyz);
+    vec3 a = texelFetch(positions, frame + f.x).xyz;
+    vec3 b = texelFetch(positions, frame + f.y).xyz;
+    vec3 c = texelFetch(positions, frame + f.z).xyz;
     n += cross(b - a, c - a);
   }
   float len = length(n);

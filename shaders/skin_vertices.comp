@@ -5,11 +5,13 @@
 // normals and joints kernels read through a texel view.
 layout(local_size_x = 64) in;
 
-layout(binding = 0) readonly buffer Posed { float v_posed[]; };  // [T, row_stride]
-layout(binding = 1) uniform samplerBuffer A;  // [T, 55, 3] vec4 rows
+// Everything is read through texel views (CPU drivers serve them much faster than storage
+// loads); the weight list holds (joint, weight, 0, 0) per entry, the joint exact as a float.
+layout(binding = 0) uniform samplerBuffer v_posed;      // [T, row_stride] floats
+layout(binding = 1) uniform samplerBuffer A;            // [T, 55, 3] vec4 rows
 layout(binding = 2) readonly buffer WeightOffsets { uint weight_offsets[]; };  // [V + 1]
-layout(binding = 3) readonly buffer Weights { uvec2 weights[]; };  // (joint, float bits)
-layout(binding = 4) readonly buffer Translation { float trans[]; };  // [T, 3]
+layout(binding = 3) uniform samplerBuffer weights;      // (joint, weight, 0, 0)
+layout(binding = 4) uniform samplerBuffer trans;        // [T, 3] floats
 layout(binding = 5) writeonly buffer Positions { vec4 positions[]; };  // [T, V]
 
 layout(push_constant) uniform Push {
@@ -23,15 +25,17 @@ void main() {
   vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
   uint end = weight_offsets[v + 1u];
   for (uint e = weight_offsets[v]; e < end; ++e) {
-    uvec2 entry = weights[e];
-    float w = uintBitsToFloat(entry.y);
-    int row = int((t * 55u + entry.x) * 3u);
+    vec2 entry = texelFetch(weights, int(e)).xy;
+    float w = entry.y;
+    int row = int((t * 55u + uint(entry.x)) * 3u);
     r0 += w * texelFetch(A, row);
     r1 += w * texelFetch(A, row + 1);
     r2 += w * texelFetch(A, row + 2);
   }
-  uint q = t * p.row_stride + 3u * v;
-  vec4 x = vec4(v_posed[q], v_posed[q + 1u], v_posed[q + 2u], 1.0);
-  vec3 tr = vec3(trans[3u * t], trans[3u * t + 1u], trans[3u * t + 2u]);
+  int q = int(t * p.row_stride + 3u * v);
+  vec4 x = vec4(texelFetch(v_posed, q).x, texelFetch(v_posed, q + 1).x,
+                texelFetch(v_posed, q + 2).x, 1.0);
+  int f = int(3u * t);
+  vec3 tr = vec3(texelFetch(trans, f).x, texelFetch(trans, f + 1).x, texelFetch(trans, f + 2).x);
   positions[t * p.vertex_count + v] = vec4(vec3(dot(r0, x), dot(r1, x), dot(r2, x)) + tr, 1.0);
 }
