@@ -1,6 +1,6 @@
 #pragma once
 // The procedural body model: the SMPL-X .npz layout (10475 vertices, 55 joints with the
-// SMPL-X parents, 20 + 10 ... see below) filled with a humanoid built from capsules and
+// SMPL-X parents; the arrays are listed below) filled with a humanoid built from capsules and
 // ellipsoids, so that everything runs and is tested without the non-redistributable
 // SMPL-X weights. It is written as an ordinary .npz and read back by load_model.
 //

@@ -33,8 +33,8 @@ inline constexpr uint32_t kSkinnedVertexFloats = 6;
 
 class GpuSkinning {
  public:
-  // max_batch is clamped so that every buffer fits the device's storage-buffer range;
-  // profile records GPU timestamps around each step (see timings()).
+  // max_batch is clamped so that every buffer fits the device's storage-buffer range and
+  // texel-buffer size; profile records GPU timestamps around each step (see timings()).
   GpuSkinning(Device& device, const body::Model& model, uint32_t max_batch = 128,
               bool profile = false);
   ~GpuSkinning();

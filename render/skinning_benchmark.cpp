@@ -20,7 +20,7 @@ double skinning_frames_per_second(Device& device, const body::Model& model, uint
   size_t done = 0;
   const auto start = Clock::now();
   double elapsed = 0;
-  while (elapsed < min_seconds) {
+  do {  // at least one timed batch
     if (gpu) {
       skinning->skin(frames);
     } else {
@@ -28,7 +28,7 @@ double skinning_frames_per_second(Device& device, const body::Model& model, uint
     }
     done += batch;
     elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  }
+  } while (elapsed < min_seconds);
   return double(done) / elapsed;
 }
 
