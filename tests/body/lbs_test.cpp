@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "body/lbs_joints.h"
 #include "body/random_pose.h"
 #include "tests/body/procedural_fixture.h"
 
@@ -176,6 +177,49 @@ TEST(Lbs, JetDerivativesMatchFiniteDifferences) {
   // The values themselves are the double reference's.
   Posed<double> d = lbs(m, base);
   EXPECT_NEAR(posed.vertices[3 * 9120].a, d.vertices[3 * 9120], 1e-14);
+}
+
+}  // namespace
+}  // namespace vkg::body
+
+namespace vkg::body {
+namespace {
+
+TEST(LbsJoints, MatchTheFullModelAndDifferentiate) {
+  const Model& m = testing_support::procedural_model();
+  JointSubset subset = joint_subset(m);
+  EXPECT_LE(subset.vertices.size(), size_t(kVertexJoints + 3 * kFaceLandmarks));
+  for (const auto& p : random_frames(m, 5, 31, {2.0, 1.0, 2.0})) {
+    std::vector<double> fast = posed_joints(m, subset, p);
+    Posed<double> full = lbs(m, p);
+    ASSERT_EQ(fast.size(), full.joints.size());
+    for (size_t i = 0; i < fast.size(); ++i) EXPECT_NEAR(fast[i], full.joints[i], 1e-12) << i / 3;
+  }
+  // One derivative through the Jet path equals the full model's.
+  using Jet = ceres::Jet<double, 1>;
+  FrameParams<double> base = random_frames(m, 1, 32)[0];
+  FrameParams<Jet> jp;
+  auto lift = [](const auto& from, auto& to) {
+    for (size_t i = 0; i < from.size(); ++i) to[i] = Jet(from[i]);
+  };
+  jp.betas.resize(base.betas.size());
+  jp.expression.resize(base.expression.size());
+  lift(base.betas, jp.betas);
+  lift(base.expression, jp.expression);
+  lift(base.global_orient, jp.global_orient);
+  lift(base.body_pose, jp.body_pose);
+  lift(base.jaw, jp.jaw);
+  lift(base.left_eye, jp.left_eye);
+  lift(base.right_eye, jp.right_eye);
+  lift(base.left_hand, jp.left_hand);
+  lift(base.right_hand, jp.right_hand);
+  lift(base.translation, jp.translation);
+  jp.body_pose[3 * (16 - 1) + 2].v[0] = 1;  // left shoulder
+  std::vector<Jet> fast = posed_joints(m, subset, jp);
+  Posed<Jet> full = lbs(m, jp);
+  for (int j : {20, 66, 70})
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(fast[3 * j + c].v[0], full.joints[3 * j + c].v[0], 1e-10);
 }
 
 }  // namespace
