@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   vkg::cli::add_conformance(app);
   vkg::cli::add_bench(app);
   vkg::cli::add_features(app);
+  vkg::cli::add_make_model(app);
+  vkg::cli::add_skin(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,6 @@ std::vector<Case> interp_cases();
 std::vector<Case> concat_cases();
 std::vector<Case> loss_cases();
 std::vector<Case> optimizer_cases();
+std::vector<Case> skin_cases();
 
 }  // namespace vkg::conformance
