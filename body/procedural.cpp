@@ -1,5 +1,7 @@
 #include "body/procedural.h"
 
+#include <unistd.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -517,6 +519,25 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
 void write_procedural_model(const std::filesystem::path& path, uint32_t seed,
                             io::NpzCompression compression) {
   io::write_npz(path, procedural_model_arrays(seed), compression);
+}
+
+}  // namespace vkg::body
+
+namespace vkg::body {
+
+Model load_procedural_model(uint32_t seed) {
+  auto path =
+      std::filesystem::temp_directory_path() /
+      ("vkg_procedural_" + std::to_string(::getpid()) + "_" + std::to_string(seed) + ".npz");
+  write_procedural_model(path, seed);
+  struct Remove {
+    std::filesystem::path p;
+    ~Remove() {
+      std::error_code ignored;
+      std::filesystem::remove(p, ignored);
+    }
+  } remove{path};
+  return load_model(path);
 }
 
 }  // namespace vkg::body

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "body/model.h"
 #include "io/npz.h"
 
 namespace vkg::body {
@@ -29,6 +30,10 @@ using NpzMembers = std::vector<std::pair<std::string, io::Array>>;
 NpzMembers procedural_model_arrays(uint32_t seed = 0);
 void write_procedural_model(const std::filesystem::path& path, uint32_t seed = 0,
                             io::NpzCompression compression = io::NpzCompression::Deflated);
+
+// Writes the procedural model to a temporary file and loads it back with load_model, the
+// path a user's model takes (for tests and benchmarks).
+Model load_procedural_model(uint32_t seed = 0);
 
 // The rest joints (55 x 3) that J_regressor reproduces from v_template.
 std::vector<double> procedural_rest_joints();

@@ -65,6 +65,7 @@ void add_bench(CLI::App& app) {
   cmd->callback([filter, min_time] {
     bench::register_gemm_benchmarks();
     bench::register_conv_benchmarks();
+    bench::register_skin_benchmarks();
     std::string filter_flag =
         "--benchmark_filter=" + (filter->empty() ? std::string(".") : *filter);
     std::string time_flag = "--benchmark_min_time=" + std::to_string(*min_time);

@@ -3,13 +3,9 @@
 // angles (beyond pi), over several batch sizes. Positions and the 127 joints are judged
 // relative to each point's distance from the origin; normals relative to how far float
 // rounding of the positions can turn them (see normal_scales).
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <tuple>
 
 #include "body/lbs.h"
@@ -22,18 +18,9 @@
 namespace vkg::conformance {
 namespace {
 
-// The procedural model goes through its file, as a user's model would.
 const body::Model& procedural_model() {
-  static std::once_flag once;
-  static std::unique_ptr<body::Model> model;
-  std::call_once(once, [] {
-    auto path = std::filesystem::temp_directory_path() /
-                ("vkg_conformance_body_" + std::to_string(::getpid()) + ".npz");
-    body::write_procedural_model(path);
-    model = std::make_unique<body::Model>(body::load_model(path));
-    std::filesystem::remove(path);
-  });
-  return *model;
+  static const body::Model model = body::load_procedural_model();
+  return model;
 }
 
 enum class Quantity { Positions, Joints, Normals };

@@ -2,7 +2,6 @@
 // against the CPU reference, the vertex-buffer layout, and argument checks. The per-kernel
 // GPU-vs-CPU cases live in tests/conformance/skin_cases.cpp.
 #include "render/skinning.h"
-#include "render/skinning_benchmark.h"
 
 #include <gtest/gtest.h>
 
@@ -91,12 +90,6 @@ TEST(GpuSkinning, RejectsMoreFramesThanItsBatchAndWrongCoefficientCounts) {
   EXPECT_THROW(gpu.skin(frames), std::invalid_argument);
   frames[0].expression.push_back(0.5);  // right total, wrong split
   EXPECT_THROW(gpu.skin(frames), std::invalid_argument);
-}
-
-TEST(GpuSkinning, ThroughputFunctionRunsBothPaths) {
-  const body::Model& model = procedural_model();
-  EXPECT_GT(skinning_frames_per_second(testing_support::device(), model, 2, true, 0.0), 0.0);
-  EXPECT_GT(skinning_frames_per_second(testing_support::device(), model, 1, false, 0.0), 0.0);
 }
 
 }  // namespace

@@ -29,5 +29,6 @@ inline benchmark::Counter rate(double per_iteration) {
 
 void register_gemm_benchmarks();
 void register_conv_benchmarks();
+void register_skin_benchmarks();
 
 }  // namespace vkg::bench
