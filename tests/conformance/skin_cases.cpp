@@ -2,7 +2,8 @@
 // procedural model: random shapes, expressions, translations and poses from small to large
 // angles (beyond pi), over several batch sizes. Positions and the 127 joints are judged
 // relative to each point's distance from the origin; normals relative to how far float
-// rounding of the positions can turn them (see normal_scales).
+// rounding of the positions can turn them (see normal_scales). Every case runs the whole
+// pipeline: skin_chain, skin_vertices, skin_normals and skin_joints with the GEMMs.
 #include <algorithm>
 #include <cmath>
 #include <map>
