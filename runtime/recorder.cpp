@@ -56,8 +56,10 @@ Recording::Recording(Device& device, bool profile)
 Recording::~Recording() {
   VkDevice d = device_.handle();
   if (in_flight_ &&
-      vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS)
+      vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS) {
+    for (std::unique_ptr<Buffer>& buffer : scratch_) buffer.release();  // still in use
     return;
+  }
   if (fence_) vkDestroyFence(d, fence_, nullptr);
   if (queries_) vkDestroyQueryPool(d, queries_, nullptr);
   if (cmd_) vkFreeCommandBuffers(d, device_.command_pool(), 1, &cmd_);
@@ -174,6 +176,11 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
   track(op, accesses);
   ops_.push_back(std::move(op));
   ++dispatches_;
+}
+
+const Buffer& Recording::scratch(VkDeviceSize bytes) {
+  scratch_.push_back(std::make_unique<Buffer>(device_, bytes));
+  return *scratch_.back();
 }
 
 void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes,

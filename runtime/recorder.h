@@ -7,6 +7,7 @@
 
 #include <array>
 #include <initializer_list>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,6 +59,10 @@ class Recording {
   void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0,
             VkDeviceSize bytes = VK_WHOLE_SIZE);
 
+  // A device buffer of `bytes` that lives as long as this recording: room for what an op
+  // passes between its own dispatches (tracked like any other buffer, so reuse is safe).
+  const Buffer& scratch(VkDeviceSize bytes);
+
   // Encodes on first use, then submits and waits. Every call replays the same commands.
   void submit();
 
@@ -108,6 +113,7 @@ class Recording {
   std::vector<Op> ops_;
   std::vector<Access> pending_;  // accesses since the last barrier
   std::vector<VkDescriptorPool> pools_;
+  std::vector<std::unique_ptr<Buffer>> scratch_;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;

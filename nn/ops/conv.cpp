@@ -24,13 +24,17 @@ bool has(const Tensor& t) {
   return t.buffer != nullptr;
 }
 
-void check_texel_limit(const Device& device, const char* op, const char* name, const Tensor& t) {
-  uint64_t floats = t.buffer->size() / 4;
+void check_texel_limit(const Device& device, const char* op, const char* name, const Buffer& b) {
+  uint64_t floats = b.size() / 4;
   if (floats > device.info().max_texel_buffer_elements)
     throw std::invalid_argument(std::string(op) + ": the buffer of " + name + " holds " +
                                 std::to_string(floats) +
                                 " floats, more than this device's texel-buffer limit of " +
                                 std::to_string(device.info().max_texel_buffer_elements));
+}
+
+void check_texel_limit(const Device& device, const char* op, const char* name, const Tensor& t) {
+  check_texel_limit(device, op, name, *t.buffer);
 }
 
 void check_bias(const char* op, const Tensor& bias, uint32_t channels) {
@@ -106,38 +110,50 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
                tile_groups(tile, g.o, columns), push, op);
 }
 
-// conv_transpose_narrow.comp: conv_transpose for inputs narrower than the taps a phase
-// has along x, where conv_transpose.comp would mostly multiply zeros.
-void dispatch_conv_transpose_narrow(Recording& rec, const char* op, const Tensor& x,
-                                    const Tensor& w, const Tensor& bias, const Tensor& y,
-                                    const Geometry& g, bool accumulate) {
+// conv_transpose for inputs narrower than the taps a phase has along x, where
+// conv_transpose.comp would mostly multiply zeros and a direct kernel must gather both
+// operands element by element (audio.c3's backward-data: dy is 2 wide, the kernel 4).
+// Instead the GEMM kernel, with its plain 4-float fetches, forms each product once,
+//   cols[n][iy][ix][o][kh][kw] = sum_c x[n][c][iy][ix] * w[c][o][kh][kw]
+// (per sample: x[n] read as the transpose of C x H*W, times w as C x O*KH*KW), into a
+// scratch buffer of the recording, and col2im.comp sums the taps of each output.
+void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tensor& x,
+                                     const Tensor& w, const Tensor& bias, const Tensor& y,
+                                     const Geometry& g, bool accumulate) {
   Device& device = rec.device();
+  uint32_t positions = g.h * g.w, taps = g.o * g.kh * g.kw;
+  const Buffer& cols = rec.scratch(uint64_t(g.n) * positions * taps * 4);
+  check_texel_limit(device, op, "the GEMM's columns", cols);
+  GemmShape shape;
+  shape.m = positions;
+  shape.n = taps;
+  shape.k = g.c;
+  shape.trans_a = true;
+  shape.batch = g.n;
+  shape.stride_a = g.c * positions;
+  shape.stride_c = positions * taps;
+  shape.offset_a = x.offset;
+  shape.offset_b = w.offset;
+  GemmPlan plan = plan_gemm(device, shape, *x.buffer, *w.buffer);
+  // A sample has few positions (64 for audio.c3): halve the workgroup's rows while half of
+  // them still cover it, or most of each block would compute rows past the edge. Along x
+  // (many taps) it stays as planned: 4 wide ran at half speed on lavapipe.
+  while (plan.local_y > 1 && plan.tile_m * (plan.local_y / 2) >= positions) plan.local_y /= 2;
+  record_gemm(rec, shape, *x.buffer, *w.buffer, cols, op, &plan);
+
   struct {
-    uint32_t n, c, h, o, oh, ow, pad_top, pad_left;
-    uint32_t offset_x, offset_w, offset_b, offset_y;
-  } push{g.n,
-         g.c,
-         g.h,
-         g.o,
-         g.oh,
-         g.ow,
-         g.pad_top,
-         g.pad_left,
-         x.offset,
-         w.offset,
-         has(bias) ? bias.offset : 0,
-         y.offset};
-  uint32_t rows = g.o * g.ow, columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h);
-  GemmTile tile = plan_conv_tile(device, rows, g.n * g.oh);
+    uint32_t h, o, oh, pad_top;
+    uint32_t offset_b, offset_y;
+  } push{g.h, g.o, g.oh, g.pad_top, has(bias) ? bias.offset : 0, y.offset};
+  bool vec = g.kw % 4 == 0;
   const Pipeline& pipeline = device.pipelines().get(
-      {"conv_transpose_narrow.comp",
-       {Binding::TexelFloat, Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
-        g.stride_w, g.w, has(bias), accumulate},
+      {"col2im.comp",
+       {vec ? Binding::TexelFloat4 : Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
+       {g.kh, g.kw, g.stride_h, g.stride_w, g.w, g.ow, g.pad_left, vec, has(bias), accumulate},
        sizeof(push)});
-  BufferRange bias_range = has(bias) ? bias.range() : w.range();
-  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
-               tile_groups(tile, rows, columns, g.stride_h), push, op);
+  BufferRange bias_range = has(bias) ? bias.range() : BufferRange(cols);
+  rec.dispatch(pipeline, {cols, bias_range, y.range()}, Groups{(g.o + 63) / 64, g.oh, g.n}, push,
+               op);
 }
 
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
@@ -150,7 +166,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   if (g.w < (g.kw + g.stride_w - 1) / g.stride_w) {
-    dispatch_conv_transpose_narrow(rec, op, x, w, bias, y, g, accumulate);
+    dispatch_conv_transpose_columns(rec, op, x, w, bias, y, g, accumulate);
     return;
   }
   struct {

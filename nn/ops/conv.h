@@ -8,6 +8,9 @@
 // y) and ACCUMULATE into dw and db (gradients live in one buffer zeroed once per step);
 // dx is written, or added to when `accumulate` is set. Nothing uses float atomics: the
 // reductions over batch and time run inside one invocation in a fixed order.
+// A transposed conv (or backward-data pass) whose input is narrower than the kernel, such as
+// audio.c3's backward-data, runs as a plain GEMM into a scratch buffer of the Recording
+// (N x O x kH x kW x H x W floats of the transposed conv's terms) and a col2im pass.
 #include "nn/tensor.h"
 
 namespace vkg::nn {

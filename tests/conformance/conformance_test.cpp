@@ -33,8 +33,8 @@ INSTANTIATE_TEST_SUITE_P(All, Conformance, ::testing::ValuesIn(all_cases()), cas
 
 // After a full run, every embedded compute shader must have been built by some case: a
 // kernel no case reaches is a kernel nobody checks. Some are reached only through an op's
-// variants, e.g. conv_transpose_narrow (Conv2d backward-data where the output is narrower
-// than the kernel), conv_weight_grad and conv_bias_grad (every *_backward_weight),
+// variants, e.g. col2im (transposed convolutions and backward-data passes whose input is
+// narrower than the kernel), conv_weight_grad and conv_bias_grad (every *_backward_weight),
 // interp_backward, repeat_backward, and gemm_ssbo (the forced storage-buffer plan).
 void check_every_shader_ran(Device& device) {
   if (::testing::GTEST_FLAG(filter) != "*") return;  // a partial run proves nothing

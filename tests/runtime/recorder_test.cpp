@@ -70,6 +70,21 @@ TEST(Recorder, CopiesAndFillsAreTracked) {
   for (float v : a.download<float>()) ASSERT_EQ(v, 0.0f);
 }
 
+TEST(Recorder, ScratchBuffersLiveWithTheRecordingAndAreTracked) {
+  Device& d = device();
+  Buffer out(d, 64);
+  Recording rec(d);
+  const Buffer& scratch = rec.scratch(64);
+  EXPECT_EQ(scratch.size(), 64u);
+  EXPECT_NE(&rec.scratch(64), &scratch);  // each call gets its own buffer
+  rec.fill(scratch, 0x40400000);          // 3.0f
+  rec.copy(scratch, out, 64);             // read after write
+  rec.submit();
+  rec.submit();  // replays with the same scratch
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  for (float v : out.download<float>()) ASSERT_EQ(v, 3.0f);
+}
+
 TEST(Recorder, ReplayingOneRecordingEqualsSeparateSubmits) {
   Device& d = device();
   const uint32_t n = 1000;
