@@ -113,26 +113,29 @@ double element_as_double(const Array& a, size_t stored_index) {
 // Maps a C-order element index to where it is stored.
 class StoredIndex {
  public:
-  explicit StoredIndex(const Array& a) : shape_(a.shape), fortran_(a.fortran_order) {}
-  size_t operator()(size_t c_index) const {
-    if (!fortran_ || shape_.size() < 2) return c_index;
-    size_t stored = 0;
+  explicit StoredIndex(const Array& a)
+      : shape_(a.shape), fortran_(a.fortran_order && a.shape.size() > 1) {
+    // Fortran strides grow from the first axis.
+    strides_.resize(shape_.size());
     size_t stride = 1;
-    // Decompose the C index from the last axis; Fortran strides grow from the first axis.
-    std::vector<size_t> coord(shape_.size());
-    for (size_t d = shape_.size(); d-- > 0;) {
-      coord[d] = c_index % shape_[d];
-      c_index /= shape_[d];
-    }
     for (size_t d = 0; d < shape_.size(); ++d) {
-      stored += coord[d] * stride;
+      strides_[d] = stride;
       stride *= shape_[d];
+    }
+  }
+  size_t operator()(size_t c_index) const {
+    if (!fortran_) return c_index;
+    size_t stored = 0;
+    for (size_t d = shape_.size(); d-- > 0;) {  // C order: the last axis varies fastest
+      stored += (c_index % shape_[d]) * strides_[d];
+      c_index /= shape_[d];
     }
     return stored;
   }
 
  private:
   std::vector<size_t> shape_;
+  std::vector<size_t> strides_;
   bool fortran_;
 };
 
