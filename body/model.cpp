@@ -90,7 +90,7 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
   io::require_finite(all, where);
   model.num_betas = options.num_betas;
   model.num_expression = options.num_expression;
-  size_t used = size_t(model.num_betas + model.num_expression);
+  size_t used = size_t(model.num_betas) + size_t(model.num_expression);
   size_t rows = size_t(model.num_vertices) * 3;
   model.shapedirs.resize(rows * used);
   for (size_t r = 0; r < rows; ++r) {

@@ -236,7 +236,7 @@ void add_neck_and_eyes(Builder& b, const std::array<Vector3d, kJoints>& J) {
   auto& n = b.add(neck, Part::Neck);
   n.chain = {{-1.0, 12}, {0.30 - 0.12, 15}};
   for (Side side : {Side::Left, Side::Right}) {
-    const Vector3d c = J[side == Side::Left ? 23 : 24];
+    const Vector3d& c = J[side == Side::Left ? 23 : 24];
     const double r = 0.012;
     TubeSpec eye{c - Vector3d(0, 0, r), c + Vector3d(0, 0, r), {0, 1, 0}, 8, 12, 0.0, nullptr};
     eye.section = [r](double s) { return Section{r * ellipsoid(s), r * ellipsoid(s)}; };

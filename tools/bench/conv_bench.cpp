@@ -36,7 +36,7 @@ struct Tensors {
 
 using Record = std::function<void(Recording&, Tensors&)>;
 
-void run_layer(benchmark::State& state, Record record, Sizes sizes) {
+void run_layer(benchmark::State& state, const Record& record, Sizes sizes) {
   Device& dev = device();
   Tensors tensors(dev);
   Recording rec(dev);
@@ -58,7 +58,7 @@ void run_gemm(benchmark::State& state, Sizes sizes) {
   state.counters["GFLOP/s"] = rate(double(sizes.flops()) * 1e-9);
 }
 
-void add_row(const std::string& row, Record record, Sizes sizes) {
+void add_row(const std::string& row, const Record& record, Sizes sizes) {
   std::string ours = "conv/vulkan/" + row;
   std::string base = "conv/gemm/" + row + " m" + std::to_string(sizes.m) + " n" +
                      std::to_string(sizes.n) + " k" + std::to_string(sizes.k);
