@@ -96,15 +96,14 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
   check_operand("C", extent(s.offset_c, s.batch, s.stride_c, s.m, s.n, s.ldc), c, s.ldc, s.n);
 
   Device& device = rec.device();
-  GemmPlan plan = forced ? *forced : plan_gemm(device, s, a, b);
+  const GemmPlan natural = plan_gemm(device, s, a, b);
+  const GemmPlan plan = forced ? *forced : natural;
   if (plan.tile_m % 4 || plan.tile_n % 4 || plan.k_unroll % 4 ||
       (!plan.texel && (plan.vec_a || plan.vec_b)))
     throw std::invalid_argument(
         "gemm: invalid plan (tiles must be multiples of 4; no vector loads without texels)");
-  if (plan.vec_a && !plan_gemm(device, s, a, b).vec_a)
-    throw std::invalid_argument("gemm: A is not 4-aligned");
-  if (plan.vec_b && !plan_gemm(device, s, a, b).vec_b)
-    throw std::invalid_argument("gemm: B is not 4-aligned");
+  if (plan.vec_a && !natural.vec_a) throw std::invalid_argument("gemm: A is not 4-aligned");
+  if (plan.vec_b && !natural.vec_b) throw std::invalid_argument("gemm: B is not 4-aligned");
   PipelineDesc desc;
   desc.shader = plan.texel ? "gemm.comp" : "gemm_ssbo.comp";
   Binding input = plan.texel ? Binding::TexelFloat : Binding::Read;

@@ -35,6 +35,38 @@ struct ForwardPush {
   float eps, momentum;
 };
 
+// batchnorm.comp in training mode (saves the batch statistics and updates the running
+// ones) or, with no `saved`, in eval mode (reads the running statistics only).
+void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Tensor& x,
+                      const Tensor& y, const BatchNormTensors& bn, const BatchNormOptions& options,
+                      const Tensor* saved) {
+  bool train = saved != nullptr;
+  ForwardPush push{l.batch,
+                   l.channels,
+                   l.spatial,
+                   x.offset,
+                   y.offset,
+                   bn.gamma.offset,
+                   bn.beta.offset,
+                   bn.running_mean.offset,
+                   bn.running_var.offset,
+                   train ? saved->offset : 0,
+                   options.eps,
+                   options.momentum};
+  using B = Binding;
+  B running = train ? B::ReadWrite : B::Read;
+  // The saved-stats binding is unused in eval mode; x stands in for it as a read.
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"batchnorm.comp",
+       {B::Read, B::Write, B::Read, B::Read, running, running, train ? B::Write : B::Read},
+       {train},
+       sizeof(push)});
+  rec.dispatch(pipeline,
+               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
+                bn.running_var.range(), train ? saved->range() : x.range()},
+               {l.channels}, push, op);
+}
+
 }  // namespace
 
 void record_batchnorm_train(Recording& rec, const Tensor& x, const Tensor& y,
@@ -48,28 +80,7 @@ void record_batchnorm_train(Recording& rec, const Tensor& x, const Tensor& y,
   if (l.batch * l.spatial < 2)
     throw std::invalid_argument(std::string(op) + ": x has shape " + x.shape_string() +
                                 ": training needs more than one value per channel");
-  ForwardPush push{l.batch,
-                   l.channels,
-                   l.spatial,
-                   x.offset,
-                   y.offset,
-                   bn.gamma.offset,
-                   bn.beta.offset,
-                   bn.running_mean.offset,
-                   bn.running_var.offset,
-                   saved.offset,
-                   options.eps,
-                   options.momentum};
-  using B = Binding;
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"batchnorm.comp",
-       {B::Read, B::Write, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::Write},
-       {1},
-       sizeof(push)});
-  rec.dispatch(pipeline,
-               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
-                bn.running_var.range(), saved.range()},
-               {l.channels}, push, "batchnorm_train");
+  dispatch_forward(rec, op, l, x, y, bn, options, &saved);
 }
 
 void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
@@ -78,29 +89,7 @@ void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
   Layout l = layout_of(op, x);
   expect_shape(op, "y", y, x.shape);
   expect_channels(op, bn, l.channels);
-  ForwardPush push{l.batch,
-                   l.channels,
-                   l.spatial,
-                   x.offset,
-                   y.offset,
-                   bn.gamma.offset,
-                   bn.beta.offset,
-                   bn.running_mean.offset,
-                   bn.running_var.offset,
-                   0,
-                   options.eps,
-                   options.momentum};
-  using B = Binding;
-  // The saved-stats binding is unused in eval mode; x stands in for it as a read.
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"batchnorm.comp",
-       {B::Read, B::Write, B::Read, B::Read, B::Read, B::Read, B::Read},
-       {0},
-       sizeof(push)});
-  rec.dispatch(pipeline,
-               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
-                bn.running_var.range(), x.range()},
-               {l.channels}, push, "batchnorm_eval");
+  dispatch_forward(rec, op, l, x, y, bn, options, nullptr);
 }
 
 void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy,

@@ -20,6 +20,27 @@ struct Geometry {
   uint32_t pad_top, pad_left;
 };
 
+// The leading push constants of conv.comp and conv_weight_grad.comp: the geometry, laid out
+// as the shaders declare it.
+struct GeometryPush {
+  uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
+  int32_t pad_top, pad_left;
+};
+
+GeometryPush geometry_push(const Geometry& g) {
+  return {g.n,
+          g.c,
+          g.h,
+          g.w,
+          g.o,
+          g.oh,
+          g.ow,
+          g.stride_h,
+          g.stride_w,
+          int32_t(g.pad_top),
+          int32_t(g.pad_left)};
+}
+
 bool has(const Tensor& t) {
   return t.buffer != nullptr;
 }
@@ -75,24 +96,9 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   struct {
-    uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
-    int32_t pad_top, pad_left;
+    GeometryPush geometry;
     uint32_t offset_x, offset_w, offset_b, offset_y;
-  } push{g.n,
-         g.c,
-         g.h,
-         g.w,
-         g.o,
-         g.oh,
-         g.ow,
-         g.stride_h,
-         g.stride_w,
-         int32_t(g.pad_top),
-         int32_t(g.pad_left),
-         x.offset,
-         w.offset,
-         has(bias) ? bias.offset : 0,
-         y.offset};
+  } push{geometry_push(g), x.offset, w.offset, has(bias) ? bias.offset : 0, y.offset};
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
@@ -212,28 +218,11 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   uint32_t p = g.oh * g.ow;
   FastDivisor by_p = fast_divisor(p), by_ow = fast_divisor(g.ow);
   struct {
-    uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
-    int32_t pad_top, pad_left;
+    GeometryPush geometry;
     uint32_t offset_x, offset_dy, offset_dw;
     uint32_t mul_p, shifts_p, mul_ow, shifts_ow;
-  } push{g.n,
-         g.c,
-         g.h,
-         g.w,
-         g.o,
-         g.oh,
-         g.ow,
-         g.stride_h,
-         g.stride_w,
-         int32_t(g.pad_top),
-         int32_t(g.pad_left),
-         x.offset,
-         dy.offset,
-         dw.offset,
-         by_p.multiplier,
-         by_p.shifts,
-         by_ow.multiplier,
-         by_ow.shifts};
+  } push{geometry_push(g), x.offset,    dy.offset,        dw.offset,
+         by_p.multiplier,  by_p.shifts, by_ow.multiplier, by_ow.shifts};
   bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
   uint32_t columns = g.c * g.kh * g.kw;
   GemmTile tile = plan_conv_tile(device, g.o, columns);

@@ -1,6 +1,7 @@
 #include "nn/reference/conv.h"
 
 #include <cmath>
+#include <utility>
 
 namespace vkg::nn::reference {
 namespace {
@@ -53,16 +54,29 @@ void conv_transpose_terms(const ConvShape& s, Term term) {
         }
 }
 
+// Sums the product `product(yi, xi, wi)` of every term into out[index(yi, xi, wi)], with
+// the sum of the products' magnitudes beside it (the scale of the rounding error).
+template <typename Terms, typename Index, typename Product>
+std::pair<std::vector<double>, std::vector<double>> sum_terms(const ConvShape& s, size_t size,
+                                                              Terms terms, Index index,
+                                                              Product product) {
+  std::vector<double> out(size, 0.0), mag(size, 0.0);
+  terms(s, [&](size_t yi, size_t xi, size_t wi) {
+    size_t at = index(yi, xi, wi);
+    double v = product(yi, xi, wi);
+    out[at] += v;
+    mag[at] += std::abs(v);
+  });
+  return {std::move(out), std::move(mag)};
+}
+
 // Forward: y = sum of terms + bias.
 template <typename T, typename Terms>
 std::vector<double> forward(const ConvShape& s, std::span<const T> x, std::span<const T> w,
                             std::span<const T> bias, std::vector<double>* scale, Terms terms) {
-  std::vector<double> y(s.y_size(), 0.0), mag(s.y_size(), 0.0);
-  terms(s, [&](size_t yi, size_t xi, size_t wi) {
-    double v = double(w[wi]) * double(x[xi]);
-    y[yi] += v;
-    mag[yi] += std::abs(v);
-  });
+  auto [y, mag] = sum_terms(
+      s, s.y_size(), terms, [](size_t yi, size_t, size_t) { return yi; },
+      [&](size_t, size_t xi, size_t wi) { return double(w[wi]) * double(x[xi]); });
   if (!bias.empty())
     for (size_t i = 0; i < y.size(); ++i) {
       double b = bias[(i / (size_t(s.oh) * s.ow)) % s.o];
@@ -77,12 +91,9 @@ std::vector<double> forward(const ConvShape& s, std::span<const T> x, std::span<
 template <typename T, typename Terms>
 std::vector<double> backward_data(const ConvShape& s, std::span<const T> dy, std::span<const T> w,
                                   std::vector<double>* scale, Terms terms) {
-  std::vector<double> dx(s.x_size(), 0.0), mag(s.x_size(), 0.0);
-  terms(s, [&](size_t yi, size_t xi, size_t wi) {
-    double v = double(dy[yi]) * double(w[wi]);
-    dx[xi] += v;
-    mag[xi] += std::abs(v);
-  });
+  auto [dx, mag] = sum_terms(
+      s, s.x_size(), terms, [](size_t, size_t xi, size_t) { return xi; },
+      [&](size_t yi, size_t, size_t wi) { return double(dy[yi]) * double(w[wi]); });
   if (scale) *scale = std::move(mag);
   return dx;
 }
@@ -91,12 +102,9 @@ std::vector<double> backward_data(const ConvShape& s, std::span<const T> dy, std
 template <typename T, typename Terms>
 std::vector<double> backward_weight(const ConvShape& s, std::span<const T> x, std::span<const T> dy,
                                     std::vector<double>* scale, Terms terms) {
-  std::vector<double> dw(s.w_size(), 0.0), mag(s.w_size(), 0.0);
-  terms(s, [&](size_t yi, size_t xi, size_t wi) {
-    double v = double(dy[yi]) * double(x[xi]);
-    dw[wi] += v;
-    mag[wi] += std::abs(v);
-  });
+  auto [dw, mag] = sum_terms(
+      s, s.w_size(), terms, [](size_t, size_t, size_t wi) { return wi; },
+      [&](size_t yi, size_t xi, size_t) { return double(dy[yi]) * double(x[xi]); });
   if (scale) *scale = std::move(mag);
   return dw;
 }
