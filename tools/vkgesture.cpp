@@ -3,6 +3,7 @@
 #include <exception>
 #include <string>
 
+#include "io/error.h"
 #include "runtime/profile.h"
 #include "tools/commands.h"
 
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     print_error(e.what());
     return e.get_exit_code();
+  } catch (const vkg::InputError& e) {
+    print_error(e.what());
+    return 2;
   } catch (const std::exception& e) {
     print_error(e.what());
     return 1;
