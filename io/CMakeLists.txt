@@ -1,4 +1,5 @@
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
-add_library(vkg_io atomic_file.cpp npy.cpp npz.cpp)
+add_library(vkg_io atomic_file.cpp npy.cpp npz.cpp safetensors.cpp)
 vkg_target_defaults(vkg_io)
 target_link_libraries(vkg_io PRIVATE PkgConfig::LIBZIP)
+target_link_libraries(vkg_io PRIVATE nlohmann_json::nlohmann_json)

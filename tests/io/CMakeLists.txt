@@ -1,1 +1,1 @@
-vkg_add_test(io_test SOURCES npy_test.cpp npz_test.cpp atomic_file_test.cpp LIBS vkg_io)
+vkg_add_test(io_test SOURCES npy_test.cpp npz_test.cpp atomic_file_test.cpp safetensors_test.cpp LIBS vkg_io)
