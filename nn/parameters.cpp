@@ -1,0 +1,131 @@
+#include "nn/parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "io/error.h"
+
+namespace vkg::nn {
+namespace {
+
+constexpr uint64_t kAlignFloats = 4;
+
+uint64_t align_up(uint64_t floats) {
+  return (floats + kAlignFloats - 1) / kAlignFloats * kAlignFloats;
+}
+
+std::vector<size_t> wide(const std::vector<uint32_t>& shape) {
+  return {shape.begin(), shape.end()};
+}
+
+}  // namespace
+
+uint64_t ParameterInfo::numel() const {
+  uint64_t n = 1;
+  for (uint32_t d : shape) n *= d;
+  return n;
+}
+
+const ParameterInfo& ParameterRegistry::add(std::string name, std::vector<uint32_t> shape,
+                                            Role role, Init init, uint32_t fan_in) {
+  if (index_.count(name) || std::find(counters_.begin(), counters_.end(), name) != counters_.end())
+    throw std::invalid_argument("parameter '" + name + "' registered twice");
+  if (role == Role::Trainable && stats_started_)
+    throw std::logic_error("parameter '" + name +
+                           "': trainable tensors must be registered before running statistics");
+  if (init == Init::FanInUniform && fan_in == 0)
+    throw std::invalid_argument("parameter '" + name + "': FanInUniform needs a fan_in");
+  if (role == Role::RunningStat && !stats_started_) {
+    stats_started_ = true;
+    trainable_end_ = end_;
+  }
+  ParameterInfo info{std::move(name), std::move(shape), role, init, fan_in, end_};
+  end_ = align_up(end_ + info.numel());
+  if (!stats_started_) trainable_end_ = end_;
+  index_[info.name] = params_.size();
+  params_.push_back(std::move(info));
+  return params_.back();
+}
+
+void ParameterRegistry::add_batch_counter(std::string name) {
+  if (index_.count(name)) throw std::invalid_argument("parameter '" + name + "' registered twice");
+  counters_.push_back(std::move(name));
+}
+
+const ParameterInfo& ParameterRegistry::at(const std::string& name) const {
+  auto it = index_.find(name);
+  if (it == index_.end()) throw std::out_of_range("no parameter named '" + name + "'");
+  return params_[it->second];
+}
+
+uint64_t ParameterRegistry::trainable_count() const {
+  uint64_t n = 0;
+  for (const auto& p : params_)
+    if (p.role == Role::Trainable) n += p.numel();
+  return n;
+}
+
+std::vector<float> ParameterRegistry::initial_values(uint64_t seed) const {
+  std::vector<float> flat(end_, 0.0f);
+  std::mt19937_64 rng(seed);
+  for (const auto& p : params_) {
+    float* out = flat.data() + p.offset;
+    switch (p.init) {
+      case Init::FanInUniform: {
+        double bound = 1.0 / std::sqrt(double(p.fan_in));
+        std::uniform_real_distribution<double> u(-bound, bound);
+        for (uint64_t i = 0; i < p.numel(); ++i) out[i] = float(u(rng));
+        break;
+      }
+      case Init::Ones:
+        std::fill(out, out + p.numel(), 1.0f);
+        break;
+      case Init::Zeros:
+        break;
+    }
+  }
+  return flat;
+}
+
+std::vector<io::SafeTensor> ParameterRegistry::to_safetensors(std::span<const float> flat,
+                                                              const std::string& prefix,
+                                                              int64_t batches_tracked) const {
+  if (flat.size() != end_)
+    throw std::invalid_argument("parameter buffer of " + std::to_string(flat.size()) +
+                                " floats, the registry lays out " + std::to_string(end_));
+  std::vector<io::SafeTensor> out;
+  for (const auto& p : params_)
+    out.push_back(
+        io::make_safetensor(prefix + p.name, flat.subspan(p.offset, p.numel()), wide(p.shape)));
+  for (const auto& c : counters_)
+    out.push_back(
+        io::make_safetensor(prefix + c, std::span<const int64_t>(&batches_tracked, 1), {}));
+  return out;
+}
+
+void ParameterRegistry::from_safetensors(const io::SafeTensors& file, const std::string& prefix,
+                                         std::span<float> flat, const std::string& where) const {
+  if (flat.size() != end_)
+    throw std::invalid_argument("parameter buffer of " + std::to_string(flat.size()) +
+                                " floats, the registry lays out " + std::to_string(end_));
+  for (const auto& p : params_) {
+    std::vector<float> values = io::read_f32(file.at(prefix + p.name, where), wide(p.shape), where);
+    std::copy(values.begin(), values.end(), flat.begin() + std::ptrdiff_t(p.offset));
+  }
+  for (const auto& c : counters_) {
+    const io::SafeTensor* t = file.find(prefix + c);
+    if (t && (t->dtype != "I64" || t->size() != 1))
+      throw InputError(where + ": tensor '" + t->name + "' must be an I64 scalar, got " + t->dtype);
+  }
+}
+
+std::vector<std::string> ParameterRegistry::names(const std::string& prefix) const {
+  std::vector<std::string> out;
+  for (const auto& p : params_) out.push_back(prefix + p.name);
+  for (const auto& c : counters_) out.push_back(prefix + c);
+  return out;
+}
+
+}  // namespace vkg::nn
