@@ -28,29 +28,51 @@ uint64_t ParameterInfo::numel() const {
   return n;
 }
 
-const ParameterInfo& ParameterRegistry::add(std::string name, std::vector<uint32_t> shape,
-                                            Role role, Init init, uint32_t fan_in) {
+size_t ParameterRegistry::add(std::string name, std::vector<uint32_t> shape, Role role, Init init,
+                              uint32_t fan_in) {
+  if (sealed_) throw std::logic_error("parameter '" + name + "' added after the layout was sealed");
   if (index_.count(name) || std::find(counters_.begin(), counters_.end(), name) != counters_.end())
     throw std::invalid_argument("parameter '" + name + "' registered twice");
-  if (role == Role::Trainable && stats_started_)
-    throw std::logic_error("parameter '" + name +
-                           "': trainable tensors must be registered before running statistics");
   if (init == Init::FanInUniform && fan_in == 0)
     throw std::invalid_argument("parameter '" + name + "': FanInUniform needs a fan_in");
-  if (role == Role::RunningStat && !stats_started_) {
-    stats_started_ = true;
-    trainable_end_ = end_;
+  index_[name] = params_.size();
+  params_.push_back({std::move(name), std::move(shape), role, init, fan_in, 0});
+  return params_.size() - 1;
+}
+
+void ParameterRegistry::seal() {
+  if (sealed_) return;
+  uint64_t at = 0;
+  for (Role region : {Role::Trainable, Role::RunningStat}) {
+    for (auto& p : params_)
+      if (p.role == region) {
+        p.offset = at;
+        at = align_up(at + p.numel());
+      }
+    if (region == Role::Trainable) trainable_end_ = at;
   }
-  ParameterInfo info{std::move(name), std::move(shape), role, init, fan_in, end_};
-  end_ = align_up(end_ + info.numel());
-  if (!stats_started_) trainable_end_ = end_;
-  index_[info.name] = params_.size();
-  params_.push_back(std::move(info));
-  return params_.back();
+  end_ = at;
+  sealed_ = true;
+}
+
+void ParameterRegistry::require_sealed(const char* what) const {
+  if (!sealed_) throw std::logic_error(std::string(what) + " needs a sealed parameter registry");
+}
+
+uint64_t ParameterRegistry::trainable_floats() const {
+  require_sealed("trainable_floats");
+  return trainable_end_;
+}
+
+uint64_t ParameterRegistry::total_floats() const {
+  require_sealed("total_floats");
+  return end_;
 }
 
 void ParameterRegistry::add_batch_counter(std::string name) {
-  if (index_.count(name)) throw std::invalid_argument("parameter '" + name + "' registered twice");
+  if (sealed_) throw std::logic_error("counter '" + name + "' added after the layout was sealed");
+  if (index_.count(name) || std::find(counters_.begin(), counters_.end(), name) != counters_.end())
+    throw std::invalid_argument("parameter '" + name + "' registered twice");
   counters_.push_back(std::move(name));
 }
 
@@ -68,7 +90,7 @@ uint64_t ParameterRegistry::trainable_count() const {
 }
 
 std::vector<float> ParameterRegistry::initial_values(uint64_t seed) const {
-  std::vector<float> flat(end_, 0.0f);
+  std::vector<float> flat(total_floats(), 0.0f);
   std::mt19937_64 rng(seed);
   for (const auto& p : params_) {
     float* out = flat.data() + p.offset;
@@ -92,7 +114,7 @@ std::vector<float> ParameterRegistry::initial_values(uint64_t seed) const {
 std::vector<io::SafeTensor> ParameterRegistry::to_safetensors(std::span<const float> flat,
                                                               const std::string& prefix,
                                                               int64_t batches_tracked) const {
-  if (flat.size() != end_)
+  if (flat.size() != total_floats())
     throw std::invalid_argument("parameter buffer of " + std::to_string(flat.size()) +
                                 " floats, the registry lays out " + std::to_string(end_));
   std::vector<io::SafeTensor> out;
@@ -107,7 +129,7 @@ std::vector<io::SafeTensor> ParameterRegistry::to_safetensors(std::span<const fl
 
 void ParameterRegistry::from_safetensors(const io::SafeTensors& file, const std::string& prefix,
                                          std::span<float> flat, const std::string& where) const {
-  if (flat.size() != end_)
+  if (flat.size() != total_floats())
     throw std::invalid_argument("parameter buffer of " + std::to_string(flat.size()) +
                                 " floats, the registry lays out " + std::to_string(end_));
   for (const auto& p : params_) {

@@ -1,9 +1,10 @@
 #pragma once
 // The parameter registry: every learned tensor of a network (and every BatchNorm running
 // statistic) by its PyTorch state_dict name, with its shape and its place in one flat float
-// buffer. Trainable parameters come first and are contiguous, so the optimizer, the gradient
-// buffer and the Adam moments cover them with one flat view each; the running statistics
-// follow (they are written by the BatchNorm kernels, never by the optimizer). Offsets are
+// buffer. Layers register as they are built, in state_dict order; seal() then lays the
+// buffer out: trainable parameters first and contiguous, so the optimizer, the gradient
+// buffer and the Adam moments cover them with one flat view each, then the running
+// statistics (written by the BatchNorm kernels, never by the optimizer). Offsets are
 // multiples of 4 floats (16 bytes), so every tensor starts where 4-float fetches may.
 //
 // Initialisation follows PyTorch's defaults: conv and linear weights and biases uniform in
@@ -37,28 +38,34 @@ struct ParameterInfo {
   Role role = Role::Trainable;
   Init init = Init::Zeros;
   uint32_t fan_in = 0;  // FanInUniform only
-  uint64_t offset = 0;  // floats from the start of the flat buffer
+  uint64_t offset = 0;  // floats from the start of the flat buffer, once sealed
   uint64_t numel() const;
 };
 
 class ParameterRegistry {
  public:
-  // Registers a tensor; names are unique. Trainable tensors must all be added before the
-  // first running statistic, so that the trainable range stays one contiguous prefix.
-  const ParameterInfo& add(std::string name, std::vector<uint32_t> shape, Role role, Init init,
-                           uint32_t fan_in = 0);
+  // Registers a tensor; names are unique. Returns its index (stable; infos move as more
+  // are added).
+  size_t add(std::string name, std::vector<uint32_t> shape, Role role, Init init,
+             uint32_t fan_in = 0);
   // A BatchNorm's num_batches_tracked (PyTorch's int64 counter): not stored in the flat
   // buffer, written to checkpoints from the training step count.
   void add_batch_counter(std::string name);
 
+  // Assigns the offsets; nothing can be added afterwards. Everything below that speaks of
+  // offsets or the flat buffer needs a sealed registry.
+  void seal();
+  bool sealed() const { return sealed_; }
+
   const ParameterInfo& at(const std::string& name) const;
+  const ParameterInfo& at(size_t index) const { return params_.at(index); }
   const std::vector<ParameterInfo>& all() const { return params_; }
   const std::vector<std::string>& batch_counters() const { return counters_; }
   // Every state_dict name this registry writes, each with `prefix` in front.
   std::vector<std::string> names(const std::string& prefix = {}) const;
 
-  uint64_t trainable_floats() const { return trainable_end_; }  // padded end of the prefix
-  uint64_t total_floats() const { return end_; }
+  uint64_t trainable_floats() const;  // padded end of the trainable prefix
+  uint64_t total_floats() const;
   uint64_t trainable_count() const;  // sum of trainable numel (no padding): PyTorch's count
 
   // Initial values of the whole flat buffer (padding zero), reproducible for a seed.
@@ -79,9 +86,11 @@ class ParameterRegistry {
   std::vector<ParameterInfo> params_;
   std::map<std::string, size_t> index_;
   std::vector<std::string> counters_;
+  void require_sealed(const char* what) const;
+
   uint64_t end_ = 0;
   uint64_t trainable_end_ = 0;
-  bool stats_started_ = false;
+  bool sealed_ = false;
 };
 
 }  // namespace vkg::nn

@@ -12,8 +12,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// A conv with its BatchNorm, laid out as a network registers them.
-ParameterRegistry small_network() {
+// A conv with its BatchNorm, then a linear layer, registered in state_dict order as layers
+// register themselves: running statistics interleaved with trainable tensors.
+ParameterRegistry unsealed_network() {
   ParameterRegistry r;
   r.add("c1.conv.weight", {3, 2, 3}, Role::Trainable, Init::FanInUniform, 2 * 3);
   r.add("c1.conv.bias", {3}, Role::Trainable, Init::FanInUniform, 2 * 3);
@@ -22,6 +23,13 @@ ParameterRegistry small_network() {
   r.add("c1.bn.running_mean", {3}, Role::RunningStat, Init::Zeros);
   r.add("c1.bn.running_var", {3}, Role::RunningStat, Init::Ones);
   r.add_batch_counter("c1.bn.num_batches_tracked");
+  r.add("l2.weight", {1, 3}, Role::Trainable, Init::FanInUniform, 3);
+  return r;
+}
+
+ParameterRegistry small_network() {
+  ParameterRegistry r = unsealed_network();
+  r.seal();
   return r;
 }
 
@@ -32,20 +40,23 @@ TEST(ParameterRegistry, LaysOutAlignedTrainablePrefixThenStatistics) {
   EXPECT_EQ(r.at("c1.conv.bias").offset, 20u);
   EXPECT_EQ(r.at("c1.bn.weight").offset, 24u);
   EXPECT_EQ(r.at("c1.bn.bias").offset, 28u);
-  EXPECT_EQ(r.trainable_floats(), 32u);
-  EXPECT_EQ(r.at("c1.bn.running_mean").offset, 32u);
-  EXPECT_EQ(r.total_floats(), 40u);
-  EXPECT_EQ(r.trainable_count(), 18u + 3 + 3 + 3);
+  EXPECT_EQ(r.at("l2.weight").offset, 32u) << "registered after the statistics, laid out before";
+  EXPECT_EQ(r.trainable_floats(), 36u);
+  EXPECT_EQ(r.at("c1.bn.running_mean").offset, 36u);
+  EXPECT_EQ(r.at("c1.bn.running_var").offset, 40u);
+  EXPECT_EQ(r.total_floats(), 44u);
+  EXPECT_EQ(r.trainable_count(), 18u + 3 + 3 + 3 + 3);
   for (const auto& p : r.all()) EXPECT_EQ(p.offset % 4, 0u) << p.name;
 }
 
-TEST(ParameterRegistry, RefusesDuplicatesAndTrainablesAfterStatistics) {
-  ParameterRegistry r = small_network();
+TEST(ParameterRegistry, RefusesDuplicatesLateAdditionsAndEarlyLayoutQuestions) {
+  ParameterRegistry r = unsealed_network();
+  EXPECT_THROW(r.total_floats(), std::logic_error);
   EXPECT_THROW(r.add("c1.conv.bias", {3}, Role::Trainable, Init::Zeros), std::invalid_argument);
   EXPECT_THROW(r.add_batch_counter("c1.bn.running_var"), std::invalid_argument);
+  EXPECT_THROW(r.add("x", {3}, Role::Trainable, Init::FanInUniform), std::invalid_argument);
+  r.seal();
   EXPECT_THROW(r.add("late.weight", {3}, Role::Trainable, Init::Zeros), std::logic_error);
-  ParameterRegistry fresh;
-  EXPECT_THROW(fresh.add("x", {3}, Role::Trainable, Init::FanInUniform), std::invalid_argument);
 }
 
 TEST(ParameterRegistry, InitialisesAsPyTorchDoes) {
@@ -62,8 +73,8 @@ TEST(ParameterRegistry, InitialisesAsPyTorchDoes) {
   for (uint64_t i = 0; i < 3; ++i) {
     EXPECT_EQ(a[24 + i], 1.0f);  // bn.weight
     EXPECT_EQ(a[28 + i], 0.0f);  // bn.bias
-    EXPECT_EQ(a[32 + i], 0.0f);  // running_mean
-    EXPECT_EQ(a[36 + i], 1.0f);  // running_var
+    EXPECT_EQ(a[36 + i], 0.0f);  // running_mean
+    EXPECT_EQ(a[40 + i], 1.0f);  // running_var
   }
 }
 
@@ -72,7 +83,7 @@ TEST(ParameterRegistry, SafetensorsRoundTripWithPyTorchNamesShapesAndCounters) {
   std::vector<float> flat = r.initial_values(3);
   io::SafeTensors file;
   file.tensors = r.to_safetensors(flat, "disc.", 42);
-  ASSERT_EQ(file.tensors.size(), 7u);
+  ASSERT_EQ(file.tensors.size(), 8u);
   EXPECT_EQ(file.tensors[0].name, "disc.c1.conv.weight");
   EXPECT_EQ(file.tensors[0].shape, (std::vector<size_t>{3, 2, 3}));
   const io::SafeTensor* counter = file.find("disc.c1.bn.num_batches_tracked");
@@ -85,7 +96,7 @@ TEST(ParameterRegistry, SafetensorsRoundTripWithPyTorchNamesShapesAndCounters) {
   r.from_safetensors(parsed, "disc.", back, "w");
   for (const auto& p : r.all())
     for (uint64_t i = 0; i < p.numel(); ++i) EXPECT_EQ(back[p.offset + i], flat[p.offset + i]);
-  EXPECT_EQ(r.names("disc.").size(), 7u);
+  EXPECT_EQ(r.names("disc.").size(), 8u);
 }
 
 TEST(ParameterRegistry, ReadingNamesTheMissingOrMisshapedTensor) {
