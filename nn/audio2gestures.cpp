@@ -1,0 +1,132 @@
+#include "nn/audio2gestures.h"
+
+#include <string>
+
+namespace vkg::nn {
+namespace {
+
+constexpr uint32_t kAudioChannels = 256;
+constexpr uint32_t kPoseFeature = 32;
+constexpr uint32_t kHidden = 128;
+constexpr uint32_t kUNetLevels = 4;
+
+// "pad time (a, b)" of the table: the time axis is H of the Conv2d's N x 1 x T x F input.
+Conv2dParams audio_conv(uint32_t stride, uint32_t pad_before, uint32_t pad_after) {
+  Conv2dParams p;
+  p.stride_h = p.stride_w = stride;
+  p.pad_top = pad_before;
+  p.pad_bottom = pad_after;
+  return p;
+}
+
+Conv1dParams same_padding() {
+  Conv1dParams p;
+  p.pad_left = p.pad_right = 1;
+  return p;
+}
+
+Conv1dParams halving() {
+  Conv1dParams p;
+  p.stride = 2;
+  p.pad_left = p.pad_right = 1;
+  return p;
+}
+
+ConvTranspose1dParams doubling() {
+  ConvTranspose1dParams p;
+  p.stride = 2;
+  p.padding = 1;
+  return p;
+}
+
+}  // namespace
+
+AudioConvBlock::AudioConvBlock(ParameterStore& store, const std::string& name, uint32_t in,
+                               uint32_t out, uint32_t kh, uint32_t kw, const Conv2dParams& params)
+    : conv_(store, name + ".conv", in, out, kh, kw, params), bn_(store, name + ".bn", out) {}
+
+Value AudioConvBlock::operator()(Graph& g, const Value& x) const {
+  return bn_(g, leaky_relu(g, conv_(g, x)));
+}
+
+UNet1d::UNet1d(ParameterStore& store, const std::string& name, uint32_t channels) {
+  // Registered level by level in state_dict order: down.0 .. down.3, then up.0 .. up.3.
+  std::vector<std::pair<Conv1d, BatchNorm>> downs;
+  for (uint32_t i = 0; i < kUNetLevels; ++i) {
+    std::string at = name + ".down." + std::to_string(i);
+    downs.emplace_back(Conv1d(store, at + ".conv", channels, channels, 4, halving()),
+                       BatchNorm(store, at + ".bn", channels));
+  }
+  for (uint32_t i = 0; i < kUNetLevels; ++i) {
+    std::string at = name + ".up." + std::to_string(i);
+    uint32_t in = i == 0 ? channels : 2 * channels;
+    levels_.push_back({downs[i].first, downs[i].second,
+                       ConvTranspose1d(store, at + ".conv", in, channels, 4, doubling()),
+                       BatchNorm(store, at + ".bn", channels)});
+  }
+}
+
+Value UNet1d::operator()(Graph& g, const Value& x) const {
+  std::vector<Value> down;
+  Value h = x;
+  for (const Level& level : levels_) {
+    h = level.down_bn(g, leaky_relu(g, level.down(g, h)));
+    down.push_back(h);
+  }
+  for (size_t i = 0; i < levels_.size(); ++i) {
+    // up.0 reads the deepest level; up.i (i > 0) its predecessor next to down.(3 - i).
+    Value in = i == 0 ? h : concat(g, {h, down[levels_.size() - 1 - i]});
+    h = levels_[i].up_bn(g, relu(g, levels_[i].up(g, in)));
+  }
+  return h;
+}
+
+Decoder::Decoder(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
+    : c1_(store, name + ".c1", in, kAudioChannels, 3, same_padding()),
+      c2_(store, name + ".c2", kAudioChannels, kAudioChannels, 3, same_padding()),
+      c3_(store, name + ".c3", kAudioChannels, out, 3, same_padding()) {}
+
+Value Decoder::operator()(Graph& g, const Value& x) const {
+  return c3_(g, leaky_relu(g, c2_(g, leaky_relu(g, c1_(g, x)))));
+}
+
+Audio2Gestures::Audio2Gestures(ParameterStore& store, const Audio2GesturesConfig& config)
+    : config_(config),
+      c1_(store, "audio.c1", 1, 32, 4, 4, audio_conv(2, 1, 1)),
+      c2_(store, "audio.c2", 32, 128, 4, 4, audio_conv(2, 1, 1)),
+      c3_(store, "audio.c3", 128, kAudioChannels, 4, 4, audio_conv(1, 1, 2)),
+      c4_(store, "audio.c4", kAudioChannels, kAudioChannels, 3, 1, audio_conv(1, 1, 1)),
+      unet_(store, "audio.unet", kAudioChannels),
+      l1_(store, "pose.l1", config.pose(), kHidden),
+      l2_(store, "pose.l2", kHidden, kHidden),
+      l3_(store, "pose.l3", kHidden, kPoseFeature),
+      face_(store, "face", kAudioChannels + kPoseFeature, config.face()),
+      body_(store, "body", kAudioChannels + kPoseFeature, config.body()),
+      hand_(store, "hand", kAudioChannels + kPoseFeature, config.hands()) {}
+
+Audio2Gestures::Output Audio2Gestures::operator()(Graph& g, const Value& features,
+                                                  const Value& initial_pose) const {
+  return forward_traced(g, features, initial_pose, nullptr);
+}
+
+Audio2Gestures::Output Audio2Gestures::forward_traced(Graph& g, const Value& features,
+                                                      const Value& initial_pose,
+                                                      Trace* trace) const {
+  uint32_t n = features.dim(0);
+  Trace t;
+  t.c1 = c1_(g, g.view(features, {n, 1, config_.frames, config_.features}));
+  t.c2 = c2_(g, t.c1);
+  t.c3 = c3_(g, t.c2);
+  t.c4 = c4_(g, t.c3);
+  // C x H x W -> C x (H * W), row-major: time step h's W columns stay next to each other.
+  t.reshaped = g.view(t.c4, {n, t.c4.dim(1), t.c4.dim(2) * t.c4.dim(3)});
+  t.interpolated = interpolate_linear(g, t.reshaped, config_.frames);
+  t.unet = unet_(g, t.interpolated);
+  t.pose = l3_(g, leaky_relu(g, l2_(g, leaky_relu(g, l1_(g, initial_pose)))));
+  t.joined = concat(g, {t.unet, repeat_time(g, t.pose, config_.frames)});
+  Output out{face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
+  if (trace) *trace = t;
+  return out;
+}
+
+}  // namespace vkg::nn

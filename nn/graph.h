@@ -1,0 +1,102 @@
+#pragma once
+// A Graph records one pass of a network into a Recording. Layers call it as they run
+// forward: each records its forward op at once and, when the graph trains, pushes the op's
+// backward onto a tape; backward() then records the tape in reverse, so every gradient is
+// complete before the op that produced its value reads it.
+//
+// Fan-out (a U-Net skip, two branches sharing weights, a loss on an intermediate value) is
+// handled at recording time: the first backward op that reaches a value's gradient writes
+// it, later ones add to it (accumulate()). Parameter gradients always add: the training
+// step zeroes them once (zero_grads()) before the forward ops. Nothing here knows a network:
+// it only holds activations, their gradients and the tape.
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "nn/arena.h"
+#include "nn/parameter_store.h"
+#include "nn/tensor.h"
+#include "runtime/recorder.h"
+
+namespace vkg::nn {
+
+enum class Pass {
+  Train,  // BatchNorm on batch statistics (updating the running ones), backward recorded
+  Eval,   // BatchNorm on running statistics, forward only
+};
+
+// An activation: its tensor, and the slot of its gradient when one flows into it.
+struct Value {
+  Tensor tensor;
+  int grad_slot = -1;
+  bool requires_grad() const { return grad_slot >= 0; }
+  const std::vector<uint32_t>& shape() const { return tensor.shape; }
+  uint32_t dim(int i) const { return tensor.dim(i); }
+};
+
+class Graph {
+ public:
+  Graph(Recording& rec, Pass pass);
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  Recording& rec() { return rec_; }
+  Device& device() { return rec_.device(); }
+  Pass pass() const { return pass_; }
+  bool training() const { return pass_ == Pass::Train; }
+
+  // A new activation of `shape`; a gradient flows into it when the graph trains and
+  // `requires_grad` (an op's output requires one when any input or parameter does).
+  Value make(std::vector<uint32_t> shape, bool requires_grad);
+  // A graph input (features, a batch's targets): no gradient.
+  Value input(std::vector<uint32_t> shape) { return make(std::move(shape), false); }
+  // Memory an op keeps between its forward and backward (BatchNorm's saved statistics).
+  Tensor scratch(std::vector<uint32_t> shape) { return activations_.allocate(std::move(shape)); }
+
+  // The same activation with another shape of equal size (reshape/view): it shares the
+  // value's memory and its gradient.
+  Value view(const Value& v, std::vector<uint32_t> shape) const;
+
+  // The gradient of `v` (allocated on first use), in v's shape.
+  Tensor grad(const Value& v);
+  // For a backward op about to produce v's gradient: false for the first (write), true for
+  // every later one (add).
+  bool accumulate(const Value& v);
+  // Whether any backward op has produced v's gradient yet: a value nothing downstream used
+  // gets none, and its producer's backward is skipped.
+  bool has_grad(const Value& v) const;
+  // v's gradient zeroed (once) for ops that can only add, such as the losses.
+  Tensor grad_for_adding(const Value& v);
+
+  void on_backward(std::function<void()> step);
+  // Records the tape in reverse; the tape is then empty (a second backward records nothing).
+  void backward();
+
+  // Parameter gradients: zero_grads() records the zeroing of a store's gradient buffer.
+  // While a store is frozen its layers record no weight gradients (the generator's
+  // adversarial loss flows through the discriminator without training it).
+  void zero_grads(const ParameterStore& store);
+  void freeze(const ParameterStore& store) { frozen_.insert(&store); }
+  void thaw(const ParameterStore& store) { frozen_.erase(&store); }
+  bool frozen(const ParameterStore& store) const { return frozen_.count(&store) != 0; }
+
+  uint64_t activation_bytes() const { return activations_.bytes() + gradients_.bytes(); }
+
+ private:
+  struct Slot {
+    std::vector<uint32_t> shape;
+    Tensor grad;
+    bool allocated = false;
+    bool written = false;
+  };
+
+  Recording& rec_;
+  Pass pass_;
+  Arena activations_;
+  Arena gradients_;
+  std::vector<Slot> slots_;
+  std::vector<std::function<void()>> tape_;
+  std::set<const ParameterStore*> frozen_;
+};
+
+}  // namespace vkg::nn

@@ -1,0 +1,265 @@
+#include "nn/layers.h"
+
+#include <stdexcept>
+
+#include "nn/ops/concat.h"
+#include "nn/ops/eltwise.h"
+#include "nn/ops/interp.h"
+#include "nn/ops/linear.h"
+
+namespace vkg::nn {
+namespace {
+
+struct WeightAndBias {
+  size_t weight, bias;
+};
+
+// PyTorch's conv/linear parameters: both uniform in ±1/sqrt(fan_in).
+WeightAndBias register_weight_and_bias(ParameterStore& store, const std::string& name,
+                                       std::vector<uint32_t> weight_shape, uint32_t out,
+                                       uint32_t fan_in) {
+  ParameterRegistry& r = store.registry();
+  size_t w =
+      r.add(name + ".weight", std::move(weight_shape), Role::Trainable, Init::FanInUniform, fan_in);
+  size_t b = r.add(name + ".bias", {out}, Role::Trainable, Init::FanInUniform, fan_in);
+  return {w, b};
+}
+
+// The gradient tensor a backward op writes into x's gradient, and whether it adds.
+struct GradTarget {
+  Tensor tensor;
+  bool accumulate;
+};
+
+GradTarget grad_target(Graph& g, const Value& x) {
+  Tensor t = g.grad(x);
+  bool add = g.accumulate(x);
+  return {t, add};
+}
+
+}  // namespace
+
+Conv2d::Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
+               uint32_t kh, uint32_t kw, const Conv2dParams& params)
+    : store_(store), out_(out), kh_(kh), kw_(kw), params_(params) {
+  auto [w, b] = register_weight_and_bias(store, name, {out, in, kh, kw}, out, in * kh * kw);
+  weight_ = w;
+  bias_ = b;
+}
+
+Value Conv2d::operator()(Graph& g, const Value& x) const {
+  uint32_t oh =
+      conv_output_size(x.dim(2), kh_, params_.stride_h, params_.pad_top, params_.pad_bottom);
+  uint32_t ow =
+      conv_output_size(x.dim(3), kw_, params_.stride_w, params_.pad_left, params_.pad_right);
+  Value y = g.make({x.dim(0), out_, oh, ow}, true);
+  Tensor w = store_.value(weight_);
+  record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
+  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
+                 frozen = g.frozen(store_)] {
+    if (!g.has_grad(y)) return;
+    Tensor dy = g.grad(y);
+    if (x.requires_grad()) {
+      GradTarget dx = grad_target(g, x);
+      record_conv2d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
+    }
+    if (!frozen)
+      record_conv2d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias),
+                                    params);
+  });
+  return y;
+}
+
+Conv1d::Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
+               uint32_t k, const Conv1dParams& params)
+    : store_(store), out_(out), k_(k), params_(params) {
+  auto [w, b] = register_weight_and_bias(store, name, {out, in, k}, out, in * k);
+  weight_ = w;
+  bias_ = b;
+}
+
+Value Conv1d::operator()(Graph& g, const Value& x) const {
+  uint32_t t = conv_output_size(x.dim(2), k_, params_.stride, params_.pad_left, params_.pad_right);
+  Value y = g.make({x.dim(0), out_, t}, true);
+  Tensor w = store_.value(weight_);
+  record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
+  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
+                 frozen = g.frozen(store_)] {
+    if (!g.has_grad(y)) return;
+    Tensor dy = g.grad(y);
+    if (x.requires_grad()) {
+      GradTarget dx = grad_target(g, x);
+      record_conv1d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
+    }
+    if (!frozen)
+      record_conv1d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias),
+                                    params);
+  });
+  return y;
+}
+
+ConvTranspose1d::ConvTranspose1d(ParameterStore& store, const std::string& name, uint32_t in,
+                                 uint32_t out, uint32_t k, const ConvTranspose1dParams& params)
+    : store_(store), out_(out), k_(k), params_(params) {
+  // torch takes fan_in from the weight's size(1): O * k for a transposed conv's I x O x k.
+  auto [w, b] = register_weight_and_bias(store, name, {in, out, k}, out, out * k);
+  weight_ = w;
+  bias_ = b;
+}
+
+Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
+  uint32_t l = conv_transpose_output_size(x.dim(2), k_, params_.stride, params_.padding);
+  Value y = g.make({x.dim(0), out_, l}, true);
+  Tensor w = store_.value(weight_);
+  record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
+  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
+                 frozen = g.frozen(store_)] {
+    if (!g.has_grad(y)) return;
+    Tensor dy = g.grad(y);
+    if (x.requires_grad()) {
+      GradTarget dx = grad_target(g, x);
+      record_conv_transpose1d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
+    }
+    if (!frozen)
+      record_conv_transpose1d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight),
+                                              store.grad(bias), params);
+  });
+  return y;
+}
+
+Linear::Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
+    : store_(store), out_(out) {
+  auto [w, b] = register_weight_and_bias(store, name, {out, in}, out, in);
+  weight_ = w;
+  bias_ = b;
+}
+
+Value Linear::operator()(Graph& g, const Value& x) const {
+  Value y = g.make({x.dim(0), out_}, true);
+  Tensor w = store_.value(weight_);
+  record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor);
+  g.on_backward([&g, &store = store_, x, y, w, weight = weight_, bias = bias_,
+                 frozen = g.frozen(store_)] {
+    if (!g.has_grad(y)) return;
+    Tensor dy = g.grad(y);
+    if (x.requires_grad()) {
+      GradTarget dx = grad_target(g, x);
+      record_linear_backward_data(g.rec(), dy, w, dx.tensor, dx.accumulate);
+    }
+    if (!frozen)
+      record_linear_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias));
+  });
+  return y;
+}
+
+BatchNorm::BatchNorm(ParameterStore& store, const std::string& name, uint32_t channels)
+    : store_(store) {
+  ParameterRegistry& r = store.registry();
+  weight_ = r.add(name + ".weight", {channels}, Role::Trainable, Init::Ones);
+  bias_ = r.add(name + ".bias", {channels}, Role::Trainable, Init::Zeros);
+  running_mean_ = r.add(name + ".running_mean", {channels}, Role::RunningStat, Init::Zeros);
+  running_var_ = r.add(name + ".running_var", {channels}, Role::RunningStat, Init::Ones);
+  r.add_batch_counter(name + ".num_batches_tracked");
+}
+
+BatchNormTensors BatchNorm::tensors() const {
+  return {store_.value(weight_), store_.value(bias_), store_.value(running_mean_),
+          store_.value(running_var_)};
+}
+
+Value BatchNorm::operator()(Graph& g, const Value& x) const {
+  Value y = g.make(x.shape(), true);  // gamma and beta take gradients
+  BatchNormTensors bn = tensors();
+  if (!g.training()) {
+    record_batchnorm_eval(g.rec(), x.tensor, y.tensor, bn);
+    return y;
+  }
+  uint32_t channels = x.dim(1);
+  Tensor saved = g.scratch({2 * channels});
+  record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, saved);
+  g.on_backward([&g, &store = store_, x, y, gamma = bn.gamma, saved, channels, weight = weight_,
+                 bias = bias_, frozen = g.frozen(store_)] {
+    if (!g.has_grad(y)) return;
+    // The kernel always produces all three gradients; what nothing may receive goes to
+    // scratch.
+    GradTarget dx = x.requires_grad() ? grad_target(g, x) : GradTarget{g.scratch(x.shape()), false};
+    Tensor dgamma = frozen ? g.scratch({channels}) : store.grad(weight);
+    Tensor dbeta = frozen ? g.scratch({channels}) : store.grad(bias);
+    record_batchnorm_backward(g.rec(), x.tensor, g.grad(y), gamma, saved, dx.tensor, dgamma, dbeta,
+                              dx.accumulate);
+  });
+  return y;
+}
+
+Value leaky_relu(Graph& g, const Value& x, float slope) {
+  Value y = g.make(x.shape(), x.requires_grad());
+  record_leaky_relu(g.rec(), x.tensor, y.tensor, slope);
+  g.on_backward([&g, x, y, slope] {
+    if (!g.has_grad(y) || !x.requires_grad()) return;
+    GradTarget dx = grad_target(g, x);
+    record_leaky_relu_backward(g.rec(), x.tensor, g.grad(y), dx.tensor, slope, dx.accumulate);
+  });
+  return y;
+}
+
+Value concat(Graph& g, const std::vector<Value>& parts) {
+  if (parts.empty()) throw std::invalid_argument("concat of no values");
+  std::vector<uint32_t> shape = parts[0].shape();
+  shape.at(1) = 0;
+  bool requires_grad = false;
+  std::vector<Tensor> tensors;
+  for (const Value& p : parts) {
+    shape[1] += p.dim(1);
+    requires_grad = requires_grad || p.requires_grad();
+    tensors.push_back(p.tensor);
+  }
+  Value y = g.make(shape, requires_grad);
+  record_concat(g.rec(), tensors, y.tensor);
+  g.on_backward([&g, parts, y] {
+    if (!g.has_grad(y)) return;
+    // One split writes every part's gradient under one accumulate flag, so either every
+    // part's gradient is new here or every one was started by another op; parts that take
+    // no gradient get a scratch destination.
+    std::vector<Tensor> grads;
+    int adds = 0, writes = 0;
+    for (const Value& p : parts) {
+      if (!p.requires_grad()) {
+        grads.push_back(g.scratch(p.shape()));
+        continue;
+      }
+      GradTarget t = grad_target(g, p);
+      grads.push_back(t.tensor);
+      (t.accumulate ? adds : writes) += 1;
+    }
+    if (adds && writes)
+      throw std::logic_error(
+          "concat backward: some parts' gradients were written before, others not; record the "
+          "concat's consumers so that its gradient arrives first");
+    record_split(g.rec(), g.grad(y), grads, adds > 0);
+  });
+  return y;
+}
+
+Value repeat_time(Graph& g, const Value& x, uint32_t frames) {
+  Value y = g.make({x.dim(0), x.dim(1), frames}, x.requires_grad());
+  record_repeat_time(g.rec(), x.tensor, y.tensor);
+  g.on_backward([&g, x, y] {
+    if (!g.has_grad(y) || !x.requires_grad()) return;
+    GradTarget dx = grad_target(g, x);
+    record_repeat_time_backward(g.rec(), g.grad(y), dx.tensor, dx.accumulate);
+  });
+  return y;
+}
+
+Value interpolate_linear(Graph& g, const Value& x, uint32_t frames) {
+  Value y = g.make({x.dim(0), x.dim(1), frames}, x.requires_grad());
+  record_interpolate_linear(g.rec(), x.tensor, y.tensor);
+  g.on_backward([&g, x, y] {
+    if (!g.has_grad(y) || !x.requires_grad()) return;
+    GradTarget dx = grad_target(g, x);
+    record_interpolate_linear_backward(g.rec(), g.grad(y), dx.tensor, dx.accumulate);
+  });
+  return y;
+}
+
+}  // namespace vkg::nn
