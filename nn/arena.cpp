@@ -1,6 +1,7 @@
 #include "nn/arena.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace vkg::nn {
 
@@ -25,6 +26,30 @@ Tensor Arena::allocate(std::vector<uint32_t> shape) {
   Tensor t(*current_, std::move(shape), static_cast<uint32_t>(used_));
   used_ += padded;
   return t;
+}
+
+bool Arena::owns(const Tensor& t) const {
+  return std::any_of(chunks_.begin(), chunks_.end(),
+                     [&](const auto& chunk) { return chunk.get() == t.buffer; });
+}
+
+Buffer& Arena::owner(const Tensor& t) const {
+  for (const auto& chunk : chunks_)
+    if (chunk.get() == t.buffer) return *chunk;
+  throw std::invalid_argument("tensor " + t.shape_string() + " is not in this arena");
+}
+
+void Arena::upload(const Tensor& t, std::span<const float> values) {
+  if (values.size() != t.numel())
+    throw std::invalid_argument("upload of " + std::to_string(values.size()) +
+                                " floats into a tensor " + t.shape_string());
+  owner(t).upload(values.data(), values.size_bytes(), uint64_t(t.offset) * 4);
+}
+
+std::vector<float> Arena::download(const Tensor& t) const {
+  std::vector<float> out(t.numel());
+  owner(t).download(out.data(), out.size() * 4, uint64_t(t.offset) * 4);
+  return out;
 }
 
 }  // namespace vkg::nn

@@ -5,6 +5,7 @@
 // A tensor larger than a chunk gets a buffer of its own.
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "nn/tensor.h"
@@ -23,6 +24,11 @@ class Arena {
   Arena& operator=(const Arena&) = delete;
 
   Tensor allocate(std::vector<uint32_t> shape);
+  bool owns(const Tensor& t) const;
+  // Host access to a tensor this arena allocated (inputs written before a submit, results
+  // read after it); throws for a tensor of another buffer.
+  void upload(const Tensor& t, std::span<const float> values);
+  std::vector<float> download(const Tensor& t) const;
   // Device bytes held (the chunks' sizes), for the peak-memory report.
   uint64_t bytes() const { return bytes_; }
 
@@ -33,6 +39,8 @@ class Arena {
   uint64_t used_ = 0;  // floats used in the current (last shared) chunk
   Buffer* current_ = nullptr;
   uint64_t bytes_ = 0;
+
+  Buffer& owner(const Tensor& t) const;
 };
 
 }  // namespace vkg::nn

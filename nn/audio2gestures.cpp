@@ -1,13 +1,11 @@
 #include "nn/audio2gestures.h"
 
+#include <stdexcept>
 #include <string>
 
 namespace vkg::nn {
 namespace {
 
-constexpr uint32_t kAudioChannels = 256;
-constexpr uint32_t kPoseFeature = 32;
-constexpr uint32_t kHidden = 128;
 constexpr uint32_t kUNetLevels = 4;
 
 // "pad time (a, b)" of the table: the time axis is H of the Conv2d's N x 1 x T x F input.
@@ -81,10 +79,11 @@ Value UNet1d::operator()(Graph& g, const Value& x) const {
   return h;
 }
 
-Decoder::Decoder(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
-    : c1_(store, name + ".c1", in, kAudioChannels, 3, same_padding()),
-      c2_(store, name + ".c2", kAudioChannels, kAudioChannels, 3, same_padding()),
-      c3_(store, name + ".c3", kAudioChannels, out, 3, same_padding()) {}
+Decoder::Decoder(ParameterStore& store, const std::string& name, uint32_t in, uint32_t hidden,
+                 uint32_t out)
+    : c1_(store, name + ".c1", in, hidden, 3, same_padding()),
+      c2_(store, name + ".c2", hidden, hidden, 3, same_padding()),
+      c3_(store, name + ".c3", hidden, out, 3, same_padding()) {}
 
 Value Decoder::operator()(Graph& g, const Value& x) const {
   return c3_(g, leaky_relu(g, c2_(g, leaky_relu(g, c1_(g, x)))));
@@ -92,17 +91,21 @@ Value Decoder::operator()(Graph& g, const Value& x) const {
 
 Audio2Gestures::Audio2Gestures(ParameterStore& store, const Audio2GesturesConfig& config)
     : config_(config),
-      c1_(store, "audio.c1", 1, 32, 4, 4, audio_conv(2, 1, 1)),
-      c2_(store, "audio.c2", 32, 128, 4, 4, audio_conv(2, 1, 1)),
-      c3_(store, "audio.c3", 128, kAudioChannels, 4, 4, audio_conv(1, 1, 2)),
-      c4_(store, "audio.c4", kAudioChannels, kAudioChannels, 3, 1, audio_conv(1, 1, 1)),
-      unet_(store, "audio.unet", kAudioChannels),
-      l1_(store, "pose.l1", config.pose(), kHidden),
-      l2_(store, "pose.l2", kHidden, kHidden),
-      l3_(store, "pose.l3", kHidden, kPoseFeature),
-      face_(store, "face", kAudioChannels + kPoseFeature, config.face()),
-      body_(store, "body", kAudioChannels + kPoseFeature, config.body()),
-      hand_(store, "hand", kAudioChannels + kPoseFeature, config.hands()) {}
+      c1_(store, "audio.c1", 1, config.width / 8, 4, 4, audio_conv(2, 1, 1)),
+      c2_(store, "audio.c2", config.width / 8, config.width / 2, 4, 4, audio_conv(2, 1, 1)),
+      c3_(store, "audio.c3", config.width / 2, config.width, 4, 4, audio_conv(1, 1, 2)),
+      c4_(store, "audio.c4", config.width, config.width, 3, 1, audio_conv(1, 1, 1)),
+      unet_(store, "audio.unet", config.width),
+      l1_(store, "pose.l1", config.pose(), config.width / 2),
+      l2_(store, "pose.l2", config.width / 2, config.width / 2),
+      l3_(store, "pose.l3", config.width / 2, config.pose_feature()),
+      face_(store, "face", config.width + config.pose_feature(), config.width, config.face()),
+      body_(store, "body", config.width + config.pose_feature(), config.width, config.body()),
+      hand_(store, "hand", config.width + config.pose_feature(), config.width, config.hands()) {
+  if (config.width < 8 || config.width % 8)
+    throw std::invalid_argument("network width must be a positive multiple of 8, got " +
+                                std::to_string(config.width));
+}
 
 Audio2Gestures::Output Audio2Gestures::operator()(Graph& g, const Value& features,
                                                   const Value& initial_pose) const {

@@ -15,12 +15,17 @@ struct Audio2GesturesConfig {
   uint32_t frames = 128;
   uint32_t features = 29;
   bool translation = false;  // standing speakers: body 38 outputs, pose 62
+  // The table's widths scale with this (c1 = w/8, c2 = w/2, c3, c4, U-Net and decoder
+  // hidden layers = w, pose hidden = w/2, pose feature = w/8). 256 is the network; narrow
+  // variants make the double-precision checks quick.
+  uint32_t width = 256;
 
   uint32_t face() const { return 10; }
   uint32_t body() const { return translation ? 38 : 35; }
   uint32_t hands() const { return 24; }
   uint32_t pose() const { return body() + hands(); }
   uint32_t outputs() const { return face() + body() + hands(); }
+  uint32_t pose_feature() const { return width / 8; }
 };
 
 // conv -> LeakyReLU(0.2) -> BatchNorm, the encoder's block ("audio.c1.conv", "audio.c1.bn").
@@ -57,7 +62,8 @@ class UNet1d {
 // Conv1d(256,out,3,1,1).
 class Decoder {
  public:
-  Decoder(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out);
+  Decoder(ParameterStore& store, const std::string& name, uint32_t in, uint32_t hidden,
+          uint32_t out);
   Value operator()(Graph& g, const Value& x) const;
 
  private:

@@ -47,6 +47,25 @@ Tensor Graph::grad_for_adding(const Value& v) {
   return g;
 }
 
+Tensor Graph::seed_grad(const Value& v) {
+  Tensor g = grad(v);
+  accumulate(v);
+  return g;
+}
+
+void Graph::upload(const Tensor& t, std::span<const float> values) {
+  for (Arena* a : {&activations_, &gradients_})
+    if (a->owns(t)) return a->upload(t, values);
+  throw std::invalid_argument("upload: tensor " + t.shape_string() + " is not one of the graph's");
+}
+
+std::vector<float> Graph::download(const Tensor& t) const {
+  for (const Arena* a : {&activations_, &gradients_})
+    if (a->owns(t)) return a->download(t);
+  throw std::invalid_argument("download: tensor " + t.shape_string() +
+                              " is not one of the graph's");
+}
+
 void Graph::on_backward(std::function<void()> step) {
   if (training()) tape_.push_back(std::move(step));
 }

@@ -11,6 +11,7 @@
 // it only holds activations, their gradients and the tape.
 #include <functional>
 #include <set>
+#include <span>
 #include <vector>
 
 #include "nn/arena.h"
@@ -67,6 +68,14 @@ class Graph {
   bool has_grad(const Value& v) const;
   // v's gradient zeroed (once) for ops that can only add, such as the losses.
   Tensor grad_for_adding(const Value& v);
+  // v's gradient, marked as produced, for a caller that fills it itself (a gradient given
+  // from outside the graph).
+  Tensor seed_grad(const Value& v);
+
+  // Host access to the graph's tensors, between submits: inputs and seeded gradients in,
+  // results and gradients out.
+  void upload(const Tensor& t, std::span<const float> values);
+  std::vector<float> download(const Tensor& t) const;
 
   void on_backward(std::function<void()> step);
   // Records the tape in reverse; the tape is then empty (a second backward records nothing).

@@ -50,6 +50,13 @@ std::vector<float> ParameterStore::download() const {
   return flat;
 }
 
+std::vector<float> ParameterStore::download_grads() const {
+  if (!allocated()) throw std::logic_error("parameter store used before allocate()");
+  std::vector<float> flat(registry_.trainable_floats());
+  grads_->download(flat.data(), flat.size() * 4);
+  return flat;
+}
+
 void ParameterStore::upload(std::span<const float> flat) {
   if (!allocated()) throw std::logic_error("parameter store used before allocate()");
   if (flat.size() != registry_.total_floats())

@@ -35,7 +35,8 @@ class ParameterStore {
   const Buffer& value_buffer() const { return *values_; }
   const Buffer& grad_buffer() const { return *grads_; }
 
-  std::vector<float> download() const;  // the whole value buffer
+  std::vector<float> download() const;        // the whole value buffer
+  std::vector<float> download_grads() const;  // the gradient buffer
   void upload(std::span<const float> flat);
 
  private:
