@@ -1,0 +1,77 @@
+#include "nn/weights.h"
+
+#include <cstring>
+#include <set>
+
+#include "io/error.h"
+#include "io/npy.h"
+
+namespace vkg::nn {
+namespace {
+
+// Prefixes of the other modules a full checkpoint carries.
+constexpr const char* kOtherModules[] = {"disc.", "optim."};
+
+bool belongs_elsewhere(const std::string& name) {
+  for (const char* prefix : kOtherModules)
+    if (name.starts_with(prefix)) return true;
+  return false;
+}
+
+}  // namespace
+
+Audio2GesturesConfig weights_config(const io::SafeTensors& file, const std::string& where) {
+  const io::SafeTensor& body = file.at("body.c3.weight", where);
+  const io::SafeTensor& audio = file.at("audio.c3.conv.weight", where);
+  Audio2GesturesConfig config;
+  if (audio.shape.size() != 4 || audio.shape[0] < 8)
+    throw InputError(where + ": tensor 'audio.c3.conv.weight' has shape " +
+                     io::shape_string(audio.shape) + ", expected [width, width / 2, 4, 4]");
+  config.width = uint32_t(audio.shape[0]);
+  if (body.shape.empty() || (body.shape[0] != 35 && body.shape[0] != 38))
+    throw InputError(where + ": tensor 'body.c3.weight' has " +
+                     (body.shape.empty() ? std::string("no") : std::to_string(body.shape[0])) +
+                     " outputs, expected 35 (seated) or 38 (standing, with translation)");
+  config.translation = body.shape[0] == 38;
+  return config;
+}
+
+int64_t load_generator_weights(const io::SafeTensors& file, ParameterStore& store,
+                               const std::string& where) {
+  const ParameterRegistry& registry = store.registry();
+  std::vector<float> flat(registry.total_floats());
+  registry.from_safetensors(file, "", flat, where);
+  store.upload(flat);
+
+  std::vector<std::string> names = registry.names();
+  std::set<std::string> known(names.begin(), names.end());
+  for (const io::SafeTensor& t : file.tensors)
+    if (!known.count(t.name) && !belongs_elsewhere(t.name))
+      throw InputError(where + ": tensor '" + t.name +
+                       "' is not a parameter of the audio2gestures generator (DESIGN.md's table)");
+
+  int64_t batches = 0;
+  bool seen = false;
+  for (const std::string& name : registry.batch_counters()) {
+    const io::SafeTensor* t = file.find(name);
+    if (!t) continue;
+    int64_t count = 0;
+    std::memcpy(&count, t->data.data(), sizeof count);
+    if (seen && count != batches)
+      throw InputError(where + ": num_batches_tracked differs between BatchNorm layers (" +
+                       std::to_string(batches) + " and " + std::to_string(count) + " at '" + name +
+                       "')");
+    if (count < 0) throw InputError(where + ": tensor '" + name + "' is negative");
+    batches = count;
+    seen = true;
+  }
+  return batches;
+}
+
+io::SafeTensors generator_state_dict(const ParameterStore& store, int64_t batches_tracked) {
+  io::SafeTensors file;
+  file.tensors = store.registry().to_safetensors(store.download(), "", batches_tracked);
+  return file;
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,76 @@
+// vkgesture forward: one window through the generator in eval mode, for parity checks
+// against another framework. F [128,29] features and P [59] (62 standing) initial pose in
+// normalised units in; Y [69,128] (72 standing) = face ‖ body ‖ hands out.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "io/error.h"
+#include "io/npy.h"
+#include "io/safetensors.h"
+#include "nn/audio2gestures.h"
+#include "nn/layers.h"
+#include "nn/weights.h"
+#include "runtime/device.h"
+#include "tools/commands.h"
+
+namespace vkg::cli {
+namespace {
+
+struct ForwardArgs {
+  std::filesystem::path weights, features, pose, out;
+};
+
+std::vector<float> read_input(const std::filesystem::path& path, std::vector<size_t> shape) {
+  io::Array a = io::read_npy(path);
+  io::require_shape(a, shape, path.string());
+  std::vector<float> values = io::to_float(a, path.string());
+  io::require_finite(values, path.string());
+  return values;
+}
+
+void run(const ForwardArgs& args) {
+  io::SafeTensors file = io::read_safetensors(args.weights);
+  nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
+  std::vector<float> features = read_input(args.features, {config.frames, config.features});
+  std::vector<float> pose = read_input(args.pose, {config.pose()});
+
+  Device device;
+  nn::ParameterStore store;
+  nn::Audio2Gestures net(store, config);
+  store.allocate(device, 0);
+  nn::load_generator_weights(file, store, args.weights.string());
+
+  Recording rec(device);
+  nn::Graph g(rec, nn::Pass::Eval);
+  nn::Value x = g.input({1, config.frames, config.features}), p = g.input({1, config.pose()});
+  nn::Audio2Gestures::Output out = net(g, x, p);
+  nn::Value y = nn::concat(g, {out.face, out.body, out.hands});
+  g.upload(x.tensor, features);
+  g.upload(p.tensor, pose);
+  rec.submit();
+  std::vector<float> values = g.download(y.tensor);
+  io::require_finite(values, "forward output (the weights or inputs overflow)");
+  io::write_npy(args.out,
+                io::make_array(std::span<const float>(values), {config.outputs(), config.frames}));
+  std::printf("%s: [%u, %u] = face %u, body %u, hands %u (eval mode, normalised units)\n",
+              args.out.string().c_str(), config.outputs(), config.frames, config.face(),
+              config.body(), config.hands());
+}
+
+}  // namespace
+
+void add_forward(CLI::App& app) {
+  auto args = std::make_shared<ForwardArgs>();
+  auto* cmd = app.add_subcommand(
+      "forward", "One 128-frame window through the generator (eval mode), for parity checks");
+  cmd->add_option("--weights", args->weights, "Generator weights (.safetensors state dict)")
+      ->required();
+  cmd->add_option("--features", args->features, "Normalised features .npy [128, 29]")->required();
+  cmd->add_option("--initial-pose", args->pose, "Normalised initial pose .npy [59] (62 standing)")
+      ->required();
+  cmd->add_option("--out", args->out, "Output .npy [69, 128]: face, body, hands")->required();
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace vkg::cli
