@@ -115,8 +115,13 @@ Audio2Gestures::Output Audio2Gestures::operator()(Graph& g, const Value& feature
 Audio2Gestures::Output Audio2Gestures::forward_traced(Graph& g, const Value& features,
                                                       const Value& initial_pose,
                                                       Trace* trace) const {
+  return decode(g, encode_audio(g, features, trace), initial_pose, trace);
+}
+
+Value Audio2Gestures::encode_audio(Graph& g, const Value& features, Trace* trace) const {
+  Trace local;
+  Trace& t = trace ? *trace : local;
   uint32_t n = features.dim(0);
-  Trace t;
   t.c1 = c1_(g, g.view(features, {n, 1, config_.frames, config_.features}));
   t.c2 = c2_(g, t.c1);
   t.c3 = c3_(g, t.c2);
@@ -125,11 +130,16 @@ Audio2Gestures::Output Audio2Gestures::forward_traced(Graph& g, const Value& fea
   t.reshaped = g.view(t.c4, {n, t.c4.dim(1), t.c4.dim(2) * t.c4.dim(3)});
   t.interpolated = interpolate_linear(g, t.reshaped, config_.frames);
   t.unet = unet_(g, t.interpolated);
+  return t.unet;
+}
+
+Audio2Gestures::Output Audio2Gestures::decode(Graph& g, const Value& audio,
+                                              const Value& initial_pose, Trace* trace) const {
+  Trace local;
+  Trace& t = trace ? *trace : local;
   t.pose = l3_(g, leaky_relu(g, l2_(g, leaky_relu(g, l1_(g, initial_pose)))));
-  t.joined = concat(g, {t.unet, repeat_time(g, t.pose, config_.frames)});
-  Output out{face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
-  if (trace) *trace = t;
-  return out;
+  t.joined = concat(g, {audio, repeat_time(g, t.pose, config_.frames)});
+  return {face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
 }
 
 }  // namespace vkg::nn

@@ -80,6 +80,16 @@ class Audio2Gestures {
   // features N x frames x features, initial_pose N x pose().
   Output operator()(Graph& g, const Value& features, const Value& initial_pose) const;
 
+  // The two halves: the audio encoder (features -> N x width x frames), which does not see
+  // the pose, and the pose encoder with the decoders. Generation runs the first for every
+  // window at once and only the second recurrently.
+  Value encode_audio(Graph& g, const Value& features) const {
+    return encode_audio(g, features, nullptr);
+  }
+  Output decode(Graph& g, const Value& audio, const Value& initial_pose) const {
+    return decode(g, audio, initial_pose, nullptr);
+  }
+
   const Audio2GesturesConfig& config() const { return config_; }
 
   // The intermediate results, for checking each block against the network table.
@@ -90,6 +100,9 @@ class Audio2Gestures {
                         Trace* trace) const;
 
  private:
+  Value encode_audio(Graph& g, const Value& features, Trace* trace) const;
+  Output decode(Graph& g, const Value& audio, const Value& initial_pose, Trace* trace) const;
+
   Audio2GesturesConfig config_;
   AudioConvBlock c1_, c2_, c3_, c4_;
   UNet1d unet_;

@@ -1,0 +1,132 @@
+#include "nn/generate.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace vkg::nn {
+
+std::vector<uint32_t> generation_windows(uint32_t frames, uint32_t window, uint32_t stride) {
+  if (stride == 0 || stride > window)
+    throw std::invalid_argument("generation stride must be in [1, window]");
+  std::vector<uint32_t> starts{0};
+  if (frames <= window) return starts;
+  while (starts.back() + window < frames) starts.push_back(starts.back() + stride);
+  starts.back() = frames - window;  // the last window ends with the speech
+  if (starts.size() > 1 && starts[starts.size() - 2] == starts.back()) starts.pop_back();
+  return starts;
+}
+
+// The audio encoder for a batch of windows, recorded once.
+struct Generator::Encoder {
+  Recording rec;
+  Graph graph;
+  Value features, audio;
+  Encoder(Device& device, const Audio2Gestures& net, uint32_t batch)
+      : rec(device), graph(rec, Pass::Eval) {
+    const auto& c = net.config();
+    features = graph.input({batch, c.frames, c.features});
+    audio = net.encode_audio(graph, features);
+  }
+};
+
+// The pose encoder and decoders for one window, recorded once and replayed per window.
+struct Generator::Decoder {
+  Recording rec;
+  Graph graph;
+  Value audio, pose, out;
+  Decoder(Device& device, const Audio2Gestures& net) : rec(device), graph(rec, Pass::Eval) {
+    const auto& c = net.config();
+    audio = graph.input({1, c.width, c.frames});
+    pose = graph.input({1, c.pose()});
+    Audio2Gestures::Output o = net.decode(graph, audio, pose);
+    out = concat(graph, {o.face, o.body, o.hands});
+  }
+};
+
+Generator::Generator(Device& device, const Audio2Gestures& net, const ParameterStore& store,
+                     const GenerateOptions& options)
+    : device_(device), net_(net), options_(options) {
+  if (!store.allocated()) throw std::logic_error("generator: parameters not allocated");
+  if (options.encoder_batch == 0) throw std::invalid_argument("encoder_batch must be positive");
+}
+
+Generator::~Generator() = default;
+
+Generator::Encoder& Generator::encoder(uint32_t batch) {
+  auto& slot = encoders_[batch];
+  if (!slot) slot = std::make_unique<Encoder>(device_, net_, batch);
+  return *slot;
+}
+
+Generated Generator::run(std::span<const float> features, uint32_t frames,
+                         std::span<const float> initial_pose) {
+  const Audio2GesturesConfig& c = net_.config();
+  if (frames == 0) throw std::invalid_argument("generation needs at least one frame");
+  if (features.size() != size_t(frames) * c.features)
+    throw std::invalid_argument("generation: features do not hold frames x features values");
+  if (initial_pose.size() != c.pose())
+    throw std::invalid_argument("generation: the initial pose needs " + std::to_string(c.pose()) +
+                                " values");
+  const uint32_t window = c.frames, outputs = c.outputs(), face = c.face();
+  std::vector<uint32_t> starts = generation_windows(frames, window, options_.stride);
+
+  // The audio path of every window, in batches.
+  const size_t audio_floats = size_t(c.width) * window;
+  std::vector<float> audio(starts.size() * audio_floats);
+  for (size_t first = 0; first < starts.size(); first += options_.encoder_batch) {
+    uint32_t batch = uint32_t(std::min<size_t>(options_.encoder_batch, starts.size() - first));
+    Encoder& e = encoder(batch);
+    std::vector<float> input(size_t(batch) * window * c.features);
+    for (uint32_t b = 0; b < batch; ++b)
+      for (uint32_t t = 0; t < window; ++t) {
+        uint32_t source = std::min(starts[first + b] + t, frames - 1);
+        std::copy_n(features.begin() + size_t(source) * c.features, c.features,
+                    input.begin() + (size_t(b) * window + t) * c.features);
+      }
+    e.graph.upload(e.features.tensor, input);
+    e.rec.submit();
+    std::vector<float> encoded = e.graph.download(e.audio.tensor);
+    std::copy(encoded.begin(), encoded.end(), audio.begin() + first * audio_floats);
+  }
+
+  // Window after window: decode, smooth onto the previous window, hand on the pose.
+  if (!decoder_) decoder_ = std::make_unique<Decoder>(device_, net_);
+  Decoder& d = *decoder_;
+  Generated result;
+  result.frames = frames;
+  result.channels = outputs;
+  result.window_starts = starts;
+  result.values.assign(size_t(frames) * outputs, 0.0f);
+  std::vector<float> pose(initial_pose.begin(), initial_pose.end());
+  std::vector<float> shared;  // the previous window's frame where this window begins
+  std::vector<float> frame_major(size_t(window) * outputs);
+  for (size_t k = 0; k < starts.size(); ++k) {
+    d.graph.upload(d.audio.tensor,
+                   std::span<const float>(audio).subspan(k * audio_floats, audio_floats));
+    d.graph.upload(d.pose.tensor, pose);
+    d.rec.submit();
+    std::vector<float> out = d.graph.download(d.out.tensor);  // outputs x window
+    for (uint32_t ch = 0; ch < outputs; ++ch)
+      for (uint32_t t = 0; t < window; ++t)
+        frame_major[size_t(t) * outputs + ch] = out[size_t(ch) * window + t];
+    if (k > 0 && options_.smooth)
+      for (uint32_t t = 0; t < std::min(options_.smooth_frames, window); ++t) {
+        float weight = 1.0f - float(t) / float(options_.smooth_frames);
+        for (uint32_t ch = 0; ch < outputs; ++ch)
+          frame_major[size_t(t) * outputs + ch] += weight * (shared[ch] - frame_major[ch]);
+      }
+    // Later windows replace earlier ones from their first frame on.
+    uint32_t keep = std::min(window, frames - starts[k]);
+    std::copy_n(frame_major.begin(), size_t(keep) * outputs,
+                result.values.begin() + size_t(starts[k]) * outputs);
+    if (k + 1 < starts.size()) {
+      uint32_t at = starts[k + 1] - starts[k];
+      shared.assign(frame_major.begin() + size_t(at) * outputs,
+                    frame_major.begin() + size_t(at + 1) * outputs);
+      pose.assign(shared.begin() + face, shared.end());  // P = body ‖ hands
+    }
+  }
+  return result;
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,62 @@
+#pragma once
+// Recurrent generation (DESIGN.md "Inference"): 128-frame windows every 127 frames (one
+// frame of overlap), the last window aligned to the end of the speech; the first window
+// starts from a given initial pose, each later one from the frame of the previous window
+// at which it begins. The audio encoder does not see the pose, so it runs for every window
+// in batches; only the pose encoder and the decoders run window after window. With
+// smoothing (seed Eq. 2), window x's outputs are moved by max(0, 1 - t/k) * eps, with eps
+// the previous window's value at the shared frame minus this window's first value and t
+// counted from 0, so a window starts exactly where the previous one was. Smoothing applies
+// to all outputs (face as well as pose). Clips shorter than a window are padded with their
+// last feature frame and cut back.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "nn/audio2gestures.h"
+
+namespace vkg::nn {
+
+struct GenerateOptions {
+  uint32_t stride = 127;
+  bool smooth = true;
+  uint32_t smooth_frames = 10;  // k of Eq. 2
+  uint32_t encoder_batch = 16;  // windows per audio-encoder submit
+};
+
+// First frames of the windows that cover `frames` frames.
+std::vector<uint32_t> generation_windows(uint32_t frames, uint32_t window, uint32_t stride);
+
+struct Generated {
+  uint32_t frames = 0, channels = 0;
+  std::vector<float> values;  // frames x channels (face ‖ body ‖ hands), normalised units
+  std::vector<uint32_t> window_starts;
+};
+
+class Generator {
+ public:
+  Generator(Device& device, const Audio2Gestures& net, const ParameterStore& store,
+            const GenerateOptions& options = {});
+  ~Generator();
+  Generator(const Generator&) = delete;
+  Generator& operator=(const Generator&) = delete;
+
+  // features: frames x features, normalised; initial_pose: pose(), normalised.
+  Generated run(std::span<const float> features, uint32_t frames,
+                std::span<const float> initial_pose);
+
+ private:
+  struct Encoder;
+  struct Decoder;
+  Encoder& encoder(uint32_t batch);
+
+  Device& device_;
+  const Audio2Gestures& net_;
+  GenerateOptions options_;
+  std::map<uint32_t, std::unique_ptr<Encoder>> encoders_;
+  std::unique_ptr<Decoder> decoder_;
+};
+
+}  // namespace vkg::nn

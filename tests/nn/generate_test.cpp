@@ -1,0 +1,112 @@
+// Recurrent generation: the window plan, output length for any clip, the split network
+// agreeing with the whole one, seamless smoothing, and reproducibility.
+#include "nn/generate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/common/test_device.h"
+#include "tests/conformance/conformance.h"
+
+namespace vkg::nn {
+namespace {
+
+using conformance::random_floats;
+using testing_support::device;
+
+TEST(GenerationWindows, StrideOneFrameOverlapLastAlignedToTheEnd) {
+  using V = std::vector<uint32_t>;
+  EXPECT_EQ(generation_windows(1, 128, 127), V{0});
+  EXPECT_EQ(generation_windows(128, 128, 127), V{0});
+  EXPECT_EQ(generation_windows(129, 128, 127), (V{0, 1}));
+  EXPECT_EQ(generation_windows(255, 128, 127), (V{0, 127}));
+  EXPECT_EQ(generation_windows(256, 128, 127), (V{0, 127, 128}));
+  EXPECT_EQ(generation_windows(1000, 128, 127), (V{0, 127, 254, 381, 508, 635, 762, 872}));
+}
+
+struct Net {
+  ParameterStore store;
+  Audio2Gestures net{store, {.width = 16}};
+  Net() { store.allocate(device(), 21); }
+};
+
+TEST(Generator, EveryLengthGetsExactlyItsFrames) {
+  Net n;
+  Generator gen(device(), n.net, n.store);
+  auto pose = random_floats(59, 3);
+  for (uint32_t frames : {1u, 127u, 128u, 129u, 1000u}) {
+    auto features = random_floats(size_t(frames) * 29, frames);
+    Generated g = gen.run(features, frames, pose);
+    EXPECT_EQ(g.frames, frames);
+    EXPECT_EQ(g.values.size(), size_t(frames) * 69) << frames;
+    for (float v : g.values) ASSERT_TRUE(std::isfinite(v));
+  }
+}
+
+TEST(Generator, FirstWindowIsTheWholeNetworkOnTheGivenPose) {
+  Net n;
+  auto features = random_floats(128 * 29, 4), pose = random_floats(59, 5);
+  Generator gen(device(), n.net, n.store);
+  Generated g = gen.run(features, 128, pose);
+
+  Recording rec(device());
+  Graph graph(rec, Pass::Eval);
+  Value x = graph.input({1, 128, 29}), p = graph.input({1, 59});
+  auto out = n.net(graph, x, p);
+  Value all = concat(graph, {out.face, out.body, out.hands});
+  graph.upload(x.tensor, features);
+  graph.upload(p.tensor, pose);
+  rec.submit();
+  std::vector<float> want = graph.download(all.tensor);  // 69 x 128
+  for (uint32_t t = 0; t < 128; ++t)
+    for (uint32_t c = 0; c < 69; ++c)
+      ASSERT_EQ(g.values[size_t(t) * 69 + c], want[size_t(c) * 128 + t]) << t << ", " << c;
+}
+
+// The largest frame-to-frame change of any channel at frame f (from f - 1).
+double step_at(const Generated& g, uint32_t f) {
+  double worst = 0;
+  for (uint32_t c = 0; c < g.channels; ++c)
+    worst = std::max(worst, double(std::abs(g.values[size_t(f) * g.channels + c] -
+                                            g.values[size_t(f - 1) * g.channels + c])));
+  return worst;
+}
+
+TEST(Generator, SmoothedSeamsAreNoLargerThanStepsWithinWindows) {
+  Net n;
+  const uint32_t frames = 600;
+  auto features = random_floats(size_t(frames) * 29, 6), pose = random_floats(59, 7);
+  Generator smooth(device(), n.net, n.store);
+  GenerateOptions raw_options;
+  raw_options.smooth = false;
+  Generator raw(device(), n.net, n.store, raw_options);
+  Generated a = smooth.run(features, frames, pose), b = raw.run(features, frames, pose);
+  ASSERT_GT(a.window_starts.size(), 2u);
+  double within = 0;
+  for (uint32_t f = 1; f < frames; ++f) within += step_at(a, f) / (frames - 1);
+  for (size_t k = 1; k < a.window_starts.size(); ++k) {
+    uint32_t seam = a.window_starts[k];
+    // The window begins exactly at the previous window's frame: the seam step is one of
+    // the previous window's own steps.
+    EXPECT_LE(step_at(a, seam), 3 * within) << "seam " << seam;
+  }
+  // Without smoothing a window's first frame is whatever the network made of the pose.
+  double raw_jump = 0, smooth_jump = 0;
+  for (size_t k = 1; k < a.window_starts.size(); ++k) {
+    raw_jump += step_at(b, a.window_starts[k]);
+    smooth_jump += step_at(a, a.window_starts[k]);
+  }
+  EXPECT_LT(smooth_jump, raw_jump);
+}
+
+TEST(Generator, SameInputsSameOutputs) {
+  Net n;
+  auto features = random_floats(300 * 29, 8), pose = random_floats(59, 9);
+  Generator gen(device(), n.net, n.store);
+  Generated a = gen.run(features, 300, pose), b = gen.run(features, 300, pose);
+  EXPECT_EQ(a.values, b.values);
+}
+
+}  // namespace
+}  // namespace vkg::nn
