@@ -1,0 +1,98 @@
+#pragma once
+// The SMPLify-X objective's constants (REFERENCES.md "SMPLify-X objective") and the prior
+// terms as small Ceres cost functions. Every weight here scales a residual, so it enters the
+// loss squared, as in SMPLify-X.
+//
+// Body-pose prior (VPoser-free, the default and only choice): a Gaussian on the 63 body-pose
+// axis-angle values, zero mean, the same standard deviation kBodyPoseSigma for each value, so
+// its residual (theta / sigma) plays the part of VPoser's unit-normal latent under the same
+// stage weights. It is stated, not learnt: no pose data set is redistributable here.
+#include <ceres/ceres.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace vkg::fitting {
+
+inline constexpr double kGemanMcClureSigma = 100.0;  // pixels
+inline constexpr double kDataWeightPixels = 1000.0;  // data weight = this / image height
+inline constexpr double kMotionWeight = 1e2;         // omega of the seed's motion terms
+inline constexpr double kBodyPoseSigma = 0.5;        // radians, per body-pose value
+inline constexpr double kBendingScale = 3.17;        // bending weight = this * body weight
+inline constexpr double kDepthWeight = 1e2;          // keeps the camera depth near its start
+inline constexpr double kNarrowShouldersPixels = 25;  // below it, also try the body turned
+// BODY_25 points SMPLify-X leaves out of the data term: neck and both hips.
+inline constexpr std::array<int, 3> kIgnoredBody25 = {1, 9, 12};
+// Elbows (body-pose values 52, 55: y) and knees (9, 12: x) and the sign that makes bending
+// the wrong way costly: residual exp(sign * theta).
+inline constexpr std::array<int, 4> kBendingIndices = {52, 55, 9, 12};
+inline constexpr std::array<double, 4> kBendingSigns = {1, -1, -1, -1};
+// Shoulders and hips (BODY_25 2, 5, 9, 12): the torso the camera is placed on.
+inline constexpr std::array<int, 4> kTorsoBody25 = {2, 5, 9, 12};
+
+struct StageWeights {
+  double body_pose;  // also the hand-pose prior
+  double shape;      // also the expression prior
+  std::array<double, 3> jaw;
+  double hand_keypoints;
+  double face_keypoints;
+};
+
+inline constexpr std::array<StageWeights, 5> kStages = {{
+    {404.0, 100.0, {4040.0, 40400.0, 40400.0}, 0.0, 0.0},
+    {404.0, 50.0, {4040.0, 40400.0, 40400.0}, 0.0, 0.0},
+    {57.4, 10.0, {574.0, 5740.0, 5740.0}, 0.0, 0.0},
+    {4.78, 5.0, {47.8, 478.0, 478.0}, 0.1, 0.0},
+    {4.78, 5.0, {47.8, 478.0, 478.0}, 2.0, 2.0},
+}};
+
+// r = scale * (A x - b) on one parameter block: A is rows x cols, row-major.
+class LinearPrior : public ceres::CostFunction {
+ public:
+  LinearPrior(std::vector<double> A, std::vector<double> b, std::vector<double> scale)
+      : A_(std::move(A)), b_(std::move(b)), scale_(std::move(scale)) {
+    set_num_residuals(int(b_.size()));
+    mutable_parameter_block_sizes()->push_back(int(A_.size() / b_.size()));
+  }
+  // scale * (x - b), elementwise.
+  static LinearPrior* diagonal(std::vector<double> b, std::vector<double> scale) {
+    std::vector<double> A(b.size() * b.size(), 0.0);
+    for (size_t i = 0; i < b.size(); ++i) A[i * b.size() + i] = 1.0;
+    return new LinearPrior(std::move(A), std::move(b), std::move(scale));
+  }
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    const size_t rows = b_.size(), cols = A_.size() / rows;
+    for (size_t r = 0; r < rows; ++r) {
+      double sum = -b_[r];
+      for (size_t c = 0; c < cols; ++c) sum += A_[r * cols + c] * x[0][c];
+      residuals[r] = scale_[r] * sum;
+      if (jacobians && jacobians[0])
+        for (size_t c = 0; c < cols; ++c) jacobians[0][r * cols + c] = scale_[r] * A_[r * cols + c];
+    }
+    return true;
+  }
+
+ private:
+  std::vector<double> A_, b_, scale_;
+};
+
+// weight * exp(sign * theta) for the elbows and knees, on the 63 body-pose values.
+class BendingPrior : public ceres::SizedCostFunction<4, 63> {
+ public:
+  explicit BendingPrior(double weight) : weight_(weight) {}
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + 4 * 63, 0.0);
+    for (int i = 0; i < 4; ++i) {
+      const double e = weight_ * std::exp(kBendingSigns[i] * x[0][kBendingIndices[i]]);
+      residuals[i] = e;
+      if (jacobians && jacobians[0]) jacobians[0][i * 63 + kBendingIndices[i]] = kBendingSigns[i] * e;
+    }
+    return true;
+  }
+
+ private:
+  double weight_;
+};
+
+}  // namespace vkg::fitting

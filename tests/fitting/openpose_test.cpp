@@ -1,0 +1,2 @@
+#include "fitting/openpose.h"
+#include <gtest/gtest.h>
