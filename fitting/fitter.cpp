@@ -22,7 +22,8 @@ void add_points(std::vector<PointTarget>& out, const double* points, const int* 
   if (weight <= 0) return;
   for (int i = 0; i < count; ++i) {
     const double c = points[3 * i + 2];
-    if (c > 0 && joints[i] >= 0) out.push_back({joints[i], points[3 * i], points[3 * i + 1], weight * c});
+    if (c > 0 && joints[i] >= 0)
+      out.push_back({joints[i], points[3 * i], points[3 * i + 1], weight * c});
   }
 }
 
@@ -116,7 +117,8 @@ double VideoFitter::place_camera(const PersonKeypoints& kp, FrameVariables& v) {
   double sum3 = 0, sum2 = 0;
   for (auto [shoulder, hip] : {std::pair{5, 12}, std::pair{2, 9}}) {
     if (!seen(shoulder) || !seen(hip)) continue;
-    sum3 += distance3(rest.data() + 3 * body::kBody25[shoulder], rest.data() + 3 * body::kBody25[hip]);
+    sum3 +=
+        distance3(rest.data() + 3 * body::kBody25[shoulder], rest.data() + 3 * body::kBody25[hip]);
     sum2 += std::hypot(kp.body[3 * shoulder] - kp.body[3 * hip],
                        kp.body[3 * shoulder + 1] - kp.body[3 * hip + 1]);
   }
@@ -165,10 +167,14 @@ void VideoFitter::solve(const PersonKeypoints& kp, const StageWeights& w, FrameV
       new FrameCost(model_, jacobian_, options_.camera, data_targets(kp, w, data_weight_), still),
       nullptr, std::vector<double*>(blocks.begin(), blocks.end()));
   const size_t B = v.betas.size(), E = v.expression.size();
-  problem.AddResidualBlock(
-      LinearPrior::diagonal(std::vector<double>(body::kBodyPose, 0.0),
-                            std::vector<double>(body::kBodyPose, w.body_pose / kBodyPoseSigma)),
-      nullptr, v.body_pose.data());
+  {
+    static const BodyPosePrior prior = body_pose_prior();
+    std::vector<double> scale(body::kBodyPose);
+    for (int i = 0; i < body::kBodyPose; ++i) scale[i] = w.body_pose / prior.sigma[i];
+    problem.AddResidualBlock(
+        LinearPrior::diagonal({prior.mean.begin(), prior.mean.end()}, std::move(scale)), nullptr,
+        v.body_pose.data());
+  }
   problem.AddResidualBlock(new BendingPrior(kBendingScale * w.body_pose), nullptr,
                            v.body_pose.data());
   problem.AddResidualBlock(
@@ -181,10 +187,12 @@ void VideoFitter::solve(const PersonKeypoints& kp, const StageWeights& w, FrameV
     std::vector<double> A(size_t(body::kHandPose) * kHandComponents);
     for (int i = 0; i < body::kHandPose; ++i)
       for (int k = 0; k < kHandComponents; ++k)
-        A[size_t(i) * kHandComponents + k] = model_.hand_components[side][size_t(k) * body::kHandPose + i];
-    problem.AddResidualBlock(new LinearPrior(std::move(A), std::vector<double>(body::kHandPose, 0.0),
-                                             std::vector<double>(body::kHandPose, w.body_pose)),
-                             nullptr, side == 0 ? v.left_hand.data() : v.right_hand.data());
+        A[size_t(i) * kHandComponents + k] =
+            model_.hand_components[side][size_t(k) * body::kHandPose + i];
+    problem.AddResidualBlock(
+        new LinearPrior(std::move(A), std::vector<double>(body::kHandPose, 0.0),
+                        std::vector<double>(body::kHandPose, w.body_pose)),
+        nullptr, side == 0 ? v.left_hand.data() : v.right_hand.data());
   }
   if (held_shape) {
     problem.SetParameterBlockConstant(v.betas.data());
@@ -218,10 +226,13 @@ std::optional<FrameVariables> VideoFitter::fit_from_scratch(const PersonKeypoint
   // Facing the camera: SMPL-X's y-up body turned 180 degrees about x into OpenCV axes.
   FrameVariables v = FrameVariables::zero(model_);
   v.global_orient = {std::numbers::pi, 0, 0};
+  const BodyPosePrior prior = body_pose_prior();
+  std::copy(prior.mean.begin(), prior.mean.end(), v.body_pose.begin());
   FrameVariables best = v;
   double best_cost = place_camera(kp, best);
   if (best_cost < 0) return std::nullopt;
-  const double shoulders = std::hypot(kp.body[3 * 2] - kp.body[3 * 5], kp.body[3 * 2 + 1] - kp.body[3 * 5 + 1]);
+  const double shoulders =
+      std::hypot(kp.body[3 * 2] - kp.body[3 * 5], kp.body[3 * 2 + 1] - kp.body[3 * 5 + 1]);
   if (kp.body[3 * 2 + 2] > 0 && kp.body[3 * 5 + 2] > 0 && shoulders < kNarrowShouldersPixels) {
     FrameVariables turned = v;  // turned 180 degrees about y as well: R_y(pi) R_x(pi) = R_z(pi)
     turned.global_orient = {0, 0, std::numbers::pi};
@@ -229,8 +240,8 @@ std::optional<FrameVariables> VideoFitter::fit_from_scratch(const PersonKeypoint
     if (cost >= 0 && cost < best_cost) best = turned;
   }
   for (size_t s = 0; s < kStages.size(); ++s)
-    solve(kp, kStages[s], best, false, nullptr, s + 1 == kStages.size() ? still : std::vector<StillTarget>{},
-          options_.stage_iterations);
+    solve(kp, kStages[s], best, false, nullptr,
+          s + 1 == kStages.size() ? still : std::vector<StillTarget>{}, options_.stage_iterations);
   return best;
 }
 
@@ -240,7 +251,8 @@ std::vector<StillTarget> VideoFitter::still_feet(std::array<bool, 2>& planted) c
   if (!options_.feet || !previous_ || !previous_->fitted ||
       int(history_.size()) < options_.feet_window)
     return still;
-  const double limit = options_.feet_still * std::max(options_.camera.width, options_.camera.height);
+  const double limit =
+      options_.feet_still * std::max(options_.camera.width, options_.camera.height);
   for (int side = 0; side < 2; ++side) {
     bool is_still = true;
     for (int point : kFootBody25[side]) {
@@ -265,8 +277,35 @@ std::vector<StillTarget> VideoFitter::still_feet(std::array<bool, 2>& planted) c
   return still;
 }
 
+PersonKeypoints VideoFitter::without_jumps(const PersonKeypoints& kp,
+                                           const PersonKeypoints& before) const {
+  const Camera& cam = options_.camera;
+  const double gate = options_.jump_gate * std::max(cam.width, cam.height);
+  PersonKeypoints out = kp;
+  auto check = [&](double* points, const double* previous, int i, int joint) {
+    double* q = points + 3 * i;
+    if (q[2] <= 0 || joint < 0) return;
+    const auto uv = cam.project(previous_->joints.data() + 3 * joint);
+    const double* b = previous + 3 * i;
+    const bool near_fit = std::hypot(q[0] - uv[0], q[1] - uv[1]) <= gate;
+    const bool near_detection = b[2] > 0 && std::hypot(q[0] - b[0], q[1] - b[1]) <= gate;
+    if (!near_fit && !near_detection) q[0] = q[1] = q[2] = 0;
+  };
+  for (int i = 0; i < kBodyPoints; ++i)
+    check(out.body.data(), before.body.data(), i, body::kBody25[i]);
+  for (int i = 0; i < kHandPoints; ++i) {
+    check(out.left_hand.data(), before.left_hand.data(), i, body::kLeftHand21[i]);
+    check(out.right_hand.data(), before.right_hand.data(), i, body::kRightHand21[i]);
+  }
+  for (int i = 0; i < kFacePoints; ++i)
+    check(out.face.data(), before.face.data(), i, kKeypointJoints.face[i]);
+  return out;
+}
+
 FrameFit VideoFitter::fit(const PersonKeypoints& kp) {
   const auto start = std::chrono::steady_clock::now();
+  const std::optional<PersonKeypoints> before =
+      history_.empty() ? std::nullopt : std::optional(history_.back());
   history_.push_back(kp);
   while (int(history_.size()) > options_.feet_window) history_.pop_front();
 
@@ -275,8 +314,8 @@ FrameFit VideoFitter::fit(const PersonKeypoints& kp) {
   const bool warm = options_.temporal && previous_ && previous_->fitted;
   if (warm) {
     out.variables = previous_->variables;
-    solve(kp, kStages.back(), out.variables, true, &previous_->variables, still,
-          options_.frame_iterations);
+    solve(without_jumps(kp, *before), kStages.back(), out.variables, true, &previous_->variables,
+          still, options_.frame_iterations);
     out.fitted = true;
   } else if (auto v = fit_from_scratch(kp, still)) {
     out.variables = *v;

@@ -26,15 +26,20 @@ struct FitOptions {
   bool temporal = true;  // false: every frame from scratch, no motion terms (plain SMPLify-X)
   bool feet = true;      // foot contact terms where the foot keypoints are still
   double motion_weight = kMotionWeight;
-  double feet_weight = 3000.0;    // residual per metre of toe/heel displacement
-  int feet_window = 5;            // frames a foot's points must have been still
-  double feet_still = 0.01;       // still: within this fraction of the larger image side
-  int stage_iterations = 30;      // per stage of a from-scratch fit
-  int frame_iterations = 20;      // a warm-started frame
+  double feet_weight = 1000.0;  // residual per metre of toe/heel displacement
+  int feet_window = 5;          // frames a foot's points must have been still
+  double feet_still = 0.01;     // still: within this fraction of the larger image side
+  // Temporal fits only: a keypoint farther than this fraction of the larger image side from
+  // both the previous fit's projection and the previous frame's detection is taken for a
+  // wrong detection and left out of that frame (a warm start would otherwise stay stuck
+  // wherever a glitch dragged the limb, out of reach of Geman-McClure's flat tails).
+  double jump_gate = 0.1;
+  int stage_iterations = 30;  // per stage of a from-scratch fit
+  int frame_iterations = 20;  // a warm-started frame
 };
 
 struct Reprojection {
-  int points = 0;  // keypoints with confidence > 0 that map to a joint
+  int points = 0;                        // keypoints with confidence > 0 that map to a joint
   double median = 0, mean = 0, max = 0;  // pixels
 };
 
@@ -63,11 +68,11 @@ class VideoFitter {
   std::optional<FrameVariables> fit_from_scratch(const PersonKeypoints& kp,
                                                  const std::vector<StillTarget>& still);
   double place_camera(const PersonKeypoints& kp, FrameVariables& v);
-  void solve(const PersonKeypoints& kp, const StageWeights& w, FrameVariables& v,
-             bool held_shape, const FrameVariables* previous, const std::vector<StillTarget>& still,
-             int iterations);
+  void solve(const PersonKeypoints& kp, const StageWeights& w, FrameVariables& v, bool held_shape,
+             const FrameVariables* previous, const std::vector<StillTarget>& still, int iterations);
   std::vector<StillTarget> still_feet(std::array<bool, 2>& planted) const;
   std::vector<double> joints_of(const FrameVariables& v) const;
+  PersonKeypoints without_jumps(const PersonKeypoints& kp, const PersonKeypoints& before) const;
 
   const body::Model& model_;
   FitOptions options_;

@@ -21,7 +21,8 @@ M3 mul_transposed(const M3& a, const M3& b) {  // a * b^T
   M3 c{};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      c[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+      c[3 * i + j] =
+          a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
   return c;
 }
 V3 rotate(const M3& a, const double* x) {
@@ -229,7 +230,8 @@ void JointJacobian::evaluate(const double* coeffs, const double* pose, const dou
         for (int l = 0; l < L; ++l) {
           double local[3];
           for (int c = 0; c < 3; ++c)
-            local[c] = subset_.shapedirs[(3 * i + c) * L + l] - Jd[size_t(3 * in.joint + c) * L + l];
+            local[c] =
+                subset_.shapedirs[(3 * i + c) * L + l] - Jd[size_t(3 * in.joint + c) * L + l];
           const V3 m = rotate(G[in.joint], local);
           for (int c = 0; c < 3; ++c) dv[(3 * i + c) * L + l] += in.weight * (m[c] + D[c * L + l]);
         }

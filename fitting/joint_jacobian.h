@@ -39,7 +39,7 @@ class JointJacobian {
     int joint;
     double weight;
   };
-  std::vector<std::vector<Influence>> influences_;  // per subset vertex: joints with weight
+  std::vector<std::vector<Influence>> influences_;   // per subset vertex: joints with weight
   std::vector<std::vector<int>> corrective_joints_;  // per subset vertex: k with posedirs != 0
   std::vector<std::vector<int>> chain_;              // per joint: itself, then its ancestors
 };

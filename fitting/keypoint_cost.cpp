@@ -14,12 +14,18 @@ FrameVariables FrameVariables::zero(const body::Model& model) {
 }
 
 std::array<double*, kNumBlocks> FrameVariables::blocks() {
-  return {translation.data(), global_orient.data(), body_pose.data(), jaw.data(),
+  return {translation.data(), global_orient.data(), body_pose.data(),  jaw.data(),
           left_hand.data(),   right_hand.data(),    expression.data(), betas.data()};
 }
 
 std::array<int, kNumBlocks> FrameVariables::block_sizes() const {
-  return {3, 3, body::kBodyPose, 3, kHandComponents, kHandComponents, int(expression.size()),
+  return {3,
+          3,
+          body::kBodyPose,
+          3,
+          kHandComponents,
+          kHandComponents,
+          int(expression.size()),
           int(betas.size())};
 }
 
@@ -47,9 +53,8 @@ body::FrameParams<double> FrameVariables::params(const body::Model& model) const
   return p;
 }
 
-FrameCost::FrameCost(const body::Model& model, const JointJacobian& jacobian,
-                     const Camera& camera, std::vector<PointTarget> points,
-                     std::vector<StillTarget> still)
+FrameCost::FrameCost(const body::Model& model, const JointJacobian& jacobian, const Camera& camera,
+                     std::vector<PointTarget> points, std::vector<StillTarget> still)
     : model_(model),
       jacobian_(jacobian),
       camera_(camera),
@@ -57,7 +62,13 @@ FrameCost::FrameCost(const body::Model& model, const JointJacobian& jacobian,
       still_(std::move(still)) {
   set_num_residuals(int(2 * points_.size() + 3 * still_.size()));
   auto* sizes = mutable_parameter_block_sizes();
-  *sizes = {3, 3, body::kBodyPose, 3, kHandComponents, kHandComponents, model.num_expression,
+  *sizes = {3,
+            3,
+            body::kBodyPose,
+            3,
+            kHandComponents,
+            kHandComponents,
+            model.num_expression,
             model.num_betas};
 }
 
@@ -121,7 +132,8 @@ bool FrameCost::Evaluate(double const* const* x, double* residuals, double** jac
     }
     if (shape_jac) {
       const double* d = posed.d_shape.data() + size_t(3 * joint) * L;
-      for (int l = 0; l < L; ++l) shape_row[l] = g[0] * d[l] + g[1] * d[L + l] + g[2] * d[2 * L + l];
+      for (int l = 0; l < L; ++l)
+        shape_row[l] = g[0] * d[l] + g[1] * d[L + l] + g[2] * d[2 * L + l];
       if (wants(kBetas))
         for (int l = 0; l < B; ++l) jacobians[kBetas][row * B + l] = shape_row[l];
       if (wants(kExpression))

@@ -16,8 +16,17 @@ namespace vkg::fitting {
 
 // The parameter blocks, in the order every frame cost takes them. Hands are 12 PCA
 // coefficients each (smplx's use_pca with the model's mean hand added, as SMPLify-X fits).
-enum Block { kTranslation, kGlobalOrient, kBodyPose, kJaw, kLeftHand, kRightHand, kExpression,
-             kBetas, kNumBlocks };
+enum Block {
+  kTranslation,
+  kGlobalOrient,
+  kBodyPose,
+  kJaw,
+  kLeftHand,
+  kRightHand,
+  kExpression,
+  kBetas,
+  kNumBlocks
+};
 inline constexpr int kHandComponents = 12;
 
 struct FrameVariables {

@@ -21,8 +21,8 @@ using nlohmann::json;
 }
 
 // Fills `out` (3 x n values) from people[i][key]; an absent or empty array leaves zeros.
-void read_points(const std::filesystem::path& file, const json& person, int index,
-                 const char* key, std::span<double> out) {
+void read_points(const std::filesystem::path& file, const json& person, int index, const char* key,
+                 std::span<double> out) {
   const std::string field = "people[" + std::to_string(index) + "]." + key;
   auto it = person.find(key);
   if (it == person.end() || it->is_null()) return;
@@ -47,8 +47,8 @@ void read_points(const std::filesystem::path& file, const json& person, int inde
 // The frame number in `<anything><digits>_keypoints.json`, or -1.
 long long frame_number(const std::string& name) {
   static const std::string suffix = "_keypoints.json";
-  if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(),
-                                                   suffix) != 0)
+  if (name.size() <= suffix.size() ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
     return -1;
   size_t end = name.size() - suffix.size(), begin = end;
   while (begin > 0 && std::isdigit(static_cast<unsigned char>(name[begin - 1]))) --begin;
@@ -133,8 +133,7 @@ KeypointFrame read_keypoint_file(const std::filesystem::path& path) {
   if (!people->is_array()) fail(path, "'people': expected an array");
   for (size_t i = 0; i < people->size(); ++i) {
     const json& person = (*people)[i];
-    if (!person.is_object())
-      fail(path, "people[" + std::to_string(i) + "]: expected an object");
+    if (!person.is_object()) fail(path, "people[" + std::to_string(i) + "]: expected an object");
     PersonKeypoints p;
     read_points(path, person, int(i), "pose_keypoints_2d", p.body);
     read_points(path, person, int(i), "hand_left_keypoints_2d", p.left_hand);
@@ -157,8 +156,8 @@ std::vector<KeypointFrame> read_keypoint_folder(const std::filesystem::path& fol
     if (n < 0) fail(entry.path(), "no frame number before '_keypoints.json' in the name");
     auto [it, added] = files.emplace(n, entry.path());
     if (!added)
-      fail(entry.path(), "frame number " + std::to_string(n) + " also used by " +
-                             it->second.filename().string());
+      fail(entry.path(),
+           "frame number " + std::to_string(n) + " also used by " + it->second.filename().string());
   }
   if (files.empty()) throw InputError(folder.string() + ": no *_keypoints.json files");
   std::vector<KeypointFrame> frames;
@@ -196,8 +195,7 @@ std::vector<PersonKeypoints> track_person(const std::vector<KeypointFrame>& fram
   return track;
 }
 
-std::vector<PersonKeypoints> read_keypoints(const std::filesystem::path& folder,
-                                            int first_person) {
+std::vector<PersonKeypoints> read_keypoints(const std::filesystem::path& folder, int first_person) {
   return track_person(read_keypoint_folder(folder), first_person);
 }
 

@@ -4,9 +4,14 @@
 // loss squared, as in SMPLify-X.
 //
 // Body-pose prior (VPoser-free, the default and only choice): a Gaussian on the 63 body-pose
-// axis-angle values, zero mean, the same standard deviation kBodyPoseSigma for each value, so
-// its residual (theta / sigma) plays the part of VPoser's unit-normal latent under the same
-// stage weights. It is stated, not learnt: no pose data set is redistributable here.
+// axis-angle values with a diagonal covariance, so its residual (theta - mean) / sigma plays
+// the part of VPoser's unit-normal latent under the same stage weights. It is stated, not
+// learnt (no pose data set is redistributable here): the mean is a relaxed standing posture
+// (arms hanging, rotated 1.2 rad down from SMPL-X's T-pose about z, elbows bent 0.4 rad);
+// arms (shoulders, elbows, wrists) get sigma 0.5 rad, neck and head 0.25, spine and collars
+// 0.15, legs 0.1, since a speaker's gestures live in the arms (and a looser knee lets the
+// bending prior, which favours bent knees, tilt the whole body to keep the feet in place). A
+// zero-mean prior would pull the arms towards the T-pose.
 #include <ceres/ceres.h>
 
 #include <array>
@@ -15,12 +20,11 @@
 
 namespace vkg::fitting {
 
-inline constexpr double kGemanMcClureSigma = 100.0;  // pixels
-inline constexpr double kDataWeightPixels = 1000.0;  // data weight = this / image height
-inline constexpr double kMotionWeight = 1e2;         // omega of the seed's motion terms
-inline constexpr double kBodyPoseSigma = 0.5;        // radians, per body-pose value
-inline constexpr double kBendingScale = 3.17;        // bending weight = this * body weight
-inline constexpr double kDepthWeight = 1e2;          // keeps the camera depth near its start
+inline constexpr double kGemanMcClureSigma = 100.0;   // pixels
+inline constexpr double kDataWeightPixels = 1000.0;   // data weight = this / image height
+inline constexpr double kMotionWeight = 1e2;          // omega of the seed's motion terms
+inline constexpr double kBendingScale = 3.17;         // bending weight = this * body weight
+inline constexpr double kDepthWeight = 1e2;           // keeps the camera depth near its start
 inline constexpr double kNarrowShouldersPixels = 25;  // below it, also try the body turned
 // BODY_25 points SMPLify-X leaves out of the data term: neck and both hips.
 inline constexpr std::array<int, 3> kIgnoredBody25 = {1, 9, 12};
@@ -30,6 +34,27 @@ inline constexpr std::array<int, 4> kBendingIndices = {52, 55, 9, 12};
 inline constexpr std::array<double, 4> kBendingSigns = {1, -1, -1, -1};
 // Shoulders and hips (BODY_25 2, 5, 9, 12): the torso the camera is placed on.
 inline constexpr std::array<int, 4> kTorsoBody25 = {2, 5, 9, 12};
+
+struct BodyPosePrior {
+  std::array<double, 63> mean{};
+  std::array<double, 63> sigma{};
+};
+
+inline BodyPosePrior body_pose_prior() {
+  BodyPosePrior p;
+  p.sigma.fill(0.15);
+  auto joint = [&p](int j, double sigma) {
+    for (int a = 0; a < 3; ++a) p.sigma[3 * (j - 1) + a] = sigma;
+  };
+  for (int j : {16, 17, 18, 19, 20, 21}) joint(j, 0.5);
+  for (int j : {12, 15}) joint(j, 0.25);
+  for (int j : {1, 2, 4, 5, 7, 8, 10, 11}) joint(j, 0.1);
+  p.mean[3 * 15 + 2] = -1.2;  // left shoulder (joint 16), z
+  p.mean[3 * 16 + 2] = 1.2;   // right shoulder (17)
+  p.mean[3 * 17 + 1] = -0.4;  // left elbow (18), y
+  p.mean[3 * 18 + 1] = 0.4;   // right elbow (19)
+  return p;
+}
 
 struct StageWeights {
   double body_pose;  // also the hand-pose prior
@@ -86,7 +111,8 @@ class BendingPrior : public ceres::SizedCostFunction<4, 63> {
     for (int i = 0; i < 4; ++i) {
       const double e = weight_ * std::exp(kBendingSigns[i] * x[0][kBendingIndices[i]]);
       residuals[i] = e;
-      if (jacobians && jacobians[0]) jacobians[0][i * 63 + kBendingIndices[i]] = kBendingSigns[i] * e;
+      if (jacobians && jacobians[0])
+        jacobians[0][i * 63 + kBendingIndices[i]] = kBendingSigns[i] * e;
     }
     return true;
   }

@@ -33,7 +33,8 @@ struct Wiggle {
   double amplitude;
   double at(double seconds) const {
     double sum = 0;
-    for (int k = 0; k < 3; ++k) sum += std::sin(2 * std::numbers::pi * freq[k] * seconds + phase[k]);
+    for (int k = 0; k < 3; ++k)
+      sum += std::sin(2 * std::numbers::pi * freq[k] * seconds + phase[k]);
     return amplitude * sum / 3.0;
   }
 };
@@ -42,7 +43,8 @@ struct Wiggle {
 
 PersonKeypoints project_joints(const std::vector<double>& joints, const Camera& camera) {
   PersonKeypoints p;
-  for (int i = 0; i < kBodyPoints; ++i) set_point(p.body.data(), i, joints, body::kBody25[i], camera);
+  for (int i = 0; i < kBodyPoints; ++i)
+    set_point(p.body.data(), i, joints, body::kBody25[i], camera);
   for (int i = 0; i < kHandPoints; ++i) {
     set_point(p.left_hand.data(), i, joints, body::kLeftHand21[i], camera);
     set_point(p.right_hand.data(), i, joints, body::kRightHand21[i], camera);

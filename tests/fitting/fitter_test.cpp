@@ -1,1 +1,181 @@
+// The fitter on scripted speaking motions through synthetic keypoints: accuracy (reprojection,
+// Procrustes-aligned 3D joints), the seed's held shape and orientation, temporal against
+// per-frame fitting on dropouts and glitches, and foot contact on a standing clip.
+#include "fitting/fitter.h"
+
 #include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cstdio>
+
+#include "body/lbs_joints.h"
+#include "fitting/synthetic_keypoints.h"
+#include "tests/body/procedural_fixture.h"
+
+namespace vkg::fitting {
+namespace {
+
+using testing_support::procedural_model;
+
+constexpr int kFrames = 60;
+const Camera kCamera{5000, 1080, 1080};
+// Pelvis, spine, neck, collars, head, shoulders, elbows, wrists.
+constexpr std::array<int, 13> kUpperBody = {0, 3, 6, 9, 12, 13, 14, 15, 16, 17, 18, 19, 20};
+
+struct FitRun {
+  std::vector<FrameFit> fits;
+  std::vector<PersonKeypoints> clean;      // the truth's keypoints without noise
+  std::vector<std::vector<double>> truth;  // 127 x 3 per frame
+  double seconds = 0;
+};
+
+FitRun fit_run(const body::Motion& motion, const KeypointNoise& noise, FitOptions options) {
+  const body::Model& m = procedural_model();
+  options.camera = kCamera;
+  const auto keypoints = synthetic_keypoints(m, motion, kCamera, noise);
+  KeypointNoise none;
+  none.seed = noise.seed;
+  VideoFitter fitter(m, options);
+  FitRun r;
+  r.clean = synthetic_keypoints(m, motion, kCamera, none);
+  const body::JointSubset subset = body::joint_subset(m);
+  for (int t = 0; t < motion.frames; ++t) {
+    r.fits.push_back(fitter.fit(keypoints[t]));
+    r.seconds += r.fits.back().seconds;
+    r.truth.push_back(body::posed_joints(m, subset, motion.frame(m, t)));
+  }
+  return r;
+}
+
+// Mean joint distance (metres) after the similarity transform that best maps fit onto truth.
+double procrustes_error(const std::vector<double>& fit, const std::vector<double>& truth) {
+  const int n = int(kUpperBody.size());
+  Eigen::Matrix3Xd a(3, n), b(3, n);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      a(c, i) = fit[3 * kUpperBody[i] + c];
+      b(c, i) = truth[3 * kUpperBody[i] + c];
+    }
+  const Eigen::Matrix4d T = Eigen::umeyama(a, b, true);
+  const Eigen::Matrix3Xd aligned =
+      (T.topLeftCorner<3, 3>() * a).colwise() + T.topRightCorner<3, 1>();
+  return (aligned - b).colwise().norm().mean();
+}
+
+double mean_procrustes(const FitRun& r) {
+  double sum = 0;
+  for (size_t t = 0; t < r.fits.size(); ++t) sum += procrustes_error(r.fits[t].joints, r.truth[t]);
+  return sum / double(r.fits.size());
+}
+
+// Mean second difference of the 55 kinematic joints per frame (metres).
+double jitter(const std::vector<std::vector<double>>& joints) {
+  double sum = 0;
+  int count = 0;
+  for (size_t t = 1; t + 1 < joints.size(); ++t)
+    for (int j = 0; j < body::kJoints; ++j) {
+      double a2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double a =
+            joints[t + 1][3 * j + c] - 2 * joints[t][3 * j + c] + joints[t - 1][3 * j + c];
+        a2 += a * a;
+      }
+      sum += std::sqrt(a2);
+      ++count;
+    }
+  return sum / count;
+}
+
+std::vector<std::vector<double>> fitted_joints(const FitRun& r) {
+  std::vector<std::vector<double>> j;
+  for (const auto& f : r.fits) j.push_back(f.joints);
+  return j;
+}
+
+double median_reprojection(const FitRun& r) {
+  std::vector<double> medians;
+  for (const auto& f : r.fits) medians.push_back(f.reprojection.median);
+  std::sort(medians.begin(), medians.end());
+  return medians[medians.size() / 2];
+}
+
+// Median over frames of the per-frame median distance to the noise-free keypoints.
+double median_true_reprojection(const FitRun& r) {
+  std::vector<double> medians;
+  for (size_t t = 0; t < r.fits.size(); ++t)
+    medians.push_back(
+        summarize(reprojection_distances(r.fits[t].joints, r.clean[t], kCamera)).median);
+  std::sort(medians.begin(), medians.end());
+  return medians[medians.size() / 2];
+}
+
+void report(const char* name, const FitRun& r) {
+  std::printf(
+      "%-28s reprojection median %.2f px, upper body %.1f mm, jitter %.2f mm "
+      "(truth %.2f), %.1f ms/frame after the first, first %.0f ms\n",
+      name, median_reprojection(r), 1e3 * mean_procrustes(r), 1e3 * jitter(fitted_joints(r)),
+      1e3 * jitter(r.truth), 1e3 * (r.seconds - r.fits[0].seconds) / double(r.fits.size() - 1),
+      1e3 * r.fits[0].seconds);
+}
+
+TEST(Fitter, CleanSpeakingMotion) {
+  const body::Motion motion = speaking_motion(procedural_model(), kFrames, 11);
+  const FitRun r = fit_run(motion, {.noise_px = 2.0, .seed = 2}, {});
+  report("temporal, 2 px noise", r);
+  EXPECT_LE(median_reprojection(r), 3.0);
+  EXPECT_LE(mean_procrustes(r), 0.020);
+  for (const auto& f : r.fits) {
+    EXPECT_TRUE(f.fitted);
+    EXPECT_EQ(f.variables.betas, r.fits[0].variables.betas);
+    EXPECT_EQ(f.variables.global_orient, r.fits[0].variables.global_orient);
+  }
+}
+
+// Mean horizontal (x, z: the camera is level) speed of the toe and heel joints, metres per frame.
+double foot_sliding(const std::vector<std::vector<double>>& joints) {
+  double sum = 0;
+  int count = 0;
+  for (size_t t = 1; t < joints.size(); ++t)
+    for (int j = 60; j <= 65; ++j) {
+      sum += std::hypot(joints[t][3 * j] - joints[t - 1][3 * j],
+                        joints[t][3 * j + 2] - joints[t - 1][3 * j + 2]);
+      ++count;
+    }
+  return sum / count;
+}
+
+TEST(Fitter, TemporalBeatsPerFrameOnDropoutsAndGlitches) {
+  const body::Motion motion = speaking_motion(procedural_model(), kFrames, 12);
+  const KeypointNoise noise{.noise_px = 2.0, .dropout = 0.05, .glitch = 0.05, .seed = 12};
+  const FitRun temporal = fit_run(motion, noise, {.feet = false});
+  const FitRun per_frame = fit_run(motion, noise, {.temporal = false, .feet = false});
+  report("temporal, dropout+glitch", temporal);
+  report("--no-temporal, dropout+glitch", per_frame);
+  EXPECT_LT(mean_procrustes(temporal), 0.85 * mean_procrustes(per_frame));
+  EXPECT_LT(jitter(fitted_joints(temporal)), 0.5 * jitter(fitted_joints(per_frame)));
+}
+
+TEST(Fitter, FootContactKeepsPlantedFeetStill) {
+  const body::Motion motion = speaking_motion(procedural_model(), kFrames, 13);
+  const KeypointNoise noise{.noise_px = 2.0, .seed = 4};
+  const FitRun feet = fit_run(motion, noise, {.feet = true});
+  const FitRun free = fit_run(motion, noise, {.feet = false});
+  const double slide_on = foot_sliding(fitted_joints(feet)),
+               slide_off = foot_sliding(fitted_joints(free));
+  std::printf(
+      "foot sliding: truth %.2f mm/frame, --feet %.2f, without %.2f; reprojection median "
+      "%.2f vs %.2f px (to the noisy keypoints), %.2f vs %.2f px (to the true ones)\n",
+      1e3 * foot_sliding(feet.truth), 1e3 * slide_on, 1e3 * slide_off, median_reprojection(feet),
+      median_reprojection(free), median_true_reprojection(feet), median_true_reprojection(free));
+  int planted = 0;
+  for (const auto& f : feet.fits) planted += f.planted[0] + f.planted[1];
+  EXPECT_GT(planted, kFrames);  // both feet, most frames
+  EXPECT_LT(slide_on, 0.5 * slide_off);
+  // Pinned feet stop following the keypoint noise, so the fit sits a little farther from the
+  // noisy points and no farther from the true ones.
+  EXPECT_LE(median_true_reprojection(feet), median_true_reprojection(free) + 0.05);
+  EXPECT_LE(median_reprojection(feet), median_reprojection(free) + 0.25);
+}
+
+}  // namespace
+}  // namespace vkg::fitting
