@@ -139,6 +139,13 @@ body::Motion speaking_motion(const body::Model& model, int frames, uint32_t seed
   for (int k = 0; k < model.num_expression; ++k) expression.push_back(wiggle(0.8));
   const Wiggle sway_x = wiggle(sway ? 0.04 : 0.0), sway_z = wiggle(sway ? 0.04 : 0.0);
 
+  // Turned about the pelvis (J_0) by about 180 degrees about x, a rest height y lands at
+  // J0_y - (y - J0_y) + trans_y; centre the span from the ankles to the top of the head.
+  const body::JointSubset subset = body::joint_subset(model);
+  const double pelvis = subset.joint_template[1], ankle = subset.joint_template[3 * 7 + 1];
+  const double head = subset.joint_template[3 * 15 + 1] + 0.15;
+  const double centre_y = (ankle + head) / 2 - 2 * pelvis;
+
   body::Motion m;
   m.frames = frames;
   m.frame_rate = 30.0;
@@ -158,7 +165,8 @@ body::Motion speaking_motion(const body::Model& model, int frames, uint32_t seed
     p.right_hand = body::hand_pose_from_pca<double>(model, body::Side::Right, right, false);
     const auto pose = body::to_full_pose(p);
     m.poses.insert(m.poses.end(), pose.begin(), pose.end());
-    m.translation.insert(m.translation.end(), {0.05 + sway_x.at(s), -0.1, depth + sway_z.at(s)});
+    m.translation.insert(m.translation.end(),
+                         {0.05 + sway_x.at(s), centre_y, depth + sway_z.at(s)});
     for (int k = 0; k < model.num_expression; ++k) m.expressions.push_back(expression[k].at(s));
   }
   return m;
