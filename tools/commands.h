@@ -11,5 +11,7 @@ void add_bench(CLI::App& app);
 void add_features(CLI::App& app);
 void add_make_model(CLI::App& app);
 void add_skin(CLI::App& app);
+void add_fit(CLI::App& app);
+void add_make_keypoints(CLI::App& app);
 
 }  // namespace vkg::cli

@@ -1,0 +1,73 @@
+// `make-keypoints` -> `fit` -> `skin` on the command line: the fitted motion file has the
+// documented keys and shapes, and the joints `skin` poses from it project through the camera
+// onto the keypoints (trans is the body's translation in camera coordinates).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "fitting/fitter.h"
+#include "fitting/openpose.h"
+#include "io/npy.h"
+#include "io/npz.h"
+
+namespace vkg::fitting {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args) {
+  const std::string command = std::string(VKGESTURE_BINARY) + " " + args + " > /dev/null";
+  return std::system(command.c_str());
+}
+
+TEST(FitCommand, MakeKeypointsFitSkinRoundTrip) {
+  const fs::path dir = fs::temp_directory_path() / ("vkg_fit_cmd_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("make-model --out " + d + "/body.npz"), 0);
+  ASSERT_EQ(run("make-keypoints --model " + d + "/body.npz --scripted 20 --out " + d +
+                "/kp --width 1280 --height 960 --focal 4000 --noise-px 1 --dropout 0 --glitch 0"),
+            0);
+  ASSERT_EQ(run("fit --model " + d + "/body.npz --keypoints " + d + "/kp --out " + d +
+                "/fit.npz --width 1280 --height 960 --focal 4000 --report " + d + "/fit.csv"),
+            0);
+  ASSERT_EQ(run("skin --cpu --model " + d + "/body.npz --motion " + d + "/fit.npz --out " + d +
+                "/v.npy --joints " + d + "/j.npy"),
+            0);
+
+  io::NpzReader npz(dir / "fit.npz");
+  EXPECT_EQ(npz.read("poses").shape, (std::vector<size_t>{20, 165}));
+  EXPECT_EQ(npz.read("poses").dtype, "<f4");
+  EXPECT_EQ(npz.read("trans").shape, (std::vector<size_t>{20, 3}));
+  EXPECT_EQ(npz.read("betas").shape, (std::vector<size_t>{10}));
+  EXPECT_EQ(npz.read("expressions").shape, (std::vector<size_t>{20, 10}));
+
+  const io::Array joints = io::read_npy(dir / "j.npy");
+  ASSERT_EQ(joints.shape, (std::vector<size_t>{20, 127, 3}));
+  const std::vector<double> j = io::to_double(joints, "j.npy");
+  const auto track = read_keypoints(dir / "kp");
+  ASSERT_EQ(track.size(), 20u);
+  const Camera camera{4000, 1280, 960};
+  for (size_t t = 0; t < track.size(); ++t) {
+    const std::vector<double> frame(j.begin() + t * 381, j.begin() + (t + 1) * 381);
+    const Reprojection r = summarize(reprojection_distances(frame, track[t], camera));
+    EXPECT_GT(r.points, 100);
+    EXPECT_LT(r.median, 2.0) << "frame " << t;
+  }
+
+  std::ifstream csv(dir / "fit.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.substr(0, 36), "frame,file_number,fitted,points,medi");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 20);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vkg::fitting

@@ -1,0 +1,122 @@
+// vkgesture fit: the modified SMPLify-X of fitting/fitter.h over a folder of OpenPose JSON,
+// written as a motion file whose joints project through the camera onto the keypoints.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "body/model.h"
+#include "body/motion.h"
+#include "fitting/fitter.h"
+#include "fitting/openpose.h"
+#include "io/atomic_file.h"
+#include "io/error.h"
+#include "tools/commands.h"
+
+namespace vkg::cli {
+namespace {
+
+struct Options {
+  std::string model, keypoints, out, report;
+  int person = -1;
+  double frame_rate = 30.0;
+  fitting::FitOptions fit;
+  bool no_temporal = false;
+};
+
+void write_report(const std::string& path, const std::vector<fitting::KeypointFrame>& frames,
+                  const std::vector<fitting::FrameFit>& fits) {
+  std::ostringstream csv;
+  csv << "frame,file_number,fitted,points,median_px,mean_px,max_px,left_foot_planted,"
+         "right_foot_planted,ms\n";
+  for (size_t t = 0; t < fits.size(); ++t) {
+    const auto& f = fits[t];
+    csv << t << ',' << frames[t].number << ',' << f.fitted << ',' << f.reprojection.points << ','
+        << f.reprojection.median << ',' << f.reprojection.mean << ',' << f.reprojection.max << ','
+        << f.planted[0] << ',' << f.planted[1] << ',' << 1e3 * f.seconds << '\n';
+  }
+  const std::string text = csv.str();
+  io::write_file_atomic(path, [&text](std::ostream& out) { out << text; });
+}
+
+void run(Options o) {
+  o.fit.temporal = !o.no_temporal;
+  const auto frames = fitting::read_keypoint_folder(o.keypoints);
+  const auto track = fitting::track_person(frames, o.person);
+  const body::Model model = body::load_model(o.model);
+  fitting::VideoFitter fitter(model, o.fit);
+  std::vector<fitting::FrameFit> fits;
+  const bool terminal = isatty(fileno(stderr));
+  double seconds = 0;
+  for (size_t t = 0; t < track.size(); ++t) {
+    fits.push_back(fitter.fit(track[t]));
+    seconds += fits.back().seconds;
+    if (terminal)
+      std::fprintf(stderr, "\rfitting frame %zu/%zu, %.1f px median", t + 1, track.size(),
+                   fits.back().reprojection.median);
+  }
+  if (terminal) std::fprintf(stderr, "\n");
+  body::write_motion(o.out, fitting::to_motion(model, fits, o.frame_rate));
+  if (!o.report.empty()) write_report(o.report, frames, fits);
+
+  std::vector<double> medians;
+  size_t worst = 0;
+  int unfitted = 0;
+  for (size_t t = 0; t < fits.size(); ++t) {
+    medians.push_back(fits[t].reprojection.median);
+    if (fits[t].reprojection.median > fits[worst].reprojection.median) worst = t;
+    unfitted += !fits[t].fitted;
+  }
+  std::vector<double> sorted = medians;
+  std::sort(sorted.begin(), sorted.end());
+  const double p95 = sorted[std::min(sorted.size() - 1, size_t(0.95 * double(sorted.size())))];
+  std::printf(
+      "per-frame median reprojection: median %.2f px, 95th percentile %.2f px, worst %.2f "
+      "px (frame %zu, %s)\n",
+      sorted[sorted.size() / 2], p95, medians[worst], worst, frames[worst].file.filename().c_str());
+  if (unfitted)
+    std::printf("%d frames had too few torso keypoints to place the camera\n", unfitted);
+  std::printf("fitted %zu frames (%s%s) in %.2f s (first %.0f ms, then %.1f ms/frame) -> %s%s%s\n",
+              fits.size(), o.fit.temporal ? "temporal" : "--no-temporal",
+              o.fit.feet ? ", foot contact" : "", seconds, 1e3 * fits[0].seconds,
+              fits.size() > 1 ? 1e3 * (seconds - fits[0].seconds) / double(fits.size() - 1) : 0.0,
+              o.out.c_str(), o.report.empty() ? "" : ", ", o.report.c_str());
+}
+
+}  // namespace
+
+void add_fit(CLI::App& app) {
+  auto* cmd = app.add_subcommand("fit", "Fit SMPL-X to a video's OpenPose keypoints");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
+  cmd->add_option("--keypoints", o->keypoints, "Folder of OpenPose *_keypoints.json")->required();
+  cmd->add_option("--out", o->out, "Motion .npz (trans in camera coordinates)")->required();
+  cmd->add_option("--width", o->fit.camera.width, "Image width, pixels")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--height", o->fit.camera.height, "Image height, pixels")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--focal", o->fit.camera.focal, "Focal length, pixels")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--person", o->person,
+                  "Start the track at people[N] of the first frame with people "
+                  "(default: the largest, most confident)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-temporal", o->no_temporal,
+                "Plain per-frame SMPLify-X: every frame from scratch, no motion terms");
+  cmd->add_flag("--feet,!--no-feet", o->fit.feet,
+                "Foot contact: hold toe and heel joints where their keypoints are still (default "
+                "on; a no-op where the feet are not seen)");
+  cmd->add_option("--frame-rate", o->frame_rate, "Frames per second of the video")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--report", o->report, "Per-frame reprojection statistics, .csv");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace vkg::cli
