@@ -177,5 +177,33 @@ TEST(Fitter, FootContactKeepsPlantedFeetStill) {
   EXPECT_LE(median_reprojection(feet), median_reprojection(free) + 0.25);
 }
 
+TEST(Fitter, FramesWithoutPeopleNeitherCrashNorPlaceTheCamera) {
+  const body::Model& m = procedural_model();
+  const body::Motion motion = speaking_motion(m, 6, 14);
+  auto keypoints = synthetic_keypoints(m, motion, kCamera, {.noise_px = 1.0, .seed = 6});
+  keypoints[0] = PersonKeypoints{};  // nobody yet
+  keypoints[3] = PersonKeypoints{};  // lost for a frame
+  for (bool temporal : {true, false}) {
+    VideoFitter fitter(m, {.camera = kCamera, .temporal = temporal});
+    std::vector<FrameFit> fits;
+    for (const auto& k : keypoints) fits.push_back(fitter.fit(k));
+    EXPECT_FALSE(fits[0].fitted);
+    EXPECT_EQ(fits[0].reprojection.points, 0);
+    EXPECT_TRUE(fits[1].fitted);
+    EXPECT_TRUE(fits[3].fitted);
+    EXPECT_LT(fits[5].reprojection.median, 3.0);
+    // The file's shape is the first fitted frame's; hands are written with the mean added.
+    const body::Motion out = to_motion(m, fits);
+    EXPECT_EQ(out.frames, 6);
+    EXPECT_EQ(out.betas, fits[1].variables.betas);
+    const auto hand =
+        body::hand_pose_from_pca<double>(m, body::Side::Left, fits[4].variables.left_hand, false);
+    for (int i = 0; i < body::kHandPose; ++i)
+      EXPECT_DOUBLE_EQ(out.poses[4 * body::kFullPose + 75 + i], hand[i]);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(out.translation[3 * 4 + c], fits[4].variables.translation[c]);
+  }
+}
+
 }  // namespace
 }  // namespace vkg::fitting
