@@ -161,6 +161,7 @@ std::vector<KeypointFrame> read_keypoint_folder(const std::filesystem::path& fol
   }
   if (files.empty()) throw InputError(folder.string() + ": no *_keypoints.json files");
   std::vector<KeypointFrame> frames;
+  frames.reserve(files.size());
   for (const auto& [n, path] : files) frames.push_back(read_keypoint_file(path));
   return frames;
 }

@@ -132,6 +132,7 @@ body::Motion speaking_motion(const body::Model& model, int frames, uint32_t seed
   for (int j : {18, 19}) amplitude[at(j, 1)] = 0.45;
   for (int j : {20, 21}) amplitude[at(j, 0)] = amplitude[at(j, 1)] = amplitude[at(j, 2)] = 0.3;
   std::vector<Wiggle> body_wiggle;
+  body_wiggle.reserve(body::kBodyPose);
   for (int i = 0; i < body::kBodyPose; ++i) body_wiggle.push_back(wiggle(amplitude[i]));
   const Wiggle jaw = wiggle(0.12);
   std::vector<Wiggle> hands, expression;
