@@ -177,6 +177,25 @@ TEST(Fitter, FootContactKeepsPlantedFeetStill) {
   EXPECT_LE(median_reprojection(feet), median_reprojection(free) + 0.25);
 }
 
+TEST(Fitter, FootContactDoesNotPinFeetThatMove) {
+  // The whole body sways a few centimetres, feet included (slowly enough that a 5-frame window
+  // sometimes calls them still): the contact terms must not hold them away from the keypoints.
+  const body::Motion motion = speaking_motion(procedural_model(), kFrames, 13, 9.0, true);
+  const KeypointNoise noise{.noise_px = 2.0, .seed = 4};
+  const FitRun feet = fit_run(motion, noise, {.feet = true});
+  const FitRun free = fit_run(motion, noise, {.feet = false});
+  const double truth = foot_sliding(feet.truth);
+  std::printf(
+      "swaying feet: truth %.2f mm/frame, --feet %.2f, without %.2f; reprojection to the "
+      "true points %.2f vs %.2f px\n",
+      1e3 * truth, 1e3 * foot_sliding(fitted_joints(feet)), 1e3 * foot_sliding(fitted_joints(free)),
+      median_true_reprojection(feet), median_true_reprojection(free));
+  EXPECT_GT(truth, 0.002);
+  EXPECT_LT(std::abs(foot_sliding(fitted_joints(feet)) - truth),
+            std::abs(foot_sliding(fitted_joints(free)) - truth));
+  EXPECT_LE(median_true_reprojection(feet), median_true_reprojection(free) + 0.05);
+}
+
 TEST(Fitter, FramesWithoutPeopleNeitherCrashNorPlaceTheCamera) {
   const body::Model& m = procedural_model();
   const body::Motion motion = speaking_motion(m, 6, 14);
