@@ -13,5 +13,7 @@ void add_make_model(CLI::App& app);
 void add_skin(CLI::App& app);
 void add_forward(CLI::App& app);
 void add_train_step(CLI::App& app);
+void add_fit(CLI::App& app);
+void add_make_keypoints(CLI::App& app);
 
 }  // namespace vkg::cli
