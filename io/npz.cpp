@@ -111,6 +111,9 @@ void write_npz(const std::filesystem::path& path,
       zip_source_free(source);
       fail("cannot add " + key);
     }
+    // A fixed time stamp (the DOS epoch) so that the same arrays give the same bytes.
+    if (zip_file_set_dostime(archive, static_cast<zip_uint64_t>(index), 0, (1 << 5) | 1, 0) != 0)
+      fail("cannot set the time stamp of " + key);
     zip_int32_t method = compression == NpzCompression::Deflated ? ZIP_CM_DEFLATE : ZIP_CM_STORE;
     // Level 1: model files are mostly zeros, which the fastest level already squeezes.
     if (zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), method, 1) != 0)

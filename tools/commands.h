@@ -10,6 +10,7 @@ void add_conformance(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_features(CLI::App& app);
 void add_make_model(CLI::App& app);
+void add_make_speaker(CLI::App& app);
 void add_skin(CLI::App& app);
 
 }  // namespace vkg::cli

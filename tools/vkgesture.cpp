@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   vkg::cli::add_bench(app);
   vkg::cli::add_features(app);
   vkg::cli::add_make_model(app);
+  vkg::cli::add_make_speaker(app);
   vkg::cli::add_skin(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,50 @@
+#pragma once
+// `vkgesture make-speaker`: a synthetic speaker folder. Clips of 4-20 s of espeak-ng speech
+// (phrases from the grammar with pauses of 0.2-1.5 s between them), each with the motion its
+// own audio implies by the gesture rules, until the requested total is reached:
+//   DIR/clip_NNN.wav   16-bit PCM mono at espeak-ng's rate
+//   DIR/clip_NNN.npz   the AMASS/BEAT2 motion at 30 fps, audio::Clock(30, rate, n).frames()
+//   DIR/speaker.json   seed, style constants, the rule table, the clips and their sentences
+// Everything is written atomically; the same options give byte-identical files.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "body/model.h"
+#include "speaker/style.h"
+
+namespace vkg::speaker {
+
+struct SpeakerOptions {
+  std::filesystem::path out;
+  double minutes = 3;
+  uint64_t seed = 0;
+  bool standing = false;
+  std::string model_path;  // empty: the built-in procedural model
+  std::string espeak = "espeak-ng";
+};
+
+struct ClipSummary {
+  std::string name;
+  double seconds = 0;
+  int frames = 0;
+  std::vector<std::string> sentences;
+};
+
+struct SpeakerSummary {
+  Style style;
+  std::vector<ClipSummary> clips;
+  double seconds = 0;
+};
+
+inline constexpr double kMinClipSeconds = 4;
+inline constexpr double kMaxClipSeconds = 20;
+
+// Throws vkg::InputError on bad options (minutes not positive, an unreadable model).
+// `progress` is told after each clip.
+SpeakerSummary make_speaker(const SpeakerOptions& options,
+                            const std::function<void(const ClipSummary&)>& progress = {});
+
+}  // namespace vkg::speaker
