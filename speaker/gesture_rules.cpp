@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "body/lbs.h"
+#include "speaker/keyframes.h"
 #include "speaker/random.h"
 
 namespace vkg::speaker {
@@ -72,47 +74,30 @@ double smoothstep(double x) {
   return x * x * (3 - 2 * x);
 }
 
-// A channel of the gesture given by keys: values at times, joined by smoothsteps (zero
-// velocity at every key), constant before the first and after the last.
-struct Key {
-  double time;
-  std::array<double, 3> value;  // lift, lateral offset, wrist flick
-};
-
-std::array<double, 3> sample(const std::vector<Key>& keys, double t) {
-  if (keys.empty() || t <= keys.front().time)
-    return keys.empty() ? std::array<double, 3>{} : keys.front().value;
-  if (t >= keys.back().time) return keys.back().value;
-  auto next = std::upper_bound(keys.begin(), keys.end(), t,
-                               [](double x, const Key& k) { return x < k.time; });
-  const Key& b = *next;
-  const Key& a = *(next - 1);
-  const double w = smoothstep((t - a.time) / std::max(1e-9, b.time - a.time));
-  std::array<double, 3> out;
-  for (int c = 0; c < 3; ++c) out[c] = a.value[c] + w * (b.value[c] - a.value[c]);
-  return out;
-}
-
-// Adds one beat to a hand's keys. The preparation starts at `onset - prepare` (or later,
-// when the previous beat's hold ends after that), rises to the raised pose at
-// `onset - stroke`, and the stroke ends at the onset below the resting line; the hand
-// holds, then retracts. Returns false when the previous beat leaves no room for this one.
-bool add_beat(std::vector<Key>& keys, double onset, double lift, double lateral, double flick,
-              double prepare, double stroke, double hold, double retract) {
+// Adds one beat to a hand's keys (channels: lift, forward, lateral, flick). The preparation
+// starts at `onset - prepare` (or later, when the previous beat's hold ends after that) and
+// raises the hand up and forward; at `onset - stroke` the height turns and the stroke drives
+// the hand down (still forward) to its apex below the resting line at the onset, where it
+// stops. The hand holds, retracts part way, then settles. Returns false when the previous
+// beat leaves no room for this one.
+bool add_beat(std::vector<Keyframe>& keys, double onset, double lift, double forward,
+              double lateral, double flick, double prepare, double stroke, double hold,
+              double retract) {
   double start = onset - prepare;
   // Keep the previous beat's apex and hold; cut its retraction short.
   double last_hold_end = -1e9;
-  for (size_t i = 0; i < keys.size(); ++i)
-    if (keys[i].value[0] < 0) last_hold_end = std::max(last_hold_end, keys[i].time);
+  for (const Keyframe& k : keys)
+    if (k.value[0] < 0) last_hold_end = std::max(last_hold_end, k.time);
   start = std::max(start, last_hold_end + 0.02);
   if (start > onset - stroke - 0.04) return false;
-  const std::array<double, 3> from = sample(keys, start);
+  const Channels from = sample(keys, start);
   while (!keys.empty() && keys.back().time >= start) keys.pop_back();
   keys.push_back({start, from});
-  keys.push_back({onset - stroke, {lift, lateral, -flick}});
-  keys.push_back({onset, {-0.25 * lift, lateral, flick}});
-  keys.push_back({onset + hold, {-0.22 * lift, lateral, 0.8 * flick}});
-  keys.push_back({onset + hold + retract, {0, 0, 0}});
+  keys.push_back({onset - stroke, {0.6 * lift, 0.6 * forward, lateral, -flick}});
+  keys.push_back({onset, {-0.4 * lift, forward, lateral, flick}});
+  keys.push_back({onset + hold, {-0.35 * lift, forward, lateral, 0.8 * flick}});
+  keys.push_back({onset + hold + retract, {0, 0.5 * forward, 0.5 * lateral, 0}});
+  keys.push_back({onset + hold + retract + 1.0, {0, 0, 0, 0}});
   return true;
 }
 
@@ -126,15 +111,34 @@ struct Nod {
   double time, amplitude, rise, fall;
 };
 
-std::vector<double> rest_joints(const body::Model& m) {
-  std::vector<double> j(3 * body::kJoints, 0.0);
-  for (int k = 0; k < body::kJoints; ++k)
-    for (int v = 0; v < m.num_vertices; ++v) {
-      const double w = m.j_regressor[size_t(k) * m.num_vertices + v];
-      if (w == 0) continue;
-      for (int c = 0; c < 3; ++c) j[3 * k + c] += w * m.v_template[3 * size_t(v) + c];
-    }
-  return j;
+// The rest joints of the speaker's shape (betas, no expression).
+std::vector<double> rest_joints(const body::Model& m, const Style& style) {
+  const std::vector<double> betas(style.betas.begin(), style.betas.end());
+  return body::regress_joints(m, body::shaped_vertices<double>(m, betas, {}));
+}
+
+// Hip tilts (about z) that keep an ankle where it was when the pelvis moves `shift` m
+// sideways, and how far the pelvis must drop for it (averaged over the legs).
+struct LegTilt {
+  std::array<double, 2> tilt{};
+  double drop = 0;
+};
+LegTilt tilt_legs(const std::vector<double>& joints, double shift) {
+  LegTilt out;
+  const std::array<std::array<int, 2>, 2> legs = {
+      {{kLeftHip, kLeftAnkle}, {kRightHip, kRightAnkle}}};
+  for (size_t i = 0; i < 2; ++i) {
+    // Leg vector (a, -L) in the body's x-y plane; rotating it by theta about z must move its
+    // x by -shift: a cos(theta) + L sin(theta) = a - shift.
+    const double a = joints[3 * size_t(legs[i][1])] - joints[3 * size_t(legs[i][0])];
+    const double length = joints[3 * size_t(legs[i][0]) + 1] - joints[3 * size_t(legs[i][1]) + 1];
+    const double radius = std::hypot(a, length);
+    const double theta =
+        std::asin(std::clamp((a - shift) / radius, -1.0, 1.0)) - std::atan2(a, length);
+    out.tilt[i] = theta;
+    out.drop += 0.5 * (length + a * std::sin(theta) - length * std::cos(theta));
+  }
+  return out;
 }
 
 }  // namespace
@@ -169,7 +173,7 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
   }
 
   // Beats: each stressed onset may get a stroke of one hand or both.
-  std::array<std::vector<Key>, 2> keys;  // by body::Side
+  std::array<std::vector<Keyframe>, 2> keys;  // by body::Side
   const int dominant = int(style.dominant_hand);
   for (size_t b = 0; b < prosody.stressed.size(); ++b) {
     Random g = random.fork(1000 + b);
@@ -187,11 +191,13 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     const double prepare = g.uniform(0.15, 0.25) / style.tempo;
     const double stroke = prepare * g.uniform(0.4, 0.55);
     const double hold = g.uniform(0.08, 0.15);
-    const double retract = g.uniform(0.3, 0.5) / style.tempo;
-    for (int side = 0; side < 2; ++side)
+    const double retract = g.uniform(0.4, 0.7) / style.tempo;
+    for (int side = 0; side < 2; ++side) {
+      const double size = side == dominant ? lift : 0.8 * lift;
       if (use[size_t(side)])
-        add_beat(keys[size_t(side)], beat.time, side == dominant ? lift : 0.8 * lift, lateral,
-                 flick, prepare, stroke, hold, retract);
+        add_beat(keys[size_t(side)], beat.time, size, 0.35 * size, lateral, flick, prepare, stroke,
+                 hold, retract);
+    }
   }
 
   std::vector<Nod> nods;
@@ -224,9 +230,7 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
       t += random.uniform(3.0, 6.0);
     }
   }
-  const std::vector<double> joints = rest_joints(model);
-  const double leg = std::hypot(joints[3 * kLeftHip] - joints[3 * kLeftAnkle],
-                                joints[3 * kLeftHip + 1] - joints[3 * kLeftAnkle + 1]);
+  const std::vector<double> joints = rest_joints(model, style);
   auto weight_shift = [&](double t) {
     double d = 0;
     for (size_t i = 1; i < shifts.size(); ++i)
@@ -254,10 +258,12 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     double drop = 0, shift = 0;
     if (options.standing) {
       shift = weight_shift(s);
-      const double tilt = -std::asin(std::clamp(shift / leg, -0.5, 0.5));
-      drop = leg * (1 - std::cos(tilt));
-      for (int hip : {kLeftHip, kRightHip}) set_axis(row, hip, 2, tilt);
-      for (int ankle : {kLeftAnkle, kRightAnkle}) set_axis(row, ankle, 2, -tilt);
+      const LegTilt legs = tilt_legs(joints, shift);
+      drop = legs.drop;
+      set_axis(row, kLeftHip, 2, legs.tilt[0]);
+      set_axis(row, kRightHip, 2, legs.tilt[1]);
+      set_axis(row, kLeftAnkle, 2, -legs.tilt[0]);
+      set_axis(row, kRightAnkle, 2, -legs.tilt[1]);
     } else {
       set(row, kLeftHip, rz(0.08) * rx(-1.5));
       set(row, kRightHip, rz(-0.08) * rx(-1.5));
@@ -290,11 +296,10 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     // Arms: rest on the lap, a ready pose while speaking, beat strokes on top.
     for (int side = 0; side < 2; ++side) {
       const double sign = side == int(body::Side::Left) ? 1 : -1;  // mirror for the right side
-      const std::array<double, 3> g = sample(keys[size_t(side)], s);
-      const double lift = g[0], lateral = g[1], flick = g[2];
-      const double down =
-          kPi / 2 - (0.12 + style.spread * (0.3 + 0.7 * e) + 0.12 * lateral * std::abs(lift));
-      const double forward = 0.2 + style.forward * e + 0.3 * lift;
+      const Channels g = sample(keys[size_t(side)], s);
+      const double lift = g[0], swing = g[1], lateral = g[2], flick = g[3];
+      const double down = kPi / 2 - (0.08 + style.spread * (0.3 + 0.7 * e) + 0.12 * lateral);
+      const double forward = 0.1 + style.forward * e + swing;
       set(row, side == 0 ? kLeftShoulder : kRightShoulder, rx(-forward) * rz(-sign * down));
       const double elbow = std::clamp(
           style.rest_elbow + (style.ready_elbow - style.rest_elbow) * e + 0.6 * lift, 0.1, 2.3);

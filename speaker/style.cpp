@@ -27,10 +27,10 @@ Style draw_style(uint64_t seed) {
   for (double& b : s.betas) b = r.uniform(-1.5, 1.5);
   s.dominant_hand = r.chance(0.75) ? body::Side::Right : body::Side::Left;
   s.amplitude = r.uniform(0.6, 1.4);
-  s.spread = r.uniform(0.1, 0.5);
-  s.forward = r.uniform(0.15, 0.55);
-  s.rest_elbow = r.uniform(1.1, 1.5);
-  s.ready_elbow = s.rest_elbow + r.uniform(0.15, 0.5);
+  s.spread = r.uniform(0.05, 0.3);
+  s.forward = r.uniform(0.1, 0.4);
+  s.rest_elbow = r.uniform(0.9, 1.2);
+  s.ready_elbow = s.rest_elbow + r.uniform(0.15, 0.4);
   s.tempo = r.uniform(0.8, 1.25);
   s.beat_probability = r.uniform(0.7, 0.95);
   s.both_hands = r.uniform(0.1, 0.5);
