@@ -107,11 +107,11 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
   if (!(std::isfinite(o.minutes) && o.minutes > 0 && o.minutes <= 600))
     throw InputError("--minutes must be in (0, 600], got " + std::to_string(o.minutes));
   if (o.out.empty()) throw InputError("--out: an output folder is needed");
+  const body::Model model = load(o);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec || !std::filesystem::is_directory(o.out))
     throw InputError(o.out.string() + ": cannot create the output folder");
-  const body::Model model = load(o);
 
   SpeakerSummary summary;
   summary.style = draw_style(o.seed);

@@ -5,7 +5,8 @@
 //   DIR/clip_NNN.wav   16-bit PCM mono at espeak-ng's rate
 //   DIR/clip_NNN.npz   the AMASS/BEAT2 motion at 30 fps, audio::Clock(30, rate, n).frames()
 //   DIR/speaker.json   seed, style constants, the rule table, the clips and their sentences
-// Everything is written atomically; the same options give byte-identical files.
+// Every file is written atomically and speaker.json last, so a folder without it is an
+// interrupted run; the same options give byte-identical files.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
