@@ -286,7 +286,9 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
             rz(0.6 * style.sway * idle(s, 6)));
 
     // Jaw and face follow loudness; the brows rise with the nods.
-    set_axis(row, kJaw, 0, std::clamp(style.jaw_gain * loud, 0.0, 0.5));
+    // The articulation varies a little over time (+-10 % of the gain), as a person's does.
+    const double articulation = 1 + 0.1 * idle(s, 2);
+    set_axis(row, kJaw, 0, std::clamp(style.jaw_gain * articulation * loud, 0.0, 0.5));
     double* expression = m.expressions.data() + size_t(t) * kExpressions;
     expression[0] = 2.0 * loud;
     expression[1] = -1.0 * loud;
@@ -339,7 +341,8 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
 const std::vector<RuleRow>& rule_table() {
   static const std::vector<RuleRow> rows = {
       {"jaw", "smoothed loudness",
-       "opening (rotation about x) = jaw_gain x loudness, clamped to [0, 0.5] rad"},
+       "opening (rotation about x) = jaw_gain x (1 + 0.1 x slow sway) x loudness, clamped to [0, "
+       "0.5] rad"},
       {"expression 0, 1", "smoothed loudness", "2 x loudness and -1 x loudness"},
       {"expression 2", "pitch accents", "brow raise with the same bump as the head nod"},
       {"elbows, shoulders", "stressed onsets (beats)",

@@ -42,6 +42,7 @@ Clip speak_clip(const Style& style, Random& r, double target, const std::filesys
   auto silence = [&](double seconds) {
     clip.samples.insert(clip.samples.end(), size_t(std::lround(seconds * clip.rate)), 0.0f);
   };
+  size_t before_pause = 0;
   while (true) {
     Utterance u;
     u.text = compose_sentence(r);
@@ -60,10 +61,14 @@ Clip speak_clip(const Style& style, Random& r, double target, const std::filesys
     }
     const double now = double(clip.samples.size()) / clip.rate;
     const double length = double(phrase.samples.size()) / clip.rate;
-    if (!clip.sentences.empty() && now + length + 0.3 > kMaxClipSeconds) break;
+    if (!clip.sentences.empty() && now + length + 0.3 > kMaxClipSeconds) {
+      clip.samples.resize(before_pause);  // no phrase follows this pause
+      break;
+    }
     clip.samples.insert(clip.samples.end(), phrase.samples.begin(), phrase.samples.end());
     clip.sentences.push_back(u.text);
     if (double(clip.samples.size()) / clip.rate + 0.3 >= target) break;
+    before_pause = clip.samples.size();
     silence(pause);
   }
   silence(0.3);
