@@ -6,10 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "audio/analysis.h"
+#include "audio/decode.h"
+#include "audio/resample.h"
 #include "tests/audio/signals.h"
 
 namespace vkg::audio {
@@ -120,6 +124,33 @@ TEST(Prosody, OnClockInterpolatesAndHolds) {
   EXPECT_NEAR(at[29], 2900.0 / 30.0, 1e-4);
   EXPECT_FLOAT_EQ(at[40], 100.0f);
   EXPECT_THROW(on_clock({}, 100, clock), std::invalid_argument);
+}
+
+TEST(Prosody, RealSpeechHasASyllableRhythmAndItsPauses) {
+  if (std::system("command -v espeak-ng >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "espeak-ng is not installed";
+  const auto path = testing::temp_dir() / "prosody_sentence.wav";
+  // 17 syllables, a one-second break, 8 more.
+  const std::string command =
+      "espeak-ng -m -w '" + path.string() +
+      "' 'Here is the thing: we never really asked why the river turns north. "
+      "<break time=\"1s\"/> Then it started to rain again.' 2>/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const Audio audio = decode(path);
+  const Prosody p = analyze_prosody(resample(audio.samples, audio.sample_rate, kSpeechRate));
+  EXPECT_GE(p.onsets.size(), 18u);
+  EXPECT_LE(p.onsets.size(), 30u);
+  // Beats: a fraction of the syllables, at least 250 ms apart.
+  EXPECT_GE(p.stressed.size(), 5u);
+  EXPECT_LE(p.stressed.size(), p.onsets.size() / 2 + 1);
+  for (size_t i = 1; i < p.stressed.size(); ++i)
+    EXPECT_GE(p.stressed[i].time - p.stressed[i - 1].time, 0.25 - 1e-9);
+  EXPECT_GE(p.accents.size(), 2u);
+  // The break is a pause long enough to rest in (espeak-ng adds its own sentence gap).
+  bool long_pause = false;
+  for (const Pause& pause : p.pauses)
+    long_pause |= pause.duration() >= 0.9 && pause.begin > 2 && pause.end < p.duration - 1;
+  EXPECT_TRUE(long_pause);
 }
 
 }  // namespace

@@ -218,18 +218,44 @@ TEST(SyntheticRules, HandsRestInLongPauses) {
 
 TEST(SyntheticRules, HeadNodsOnAccents) {
   Placed in;
+  in.prosody.accents.clear();
+  for (double t = 1.5; t < 7; t += 1) in.prosody.accents.push_back({t, 0.3});
   const Style style = draw_style(8);
-  RuleOptions options;
-  const body::Motion m = motion_from_prosody(in.prosody, in.clock, style, model(), options);
-  auto head_pitch = [&](double s) {
-    return m.poses[size_t(std::lround(s * 30)) * body::kFullPose + 3 * 15];
+  const body::Motion m = motion_from_prosody(in.prosody, in.clock, style, model(), RuleOptions{});
+  // The head's pitch is the nod less the lean's compensation (gesture_rules.cpp).
+  auto nod = [&](double s) {
+    const auto t = size_t(std::lround(s * 30));
+    return m.poses[t * body::kFullPose + 3 * 15] + 0.3 * style.lean * 1.0;
   };
-  // 85% of accents nod; this seed's single accent does (the brow raise says so).
-  const double brow = m.expressions[size_t(std::lround(3.05 * 30)) * 10 + 2];
-  if (brow > 0.5)
-    EXPECT_GT(head_pitch(3.05) - head_pitch(2.5), 0.5 * style.nod);
-  else
-    EXPECT_LT(std::abs(head_pitch(3.05) - head_pitch(2.5)), 0.05);
+  int nodded = 0;
+  for (const audio::ProsodyEvent& a : in.prosody.accents) {
+    const double at = nod(a.time + 0.05), between = nod(a.time + 0.5);
+    EXPECT_NEAR(between, 0, 0.01) << "no nod half a second after the accent at " << a.time;
+    if (at > 0.4 * style.nod) ++nodded;
+    EXPECT_LT(at, 1.5 * style.nod);
+  }
+  EXPECT_GE(nodded, 4);  // 85 % of accents nod
+}
+
+TEST(SyntheticRules, SameAudioManyMotions) {
+  Placed in;
+  const Style style = draw_style(6);
+  RuleOptions a, b;
+  b.clip_seed = 1;
+  const body::Motion ma = motion_from_prosody(in.prosody, in.clock, style, model(), a);
+  const body::Motion mb = motion_from_prosody(in.prosody, in.clock, style, model(), b);
+  double elbows = 0, jaw = 0;
+  for (int t = 0; t < ma.frames; ++t)
+    for (int joint : {18, 19}) {
+      const size_t at = size_t(t) * body::kFullPose + 3 * size_t(joint) + 1;
+      elbows += std::abs(ma.poses[at] - mb.poses[at]) / (2 * ma.frames);
+      jaw = std::max(jaw, std::abs(ma.poses[size_t(t) * body::kFullPose + 66] -
+                                   mb.poses[size_t(t) * body::kFullPose + 66]));
+    }
+  // The gestures differ (which beats, which hand, how big) while the jaw, tied to the
+  // loudness, stays within its slow articulation sway.
+  EXPECT_GT(elbows, 0.03);
+  EXPECT_LT(jaw, 0.1 * style.jaw_gain * 2 + 1e-9);
 }
 
 TEST(SyntheticRules, StandingShiftsWeightWithFeetPlanted) {
