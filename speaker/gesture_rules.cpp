@@ -185,7 +185,10 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     } else {
       use[size_t(g.chance(style.other_hand) ? 1 - dominant : dominant)] = true;
     }
-    const double lift = style.amplitude * (0.45 + 0.55 * beat.strength) * g.uniform(0.75, 1.25);
+    // Louder syllables, bigger strokes: the nucleus loudness from 0.85 (6 dB below the clip's
+    // loud end, where quiet stressed syllables sit) to 1 takes the stroke from half to full.
+    const double level = std::clamp((beat.strength - 0.85) / 0.15, 0.0, 1.0);
+    const double lift = style.amplitude * (0.5 + 0.5 * level) * g.uniform(0.85, 1.15);
     const double lateral = g.uniform(-1, 1);
     const double flick = g.uniform(0.5, 1.0);
     const double prepare = g.uniform(0.15, 0.25) / style.tempo;
@@ -346,9 +349,10 @@ const std::vector<RuleRow>& rule_table() {
       {"expression 0, 1", "smoothed loudness", "2 x loudness and -1 x loudness"},
       {"expression 2", "pitch accents", "brow raise with the same bump as the head nod"},
       {"elbows, shoulders", "stressed onsets (beats)",
-       "preparation raises the hand 150-250 ms before the onset (divided by tempo), the stroke "
-       "ends at the onset below the resting line with zero speed, hold 80-150 ms, retraction "
-       "300-500 ms; lift = amplitude x (0.45 + 0.55 x syllable loudness) x U(0.75, 1.25)"},
+       "preparation raises the hand up and forward from 150-250 ms before the onset (divided by "
+       "tempo), the stroke drives it down to an apex below the resting line at the onset, where "
+       "it stops; hold 80-150 ms; retraction 0.4-0.7 s, settling 1 s later; lift = amplitude x "
+       "(0.5 + 0.5 x clamp((nucleus loudness - 0.85) / 0.15, 0, 1)) x U(0.85, 1.15)"},
       {"which hand", "per beat, seeded",
        "both with p = both_hands, else the other hand with "
        "p = other_hand, else the dominant hand; a beat is "

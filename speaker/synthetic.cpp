@@ -100,6 +100,20 @@ nlohmann::ordered_json style_json(const Style& s) {
   return j;
 }
 
+// A folder that already holds a speaker would end up mixing two of them (an older run's
+// extra clips would stay beside the new ones), so it is refused rather than overwritten.
+void refuse_existing_speaker(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out, ec)) return;
+  for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::string ext = entry.path().extension().string();
+    if (name == "speaker.json" || (name.rfind("clip_", 0) == 0 && (ext == ".wav" || ext == ".npz")))
+      throw InputError(out.string() + ": already holds a speaker (" + name +
+                       "); give an empty or new folder");
+  }
+}
+
 body::Model load(const SpeakerOptions& o) {
   if (o.model_path.empty()) return body::load_procedural_model();
   return body::load_model(o.model_path);
@@ -113,6 +127,7 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
     throw InputError("--minutes must be in (0, 600], got " + std::to_string(o.minutes));
   if (o.out.empty()) throw InputError("--out: an output folder is needed");
   const body::Model model = load(o);
+  refuse_existing_speaker(o.out);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec || !std::filesystem::is_directory(o.out))

@@ -43,7 +43,8 @@ struct SpeakerSummary {
 inline constexpr double kMinClipSeconds = 4;
 inline constexpr double kMaxClipSeconds = 20;
 
-// Throws vkg::InputError on bad options (minutes not positive, an unreadable model).
+// Throws vkg::InputError on bad options (minutes not positive, an unreadable model, an
+// output folder that already holds a speaker).
 // `progress` is told after each clip.
 SpeakerSummary make_speaker(const SpeakerOptions& options,
                             const std::function<void(const ClipSummary&)>& progress = {});

@@ -19,3 +19,5 @@ vkg_add_cli_failure_test(speaker_cli_out_is_a_file REGEX "CMakeLists\\.txt: cann
 vkg_add_cli_failure_test(speaker_cli_no_espeak REGEX "needs the Debian package espeak-ng"
                          ARGS make-speaker --out no_espeak_speaker --minutes 0.1
                          ENV PATH=/nonexistent)
+vkg_add_cli_failure_test(speaker_cli_folder_holds_a_speaker REGEX "existing_speaker: already holds a speaker \\(speaker\\.json\\)"
+                         ARGS make-speaker --out ${CMAKE_CURRENT_SOURCE_DIR}/data/existing_speaker --minutes 0.1)

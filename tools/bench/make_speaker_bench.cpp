@@ -24,6 +24,7 @@ void run_make_speaker(benchmark::State& state) {
   uint64_t seed = 0;
   for (auto _ : state) {
     options.seed = seed++;
+    std::filesystem::remove_all(out);  // make-speaker refuses a folder holding a speaker
     const auto start = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(speaker::make_speaker(options));
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
