@@ -35,7 +35,7 @@ constexpr double kMinPause = 0.150;
 
 double percentile(std::vector<float> values, double q) {
   if (values.empty()) return 0;
-  const auto at = static_cast<size_t>(q * double(values.size() - 1) + 0.5);
+  const auto at = static_cast<size_t>(std::lround(q * double(values.size() - 1)));
   std::nth_element(values.begin(), values.begin() + long(at), values.end());
   return values[at];
 }
@@ -43,8 +43,10 @@ double percentile(std::vector<float> values, double q) {
 std::vector<float> gaussian_smooth(const std::vector<float>& x, double sigma_frames) {
   const int radius = int(std::ceil(3 * sigma_frames));
   std::vector<double> kernel(size_t(2 * radius + 1));
-  for (int k = -radius; k <= radius; ++k)
-    kernel[size_t(k + radius)] = std::exp(-0.5 * k * k / (sigma_frames * sigma_frames));
+  for (int k = -radius; k <= radius; ++k) {
+    const int at = k + radius;
+    kernel[size_t(at)] = std::exp(-0.5 * k * k / (sigma_frames * sigma_frames));
+  }
   const int n = int(x.size());
   std::vector<float> out(x.size());
   for (int i = 0; i < n; ++i) {
@@ -52,8 +54,9 @@ std::vector<float> gaussian_smooth(const std::vector<float>& x, double sigma_fra
     for (int k = -radius; k <= radius; ++k) {
       const int j = i + k;
       if (j < 0 || j >= n) continue;  // renormalised at the ends instead of padding
-      sum += kernel[size_t(k + radius)] * x[size_t(j)];
-      weight += kernel[size_t(k + radius)];
+      const double w = kernel[size_t(k) + size_t(radius)];
+      sum += w * x[size_t(j)];
+      weight += w;
     }
     out[size_t(i)] = float(sum / weight);
   }

@@ -61,12 +61,13 @@ Rotation rz(double a) {
 void set(std::vector<double>& row, int joint, const Rotation& r) {
   const Eigen::AngleAxisd aa(r);
   const Eigen::Vector3d v = aa.axis() * aa.angle();
-  for (int c = 0; c < 3; ++c) row[size_t(3 * joint + c)] = std::abs(aa.angle()) < 1e-12 ? 0 : v[c];
+  for (int c = 0; c < 3; ++c)
+    row[3 * size_t(joint) + size_t(c)] = std::abs(aa.angle()) < 1e-12 ? 0 : v[c];
 }
 // A rotation about one axis, written exactly (no round trip through a matrix), so that the
 // joint-limit checks read the angle itself.
 void set_axis(std::vector<double>& row, int joint, int axis, double angle) {
-  for (int c = 0; c < 3; ++c) row[size_t(3 * joint + c)] = c == axis ? angle : 0;
+  for (int c = 0; c < 3; ++c) row[3 * size_t(joint) + size_t(c)] = c == axis ? angle : 0;
 }
 
 double smoothstep(double x) {
@@ -320,13 +321,12 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
                                      0.0, 1.0);
       const int first = side == 0 ? kLeftHandFirst : kRightHandFirst;
       const auto& mean = model.hand_mean[size_t(side)];
-      for (int j = 0; j < 15; ++j)
-        for (int c = 0; c < 3; ++c) row[size_t(3 * (first + j) + c)] = mean[size_t(3 * j + c)];
+      std::copy(mean.begin(), mean.end(), row.begin() + 3 * first);
       for (int finger = 0; finger < 4; ++finger)
         for (int bone = 0; bone < 3; ++bone) {
           const int j = 3 * finger + bone;
           const double flex = (curl - 0.3) * 0.9 * (1.0 - 0.2 * bone);
-          row[size_t(3 * (first + j) + 2)] += -sign * flex;
+          row[3 * (size_t(first) + size_t(j)) + 2] += -sign * flex;
         }
     }
     std::copy(row.begin(), row.end(), m.poses.begin() + size_t(t) * body::kFullPose);

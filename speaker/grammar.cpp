@@ -65,7 +65,7 @@ std::string list(Random& r) {
   std::string previous;
   for (int i = 0; i < count; ++i) {
     std::string item = pick(r, kItems);
-    if (item == previous) item = "more " + item;
+    if (item == previous) item.insert(0, "more ");
     previous = item;
     if (i > 0) s += i + 1 == count ? ", and " : ", ";
     s += item;
