@@ -31,7 +31,7 @@ constexpr std::array kItems = {"apples", "candles", "blankets", "maps",  "hammer
 constexpr std::array kListFrames = {"We still need", "For the trip we packed",
                                     "At the market they had", "Please bring",
                                     "In the shed I found"};
-constexpr std::array kIntensifiers = {"really", "absolutely", "truly", "never", "always"};
+constexpr std::array kIntensifiers = {"really", "absolutely", "truly", "so", "incredibly"};
 constexpr std::array kAdjectives = {"wonderful", "ridiculous", "important", "beautiful",
                                     "strange",   "perfect",    "enormous",  "brilliant"};
 constexpr std::array kEmphaticFrames = {"That was", "It is", "This is", "Oh, that is"};

@@ -173,6 +173,25 @@ TEST(SyntheticSpeaker, StrokesFollowItsOwnBeatsNotAnotherClips) {
   EXPECT_GT(own_sum / n, other_sum / n + 0.25);
 }
 
+TEST(SyntheticSpeaker, AModelFileGivesTheSameSpeakerAsTheBuiltInModel) {
+  REQUIRE_ESPEAK();
+  SpeakerOptions o;
+  o.minutes = 0.1;
+  o.seed = 9;
+  o.out = testing_support::scratch_dir() / "speaker_builtin";
+  make_speaker(o);
+  o.out = testing_support::scratch_dir() / "speaker_model_file";
+  o.model_path = testing_support::procedural_model_file().string();  // the same body, as a file
+  const SpeakerSummary s = make_speaker(o);
+  for (const ClipSummary& c : s.clips)
+    EXPECT_TRUE(
+        io::read_file(o.out / (c.name + ".npz")) ==
+        io::read_file(testing_support::scratch_dir() / "speaker_builtin" / (c.name + ".npz")))
+        << c.name;
+  const auto j = nlohmann::json::parse(io::read_file(o.out / "speaker.json"));
+  EXPECT_EQ(j.at("model").get<std::string>(), o.model_path);
+}
+
 TEST(SyntheticSpeaker, BadOptionsAreInputErrors) {
   SpeakerOptions o;
   o.out = testing_support::scratch_dir() / "never";
