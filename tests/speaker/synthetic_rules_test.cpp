@@ -19,6 +19,12 @@
 namespace vkg::speaker {
 namespace {
 
+// Distance between frames a and b of a joint track (frames x 3).
+double distance(const std::vector<double>& track, int a, int b) {
+  const size_t i = 3 * size_t(a), j = 3 * size_t(b);
+  return std::hypot(track[i] - track[j], track[i + 1] - track[j + 1], track[i + 2] - track[j + 2]);
+}
+
 const body::Model& model() {
   return testing_support::procedural_model();
 }
@@ -88,7 +94,7 @@ audio::Prosody placed_prosody(double seconds) {
   audio::Prosody p = audio::analyze_prosody(std::vector<float>(size_t(seconds * 16000), 0.0f));
   p.pauses.clear();
   p.pauses.push_back({7.5, seconds});
-  for (double t = 1; t < 7.2; t += 0.7) p.stressed.push_back({t, 0.9});
+  for (int k = 0; k < 9; ++k) p.stressed.push_back({1 + 0.7 * k, 0.9});
   p.onsets = p.stressed;
   p.accents.push_back({3.0, 0.3});
   for (size_t j = 0; j < p.loudness.size(); ++j)
@@ -118,7 +124,8 @@ TEST(SyntheticRules, FrameCountRestPoseAndConstants) {
     EXPECT_EQ(row[1], 0);
     EXPECT_EQ(row[2], 0);
     for (int c = 0; c < 3; ++c)
-      EXPECT_EQ(m.translation[size_t(3 * t + c)], m.translation[size_t(c)]) << "seated: constant";
+      EXPECT_EQ(m.translation[3 * size_t(t) + size_t(c)], m.translation[size_t(c)])
+          << "seated: constant";
   }
   // The upper body is in front of the camera, centred: depth kDepth, small x.
   EXPECT_NEAR(m.translation[2], kDepth, 0.1);
@@ -160,9 +167,9 @@ TEST(SyntheticRules, JointLimitsHold) {
         const auto& mean = model().hand_mean[size_t(side)];
         for (int j = 0; j < 12; ++j) {
           const double* r = row + 3 * ((side == 0 ? 25 : 40) + j);
-          EXPECT_EQ(r[0], mean[size_t(3 * j)]);
-          EXPECT_EQ(r[1], mean[size_t(3 * j + 1)]);
-          const double flex = sign * (r[2] - mean[size_t(3 * j + 2)]);
+          EXPECT_EQ(r[0], mean[3 * size_t(j)]);
+          EXPECT_EQ(r[1], mean[3 * size_t(j) + 1]);
+          const double flex = sign * (r[2] - mean[3 * size_t(j) + 2]);
           EXPECT_GE(flex, -0.3);
           EXPECT_LE(flex, 0.7);
         }
@@ -187,8 +194,8 @@ TEST(SyntheticRules, StrokesLandOnTheBeats) {
   const auto beats = audio::event_times(in.prosody.stressed);
   EXPECT_GE(testing::fraction_with_stroke(beats, found), 0.9);
   // Shifted by a third of the beat period, the same strokes miss the beats.
-  std::vector<double> shifted;
-  for (double b : beats) shifted.push_back(b + 0.23);
+  std::vector<double> shifted(beats);
+  for (double& b : shifted) b += 0.23;
   EXPECT_LE(testing::fraction_with_stroke(shifted, found), 0.2);
 }
 
@@ -209,17 +216,14 @@ TEST(SyntheticRules, HandsRestInLongPauses) {
   // Still at rest in the pause: the wrist barely moves.
   const auto track = testing::joint_track(model(), m, elbow + 2);
   double travel = 0;
-  for (int t = int(8.8 * 30); t + 1 < m.frames; ++t)
-    travel += std::hypot(track[size_t(3 * (t + 1))] - track[size_t(3 * t)],
-                         track[size_t(3 * (t + 1) + 1)] - track[size_t(3 * t + 1)],
-                         track[size_t(3 * (t + 1) + 2)] - track[size_t(3 * t + 2)]);
+  for (int t = int(8.8 * 30); t + 1 < m.frames; ++t) travel += distance(track, t + 1, t);
   EXPECT_LT(travel, 0.02);
 }
 
 TEST(SyntheticRules, HeadNodsOnAccents) {
   Placed in;
   in.prosody.accents.clear();
-  for (double t = 1.5; t < 7; t += 1) in.prosody.accents.push_back({t, 0.3});
+  for (int k = 0; k < 6; ++k) in.prosody.accents.push_back({1.5 + k, 0.3});
   const Style style = draw_style(8);
   const body::Motion m = motion_from_prosody(in.prosody, in.clock, style, model(), RuleOptions{});
   // The head's pitch is the nod less the lean's compensation (gesture_rules.cpp).
@@ -266,17 +270,14 @@ TEST(SyntheticRules, StandingShiftsWeightWithFeetPlanted) {
   const body::Motion m = motion_from_prosody(p, clock, draw_style(1), model(), options);
   double lo = 1e9, hi = -1e9;
   for (int t = 0; t < m.frames; ++t) {
-    lo = std::min(lo, m.translation[size_t(3 * t)]);
-    hi = std::max(hi, m.translation[size_t(3 * t)]);
+    lo = std::min(lo, m.translation[3 * size_t(t)]);
+    hi = std::max(hi, m.translation[3 * size_t(t)]);
   }
   EXPECT_GT(hi - lo, 0.01) << "the pelvis moves sideways";
   for (int ankle : {7, 8}) {
     const auto track = testing::joint_track(model(), m, ankle);
     double drift = 0;
-    for (int t = 1; t < m.frames; ++t)
-      drift = std::max(
-          drift, std::hypot(track[size_t(3 * t)] - track[0], track[size_t(3 * t + 1)] - track[1],
-                            track[size_t(3 * t + 2)] - track[2]));
+    for (int t = 1; t < m.frames; ++t) drift = std::max(drift, distance(track, t, 0));
     EXPECT_LT(drift, 0.002) << "ankle " << ankle << " stays planted";
   }
 }
