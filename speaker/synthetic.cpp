@@ -34,6 +34,19 @@ struct Clip {
   std::vector<std::string> sentences;
 };
 
+// espeak-ng pads its output with silence (about 0.35 s at the end); trimming it to 20 ms
+// each side makes the pauses between phrases the ones drawn.
+void trim_silence(std::vector<float>& x, int rate) {
+  constexpr float kQuiet = 1e-3f;  // -60 dBFS
+  const auto margin = size_t(0.02 * rate);
+  size_t first = 0, last = x.size();
+  while (first < x.size() && std::abs(x[first]) < kQuiet) ++first;
+  while (last > first && std::abs(x[last - 1]) < kQuiet) --last;
+  first = first > margin ? first - margin : 0;
+  last = std::min(x.size(), last + margin);
+  x = std::vector<float>(x.begin() + long(first), x.begin() + long(last));
+}
+
 // Phrases with silence between them until the clip is at least `target` seconds long (and
 // at most kMaxClipSeconds unless its first phrase is longer).
 Clip speak_clip(const Style& style, Random& r, double target, const std::filesystem::path& scratch,
@@ -59,6 +72,7 @@ Clip speak_clip(const Style& style, Random& r, double target, const std::filesys
     } else if (phrase.sample_rate != clip.rate) {
       phrase.samples = audio::resample(phrase.samples, phrase.sample_rate, clip.rate);
     }
+    trim_silence(phrase.samples, clip.rate);
     const double now = double(clip.samples.size()) / clip.rate;
     const double length = double(phrase.samples.size()) / clip.rate;
     if (!clip.sentences.empty() && now + length + 0.3 > kMaxClipSeconds) {
