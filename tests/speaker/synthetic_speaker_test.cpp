@@ -125,6 +125,21 @@ TEST(SyntheticSpeaker, SameSeedGivesIdenticalBytesAnotherSeedAnotherSpeaker) {
             io::read_file(testing::test_speaker_dir() / "clip_000.wav"));
 }
 
+TEST(SyntheticSpeaker, PausesInsideClipsAreAtMostOneAndAHalfSeconds) {
+  REQUIRE_ESPEAK();
+  int pauses = 0;
+  for (const ClipSummary& c : testing::test_speaker().clips) {
+    const audio::Prosody p = testing::clip_prosody(clip_file(c, ".wav"));
+    for (const audio::Pause& pause : p.pauses) {
+      if (pause.begin <= 0 || pause.end >= p.duration - 0.01) continue;  // lead-in, tail
+      ++pauses;
+      // 1.5 s drawn at most, plus the quiet tail of a final consonant.
+      EXPECT_LE(pause.duration(), 1.7) << c.name << " at " << pause.begin;
+    }
+  }
+  EXPECT_GE(pauses, 3);
+}
+
 TEST(SyntheticSpeaker, JawFollowsLoudness) {
   REQUIRE_ESPEAK();
   for (const ClipSummary& c : testing::test_speaker().clips) {
