@@ -6,6 +6,7 @@
 #include "nn/ops/eltwise.h"
 #include "nn/ops/interp.h"
 #include "nn/ops/linear.h"
+#include "nn/ops/velocity.h"
 
 namespace vkg::nn {
 namespace {
@@ -260,6 +261,17 @@ Value interpolate_linear(Graph& g, const Value& x, uint32_t frames) {
     record_interpolate_linear_backward(g.rec(), g.grad(y), dx.tensor, dx.accumulate);
   });
   return y;
+}
+
+Value velocity(Graph& g, const Value& x) {
+  Value v = g.make(x.shape(), x.requires_grad());
+  record_velocity(g.rec(), x.tensor, v.tensor);
+  g.on_backward([&g, x, v] {
+    if (!g.has_grad(v) || !x.requires_grad()) return;
+    GradTarget dx = grad_target(g, x);
+    record_velocity_backward(g.rec(), g.grad(v), dx.tensor, dx.accumulate);
+  });
+  return v;
 }
 
 }  // namespace vkg::nn

@@ -90,5 +90,7 @@ Value concat(Graph& g, const std::vector<Value>& parts);
 Value repeat_time(Graph& g, const Value& x, uint32_t frames);
 // F.interpolate(x, size=frames, mode="linear", align_corners=False) of N x C x T.
 Value interpolate_linear(Graph& g, const Value& x, uint32_t frames);
+// Frame-to-frame differences along time (0 at the first frame), N x C x T.
+Value velocity(Graph& g, const Value& x);
 
 }  // namespace vkg::nn
