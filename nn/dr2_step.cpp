@@ -1,0 +1,158 @@
+#include "nn/dr2_step.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "nn/ops/loss.h"
+#include "runtime/device.h"
+
+namespace vkg::nn {
+namespace {
+
+// Adam over a store's trainable prefix with zeroed moments of its own.
+std::unique_ptr<Buffer> record_adam(Device& device, Recording& rec, const ParameterStore& store,
+                                    const Adam& adam) {
+  const uint64_t n = store.registry().trainable_floats();
+  std::vector<float> zeros(2 * std::max<uint64_t>(n, 1));
+  auto moments = std::make_unique<Buffer>(device, zeros.size() * 4);
+  moments->upload(std::span<const float>(zeros));
+  adam.record(rec, store.trainable_values(), store.grads(), Tensor(*moments, {uint32_t(n)}),
+              Tensor(*moments, {uint32_t(n)}, uint32_t(n)));
+  return moments;
+}
+
+}  // namespace
+
+struct Dr2Step::Inputs {
+  Value features, pose_x, face, body, hands, pose_y, real;
+  Tensor loss_face, loss_body, loss_hands, loss_velocity, loss_first_x, loss_first_y;
+  Tensor loss_gan_g, loss_gan_d;
+};
+
+Dr2Step::Dr2Step(Device& device, const Audio2Gestures& generator, ParameterStore& g_store,
+                 const PatchDiscriminator* discriminator, ParameterStore* d_store, uint32_t batch,
+                 const Dr2Options& options)
+    : batch_(batch), options_(options), in_(std::make_unique<Inputs>()) {
+  if (options.gan && (!discriminator || !d_store))
+    throw std::invalid_argument("DR² step: the GAN term needs a discriminator");
+  const Audio2GesturesConfig& c = generator.config();
+  rec_ = std::make_unique<Recording>(device);
+  graph_ = std::make_unique<Graph>(*rec_, Pass::Train);
+  Graph& g = *graph_;
+  Recording& rec = *rec_;
+  Inputs& in = *in_;
+  g.zero_grads(g_store);
+  if (options.gan) g.zero_grads(*d_store);
+
+  in.features = g.input({batch, c.frames, c.features});
+  in.pose_x = g.input({batch, c.pose()});
+  in.face = g.input({batch, c.face(), c.frames});
+  in.body = g.input({batch, c.body(), c.frames});
+  in.hands = g.input({batch, c.hands(), c.frames});
+  in.pose_y = g.input({batch, c.pose()});
+  for (Tensor* loss : {&in.loss_face, &in.loss_body, &in.loss_hands, &in.loss_velocity,
+                       &in.loss_first_x, &in.loss_first_y, &in.loss_gan_g, &in.loss_gan_d})
+    *loss = g.scratch({1});
+
+  Audio2Gestures::Output x = generator(g, in.features, in.pose_x);
+  Audio2Gestures::Output y = generator(g, in.features, in.pose_y);
+
+  // Paired: reconstruction of x, its velocity, and its first frame.
+  record_l1_loss(rec, x.face.tensor, in.face.tensor, in.loss_face, g.grad_for_adding(x.face),
+                 float(options.w_l1));
+  record_l1_loss(rec, x.body.tensor, in.body.tensor, in.loss_body, g.grad_for_adding(x.body),
+                 float(options.w_l1));
+  record_l1_loss(rec, x.hands.tensor, in.hands.tensor, in.loss_hands, g.grad_for_adding(x.hands),
+                 float(options.w_l1));
+  Value all_x = concat(g, {x.face, x.body, x.hands});
+  Value target_x = concat(g, {in.face, in.body, in.hands});
+  record_velocity_l1_loss(rec, all_x.tensor, target_x.tensor, in.loss_velocity,
+                          g.grad_for_adding(all_x), float(options.w_velocity));
+  Value pose_out_x = concat(g, {x.body, x.hands});
+  record_first_frame_l1_loss(rec, pose_out_x.tensor, in.pose_x.tensor, in.loss_first_x,
+                             g.grad_for_adding(pose_out_x), float(options.w_first));
+
+  // Unpaired: its first frame, and (made after, so its backward runs first) the adversarial
+  // term through the frozen discriminator.
+  Value pose_out_y = concat(g, {y.body, y.hands});
+  record_first_frame_l1_loss(rec, pose_out_y.tensor, in.pose_y.tensor, in.loss_first_y,
+                             g.grad_for_adding(pose_out_y), float(options.w_first));
+  Value all_y;
+  if (options.gan) {
+    all_y = concat(g, {y.face, y.body, y.hands});
+    g.freeze(*d_store);
+    Value score = (*discriminator)(g, all_y);
+    g.thaw(*d_store);
+    record_lsgan_generator_loss(rec, score.tensor, in.loss_gan_g, g.grad_for_adding(score),
+                                float(options.w_gan));
+  }
+  g.backward();
+  g_adam_ = std::make_unique<Adam>(device, options.generator);
+  g_moments_ = record_adam(device, rec, g_store, *g_adam_);
+
+  if (options.gan) {
+    // The discriminator on real windows against the unpaired output as it was before the
+    // generator's update; no gradient goes back into the generator from here.
+    in.real = g.input({batch, c.outputs(), c.frames});
+    Value fake{all_y.tensor};
+    Value real_score = (*discriminator)(g, in.real);
+    Value fake_score = (*discriminator)(g, fake);
+    record_lsgan_discriminator_loss(rec, real_score.tensor, fake_score.tensor, in.loss_gan_d,
+                                    g.grad_for_adding(real_score), g.grad_for_adding(fake_score));
+    g.backward();
+    d_adam_ = std::make_unique<Adam>(device, options.discriminator);
+    d_moments_ = record_adam(device, rec, *d_store, *d_adam_);
+  }
+}
+
+Dr2Step::~Dr2Step() = default;
+
+Dr2Losses Dr2Step::run(const Dr2Batch& b) {
+  Graph& g = *graph_;
+  Inputs& in = *in_;
+  const uint32_t face = in.face.dim(1), body = in.body.dim(1), hands = in.hands.dim(1);
+  const uint32_t frames = in.face.dim(2), outputs = face + body + hands;
+  if (b.target_x.size() != size_t(batch_) * outputs * frames)
+    throw std::invalid_argument("DR² step: the target does not hold N x outputs x frames values");
+  // The targets arrive as face ‖ body ‖ hands per window; the losses take each part.
+  std::vector<float> parts[3];
+  for (auto& p : parts) p.clear();
+  for (uint32_t n = 0; n < batch_; ++n) {
+    const float* window = b.target_x.data() + size_t(n) * outputs * frames;
+    parts[0].insert(parts[0].end(), window, window + size_t(face) * frames);
+    parts[1].insert(parts[1].end(), window + size_t(face) * frames,
+                    window + size_t(face + body) * frames);
+    parts[2].insert(parts[2].end(), window + size_t(face + body) * frames,
+                    window + size_t(outputs) * frames);
+  }
+  g.upload(in.features.tensor, b.features);
+  g.upload(in.pose_x.tensor, b.pose_x);
+  g.upload(in.face.tensor, parts[0]);
+  g.upload(in.body.tensor, parts[1]);
+  g.upload(in.hands.tensor, parts[2]);
+  g.upload(in.pose_y.tensor, b.pose_y);
+  if (options_.gan) g.upload(in.real.tensor, b.real);
+  g_adam_->advance();
+  if (d_adam_) d_adam_->advance();
+  rec_->submit();
+  auto value = [&](const Tensor& t) { return double(g.download(t)[0]); };
+  Dr2Losses l;
+  l.face = value(in.loss_face);
+  l.body = value(in.loss_body);
+  l.hands = value(in.loss_hands);
+  l.velocity = value(in.loss_velocity);
+  l.first_x = value(in.loss_first_x);
+  l.first_y = value(in.loss_first_y);
+  if (options_.gan) {
+    l.gan_generator = value(in.loss_gan_g);
+    l.gan_discriminator = value(in.loss_gan_d);
+  }
+  return l;
+}
+
+uint64_t Dr2Step::device_bytes() const {
+  return graph_->activation_bytes() + g_moments_->size() + (d_moments_ ? d_moments_->size() : 0);
+}
+
+}  // namespace vkg::nn
