@@ -1,0 +1,87 @@
+#include "speaker/clip_reader.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include "audio/features.h"
+#include "audio/import.h"
+#include "io/error.h"
+#include "speaker/layout.h"
+#include "speaker/motion_resample.h"
+
+namespace vkg::speaker {
+namespace fs = std::filesystem;
+
+std::vector<ClipFiles> find_clips(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a folder");
+  std::map<std::string, ClipFiles> by_name;
+  std::vector<std::string> stray_audio;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path& p = entry.path();
+    const std::string name = p.stem().string(), ext = p.extension().string();
+    if (ext == ".npz") {
+      by_name[name].name = name;
+      by_name[name].motion = p;
+    } else if (ext == ".wav") {
+      by_name[name].audio = p;
+    } else if (ext == ".npy") {
+      by_name[name].features = p;
+    }
+  }
+  std::vector<ClipFiles> clips;
+  for (auto& [name, files] : by_name) {
+    if (files.motion.empty()) {
+      if (files.audio.empty()) continue;  // a stray .npy is someone else's array
+      throw InputError("clip '" + name + "': " + files.audio.string() + " has no motion " + name +
+                       ".npz beside it");
+    }
+    if (files.audio.empty() && files.features.empty())
+      throw InputError("clip '" + name + "': " + files.motion.string() +
+                       " has no speech: expected " + name + ".wav or " + name + ".npy beside it");
+    clips.push_back(files);
+  }
+  if (clips.empty())
+    throw InputError(dir.string() + ": no clips (expected NAME.npz with NAME.wav or NAME.npy)");
+  return clips;
+}
+
+RawClip read_clip(const ClipFiles& files) {
+  const std::string clip = "clip '" + files.name + "': ";
+  RawClip out;
+  out.name = files.name;
+  int speech_frames = 0;
+  try {
+    body::Motion motion = body::read_motion(files.motion, 0, 0);
+    out.motion =
+        motion.frame_rate == kFrameRate ? std::move(motion) : resample_motion(motion, kFrameRate);
+    audio::FeatureTrack track =
+        files.features.empty()
+            ? audio::speech_features(files.audio, {.fps = kFrameRate, .normalize = false})
+            : audio::read_feature_file(files.features, kFrameRate);
+    speech_frames = int(track.frames());
+    out.features.assign(track.values.begin(), track.values.end());
+  } catch (const InputError& e) {
+    throw InputError(clip + e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(clip + e.what());
+  }
+  const int motion_frames = out.motion.frames;
+  if (std::abs(motion_frames - speech_frames) > kLengthTolerance)
+    throw InputError(clip + "the speech lasts " + std::to_string(speech_frames) +
+                     " frames at 30 fps and the motion " + std::to_string(motion_frames) +
+                     " (after resampling to 30 fps); they may differ by at most " +
+                     std::to_string(kLengthTolerance));
+  const int T = std::min(motion_frames, speech_frames);
+  body::Motion& m = out.motion;
+  const size_t E = size_t(m.expression_count());
+  m.frames = T;
+  m.poses.resize(size_t(T) * body::kFullPose);
+  m.translation.resize(size_t(T) * 3);
+  m.expressions.resize(size_t(T) * E);
+  out.features.resize(size_t(T) * audio::kFeatureDims);
+  return out;
+}
+
+}  // namespace vkg::speaker

@@ -1,0 +1,39 @@
+#pragma once
+// A speaker folder's clips: NAME.npz (motion) with NAME.wav (speech) or NAME.npy (speech
+// features [T,29] already at 30 fps, used instead of computing them from the WAV). Each clip
+// is validated and brought onto the 30 fps video clock; every problem is a vkg::InputError
+// naming the clip.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "body/motion.h"
+
+namespace vkg::speaker {
+
+inline constexpr int kLengthTolerance = 2;  // frames audio and motion may differ by
+
+struct ClipFiles {
+  std::string name;
+  std::filesystem::path motion;    // NAME.npz
+  std::filesystem::path audio;     // NAME.wav, empty if absent
+  std::filesystem::path features;  // NAME.npy, empty if absent
+};
+
+// Every NAME.npz in `dir` (sorted by name) with its speech. A motion with neither WAV nor
+// features, or a WAV without a motion, is an error naming the clip.
+std::vector<ClipFiles> find_clips(const std::filesystem::path& dir);
+
+struct RawClip {
+  std::string name;
+  body::Motion motion;           // at 30 fps, trimmed to `frames`
+  std::vector<double> features;  // [frames, 29], natural units (not normalised)
+  int frames() const { return motion.frames; }
+};
+
+// Reads the motion (any frame rate: resampled to 30 fps; expressions and extra betas as the
+// file has them) and the speech features, checks that they last the same number of frames to
+// within kLengthTolerance, and trims both to the shorter.
+RawClip read_clip(const ClipFiles& files);
+
+}  // namespace vkg::speaker
