@@ -72,18 +72,18 @@ bool moves_like_standing(const body::Motion& m) {
   return false;
 }
 
-SpeakerConstants speaker_constants(const std::vector<const RawClip*>& training) {
+SpeakerConstants speaker_constants(const std::vector<NamedMotion>& training) {
   SpeakerConstants k;
-  const size_t betas = training.front()->motion.betas.size();
+  const size_t betas = training.front().motion->betas.size();
   k.betas.assign(betas, 0.0);
   RotationMean orient, left_eye, right_eye;
   std::array<double, 3> translation{};
   long long frames = 0;
-  for (const RawClip* clip : training) {
-    const body::Motion& m = clip->motion;
+  for (const NamedMotion& clip : training) {
+    const body::Motion& m = *clip.motion;
     if (m.betas.size() != betas)
-      throw InputError("clip '" + clip->name + "': has " + std::to_string(m.betas.size()) +
-                       " betas where clip '" + training.front()->name + "' has " +
+      throw InputError("clip '" + clip.name + "': has " + std::to_string(m.betas.size()) +
+                       " betas where clip '" + training.front().name + "' has " +
                        std::to_string(betas) + "; one speaker's clips share one shape");
     for (size_t i = 0; i < betas; ++i) k.betas[i] += m.betas[i] / double(training.size());
     for (int t = 0; t < m.frames; ++t) {
@@ -114,6 +114,28 @@ std::vector<int> window_starts(int frames, int stride) {
   return starts;
 }
 
+SpeakerModel fit_motion_model(const std::vector<NamedMotion>& motions, const body::Model& model,
+                              Posture posture) {
+  if (motions.empty()) throw InputError("a speaker model needs at least one motion");
+  SpeakerModel s;
+  s.layout.standing = posture == Posture::Standing;
+  if (posture == Posture::Auto)
+    for (const NamedMotion& m : motions) s.layout.standing |= moves_like_standing(*m.motion);
+  std::vector<double> body_frames;
+  for (const NamedMotion& m : motions)
+    for (int t = 0; t < m.motion->frames; ++t) {
+      const double* pose = m.motion->poses.data() + size_t(t) * body::kFullPose;
+      body_frames.insert(body_frames.end(), pose + 3, pose + 3 + kBodyValues);
+    }
+  s.body = fit_body_basis(body_frames, kBodyLatent);
+  s.hands = HandBasis::from_model(model, kHandPca);
+  s.constants = speaker_constants(motions);
+  ChannelStatsBuilder param_stats(s.layout.size());
+  for (const NamedMotion& m : motions) param_stats.add(encode_motion(s, *m.motion));
+  s.params = param_stats.finish();
+  return s;
+}
+
 Dataset Dataset::load(const std::filesystem::path& dir, const body::Model& model,
                       const DatasetOptions& options) {
   std::vector<RawClip> clips;
@@ -136,36 +158,19 @@ Dataset Dataset::build(std::vector<RawClip> raw, const body::Model& model,
 
   const std::vector<bool> validation =
       split_validation(raw.size(), options.validation_fraction, options.seed);
-  std::vector<const RawClip*> training;
+  std::vector<NamedMotion> training;
   for (size_t i = 0; i < raw.size(); ++i)
-    if (!validation[i]) training.push_back(&raw[i]);
+    if (!validation[i]) training.push_back({raw[i].name, &raw[i].motion});
 
   Dataset d;
+  d.speaker_ = fit_motion_model(training, model, options.posture);
   SpeakerModel& s = d.speaker_;
-  s.layout.standing = options.posture == Posture::Standing;
-  if (options.posture == Posture::Auto)
-    for (const RawClip* clip : training) s.layout.standing |= moves_like_standing(clip->motion);
-
-  std::vector<double> body_frames;
-  for (const RawClip* clip : training)
-    for (int t = 0; t < clip->frames(); ++t) {
-      const double* pose = clip->motion.poses.data() + size_t(t) * body::kFullPose;
-      body_frames.insert(body_frames.end(), pose + 3, pose + 3 + kBodyValues);
-    }
-  s.body = fit_body_basis(body_frames, kBodyLatent);
-  s.hands = HandBasis::from_model(model, kHandPca);
-  s.constants = speaker_constants(training);
-
   std::vector<std::vector<double>> encoded(raw.size());
-  ChannelStatsBuilder param_stats(s.layout.size());
   ChannelStatsBuilder feature_stats{int(F)};
   for (size_t i = 0; i < raw.size(); ++i) {
     encoded[i] = encode_motion(s, raw[i].motion);
-    if (validation[i]) continue;
-    param_stats.add(encoded[i]);
-    feature_stats.add(raw[i].features);
+    if (!validation[i]) feature_stats.add(raw[i].features);
   }
-  s.params = param_stats.finish();
   s.features = feature_stats.finish();
 
   for (size_t i = 0; i < raw.size(); ++i) {

@@ -52,6 +52,16 @@ struct WindowStart {
   int start = 0;  // first frame
 };
 
+struct NamedMotion {
+  std::string name;  // for messages
+  const body::Motion* motion = nullptr;
+};
+
+// The motion half of a speaker model fitted on `motions` (30 fps): layout, body basis, hand
+// basis, constants and parameter statistics; the feature statistics are left empty.
+SpeakerModel fit_motion_model(const std::vector<NamedMotion>& motions, const body::Model& model,
+                              Posture posture);
+
 // Window starts of a clip of `frames` frames (none when it is shorter than kWindow).
 std::vector<int> window_starts(int frames, int stride);
 
