@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "body/joint_map.h"
+#include "io/error.h"
 #include "io/npz.h"
 
 namespace vkg::body {
@@ -11,7 +12,15 @@ namespace {
 using io::kAny;
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw std::runtime_error(where + ": " + what);
+  throw InputError(where + ": " + what);
+}
+
+// Columns 0..offset-1 are body shape, the rest expression.
+size_t expression_offset_for(size_t columns, const std::string& where) {
+  if (columns == 400) return 300;
+  if (columns == 20) return 10;
+  fail(where, "expected 400 (300 shape + 100 expression) or 20 (10 + 10) columns, got " +
+                  std::to_string(columns));
 }
 
 std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
@@ -69,14 +78,7 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
   io::Array array = npz.read("shapedirs");
   io::require_shape(array, {size_t(model.num_vertices), 3, kAny}, where);
   size_t columns = array.shape[2];
-  size_t expression_offset;
-  if (columns == 400)
-    expression_offset = 300;
-  else if (columns == 20)
-    expression_offset = 10;
-  else
-    fail(where, "expected 400 (300 shape + 100 expression) or 20 (10 + 10) columns, got " +
-                    std::to_string(columns));
+  size_t expression_offset = expression_offset_for(columns, where);
   size_t body_columns = expression_offset, expression_columns = columns - expression_offset;
   if (options.num_betas < 0 || size_t(options.num_betas) > body_columns)
     fail(where, "asked for " + std::to_string(options.num_betas) +
@@ -103,6 +105,16 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
 }
 
 }  // namespace
+
+ShapeColumns shape_columns(const std::filesystem::path& path) {
+  io::NpzReader npz(path);
+  io::NpyHeader header = npz.header("shapedirs");
+  const std::string where = npz.where("shapedirs");
+  if (header.shape.size() != 3)
+    fail(where, "expected shape [V, 3, columns], got " + io::shape_string(header.shape));
+  size_t offset = expression_offset_for(header.shape[2], where);
+  return {int(offset), int(header.shape[2] - offset)};
+}
 
 Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
   io::NpzReader npz(path);

@@ -44,11 +44,19 @@ struct Model {
   int num_landmarks() const { return static_cast<int>(landmark_faces.size()); }
 };
 
+// How many body-shape and expression columns a model file's shapedirs holds (300 + 100 for
+// v1.1, 10 + 10 for v1.0), read from its header alone.
+struct ShapeColumns {
+  int betas = 0;
+  int expression = 0;
+};
+ShapeColumns shape_columns(const std::filesystem::path& path);
+
 // Loads v_template, f, shapedirs, posedirs, J_regressor, weights, kintree_table,
 // hands_components{l,r}, hands_mean{l,r}, lmk_faces_idx and lmk_bary_coords (float32 or
 // float64, C or Fortran order; other keys are ignored). shapedirs may hold 400 columns
-// (300 body shape + 100 expression, v1.1) or 20 (10 + 10, v1.0). Every problem is an error
-// naming the file and the key.
+// (300 body shape + 100 expression, v1.1) or 20 (10 + 10, v1.0). Every problem is a
+// vkg::InputError naming the file and the key.
 Model load_model(const std::filesystem::path& path, const ModelOptions& options = {});
 
 }  // namespace vkg::body

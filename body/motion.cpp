@@ -1,29 +1,92 @@
 #include "body/motion.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
+#include "io/error.h"
 #include "io/npz.h"
 
 namespace vkg::body {
 namespace {
 
-std::vector<double> read_checked(const io::NpzReader& npz, const std::string& key,
-                                 const std::vector<size_t>& shape, io::Array* array_out) {
+// Magnitudes beyond these are not motions but mistakes, and they turn into Inf/NaN once
+// rotations and blend shapes are evaluated in float32 on the GPU.
+constexpr double kMaxRotation = 1e3;     // radians of axis-angle
+constexpr double kMaxTranslation = 1e4;  // metres
+constexpr double kMaxCoefficient = 1e3;  // betas and expression coefficients
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw InputError(where + ": " + what);
+}
+
+// Float dtype, finite, and no magnitude above `max_magnitude`.
+std::vector<double> checked_floats(const io::Array& array, const std::string& where,
+                                   double max_magnitude) {
+  if (array.dtype.size() < 2 || array.dtype[1] != 'f')
+    fail(where, "expected float32 or float64, got dtype '" + array.dtype + "'");
+  std::vector<double> values = io::to_double(array, where);
+  io::require_finite(values, where);
+  for (size_t i = 0; i < values.size(); ++i)
+    if (std::abs(values[i]) > max_magnitude)
+      fail(where, "element " + std::to_string(i) + " = " + std::to_string(values[i]) +
+                      " is out of range (|value| <= " + std::to_string(max_magnitude) + ")");
+  return values;
+}
+
+std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
+                                const std::vector<size_t>& shape, double max_magnitude,
+                                io::Array* array_out) {
   io::Array array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
-  std::vector<double> values = io::to_double(array, npz.where(key));
-  io::require_finite(values, npz.where(key));
+  std::vector<double> values = checked_floats(array, npz.where(key), max_magnitude);
   *array_out = std::move(array);
   return values;
 }
 
+std::string read_text(const io::NpzReader& npz, const std::string& key,
+                      const std::vector<std::string>& allowed, const std::string& fallback) {
+  if (!npz.contains(key)) return fallback;
+  std::string text = io::to_string_value(npz.read(key), npz.where(key));
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), text) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(npz.where(key), "'" + text + "' is not one of " + list);
+  }
+  return text;
+}
+
+void require_count(const io::NpzReader& npz, const std::string& key, size_t got, int minimum,
+                   const std::string& unit) {
+  if (got < size_t(std::max(minimum, 0)))
+    fail(npz.where(key), "expected at least " + std::to_string(minimum) + " " + unit + ", got " +
+                             std::to_string(got));
+}
+
 }  // namespace
+
+const char* hand_convention_name(HandConvention convention) {
+  return convention == HandConvention::Absolute ? "absolute" : "relative";
+}
+
+HandConvention parse_hand_convention(const std::string& text, const std::string& where) {
+  if (text == "absolute") return HandConvention::Absolute;
+  if (text == "relative") return HandConvention::Relative;
+  fail(where, "'" + text + "' is not a hand convention (absolute or relative)");
+}
 
 FrameParams<double> Motion::frame(const Model& model, int t) const {
   if (t < 0 || t >= frames)
     throw std::out_of_range("motion frame " + std::to_string(t) + " of " + std::to_string(frames));
   FrameParams<double> p = FrameParams<double>::zero(model);
   set_full_pose(std::span<const double>(poses.data() + size_t(t) * kFullPose, kFullPose), p);
+  if (hands == HandConvention::Relative) {
+    for (int i = 0; i < kHandPose; ++i) {
+      p.left_hand[i] += model.hand_mean[int(Side::Left)][i];
+      p.right_hand[i] += model.hand_mean[int(Side::Right)][i];
+    }
+  }
   for (int c = 0; c < 3; ++c) p.translation[c] = translation[3 * size_t(t) + c];
   for (int l = 0; l < model.num_betas && l < int(betas.size()); ++l) p.betas[l] = betas[l];
   const int E = expression_count();
@@ -32,32 +95,58 @@ FrameParams<double> Motion::frame(const Model& model, int t) const {
   return p;
 }
 
-Motion read_motion(const std::filesystem::path& path, int min_betas, int min_expression) {
+Motion read_motion(const std::filesystem::path& path, const MotionReadOptions& options) {
   io::NpzReader npz(path);
   Motion m;
   io::Array array;
-  m.poses = read_checked(npz, "poses", {io::kAny, size_t(kFullPose)}, &array);
+  m.poses = read_floats(npz, "poses", {io::kAny, size_t(kFullPose)}, kMaxRotation, &array);
+  if (array.shape[0] == 0) fail(npz.where("poses"), "has no frames");
+  if (array.shape[0] > size_t(std::numeric_limits<int>::max()))
+    fail(npz.where("poses"), "has more frames than can be counted");
   m.frames = static_cast<int>(array.shape[0]);
-  if (m.frames == 0) throw std::runtime_error(npz.where("poses") + ": has no frames");
   const size_t T = size_t(m.frames);
-  m.translation = read_checked(npz, "trans", {T, 3}, &array);
-  m.betas = read_checked(npz, "betas", {io::kAny}, &array);
-  if (m.betas.size() < size_t(min_betas))
-    throw std::runtime_error(npz.where("betas") + ": expected at least " +
-                             std::to_string(min_betas) + " values, got " +
-                             std::to_string(m.betas.size()));
-  m.expressions = read_checked(npz, "expressions", {T, io::kAny}, &array);
-  if (array.shape[1] < size_t(min_expression))
-    throw std::runtime_error(npz.where("expressions") + ": expected at least " +
-                             std::to_string(min_expression) + " coefficients per frame, got " +
-                             std::to_string(array.shape[1]));
+  m.translation = read_floats(npz, "trans", {T, 3}, kMaxTranslation, &array);
+
+  io::Array betas = npz.read("betas");
+  if (betas.shape.size() != 1 && !(betas.shape.size() == 2 && betas.shape[0] == 1))
+    fail(npz.where("betas"), "expected shape [N] or [1, N], got " + io::shape_string(betas.shape));
+  m.betas = checked_floats(betas, npz.where("betas"), kMaxCoefficient);
+  require_count(npz, "betas", m.betas.size(), options.min_betas, "values");
+
+  if (npz.contains("expressions")) {
+    m.expressions = read_floats(npz, "expressions", {T, io::kAny}, kMaxCoefficient, &array);
+    require_count(npz, "expressions", array.shape[1], options.min_expression,
+                  "coefficients per frame");
+  } else {
+    m.expressions.assign(T * size_t(std::max(options.min_expression, 10)), 0.0);
+  }
   if (npz.contains("mocap_frame_rate")) {
-    std::vector<double> rate = read_checked(npz, "mocap_frame_rate", {}, &array);
-    if (rate[0] <= 0)
-      throw std::runtime_error(npz.where("mocap_frame_rate") + ": must be positive");
+    std::vector<double> rate = read_floats(npz, "mocap_frame_rate", {}, 1e6, &array);
+    if (!(rate[0] > 0)) fail(npz.where("mocap_frame_rate"), "must be positive");
     m.frame_rate = rate[0];
   }
+  m.gender = read_text(npz, "gender", {"neutral", "male", "female"}, "neutral");
+  m.surface_model_type = read_text(npz, "surface_model_type", {}, "smplx");
+  if (m.surface_model_type != "smplx")
+    fail(npz.where("surface_model_type"),
+         "'" + m.surface_model_type + "' motions are not SMPL-X motions (expected 'smplx')");
+  std::optional<HandConvention> stored;
+  if (npz.contains("hands_convention"))
+    stored = parse_hand_convention(read_text(npz, "hands_convention", {}, ""),
+                                   npz.where("hands_convention"));
+  if (stored && options.hands && *stored != *options.hands)
+    fail(npz.where("hands_convention"),
+         std::string("the file says '") + hand_convention_name(*stored) +
+             "', the reader was asked for '" + hand_convention_name(*options.hands) + "'");
+  m.hands = stored ? *stored : options.hands.value_or(HandConvention::Absolute);
   return m;
+}
+
+Motion read_motion(const std::filesystem::path& path, int min_betas, int min_expression) {
+  MotionReadOptions options;
+  options.min_betas = min_betas;
+  options.min_expression = min_expression;
+  return read_motion(path, options);
 }
 
 void write_motion(const std::filesystem::path& path, const Motion& m) {
@@ -71,7 +160,48 @@ void write_motion(const std::filesystem::path& path, const Motion& m) {
                        {"trans", f32(m.translation, {T, 3})},
                        {"betas", f32(m.betas, {m.betas.size()})},
                        {"expressions", f32(m.expressions, {T, size_t(m.expression_count())})},
-                       {"mocap_frame_rate", io::make_array(std::span<const double>(rate), {})}});
+                       {"mocap_frame_rate", io::make_array(std::span<const double>(rate), {})},
+                       {"gender", io::make_string(m.gender)},
+                       {"surface_model_type", io::make_string(m.surface_model_type)},
+                       {"hands_convention", io::make_string(hand_convention_name(m.hands))}});
+}
+
+void make_hands_absolute(Motion& motion, const Model& model) {
+  if (motion.hands == HandConvention::Absolute) return;
+  constexpr int kLeftHandStart = 3 * 25;  // joints 25..39, then 40..54
+  for (size_t t = 0; t < size_t(motion.frames); ++t) {
+    double* row = motion.poses.data() + t * kFullPose;
+    for (int i = 0; i < kHandPose; ++i) {
+      row[kLeftHandStart + i] += model.hand_mean[int(Side::Left)][i];
+      row[kLeftHandStart + kHandPose + i] += model.hand_mean[int(Side::Right)][i];
+    }
+  }
+  motion.hands = HandConvention::Absolute;
+}
+
+CoefficientChoice choose_coefficients(const ShapeColumns& model_columns, const Motion& motion,
+                                      int requested_betas, int requested_expression) {
+  CoefficientChoice choice;
+  auto pick = [&](int requested, int in_model, int in_motion, const char* what,
+                  const char* option) {
+    if (requested > in_model)
+      throw InputError(std::string(option) + " " + std::to_string(requested) +
+                       ": the model file has only " + std::to_string(in_model) + " " + what +
+                       " columns");
+    int used = requested >= 0 ? requested : std::min(in_model, in_motion);
+    if (in_motion > used)
+      choice.notes.push_back("the motion has " + std::to_string(in_motion) + " " + what +
+                             " coefficients; using " + std::to_string(used) + " (" +
+                             (requested >= 0 ? std::string(option)
+                                             : "the model file has " + std::to_string(in_model)) +
+                             "), dropping " + std::to_string(in_motion - used));
+    return used;
+  };
+  choice.betas =
+      pick(requested_betas, model_columns.betas, int(motion.betas.size()), "shape", "--num-betas");
+  choice.expression = pick(requested_expression, model_columns.expression,
+                           motion.expression_count(), "expression", "--num-expressions");
+  return choice;
 }
 
 }  // namespace vkg::body

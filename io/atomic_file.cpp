@@ -74,13 +74,4 @@ void write_file_atomic(const std::filesystem::path& destination, std::span<const
   });
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path.string() + ": read failed");
-  return std::move(contents).str();
-}
-
 }  // namespace vkg::io

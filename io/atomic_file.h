@@ -7,6 +7,8 @@
 #include <span>
 #include <string>
 
+#include "io/input_file.h"  // read_file, for the callers that found it here
+
 namespace vkg::io {
 
 class AtomicFile {
@@ -32,8 +34,5 @@ class AtomicFile {
 void write_file_atomic(const std::filesystem::path& destination,
                        const std::function<void(std::ostream&)>& write);
 void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes);
-
-// Reads a whole file; throws naming the file when it cannot be opened or read.
-std::string read_file(const std::filesystem::path& path);
 
 }  // namespace vkg::io

@@ -1,10 +1,14 @@
 #include "io/npy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "io/atomic_file.h"
+#include "io/error.h"
+#include "io/input_file.h"
 
 namespace vkg::io {
 namespace {
@@ -12,65 +16,172 @@ namespace {
 constexpr std::string_view kMagic = "\x93NUMPY";
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw std::runtime_error(where + ": " + what);
+  throw InputError(where + ": " + what);
 }
 
-// Reads the value that follows `'key':` in the header dict, as raw text.
-std::string_view header_value(std::string_view header, std::string_view key,
-                              const std::string& where) {
-  std::string quoted(1, '\'');
-  quoted.append(key).push_back('\'');
-  size_t at = header.find(quoted);
-  if (at == std::string_view::npos) fail(where, "npy header has no '" + std::string(key) + "'");
-  size_t colon = header.find(':', at + quoted.size());
-  if (colon == std::string_view::npos) fail(where, "malformed npy header");
-  size_t begin = header.find_first_not_of(' ', colon + 1);
-  if (begin == std::string_view::npos) fail(where, "malformed npy header");
-  size_t end;
-  if (header[begin] == '(') {
-    end = header.find(')', begin);
-    if (end == std::string_view::npos) fail(where, "malformed npy shape");
-    ++end;
-  } else if (header[begin] == '\'') {
-    end = header.find('\'', begin + 1);
-    if (end == std::string_view::npos) fail(where, "malformed npy header string");
-    ++end;
-  } else {
-    end = header.find_first_of(",}", begin);
-    if (end == std::string_view::npos) fail(where, "malformed npy header");
+// The header is a Python dict literal: {'descr': '<f4', 'fortran_order': False,
+// 'shape': (2, 3), }. It is tokenized rather than searched, so that text inside one value
+// (a descr string holding "'shape': (...)") is never taken for another key.
+class HeaderParser {
+ public:
+  HeaderParser(std::string_view text, const std::string& where) : text_(text), where_(where) {}
+
+  struct Fields {
+    std::optional<std::string> descr;
+    std::optional<bool> fortran_order;
+    std::optional<std::vector<size_t>> shape;
+  };
+
+  Fields parse() {
+    Fields fields;
+    expect('{');
+    while (!accept('}')) {
+      std::string key = string_literal();
+      expect(':');
+      if (key == "descr") {
+        if (fields.descr) duplicate(key);
+        if (peek() != '\'' && peek() != '"')
+          bad("unsupported npy dtype (structured arrays are not read)");
+        fields.descr = string_literal();
+      } else if (key == "fortran_order") {
+        if (fields.fortran_order) duplicate(key);
+        fields.fortran_order = boolean();
+      } else if (key == "shape") {
+        if (fields.shape) duplicate(key);
+        fields.shape = tuple();
+      } else {
+        bad("unexpected npy header key '" + key + "'");
+      }
+      if (!accept(',')) {
+        expect('}');
+        break;
+      }
+    }
+    skip_space();
+    if (pos_ != text_.size()) bad("text after the npy header dict");
+    if (!fields.descr || !fields.fortran_order || !fields.shape)
+      bad("npy header lacks 'descr', 'fortran_order' or 'shape'");
+    return fields;
   }
-  return header.substr(begin, end - begin);
-}
 
-std::vector<size_t> parse_shape(std::string_view text, const std::string& where) {
-  std::vector<size_t> shape;
-  size_t i = 1;  // past '('
-  while (i < text.size()) {
-    while (i < text.size() && (text[i] == ' ' || text[i] == ',')) ++i;
-    if (i >= text.size() || text[i] == ')') break;
-    size_t value = 0;
-    size_t digits = 0;
-    while (i < text.size() && text[i] >= '0' && text[i] <= '9') {
-      value = value * 10 + static_cast<size_t>(text[i] - '0');
-      ++i;
+ private:
+  [[noreturn]] void bad(const std::string& what) const {
+    throw InputError(where_ + ": " + what + " (at byte " + std::to_string(pos_) +
+                     " of the npy header)");
+  }
+  [[noreturn]] void duplicate(const std::string& key) const {
+    bad("npy header repeats '" + key + "'");
+  }
+  void skip_space() {
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\n' ||
+                                   text_[pos_] == '\t' || text_[pos_] == '\r'))
+      ++pos_;
+  }
+  char peek() {
+    skip_space();
+    return pos_ < text_.size() ? text_[pos_] : '\0';
+  }
+  bool accept(char c) {
+    if (peek() != c) return false;
+    ++pos_;
+    return true;
+  }
+  void expect(char c) {
+    if (!accept(c)) bad(std::string("malformed npy header: expected '") + c + "'");
+  }
+  std::string string_literal() {
+    char quote = peek();
+    if (quote != '\'' && quote != '"') bad("malformed npy header: expected a quoted string");
+    size_t end = text_.find(quote, ++pos_);
+    if (end == std::string_view::npos) bad("malformed npy header: unterminated string");
+    std::string value(text_.substr(pos_, end - pos_));
+    if (value.find('\\') != std::string::npos) bad("malformed npy header: escaped string");
+    pos_ = end + 1;
+    return value;
+  }
+  bool boolean() {
+    skip_space();
+    for (auto [word, value] : {std::pair{"True", true}, std::pair{"False", false}}) {
+      std::string_view w(word);
+      if (text_.substr(pos_, w.size()) == w) {
+        pos_ += w.size();
+        return value;
+      }
+    }
+    bad("malformed npy fortran_order (expected True or False)");
+  }
+  std::vector<size_t> tuple() {
+    expect('(');
+    std::vector<size_t> shape;
+    while (!accept(')')) {
+      shape.push_back(integer());
+      accept('L');  // Python 2 long literals
+      if (!accept(',')) {
+        expect(')');
+        break;
+      }
+      if (shape.size() > 32) bad("npy shape has more than 32 dimensions");
+    }
+    return shape;
+  }
+  size_t integer() {
+    skip_space();
+    size_t value = 0, digits = 0;
+    while (pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '9') {
+      if (__builtin_mul_overflow(value, size_t{10}, &value) ||
+          __builtin_add_overflow(value, size_t(text_[pos_] - '0'), &value))
+        bad("npy shape extent overflows");
+      ++pos_;
       ++digits;
     }
-    if (digits == 0 || digits > 15) fail(where, "malformed npy shape " + std::string(text));
-    shape.push_back(value);
+    if (digits == 0) bad("malformed npy shape (expected a non-negative integer)");
+    return value;
   }
-  return shape;
+
+  std::string_view text_;
+  const std::string& where_;
+  size_t pos_ = 0;
+};
+
+// A NumPy descr we read: byte order, kind and a decimal size ("<f4", "|u1", "<U7", "|S12").
+struct DType {
+  char kind = 0;
+  size_t size = 0;       // the number after the kind (characters for 'U', bytes otherwise)
+  size_t item_size = 0;  // bytes per element
+};
+
+std::optional<DType> parse_dtype(std::string_view dtype) {
+  if (dtype.size() < 3 || dtype.size() > 12) return std::nullopt;
+  if (dtype[0] != '<' && dtype[0] != '|' && dtype[0] != '=') return std::nullopt;
+  DType d;
+  d.kind = dtype[1];
+  for (char c : dtype.substr(2)) {
+    if (c < '0' || c > '9') return std::nullopt;
+    d.size = d.size * 10 + static_cast<size_t>(c - '0');
+  }
+  bool ok = (d.kind == 'f' && (d.size == 4 || d.size == 8)) ||
+            ((d.kind == 'i' || d.kind == 'u') &&
+             (d.size == 1 || d.size == 2 || d.size == 4 || d.size == 8)) ||
+            (d.kind == 'b' && d.size == 1) || ((d.kind == 'U' || d.kind == 'S') && d.size >= 1);
+  if (!ok) return std::nullopt;
+  d.item_size = d.kind == 'U' ? 4 * d.size : d.size;
+  return d;
 }
 
+DType require_dtype(std::string_view dtype, const std::string& where) {
+  auto d = parse_dtype(dtype);
+  if (!d)
+    fail(where, "unsupported dtype '" + std::string(dtype) +
+                    "' (expected little-endian numbers or strings)");
+  return *d;
+}
+
+// Numbers only: the conversions below refuse strings.
 size_t dtype_size(std::string_view dtype, const std::string& where) {
-  if (dtype.size() != 3 || (dtype[0] != '<' && dtype[0] != '|' && dtype[0] != '='))
-    fail(where, "unsupported dtype '" + std::string(dtype) + "' (expected little-endian numbers)");
-  char kind = dtype[1];
-  size_t size = static_cast<size_t>(dtype[2] - '0');
-  bool ok = (kind == 'f' && (size == 4 || size == 8)) ||
-            ((kind == 'i' || kind == 'u') && (size == 1 || size == 2 || size == 4 || size == 8)) ||
-            (kind == 'b' && size == 1);
-  if (!ok) fail(where, "unsupported dtype '" + std::string(dtype) + "'");
-  return size;
+  DType d = require_dtype(dtype, where);
+  if (d.kind == 'U' || d.kind == 'S')
+    fail(where, "expected a numeric array, got strings (dtype '" + std::string(dtype) + "')");
+  return d.item_size;
 }
 
 template <typename T>
@@ -160,7 +271,8 @@ size_t Array::size() const {
 }
 
 size_t Array::item_size() const {
-  return static_cast<size_t>(dtype.at(2) - '0');
+  auto d = parse_dtype(dtype);
+  return d ? d->item_size : 0;
 }
 
 std::string shape_string(const std::vector<size_t>& shape) {
@@ -172,7 +284,14 @@ std::string shape_string(const std::vector<size_t>& shape) {
   return s + "]";
 }
 
-Array parse_npy(std::string_view bytes, const std::string& where) {
+std::optional<size_t> checked_product(const std::vector<size_t>& shape, size_t item_size) {
+  size_t n = item_size;
+  for (size_t d : shape)
+    if (__builtin_mul_overflow(n, d, &n)) return std::nullopt;
+  return n;
+}
+
+NpyHeader parse_npy_header(std::string_view bytes, const std::string& where) {
   if (bytes.size() < 10 || bytes.substr(0, 6) != kMagic)
     fail(where, "not a .npy array (bad magic, " + std::to_string(bytes.size()) + " bytes)");
   uint8_t major = static_cast<uint8_t>(bytes[6]);
@@ -188,36 +307,71 @@ Array parse_npy(std::string_view bytes, const std::string& where) {
   } else {
     fail(where, "unsupported npy version " + std::to_string(major));
   }
-  if (header_start + header_len > bytes.size()) fail(where, "truncated npy header");
-  std::string_view header = bytes.substr(header_start, header_len);
-
-  Array a;
-  std::string_view descr = header_value(header, "descr", where);
-  if (descr.size() < 2 || descr.front() != '\'')
+  if (header_len > bytes.size() - header_start) fail(where, "truncated npy header");
+  HeaderParser::Fields fields = HeaderParser(bytes.substr(header_start, header_len), where).parse();
+  NpyHeader h;
+  h.dtype = *fields.descr;
+  DType d = require_dtype(h.dtype, where);
+  h.fortran_order = *fields.fortran_order;
+  h.shape = *fields.shape;
+  h.data_offset = header_start + header_len;
+  auto bytes_needed = checked_product(h.shape, d.item_size);
+  if (!bytes_needed)
     fail(where,
-         "unsupported npy dtype " + std::string(descr) + " (structured arrays are not read)");
-  a.dtype = std::string(descr.substr(1, descr.size() - 2));
-  dtype_size(a.dtype, where);
-  std::string_view order = header_value(header, "fortran_order", where);
-  if (order != "True" && order != "False") fail(where, "malformed npy fortran_order");
-  a.fortran_order = order == "True";
-  std::string_view shape = header_value(header, "shape", where);
-  if (shape.empty() || shape.front() != '(') fail(where, "malformed npy shape");
-  a.shape = parse_shape(shape, where);
+         "array " + shape_string(h.shape) + " of " + h.dtype + " overflows a 64-bit byte count");
+  h.data_bytes = *bytes_needed;
+  return h;
+}
 
-  size_t payload = bytes.size() - header_start - header_len;
-  size_t n = a.size();
-  if (n > payload / a.item_size() + 1 || n * a.item_size() != payload) {
-    fail(where, "array " + shape_string(a.shape) + " of " + a.dtype + " needs " +
-                    std::to_string(n * a.item_size()) + " bytes, file holds " +
-                    std::to_string(payload) + (payload < n * a.item_size() ? " (truncated)" : ""));
-  }
-  a.data.assign(bytes.substr(header_start + header_len));
+Array parse_npy(std::string_view bytes, const std::string& where) {
+  NpyHeader h = parse_npy_header(bytes, where);
+  size_t payload = bytes.size() - h.data_offset;
+  if (h.data_bytes != payload)
+    fail(where, "array " + shape_string(h.shape) + " of " + h.dtype + " needs " +
+                    std::to_string(h.data_bytes) + " bytes, file holds " + std::to_string(payload) +
+                    (payload < h.data_bytes ? " (truncated)" : ""));
+  Array a;
+  a.dtype = std::move(h.dtype);
+  a.shape = std::move(h.shape);
+  a.fortran_order = h.fortran_order;
+  a.data.assign(bytes.substr(h.data_offset));
   return a;
 }
 
+size_t npy_header_end(std::string_view prefix, const std::string& where) {
+  if (prefix.size() < 12 || prefix.substr(0, 6) != kMagic)
+    return parse_npy_header(prefix, where).data_offset;  // throws the precise message
+  uint8_t major = static_cast<uint8_t>(prefix[6]);
+  if (major == 1) return 10 + size_t{load<uint16_t>(prefix.data() + 8)};
+  return 12 + size_t{load<uint32_t>(prefix.data() + 8)};
+}
+
 Array read_npy(const std::filesystem::path& path) {
-  return parse_npy(read_file(path), path.string());
+  const std::string where = path.string();
+  InputFile file(path);
+  // The header first: the file's size must match what its shape needs before the data is
+  // read, so that a header claiming terabytes costs nothing.
+  std::string head(std::min<size_t>(file.size(), 12), '\0');
+  file.read_at(0, head.data(), head.size());
+  size_t header_end = npy_header_end(head, where);
+  if (header_end > file.size()) fail(where, "truncated npy header");
+  if (header_end > kMaxNpyHeader)
+    fail(where, "npy header of " + std::to_string(header_end) + " bytes is implausibly long");
+  head.resize(header_end);
+  file.read_at(0, head.data(), head.size());
+  NpyHeader h = parse_npy_header(head, where);
+  size_t payload = file.size() - h.data_offset;
+  if (h.data_bytes != payload)
+    fail(where, "array " + shape_string(h.shape) + " of " + h.dtype + " needs " +
+                    std::to_string(h.data_bytes) + " bytes, file holds " + std::to_string(payload) +
+                    (payload < h.data_bytes ? " (truncated)" : ""));
+  Array a;
+  a.dtype = std::move(h.dtype);
+  a.shape = std::move(h.shape);
+  a.fortran_order = h.fortran_order;
+  a.data.resize(h.data_bytes);
+  file.read_at(h.data_offset, a.data.data(), a.data.size());
+  return a;
 }
 
 std::string serialize_npy(const Array& a) {
@@ -262,6 +416,34 @@ Array make_array(std::span<const uint32_t> v, std::vector<size_t> s) {
 }
 Array make_array(std::span<const int64_t> v, std::vector<size_t> s) {
   return make_typed(v, std::move(s), "<i8");
+}
+
+Array make_string(const std::string& text) {
+  Array a;
+  a.dtype = "<U" + std::to_string(std::max<size_t>(text.size(), 1));
+  // UTF-32 little-endian, one code unit per character: the texts we write are ASCII.
+  for (unsigned char c : text) {
+    if (c >= 0x80) throw std::invalid_argument("make_string: only ASCII text is written");
+    a.data.push_back(static_cast<char>(c));
+    a.data.append(3, '\0');
+  }
+  if (text.empty()) a.data.assign(4, '\0');
+  return a;
+}
+
+std::string to_string_value(const Array& a, const std::string& where) {
+  DType d = require_dtype(a.dtype, where);
+  if (d.kind != 'U' && d.kind != 'S') fail(where, "expected a string, got dtype '" + a.dtype + "'");
+  if (a.size() != 1) fail(where, "expected one string, got shape " + shape_string(a.shape));
+  std::string text;
+  for (size_t i = 0; i < d.size; ++i) {
+    uint32_t code = d.kind == 'S' ? static_cast<unsigned char>(a.data[i])
+                                  : load<uint32_t>(a.data.data() + 4 * i);
+    if (code == 0) break;  // NumPy pads shorter strings with NULs
+    if (code >= 0x80) fail(where, "expected ASCII text");
+    text.push_back(static_cast<char>(code));
+  }
+  return text;
 }
 
 std::vector<double> to_double(const Array& a, const std::string& where) {

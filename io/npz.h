@@ -2,7 +2,10 @@
 // NumPy .npz archives (zip files of .npy members, stored or deflated) through libzip.
 // Members are read on demand so that archives holding keys we cannot parse (the pickled
 // objects some SMPL-X files carry) still load as long as the needed keys are plain arrays.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,13 +13,18 @@
 #include "io/npy.h"
 
 struct zip;
+struct zip_file;
 
 namespace vkg::io {
 
 class NpzReader {
  public:
-  // Throws naming the file when it is missing or not a readable zip archive.
-  explicit NpzReader(const std::filesystem::path& path);
+  // Throws vkg::InputError naming the file when it is missing, not a regular file, not a
+  // readable zip archive, or holds a key twice. No member may hold more than
+  // max_member_bytes of array data.
+  explicit NpzReader(const std::filesystem::path& path,
+                     size_t max_member_bytes = kDefaultMaxMemberBytes);
+  static constexpr size_t kDefaultMaxMemberBytes = size_t(4) << 30;
   ~NpzReader();
   NpzReader(const NpzReader&) = delete;
   NpzReader& operator=(const NpzReader&) = delete;
@@ -25,13 +33,25 @@ class NpzReader {
   // Member names without the ".npy" suffix, in archive order.
   const std::vector<std::string>& keys() const { return keys_; }
   bool contains(const std::string& key) const;
-  // Throws "<file>: missing key '<key>'" or a parse/read error naming file and key.
+  // Throws "<file>: missing key '<key>'" or a parse/read error naming file and key. The
+  // sizes the archive claims are checked against the npy header's shape and dtype before
+  // anything is allocated, and no more than the header needs is ever inflated.
   Array read(const std::string& key) const;
+  // The member's npy header alone (cheap: only its first bytes are inflated).
+  NpyHeader header(const std::string& key) const;
   // "<file>: <key>", the prefix every message about that member uses.
   std::string where(const std::string& key) const;
 
  private:
+  struct Member {
+    std::unique_ptr<struct zip_file, int (*)(struct zip_file*)> file;
+    uint64_t claimed_size;
+  };
+  Member open_member(const std::string& key) const;
+  std::string read_header_bytes(Member& member, const std::string& key) const;
+
   std::filesystem::path path_;
+  size_t max_member_bytes_;
   struct zip* archive_ = nullptr;
   std::vector<std::string> keys_;
 };

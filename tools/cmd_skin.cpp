@@ -21,11 +21,21 @@ struct Options {
   std::string model, motion, out, joints;
   bool cpu = false;
   uint32_t batch = 128;
+  int num_betas = -1;  // -1: as many as both the model file and the motion have
+  int num_expressions = -1;
+  std::string hands;  // empty: the motion file's hands_convention, else absolute
 };
 
 void run(const Options& o) {
-  body::Model model = body::load_model(o.model);
-  body::Motion motion = body::read_motion(o.motion, model.num_betas, model.num_expression);
+  body::MotionReadOptions read_options;
+  if (!o.hands.empty()) read_options.hands = body::parse_hand_convention(o.hands, "--hands");
+  // The model's header, then the motion, then the model's arrays: cheap checks first.
+  body::ShapeColumns columns = body::shape_columns(o.model);
+  body::Motion motion = body::read_motion(o.motion, read_options);
+  body::CoefficientChoice coefficients =
+      body::choose_coefficients(columns, motion, o.num_betas, o.num_expressions);
+  body::Model model = body::load_model(o.model, {coefficients.betas, coefficients.expression});
+  for (const auto& note : coefficients.notes) std::printf("note: %s\n", note.c_str());
   const size_t T = size_t(motion.frames), V = size_t(model.num_vertices);
   std::vector<body::FrameParams<double>> frames;
   for (int t = 0; t < motion.frames; ++t) frames.push_back(motion.frame(model, t));
@@ -74,6 +84,16 @@ void add_skin(CLI::App& app) {
   cmd->add_option("--joints", o->joints, "Posed joints .npy, float32 [T, 127, 3]");
   cmd->add_flag("--cpu", o->cpu, "Use the CPU reference instead of the GPU");
   cmd->add_option("--batch", o->batch, "Frames per GPU batch")->check(CLI::Range(1u, 4096u));
+  cmd->add_option("--num-betas", o->num_betas,
+                  "Shape coefficients to use (default: as many as model and motion both have)")
+      ->check(CLI::Range(0, 300));
+  cmd->add_option("--num-expressions", o->num_expressions,
+                  "Expression coefficients to use (default: as many as both have)")
+      ->check(CLI::Range(0, 100));
+  cmd->add_option("--hands", o->hands,
+                  "Hand rotations in the motion: absolute (AMASS, ours) or relative to the mean "
+                  "hand (BEAT2); default: the file's hands_convention key, else absolute")
+      ->check(CLI::IsMember({"absolute", "relative"}));
   cmd->callback([o] { run(*o); });
 }
 
