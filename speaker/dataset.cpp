@@ -100,6 +100,7 @@ SpeakerConstants speaker_constants(const std::vector<NamedMotion>& training) {
   k.eyes = {l[0], l[1], l[2], r[0], r[1], r[2]};
   for (int c = 0; c < 3; ++c) k.translation[c] = translation[c] / double(frames);
   k.frame_rate = kFrameRate;
+  k.gender = training.front().motion->gender;
   return k;
 }
 

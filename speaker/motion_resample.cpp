@@ -57,6 +57,9 @@ body::Motion resample_motion(const body::Motion& in, double fps) {
   body::Motion out;
   out.frame_rate = fps;
   out.betas = in.betas;
+  out.hands = in.hands;
+  out.gender = in.gender;
+  out.surface_model_type = in.surface_model_type;
   out.frames = std::max(1, int(std::llround(double(in.frames) * fps / in.frame_rate)));
   const int E = in.expression_count();
   const size_t T = size_t(out.frames);

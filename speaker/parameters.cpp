@@ -17,6 +17,15 @@ constexpr int kRightHandOffset = 120;
 std::vector<double> encode_motion(const SpeakerModel& s, const body::Motion& motion) {
   const int D = s.layout.size();
   const int E = motion.expression_count();
+  // Hands relative to the mean hand (BEAT2) are made absolute first: the model's mean is the
+  // hand basis's.
+  const bool relative = motion.hands == body::HandConvention::Relative;
+  std::vector<double> hand(body::kHandPose);
+  auto absolute_hand = [&](const double* values, body::Side side) {
+    const std::vector<double>& mean = s.hands.mean(side);
+    for (int i = 0; i < body::kHandPose; ++i) hand[i] = values[i] + (relative ? mean[i] : 0.0);
+    return std::span<const double>(hand);
+  };
   std::vector<double> raw(size_t(motion.frames) * D, 0.0);
   for (int t = 0; t < motion.frames; ++t) {
     const double* pose = motion.poses.data() + size_t(t) * body::kFullPose;
@@ -29,9 +38,9 @@ std::vector<double> encode_motion(const SpeakerModel& s, const body::Motion& mot
     if (s.layout.standing)
       for (int c = 0; c < 3; ++c)
         p[s.layout.translation() + c] = motion.translation[size_t(t) * 3 + c];
-    s.hands.encode(body::Side::Left, std::span(pose + kLeftHandOffset, body::kHandPose),
+    s.hands.encode(body::Side::Left, absolute_hand(pose + kLeftHandOffset, body::Side::Left),
                    std::span(p + s.layout.left_hand(), kHandPca));
-    s.hands.encode(body::Side::Right, std::span(pose + kRightHandOffset, body::kHandPose),
+    s.hands.encode(body::Side::Right, absolute_hand(pose + kRightHandOffset, body::Side::Right),
                    std::span(p + s.layout.right_hand(), kHandPca));
   }
   return raw;
@@ -46,6 +55,7 @@ body::Motion decode_parameters(const SpeakerModel& s, std::span<const double> ra
   m.frames = int(raw.size() / D);
   m.frame_rate = s.constants.frame_rate;
   m.betas = s.constants.betas;
+  m.gender = s.constants.gender;
   m.poses.assign(size_t(m.frames) * body::kFullPose, 0.0);
   m.translation.assign(size_t(m.frames) * 3, 0.0);
   m.expressions.assign(size_t(m.frames) * kFaceParams, 0.0);

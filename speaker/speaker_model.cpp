@@ -82,7 +82,8 @@ std::string SpeakerModel::to_json() const {
                     {"global_orient", constants.global_orient},
                     {"translation", constants.translation},
                     {"eyes", constants.eyes},
-                    {"frame_rate", constants.frame_rate}};
+                    {"frame_rate", constants.frame_rate},
+                    {"gender", constants.gender}};
   return j.dump();
 }
 
@@ -128,6 +129,9 @@ SpeakerModel SpeakerModel::from_json(const std::string& text, const std::string&
       !(c["frame_rate"].get<double>() > 0))
     throw InputError(cw + ": 'frame_rate' must be a positive number");
   m.constants.frame_rate = c["frame_rate"].get<double>();
+  if (!c.contains("gender") || !c["gender"].is_string())
+    throw InputError(cw + ": 'gender' is missing or not a string");
+  m.constants.gender = c["gender"].get<std::string>();
   return m;
 }
 

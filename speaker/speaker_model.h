@@ -22,6 +22,7 @@ struct SpeakerConstants {
   std::array<double, 3> translation{};    // used when the speaker is not standing
   std::array<double, 6> eyes{};           // left eye, right eye (axis-angle)
   double frame_rate = kFrameRate;
+  std::string gender = "neutral";  // of the first training clip (Blender's add-on needs it)
 };
 
 struct SpeakerModel {

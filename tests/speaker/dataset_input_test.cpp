@@ -10,6 +10,7 @@
 #include "io/npz.h"
 #include "speaker/dataset.h"
 #include "speaker/motion_resample.h"
+#include "speaker/parameters.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/speaker/clip_maker.h"
 
@@ -204,13 +205,16 @@ TEST(DatasetInput, AmassStyleFileLoads) {
   io::Array gender;
   gender.dtype = "<U7";
   gender.data = std::string("n\0\0\0e\0\0\0u\0\0\0t\0\0\0r\0\0\0a\0\0\0l\0\0\0", 28);
+  io::Array type;
+  type.dtype = "<U5";
+  type.data = std::string("s\0\0\0m\0\0\0p\0\0\0l\0\0\0x\0\0\0", 20);
   std::vector<double> rate = {120.0};
   io::write_npz(dir / "amass.npz",
                 {{"poses", f32(m.poses, {T, 165})},
                  {"trans", f32(m.translation, {T, 3})},
                  {"betas", f32(m.betas, {16})},
                  {"gender", gender},
-                 {"surface_model_type", gender},
+                 {"surface_model_type", type},
                  {"mocap_frame_rate", io::make_array(std::span<const double>(rate), {})}});
   testing::write_speech(dir / "amass.wav", 300, 1);
   Dataset d = Dataset::load(dir, procedural_model(), {.validation_fraction = 0});
@@ -219,6 +223,22 @@ TEST(DatasetInput, AmassStyleFileLoads) {
   EXPECT_EQ(d.speaker().constants.betas.size(), 16u);
   for (int k = 0; k < 16; ++k) EXPECT_NEAR(d.speaker().constants.betas[k], m.betas[k], 1e-6);
   for (int k = 0; k < kFaceParams; ++k) EXPECT_EQ(d.speaker().params.mean[k], 0.0);
+  EXPECT_EQ(d.speaker().constants.gender, "neutral");
+}
+
+TEST(DatasetInput, HandsRelativeToTheMeanEncodeLikeAbsoluteOnes) {
+  const body::Model& model = procedural_model();
+  body::Motion absolute = testing::smooth_motion(model, ClipSpec{});
+  body::Motion relative = absolute;
+  relative.hands = body::HandConvention::Relative;
+  for (int t = 0; t < relative.frames; ++t)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < 45; ++i)
+        relative.poses[t * 165 + 75 + 45 * side + i] -= model.hand_mean[side][i];
+  const SpeakerModel s = fit_motion_model({{"a", &absolute}}, model, Posture::Auto);
+  const std::vector<double> a = encode_motion(s, absolute), r = encode_motion(s, relative);
+  ASSERT_EQ(a.size(), r.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], r[i], 1e-12);
 }
 
 TEST(SpeakerModel, JsonRoundTripIsExact) {
