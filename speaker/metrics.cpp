@@ -20,16 +20,18 @@ double distance(const double* a, const double* b) {
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-// Per-frame mean joint speed (m/s), frame t from the difference to frame t - 1 (frame 0
-// copies frame 1).
+// Per-frame mean joint speed (m/s) from central differences, so that a stop is found at its
+// frame rather than half a frame late (one-sided at the ends).
 std::vector<double> mean_speed(const JointTrack& track) {
-  std::vector<double> speed(size_t(track.frames), 0.0);
-  for (int t = 1; t < track.frames; ++t) {
+  const int T = track.frames;
+  std::vector<double> speed(size_t(T), 0.0);
+  if (T < 2) return speed;
+  for (int t = 0; t < T; ++t) {
+    const int a = std::max(0, t - 1), b = std::min(T - 1, t + 1);
     double sum = 0;
-    for (int j = 0; j < track.count(); ++j) sum += distance(track.at(t, j), track.at(t - 1, j));
-    speed[t] = sum / track.count() * track.fps;
+    for (int j = 0; j < track.count(); ++j) sum += distance(track.at(b, j), track.at(a, j));
+    speed[t] = sum / track.count() * track.fps / double(b - a);
   }
-  if (track.frames > 1) speed[0] = speed[1];
   return speed;
 }
 
@@ -141,7 +143,9 @@ double l1_variance(std::span<const float> params, int channels) {
     throw std::invalid_argument("l1_variance: not whole frames");
   const size_t T = params.size() / C;
   std::vector<double> mean(C, 0.0);
-  for (size_t i = 0; i < params.size(); ++i) mean[i % C] += params[i] / double(T);
+  // Sum first, divide once: a constant channel's mean is then exactly its value.
+  for (size_t i = 0; i < params.size(); ++i) mean[i % C] += params[i];
+  for (double& m : mean) m /= double(T);
   double sum = 0;
   for (size_t i = 0; i < params.size(); ++i) sum += std::abs(params[i] - mean[i % C]);
   return sum / double(params.size());

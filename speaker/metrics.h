@@ -7,7 +7,8 @@
 //                    latent + jaw [+ translation] / hands), in normalised units.
 //   joint error      mean Euclidean distance of corresponding joints, millimetres.
 //   velocity error   mean Euclidean distance of joint velocities (first differences x fps), mm/s.
-//   motion beats     local minima of the mean joint speed whose neighbourhood (kBeatReach
+//   motion beats     local minima of the mean joint speed (central differences) whose neighbourhood
+//   (kBeatReach
 //                    frames each side) rises at least `threshold` m/s above them on both
 //                    sides: the stops that end strokes, not the stillness of rest.
 //   beat consistency (1/|A|) sum over audio beats a of exp(-min_m (a - m)^2 / (2 sigma^2)),
@@ -23,7 +24,8 @@
 //   jitter           mean norm of the joint acceleration (second differences x fps^2), m/s^2.
 //   boundary jump    mean |p_t - p_{t-1}| over channels at window seams against all other
 //                    frames (within windows); a ratio near 1 means seams are invisible.
-//   jaw-loudness     Pearson correlation of the jaw's rotation angle with the loudness.
+//   jaw-loudness     Pearson correlation of the jaw's rotation angle with the loudness (0
+//                    when either series is constant).
 #include <span>
 #include <vector>
 
