@@ -1,0 +1,337 @@
+#include "speaker/evaluation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "audio/analysis.h"
+#include "audio/clock.h"
+#include "audio/decode.h"
+#include "audio/features.h"
+#include "audio/prosody.h"
+#include "audio/resample.h"
+#include "io/error.h"
+#include "speaker/clip_reader.h"
+#include "speaker/dataset.h"
+#include "speaker/metrics.h"
+#include "speaker/motion_resample.h"
+#include "speaker/parameters.h"
+
+namespace vkg::speaker {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+body::Motion read_at_30(const fs::path& path, const std::string& clip) {
+  try {
+    body::Motion m = body::read_motion(path, 0, 0);
+    return m.frame_rate == kFrameRate ? m : resample_motion(m, kFrameRate);
+  } catch (const std::runtime_error& e) {
+    throw InputError("clip '" + clip + "': " + e.what());
+  }
+}
+
+void trim(body::Motion& m, int frames) {
+  const size_t E = size_t(m.expression_count());
+  m.frames = frames;
+  m.poses.resize(size_t(frames) * body::kFullPose);
+  m.translation.resize(size_t(frames) * 3);
+  m.expressions.resize(size_t(frames) * E);
+}
+
+void require_length(const std::string& clip, const std::string& what, int frames, int reference) {
+  if (std::abs(frames - reference) > kLengthTolerance)
+    throw InputError("clip '" + clip + "': " + what + " has " + std::to_string(frames) +
+                     " frames at 30 fps and the reference " + std::to_string(reference) +
+                     "; they may differ by at most " + std::to_string(kLengthTolerance));
+}
+
+fs::path member(const fs::path& set, const std::string& name, const std::string& ext) {
+  return fs::is_directory(set) ? set / (name + ext) : set;
+}
+
+// `motion` repeated (or cut) to `frames` frames.
+body::Motion tiled(const body::Motion& m, int frames, int offset) {
+  body::Motion out = m;
+  const size_t E = size_t(m.expression_count());
+  out.frames = frames;
+  out.poses.resize(size_t(frames) * body::kFullPose);
+  out.translation.resize(size_t(frames) * 3);
+  out.expressions.resize(size_t(frames) * E);
+  for (int t = 0; t < frames; ++t) {
+    const size_t s = size_t((t + offset) % m.frames);
+    std::copy_n(m.poses.begin() + s * body::kFullPose, body::kFullPose,
+                out.poses.begin() + size_t(t) * body::kFullPose);
+    std::copy_n(m.translation.begin() + s * 3, 3, out.translation.begin() + size_t(t) * 3);
+    std::copy_n(m.expressions.begin() + s * E, E, out.expressions.begin() + size_t(t) * E);
+  }
+  return out;
+}
+
+// Sums over clips of one column's metrics.
+struct Accumulator {
+  double face = 0, body = 0, hands = 0, joint = 0, velocity = 0, jitter = 0, variance = 0;
+  double seam_sum = 0, within_sum = 0;
+  long long seams = 0, within = 0, frames = 0;
+  double bc = 0;
+  long long beats = 0, hits = 0;
+  std::vector<double> frechet_rows, jaw, loudness;
+  bool applies_to_reference = true;  // false for the reference column itself
+};
+
+}  // namespace
+
+std::vector<EvaluationClip> read_evaluation_clips(const EvaluationPaths& paths) {
+  std::vector<std::string> names;
+  if (fs::is_directory(paths.reference)) {
+    for (const auto& e : fs::directory_iterator(paths.reference))
+      if (e.is_regular_file() && e.path().extension() == ".npz")
+        names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    if (names.empty()) throw InputError(paths.reference.string() + ": no motion .npz files");
+    for (const fs::path& m : paths.motions)
+      if (!fs::is_directory(m))
+        throw InputError(m.string() + ": must be a folder, as the reference " +
+                         paths.reference.string() + " is");
+    if (!paths.audio.empty() && !fs::is_directory(paths.audio))
+      throw InputError(paths.audio.string() + ": must be a folder, as the reference is");
+  } else {
+    if (!fs::exists(paths.reference)) throw InputError(paths.reference.string() + ": no such file");
+    names.push_back(paths.reference.stem().string());
+  }
+  if (paths.motions.empty()) throw InputError("evaluate needs at least one --motion");
+
+  std::vector<EvaluationClip> clips;
+  for (const std::string& name : names) {
+    EvaluationClip c;
+    c.name = name;
+    c.reference = read_at_30(member(paths.reference, name, ".npz"), name);
+    int frames = c.reference.frames;
+    for (const fs::path& set : paths.motions) {
+      const fs::path file = member(set, name, ".npz");
+      if (!fs::exists(file))
+        throw InputError("clip '" + name + "': " + file.string() + ": no such file");
+      c.generated.push_back(read_at_30(file, name));
+      require_length(name, file.string(), c.generated.back().frames, c.reference.frames);
+      frames = std::min(frames, c.generated.back().frames);
+    }
+    if (!paths.audio.empty()) {
+      const fs::path wav = member(paths.audio, name, ".wav");
+      try {
+        const audio::Audio a = audio::decode(wav);
+        const audio::Prosody p =
+            audio::analyze_prosody(audio::resample(a.samples, a.sample_rate, audio::kSpeechRate));
+        const audio::Clock clock(kFrameRate, a.sample_rate, int64_t(a.samples.size()));
+        require_length(name, wav.string(), int(clock.frames()), c.reference.frames);
+        c.beats = audio::event_times(p.stressed);
+        const std::vector<float> l = audio::on_clock(p.loudness, p.rate, clock);
+        c.loudness.assign(l.begin(), l.end());
+        frames = std::min(frames, int(l.size()));
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        throw InputError("clip '" + name + "': " + e.what());
+      }
+      c.has_audio = true;
+      c.loudness.resize(size_t(frames));
+    }
+    trim(c.reference, frames);
+    for (body::Motion& g : c.generated) trim(g, frames);
+    clips.push_back(std::move(c));
+  }
+  return clips;
+}
+
+EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model) {
+  if (clips.empty()) throw InputError("evaluate: no clips");
+  std::vector<NamedMotion> references;
+  for (const EvaluationClip& c : clips) references.push_back({c.name, &c.reference});
+  const SpeakerModel s = fit_motion_model(references, model, Posture::Auto);
+  const body::JointSubset subset = body::joint_subset(model);
+  const int D = s.layout.size();
+  const bool audio = clips.front().has_audio;
+
+  EvaluationTable table;
+  table.columns = {"generated", "reference", "mean pose", "other clip"};
+  table.clips = int(clips.size());
+  table.variance_kept = s.body.variance_kept();
+  std::vector<Accumulator> acc(table.columns.size());
+  acc[1].applies_to_reference = false;
+  std::vector<double> reference_rows;
+  double pairwise = 0;
+  long long pairwise_frames = 0;
+
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const EvaluationClip& c = clips[i];
+    const int T = c.reference.frames;
+    table.frames += T;
+    const std::vector<float> ref_params = normalise_parameters(s, encode_motion(s, c.reference));
+    const JointTrack ref_track = joint_track(model, subset, c.reference, upper_body_joints());
+    const std::vector<double> ref_rows =
+        frechet_features(select_joints(ref_track, frechet_joints()));
+    reference_rows.insert(reference_rows.end(), ref_rows.begin(), ref_rows.end());
+
+    std::vector<double> mean_raw;
+    for (int t = 0; t < T; ++t)
+      mean_raw.insert(mean_raw.end(), s.params.mean.begin(), s.params.mean.end());
+    const body::Motion& other_source = clips[(i + 1) % clips.size()].reference;
+    const std::vector<body::Motion> columns = {
+        c.generated.front(), c.reference, decode_parameters(s, mean_raw),
+        tiled(other_source, T, clips.size() == 1 ? T / 2 : 0)};
+    const std::vector<int> seams = inference_seams(T);
+
+    for (size_t k = 0; k < columns.size(); ++k) {
+      Accumulator& a = acc[k];
+      const std::vector<float> params = normalise_parameters(s, encode_motion(s, columns[k]));
+      const JointTrack track =
+          k == 1 ? ref_track : joint_track(model, subset, columns[k], upper_body_joints());
+      const PartL1 l1 = part_l1(s.layout, ref_params, params);
+      a.face += l1.face * T;
+      a.body += l1.body * T;
+      a.hands += l1.hands * T;
+      a.joint += joint_error_mm(ref_track, track) * T;
+      a.velocity += velocity_error_mm_s(ref_track, track) * T;
+      a.jitter += jitter(track) * T;
+      a.variance += l1_variance(params, D) * T;
+      a.frames += T;
+      const std::vector<double> rows = frechet_features(select_joints(track, frechet_joints()));
+      a.frechet_rows.insert(a.frechet_rows.end(), rows.begin(), rows.end());
+      const BoundaryJump jump = boundary_jump(params, D, seams);
+      a.seam_sum += jump.at_seams * jump.seams;
+      a.seams += jump.seams;
+      a.within_sum += jump.within * (T - 1 - jump.seams);
+      a.within += T - 1 - jump.seams;
+      if (audio) {
+        const std::vector<double> beats = motion_beats(track);
+        a.bc += beat_consistency_sum(c.beats, beats);
+        a.hits += beat_hits(c.beats, beats);
+        a.beats += (long long)c.beats.size();
+        const std::vector<double> jaw = jaw_opening(columns[k].poses);
+        a.jaw.insert(a.jaw.end(), jaw.begin(), jaw.end());
+        a.loudness.insert(a.loudness.end(), c.loudness.begin(), c.loudness.end());
+      }
+    }
+    if (c.generated.size() >= 2) {
+      std::vector<std::vector<float>> sets;
+      for (const body::Motion& g : c.generated)
+        sets.push_back(normalise_parameters(s, encode_motion(s, g)));
+      std::vector<std::span<const float>> spans(sets.begin(), sets.end());
+      pairwise += pairwise_l1(spans) * T;
+      pairwise_frames += T;
+    }
+  }
+
+  const int F = 6 * int(frechet_joints().size());
+  auto row = [&](std::string key, std::string label, auto value) {
+    EvaluationTable::Row r{std::move(key), std::move(label), {}};
+    for (const Accumulator& a : acc) r.values.push_back(value(a));
+    table.rows.push_back(std::move(r));
+  };
+  auto vs_reference = [](auto value) {
+    return [value](const Accumulator& a) { return a.applies_to_reference ? value(a) : kNone; };
+  };
+  row("l1_face", "L1 face (normalised)",
+      vs_reference([](const Accumulator& a) { return a.face / a.frames; }));
+  row("l1_body", "L1 body (normalised)",
+      vs_reference([](const Accumulator& a) { return a.body / a.frames; }));
+  row("l1_hands", "L1 hands (normalised)",
+      vs_reference([](const Accumulator& a) { return a.hands / a.frames; }));
+  row("joint_error_mm", "upper-body joint error (mm)",
+      vs_reference([](const Accumulator& a) { return a.joint / a.frames; }));
+  row("velocity_error_mm_s", "velocity error (mm/s)",
+      vs_reference([](const Accumulator& a) { return a.velocity / a.frames; }));
+  row("frechet_kinematic", "Frechet kinematic distance*", vs_reference([&](const Accumulator& a) {
+        return a.frechet_rows.empty() || reference_rows.empty()
+                   ? kNone
+                   : frechet_distance(reference_rows, a.frechet_rows, F);
+      }));
+  row("l1_variance", "diversity: L1 variance",
+      [](const Accumulator& a) { return a.variance / a.frames; });
+  if (pairwise_frames > 0) {
+    table.rows.push_back({"pairwise_l1",
+                          "diversity: pairwise L1 of the --motion sets",
+                          {pairwise / double(pairwise_frames), kNone, kNone, kNone}});
+  }
+  row("jitter_m_s2", "jitter (m/s^2)", [](const Accumulator& a) { return a.jitter / a.frames; });
+  row("seam_jump", "boundary jump at seams",
+      [](const Accumulator& a) { return a.seams ? a.seam_sum / double(a.seams) : kNone; });
+  row("within_jump", "frame-to-frame change within windows",
+      [](const Accumulator& a) { return a.within ? a.within_sum / double(a.within) : kNone; });
+  if (audio) {
+    row("beat_consistency", "beat consistency (sigma 0.3 s)",
+        [](const Accumulator& a) { return a.beats ? a.bc / double(a.beats) : kNone; });
+    row("beat_hits", "audio beats with a stroke within 100 ms",
+        [](const Accumulator& a) { return a.beats ? double(a.hits) / double(a.beats) : kNone; });
+    row("jaw_loudness", "jaw-loudness correlation", [](const Accumulator& a) {
+      return a.jaw.size() >= 2 ? pearson(a.jaw, a.loudness) : kNone;
+    });
+  }
+  char kept[160];
+  std::snprintf(kept, sizeof kept,
+                "parameter space: a speaker model fitted on the reference clips (body PCA keeps "
+                "%.2f%% of the variance)",
+                100 * table.variance_kept);
+  table.notes = {
+      "* Frechet distance between Gaussians of upper-body joint positions and velocities over "
+      "8-frame windows: no learned encoder, so not comparable with published FGD values",
+      kept,
+      "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md)",
+      clips.size() == 1
+          ? "other clip: only one clip, so its own motion shifted by half its length"
+          : "other clip: each clip's reference against the next clip's real motion, tiled to "
+            "length",
+  };
+  if (audio)
+    table.notes.push_back(
+        "beats: stressed syllable onsets (audio/prosody.h) against stops of the upper-body "
+        "joints (speed minima rising 0.05 m/s within 10 frames each side)");
+  return table;
+}
+
+std::string EvaluationTable::text() const {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "evaluate: %d clips, %lld frames at 30 fps\n", clips, frames);
+  out += line;
+  std::snprintf(line, sizeof line, "%-44s", "metric");
+  out += line;
+  for (const std::string& c : columns) {
+    std::snprintf(line, sizeof line, " %11s", c.c_str());
+    out += line;
+  }
+  out += "\n";
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof line, "%-44s", r.label.c_str());
+    out += line;
+    for (double v : r.values) {
+      if (std::isnan(v))
+        std::snprintf(line, sizeof line, " %11s", "-");
+      else
+        std::snprintf(line, sizeof line, " %11.4g", v);
+      out += line;
+    }
+    out += "\n";
+  }
+  for (const std::string& n : notes) out += n + "\n";
+  return out;
+}
+
+std::string EvaluationTable::json() const {
+  nlohmann::json j;
+  j["clips"] = clips;
+  j["frames"] = frames;
+  j["body_variance_kept"] = variance_kept;
+  j["columns"] = columns;
+  j["notes"] = notes;
+  for (const Row& r : rows) {
+    nlohmann::json values;
+    for (size_t k = 0; k < columns.size(); ++k)
+      values[columns[k]] = std::isnan(r.values[k]) ? nlohmann::json() : nlohmann::json(r.values[k]);
+    j["metrics"][r.key] = values;
+  }
+  return j.dump(2);
+}
+
+}  // namespace vkg::speaker

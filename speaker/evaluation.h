@@ -1,0 +1,63 @@
+#pragma once
+// `vkgesture evaluate`: generated motion against reference motion of the same clips, in one
+// table of metrics (metrics.h) with the baselines every claim needs beside it, computed on the
+// same clips:
+//   reference   the real motion itself (its own beats, jitter, jaw-loudness correlation);
+//   mean pose   the reference's mean parameter vector held still;
+//   other clip  real motion of another clip of the same speaker: each clip against the next
+//               clip's reference (in name order, tiled to length), or the clip itself shifted
+//               by half its length when there is only one: realistic but unsynchronised.
+// A generated motion is only good when it beats both baselines on the synchrony rows.
+//
+// The parameter space (for L1, diversity and seams) is a speaker model fitted on the reference
+// clips (dataset.h fit_motion_model), so values are in normalised units of the reference.
+// Beats: the audio's stressed syllable onsets (audio/prosody.h) against motion beats of the
+// upper-body joints; the jaw correlates with the prosody loudness envelope on the video clock.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "body/model.h"
+#include "body/motion.h"
+
+namespace vkg::speaker {
+
+struct EvaluationPaths {
+  std::filesystem::path reference;             // a motion .npz or a folder of them
+  std::vector<std::filesystem::path> motions;  // each a file or a folder with the same names
+  std::filesystem::path audio;                 // optional: a .wav or a folder of NAME.wav
+};
+
+struct EvaluationClip {
+  std::string name;
+  body::Motion reference;               // 30 fps
+  std::vector<body::Motion> generated;  // one per motion set, trimmed to the reference
+  bool has_audio = false;
+  std::vector<double> beats;     // seconds
+  std::vector<double> loudness;  // per frame, [0, 1]
+};
+
+// Reads and validates every clip (frame rates other than 30 resampled; lengths must agree
+// within 2 frames and are trimmed to the shortest); errors are vkg::InputError naming the clip.
+std::vector<EvaluationClip> read_evaluation_clips(const EvaluationPaths& paths);
+
+struct EvaluationTable {
+  struct Row {
+    std::string key;             // for --json
+    std::string label;           // for the table, with the unit
+    std::vector<double> values;  // per column; NaN where it does not apply
+  };
+  std::vector<std::string> columns;
+  std::vector<Row> rows;
+  std::vector<std::string> notes;
+  int clips = 0;
+  long long frames = 0;
+  double variance_kept = 0;
+
+  std::string text() const;
+  std::string json() const;
+};
+
+EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model);
+
+}  // namespace vkg::speaker
