@@ -271,7 +271,7 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   char kept[160];
   std::snprintf(kept, sizeof kept,
                 "parameter space: a speaker model fitted on the reference clips (body PCA keeps "
-                "%.2f%% of the variance)",
+                "%.4f%% of the variance)",
                 100 * table.variance_kept);
   table.notes = {
       "* Frechet distance between Gaussians of upper-body joint positions and velocities over "

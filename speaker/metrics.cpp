@@ -250,6 +250,11 @@ std::vector<int> inference_seams(int frames, int window, int stride) {
 double pearson(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size() || a.size() < 2)
     throw std::invalid_argument("pearson: two series of the same length >= 2");
+  // A constant series correlates with nothing (rounding in its mean would say otherwise).
+  auto constant = [](std::span<const double> x) {
+    return std::all_of(x.begin(), x.end(), [&](double v) { return v == x[0]; });
+  };
+  if (constant(a) || constant(b)) return 0;
   const double n = double(a.size());
   double ma = 0, mb = 0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -262,7 +267,7 @@ double pearson(std::span<const double> a, std::span<const double> b) {
     saa += (a[i] - ma) * (a[i] - ma);
     sbb += (b[i] - mb) * (b[i] - mb);
   }
-  if (saa <= 0 || sbb <= 0) return 0;  // a constant series correlates with nothing
+  if (saa <= 0 || sbb <= 0) return 0;
   return sab / std::sqrt(saa * sbb);
 }
 
