@@ -24,3 +24,11 @@ vkg_add_cli_failure_test(speaker_cli_out_is_a_file REGEX "CMakeLists\\.txt: cann
 vkg_add_cli_failure_test(speaker_cli_no_espeak REGEX "needs the Debian package espeak-ng"
                          ARGS make-speaker --out no_espeak_speaker --minutes 0.1
                          ENV PATH=/nonexistent)
+
+# evaluate's bad inputs.
+vkg_add_cli_failure_test(speaker_cli_evaluate_missing REGEX "nowhere\\.npz: no such file"
+                         ARGS evaluate --reference nowhere.npz --motion nowhere.npz)
+vkg_add_cli_failure_test(speaker_cli_evaluate_empty_folder
+                         REGEX "speaker: no motion \\.npz files"
+                         ARGS evaluate --reference ${CMAKE_CURRENT_SOURCE_DIR}
+                              --motion ${CMAKE_CURRENT_SOURCE_DIR})
