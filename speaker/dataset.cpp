@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "audio/feature_track.h"
 #include "io/error.h"
@@ -139,8 +141,28 @@ SpeakerModel fit_motion_model(const std::vector<NamedMotion>& motions, const bod
 
 Dataset Dataset::load(const std::filesystem::path& dir, const body::Model& model,
                       const DatasetOptions& options) {
-  std::vector<RawClip> clips;
-  for (const ClipFiles& files : find_clips(dir)) clips.push_back(read_clip(files));
+  // Clips are read on every core; the first failing clip in name order is the one reported,
+  // so the error does not depend on scheduling.
+  const std::vector<ClipFiles> files = find_clips(dir);
+  std::vector<RawClip> clips(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < files.size(); i = next++) {
+      try {
+        clips[i] = read_clip(files[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const size_t count = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, files.size());
+  std::vector<std::thread> threads;
+  for (size_t t = 1; t < count; ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   return build(std::move(clips), model, options);
 }
 

@@ -67,6 +67,7 @@ void add_bench(CLI::App& app) {
     bench::register_conv_benchmarks();
     bench::register_skin_benchmarks();
     bench::register_make_speaker_benchmarks();
+    bench::register_dataset_benchmarks();
     std::string filter_flag =
         "--benchmark_filter=" + (filter->empty() ? std::string(".") : *filter);
     std::string time_flag = "--benchmark_min_time=" + std::to_string(*min_time);

@@ -31,5 +31,6 @@ void register_gemm_benchmarks();
 void register_conv_benchmarks();
 void register_skin_benchmarks();
 void register_make_speaker_benchmarks();
+void register_dataset_benchmarks();
 
 }  // namespace vkg::bench
