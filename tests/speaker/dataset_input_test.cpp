@@ -57,6 +57,19 @@ TEST(DatasetInput, LengthsDifferingByMoreThanTwoFramesNameTheClip) {
   EXPECT_NE(e.find("the motion 300"), std::string::npos) << e;
 }
 
+TEST(DatasetInput, TheFirstBadClipInNameOrderIsReported) {
+  // Clips are read in parallel; the error must not depend on which thread finished first.
+  auto dir = testing::fresh_dir("twobad");
+  body::Motion bad = testing::smooth_motion(procedural_model(), ClipSpec{});
+  bad.translation[5] = std::numeric_limits<double>::infinity();
+  for (const char* name : {"a_bad", "b_bad", "c_bad"}) {
+    body::write_motion(dir / (std::string(name) + ".npz"), bad);
+    testing::write_speech(dir / (std::string(name) + ".wav"), bad.frames, 1);
+  }
+  for (int run = 0; run < 3; ++run)
+    EXPECT_NE(load_error(dir).find("clip 'a_bad'"), std::string::npos);
+}
+
 TEST(DatasetInput, LengthsWithinTwoFramesAreTrimmedToTheShorter) {
   auto dir = testing::fresh_dir("trim");
   ClipSpec spec;

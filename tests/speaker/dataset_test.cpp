@@ -145,6 +145,21 @@ TEST(Dataset, EncodeDecodeReturnsTheMotionWithinPcaTruncation) {
   std::printf("encode -> decode in-span worst pose error: %.3g rad\n", worst);
 }
 
+TEST(Dataset, DecodedMotionWritesAFileTheReadersTake) {
+  auto dir = speaker_folder("decoded", 1, ClipSpec{});
+  Dataset d = Dataset::load(dir, procedural_model(), {.validation_fraction = 0});
+  body::Motion back = decode_normalised(d.speaker(), d.clips()[0].params);
+  const auto file = testing::fresh_dir("decoded_out") / "generated.npz";
+  body::write_motion(file, back);
+  body::Motion read = body::read_motion(file);
+  EXPECT_EQ(read.frames, back.frames);
+  EXPECT_EQ(read.frame_rate, 30);
+  EXPECT_EQ(read.gender, "neutral");
+  EXPECT_EQ(read.betas.size(), 10u);
+  for (size_t i = 0; i < back.poses.size(); ++i)
+    ASSERT_NEAR(read.poses[i], back.poses[i], 1e-6 * (1 + std::abs(back.poses[i])));
+}
+
 TEST(Dataset, UnconstrainedBodyLosesOnlyTheTruncatedVariance) {
   ClipSpec spec;  // body_rank 63: a 63-dim motion through a 32-dim basis
   auto dir = speaker_folder("truncation", 3, spec);
