@@ -62,9 +62,7 @@ RawClip read_clip(const ClipFiles& files) {
             : audio::read_feature_file(files.features, kFrameRate);
     speech_frames = int(track.frames());
     out.features.assign(track.values.begin(), track.values.end());
-  } catch (const InputError& e) {
-    throw InputError(clip + e.what());
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // InputError included: each gets the clip's name
     throw InputError(clip + e.what());
   }
   const int motion_frames = out.motion.frames;

@@ -1,5 +1,6 @@
 #include "speaker/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
