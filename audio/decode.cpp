@@ -9,11 +9,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/error.h"
+
 namespace vkg::audio {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  throw std::runtime_error(path.string() + ": " + what);
+  throw InputError(path.string() + ": " + what);
 }
 
 uint32_t le32(const char* p) {

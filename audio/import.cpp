@@ -5,6 +5,7 @@
 #include <string>
 
 #include "audio/clock.h"
+#include "io/error.h"
 #include "io/npy.h"
 
 namespace vkg::audio {
@@ -12,14 +13,13 @@ namespace vkg::audio {
 FeatureTrack read_feature_file(const std::filesystem::path& path, double rate) {
   const std::string where = path.string();
   if (!(std::isfinite(rate) && rate > 0))
-    throw std::runtime_error(where + ": the feature rate must be positive, got " +
-                             std::to_string(rate));
+    throw InputError(where + ": the feature rate must be positive, got " + std::to_string(rate));
   io::Array array = io::read_npy(path);
   if (array.dtype != "<f4" && array.dtype != "<f8")
-    throw std::runtime_error(where + ": expected float32 or float64 features, got dtype '" +
-                             array.dtype + "'");
+    throw InputError(where + ": expected float32 or float64 features, got dtype '" + array.dtype +
+                     "'");
   io::require_shape(array, {io::kAny, kFeatureDims}, where);
-  if (array.shape[0] == 0) throw std::runtime_error(where + ": the feature array has no frames");
+  if (array.shape[0] == 0) throw InputError(where + ": the feature array has no frames");
   FeatureTrack track;
   track.rate = rate;
   track.values = io::to_float(array, where);

@@ -36,6 +36,7 @@ std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key
 
 std::vector<int64_t> read_ints(const io::NpzReader& npz, const std::string& key,
                                const std::vector<size_t>& shape) {
+  if (!npz.contains(key)) fail(npz.path().string(), "missing key '" + key + "'");
   io::Array array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   return io::to_int(array, npz.where(key));
@@ -150,6 +151,12 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
                                          read_ints(npz, "lmk_faces_idx", {size_t(kFaceLandmarks)}),
                                          int64_t(model.num_faces()), "face");
   model.landmark_bary = read_floats(npz, "lmk_bary_coords", {model.landmark_faces.size(), 3});
+  if (npz.contains("dynamic_lmk_faces_idx") || npz.contains("dynamic_lmk_bary_coords")) {
+    model.contour_faces = checked_indices(npz, "dynamic_lmk_faces_idx",
+                                          read_ints(npz, "dynamic_lmk_faces_idx", {79, 17}),
+                                          int64_t(model.num_faces()), "face");
+    model.contour_bary = read_floats(npz, "dynamic_lmk_bary_coords", {79, 17, 3});
+  }
   // The largest array last: every cheaper check has passed by then.
   model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   return model;

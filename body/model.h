@@ -38,6 +38,10 @@ struct Model {
   std::array<std::vector<double>, 2> hand_mean;        // by Side: 45
   std::vector<uint32_t> landmark_faces;                // 51 face indices
   std::vector<double> landmark_bary;  // 51 x 3 barycentric weights of the face's corners
+  // The face contour per head turn (optional keys dynamic_lmk_*; empty when absent):
+  // 79 turns x 17 face indices and 79 x 17 x 3 weights.
+  std::vector<uint32_t> contour_faces;
+  std::vector<double> contour_bary;
 
   int num_faces() const { return static_cast<int>(faces.size() / 3); }
   int num_shape_coefficients() const { return num_betas + num_expression; }
@@ -53,7 +57,8 @@ struct ShapeColumns {
 ShapeColumns shape_columns(const std::filesystem::path& path);
 
 // Loads v_template, f, shapedirs, posedirs, J_regressor, weights, kintree_table,
-// hands_components{l,r}, hands_mean{l,r}, lmk_faces_idx and lmk_bary_coords (float32 or
+// hands_components{l,r}, hands_mean{l,r}, lmk_faces_idx and lmk_bary_coords, and when
+// present dynamic_lmk_faces_idx and dynamic_lmk_bary_coords (float32 or
 // float64, C or Fortran order; other keys are ignored). shapedirs may hold 400 columns
 // (300 body shape + 100 expression, v1.1) or 20 (10 + 10, v1.0). Every problem is a
 // vkg::InputError naming the file and the key.

@@ -364,29 +364,76 @@ std::vector<std::pair<double, double>> landmark_targets() {
   return t;
 }
 
-// Casts each target along -z onto the front of the head: the first triangle hit and the
-// barycentric weights of the point in it.
-void face_landmarks(const Shape& s, std::vector<uint32_t>& faces, std::vector<double>& bary) {
+// Casts (x, y) along -z onto the head, whose vertices are given (possibly turned): the
+// front-most triangle hit and the point's barycentric weights in it; -1 when none is hit.
+int cast_onto_head(const Shape& s, const std::vector<Vector3d>& vertices, double x, double y,
+                   std::array<double, 3>& weights) {
   const Component& head = s.components[find_component(s, Part::Head)];
+  double best_z = -1e9;
+  int best = -1;
+  for (int f = head.first_face; f < head.first_face + head.face_count; ++f) {
+    const auto& tri = s.faces[f];
+    const Vector3d &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
+    double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (det <= 1e-14) continue;  // seen from the back or edge-on
+    double wb = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / det;
+    double wc = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / det;
+    double wa = 1 - wb - wc;
+    if (wa < 0 || wb < 0 || wc < 0) continue;
+    double z = wa * a.z() + wb * b.z() + wc * c.z();
+    if (z > best_z) best_z = z, best = f, weights = {wa, wb, wc};
+  }
+  return best;
+}
+
+void face_landmarks(const Shape& s, std::vector<int64_t>& faces, std::vector<double>& bary) {
   for (auto [x, y] : landmark_targets()) {
-    double best_z = -1e9;
-    int best = -1;
-    std::array<double, 3> best_w{};
-    for (int f = head.first_face; f < head.first_face + head.face_count; ++f) {
-      const auto& tri = s.faces[f];
-      const Vector3d &a = s.vertices[tri[0]], &b = s.vertices[tri[1]], &c = s.vertices[tri[2]];
-      double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-      if (det <= 1e-14) continue;  // seen from the back or edge-on
-      double wb = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / det;
-      double wc = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / det;
-      double wa = 1 - wb - wc;
-      if (wa < 0 || wb < 0 || wc < 0) continue;
-      double z = wa * a.z() + wb * b.z() + wc * c.z();
-      if (z > best_z) best_z = z, best = f, best_w = {wa, wb, wc};
+    std::array<double, 3> w{};
+    int face = cast_onto_head(s, s.vertices, x, y, w);
+    if (face < 0) throw std::logic_error("procedural body: a face landmark misses the head");
+    faces.push_back(face);
+    bary.insert(bary.end(), w.begin(), w.end());
+  }
+}
+
+// The 17 face-contour landmarks (OpenPose face points 0..16, right ear over the chin to the
+// left ear) for each of 79 head turns, as smplx's use_face_contour reads them: row b is the
+// contour seen with the head turned about y by -b degrees (b <= 39) or by b - 39 degrees
+// (b >= 40). Each contour follows the turned head's silhouette below eye level, pulled in
+// slightly so that every point falls on a triangle seen from the front.
+void contour_landmarks(const Shape& s, std::vector<int64_t>& faces, std::vector<double>& bary) {
+  constexpr int kTurns = 79, kContour = 17;
+  constexpr double kEyeLevel = 0.395, kInset = 0.85, kBand = 0.006;
+  const Component& head = s.components[find_component(s, Part::Head)];
+  const int first = head.first_vertex, last = head.first_vertex + head.vertex_count;
+  const Vector3d pivot = s.joints[15];  // the head joint
+  std::vector<Vector3d> turned(s.vertices.size());
+  for (int b = 0; b < kTurns; ++b) {
+    double degrees = b <= 39 ? -b : b - 39;
+    Eigen::Matrix3d R =
+        Eigen::AngleAxisd(degrees * kPi / 180, Vector3d::UnitY()).toRotationMatrix();
+    double lowest = 1e9;
+    for (int v = first; v < last; ++v) {
+      turned[v] = pivot + R * (s.vertices[v] - pivot);
+      lowest = std::min(lowest, turned[v].y());
     }
-    if (best < 0) throw std::logic_error("procedural body: a face landmark misses the head");
-    faces.push_back(uint32_t(best));
-    bary.insert(bary.end(), best_w.begin(), best_w.end());
+    for (int k = 0; k < kContour; ++k) {
+      double angle = kPi * k / (kContour - 1);
+      double y = kEyeLevel - kInset * (kEyeLevel - lowest) * std::sin(angle);
+      double lo_x = 1e9, hi_x = -1e9;  // the silhouette's extent at this height
+      for (int v = first; v < last; ++v)
+        if (std::abs(turned[v].y() - y) < kBand) {
+          lo_x = std::min(lo_x, turned[v].x());
+          hi_x = std::max(hi_x, turned[v].x());
+        }
+      double x = (lo_x + hi_x) / 2 - kInset * (hi_x - lo_x) / 2 * std::cos(angle);
+      std::array<double, 3> w{};
+      int face = cast_onto_head(s, turned, x, y, w);
+      if (lo_x > hi_x || face < 0)
+        throw std::logic_error("procedural body: a contour landmark misses the head");
+      faces.push_back(face);
+      bary.insert(bary.end(), w.begin(), w.end());
+    }
   }
 }
 
@@ -459,9 +506,10 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   std::vector<double> shapedirs = shape_bases(s, seed);
   std::vector<double> hand_components[2], hand_mean[2];
   hand_bases(seed, hand_components, hand_mean);
-  std::vector<uint32_t> lmk_faces;
-  std::vector<double> lmk_bary;
+  std::vector<int64_t> lmk_faces, contour_faces;
+  std::vector<double> lmk_bary, contour_bary;
   face_landmarks(s, lmk_faces, lmk_bary);
+  contour_landmarks(s, contour_faces, contour_bary);
 
   const std::vector<int> order = vertex_order(vertex_joint_sources(s));
   std::vector<int> where(V);
@@ -497,6 +545,9 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   auto u32 = [](const std::vector<uint32_t>& v, std::vector<size_t> shape) {
     return io::make_array(std::span<const uint32_t>(v), std::move(shape));
   };
+  auto i64 = [](const std::vector<int64_t>& v, std::vector<size_t> shape) {
+    return io::make_array(std::span<const int64_t>(v), std::move(shape));
+  };
   const size_t nv = V, nj = kJoints, np = kPoseFeatures, nh = kHandPose;
   return {
       {"v_template", f32(v_template, {nv, 3})},
@@ -511,8 +562,11 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
       {"hands_componentsr", f32(hand_components[1], {nh, nh})},
       {"hands_meanl", f32(hand_mean[0], {nh})},
       {"hands_meanr", f32(hand_mean[1], {nh})},
-      {"lmk_faces_idx", u32(lmk_faces, {lmk_faces.size()})},
+      // Signed 64-bit indices: smplx converts these with torch.long and refuses unsigned ones.
+      {"lmk_faces_idx", i64(lmk_faces, {lmk_faces.size()})},
       {"lmk_bary_coords", f32(lmk_bary, {lmk_faces.size(), 3})},
+      {"dynamic_lmk_faces_idx", i64(contour_faces, {79, 17})},
+      {"dynamic_lmk_bary_coords", f32(contour_bary, {79, 17, 3})},
   };
 }
 

@@ -9,7 +9,9 @@
 // fields), posedirs (small smooth bulges around each joint), J_regressor (local vertex
 // weights that reproduce the rest joints exactly), weights (at most 4 joints per vertex,
 // blended smoothly across each joint), kintree_table, orthonormal hand PCA bases with a
-// slightly curled mean hand, and 51 face landmarks on the head's front. The 21 SMPL-X
+// slightly curled mean hand, 51 face landmarks on the head's front (int64 face indices, as
+// smplx needs) and the 79 x 17 face-contour table (dynamic_lmk_*) for smplx's
+// use_face_contour. The 21 SMPL-X
 // vertex joints (joint_map.h) sit at the nose, eyes, ears, toes, heels and fingertips.
 #include <array>
 #include <cstdint>

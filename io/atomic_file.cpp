@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/error.h"
+
 namespace vkg::io {
 namespace {
 
@@ -32,8 +34,7 @@ AtomicFile::AtomicFile(std::filesystem::path destination)
     : destination_(std::move(destination)), temp_(temp_name_for(destination_)) {
   auto folder = destination_.parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
-    throw std::runtime_error(destination_.string() + ": folder " + folder.string() +
-                             " does not exist");
+    throw InputError(destination_.string() + ": folder " + folder.string() + " does not exist");
 }
 
 AtomicFile::~AtomicFile() {

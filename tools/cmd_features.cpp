@@ -11,6 +11,7 @@
 #include "audio/decode.h"
 #include "audio/features.h"
 #include "audio/import.h"
+#include "io/error.h"
 #include "io/npy.h"
 #include "tools/commands.h"
 
@@ -52,8 +53,8 @@ void run(const FeaturesArgs& args) {
   double duration = 0;
   if (is_npy(args.input)) {
     if (args.feature_fps == 0)
-      throw std::runtime_error(args.input.string() +
-                               ": give --feature-fps, the frame rate of the imported features");
+      throw InputError(args.input.string() +
+                       ": give --feature-fps, the frame rate of the imported features");
     audio::FeatureTrack imported = audio::read_feature_file(args.input, args.feature_fps);
     duration = static_cast<double>(imported.frames()) / args.feature_fps;
     track = audio::to_video_rate(std::move(imported), options);
@@ -62,8 +63,8 @@ void run(const FeaturesArgs& args) {
     source = text;
   } else {
     if (args.feature_fps != 0)
-      throw std::runtime_error("--feature-fps applies to imported .npy features, not to audio (" +
-                               args.input.string() + ")");
+      throw InputError("--feature-fps applies to imported .npy features, not to audio (" +
+                       args.input.string() + ")");
     audio::Audio decoded = audio::decode(args.input);
     track = audio::speech_features(decoded, options, args.input.string());
     duration = decoded.duration();
@@ -76,7 +77,7 @@ void run(const FeaturesArgs& args) {
     char text[120];
     std::snprintf(text, sizeof text, ": %.3f s is shorter than half a frame at %g fps", duration,
                   args.fps);
-    throw std::runtime_error(args.input.string() + text);
+    throw InputError(args.input.string() + text);
   }
   io::write_npy(args.output, io::make_array(std::span<const float>(track.values),
                                             {track.frames(), audio::kFeatureDims}));

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "body/joint_map.h"
 #include "body/lbs.h"
+#include "io/npz.h"
 #include "tests/body/procedural_fixture.h"
 
 namespace vkg::body {
@@ -24,6 +26,73 @@ TEST(Procedural, HasTheSmplxLayout) {
   EXPECT_EQ(m.num_faces(), 2 * 10475 - 4 * 23);
   for (int j = 0; j < kJoints; ++j) EXPECT_EQ(m.parents[j], kSmplxParents[j]);
   EXPECT_EQ(m.num_landmarks(), 51);
+}
+
+// Every key the file holds, with the dtype and shape of the official SMPL-X layout
+// (REFERENCES.md "SMPL-X .npz"), so that the public smplx loader reads it.
+TEST(Procedural, WritesEveryKeyWithTheOfficialDtypeAndShape) {
+  struct Expected {
+    std::string dtype;
+    std::vector<size_t> shape;
+  };
+  const size_t F = 2 * 10475 - 4 * 23;
+  const std::map<std::string, Expected> layout = {
+      {"v_template", {"<f4", {10475, 3}}},
+      {"f", {"<u4", {F, 3}}},
+      {"shapedirs", {"<f4", {10475, 3, 20}}},
+      {"posedirs", {"<f4", {10475, 3, 486}}},
+      {"J_regressor", {"<f4", {55, 10475}}},
+      {"weights", {"<f4", {10475, 55}}},
+      {"kintree_table", {"<u4", {2, 55}}},
+      {"hands_componentsl", {"<f4", {45, 45}}},
+      {"hands_componentsr", {"<f4", {45, 45}}},
+      {"hands_meanl", {"<f4", {45}}},
+      {"hands_meanr", {"<f4", {45}}},
+      {"lmk_faces_idx", {"<i8", {51}}},
+      {"lmk_bary_coords", {"<f4", {51, 3}}},
+      {"dynamic_lmk_faces_idx", {"<i8", {79, 17}}},
+      {"dynamic_lmk_bary_coords", {"<f4", {79, 17, 3}}},
+  };
+  io::NpzReader npz(testing_support::procedural_model_file());
+  EXPECT_EQ(npz.keys().size(), layout.size());
+  for (const auto& key : npz.keys()) {
+    ASSERT_TRUE(layout.contains(key)) << "unexpected key " << key;
+    io::NpyHeader header = npz.header(key);
+    EXPECT_EQ(header.dtype, layout.at(key).dtype) << key;
+    EXPECT_EQ(header.shape, layout.at(key).shape) << key;
+    EXPECT_FALSE(header.fortran_order) << key;
+  }
+}
+
+// For every head turn, 17 contour points on the head with convex weights, running from the
+// subject's right over the chin to the left, and moving as the head turns.
+TEST(Procedural, FaceContourTableLiesOnTheHead) {
+  const Model& m = procedural_model();
+  ASSERT_EQ(m.contour_faces.size(), 79u * 17);
+  ASSERT_EQ(m.contour_bary.size(), 79u * 17 * 3);
+  auto point = [&](int turn, int k) {
+    std::array<double, 3> p{};
+    size_t i = size_t(turn) * 17 + k;
+    for (int q = 0; q < 3; ++q)
+      for (int c = 0; c < 3; ++c)
+        p[c] += m.contour_bary[3 * i + q] *
+                m.v_template[3 * size_t(m.faces[3 * size_t(m.contour_faces[i]) + q]) + c];
+    return p;
+  };
+  for (size_t i = 0; i < m.contour_faces.size(); ++i) {
+    double w = 0;
+    for (int q = 0; q < 3; ++q) {
+      EXPECT_GE(m.contour_bary[3 * i + q], 0.0);
+      w += m.contour_bary[3 * i + q];
+    }
+    EXPECT_NEAR(w, 1.0, 1e-6);
+  }
+  for (int turn : {0, 20, 39, 40, 60, 78}) {
+    EXPECT_LT(point(turn, 0)[0], point(turn, 16)[0]) << turn;  // right (-x) first
+    EXPECT_LT(point(turn, 8)[1], point(turn, 0)[1]) << turn;   // the chin is lowest
+  }
+  // Turned one way and the other, the same contour point sits on different triangles.
+  EXPECT_NE(m.contour_faces[20 * 17 + 2], m.contour_faces[59 * 17 + 2]);
 }
 
 TEST(Procedural, RegressorReproducesTheRestJoints) {
