@@ -24,7 +24,7 @@ class NpzReader {
   // max_member_bytes of array data.
   explicit NpzReader(const std::filesystem::path& path,
                      size_t max_member_bytes = kDefaultMaxMemberBytes);
-  static constexpr size_t kDefaultMaxMemberBytes = size_t(4) << 30;
+  static constexpr size_t kDefaultMaxMemberBytes = size_t(1) << 30;
   ~NpzReader();
   NpzReader(const NpzReader&) = delete;
   NpzReader& operator=(const NpzReader&) = delete;
