@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/error.h"
+#include "io/input_file.h"
 
 namespace vkg::audio {
 namespace {
@@ -53,19 +54,35 @@ struct SndfileCloser {
   void operator()(SNDFILE* file) const { sf_close(file); }
 };
 
-}  // namespace
+using SndfilePtr = std::unique_ptr<SNDFILE, SndfileCloser>;
 
-Audio decode(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) fail(path, "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) fail(path, "not a regular file");
-  if (std::filesystem::file_size(path, ec) == 0) fail(path, "the file is empty (0 bytes)");
-
-  SF_INFO info{};
-  std::unique_ptr<SNDFILE, SndfileCloser> file(sf_open(path.c_str(), SFM_READ, &info));
+SndfilePtr open_audio(const std::filesystem::path& path, SF_INFO& info) {
+  {
+    io::InputFile regular(path);  // refuses FIFOs, devices and folders before libsndfile
+    if (regular.size() == 0) fail(path, "the file is empty (0 bytes)");
+  }
+  SndfilePtr file(sf_open(path.c_str(), SFM_READ, &info));
   if (!file) fail(path, std::string("not a readable audio file (") + sf_strerror(nullptr) + ")");
   if (info.channels < 1 || info.samplerate < 1)
     fail(path, "invalid channel count or sample rate in the header");
+  return file;
+}
+
+}  // namespace
+
+AudioInfo probe(const std::filesystem::path& path) {
+  SF_INFO info{};
+  SndfilePtr file = open_audio(path, info);
+  AudioInfo out;
+  out.sample_rate = info.samplerate;
+  out.channels = info.channels;
+  if (info.frames >= 0 && info.frames < SF_COUNT_MAX) out.frames = info.frames;
+  return out;
+}
+
+Audio decode(const std::filesystem::path& path) {
+  SF_INFO info{};
+  SndfilePtr file = open_audio(path, info);
   int major = info.format & SF_FORMAT_TYPEMASK;
   if (major == SF_FORMAT_WAV || major == SF_FORMAT_WAVEX) check_wav_length(path);
 
@@ -94,9 +111,14 @@ Audio decode(const std::filesystem::path& path) {
     fail(path, "truncated: the header declares " + std::to_string(info.frames) +
                    " samples but only " + std::to_string(read) + " could be decoded");
   if (audio.samples.empty()) fail(path, "the file holds no audio samples");
-  for (size_t i = 0; i < audio.samples.size(); ++i)
+  for (size_t i = 0; i < audio.samples.size(); ++i) {
     if (!std::isfinite(audio.samples[i]))
       fail(path, "non-finite sample at index " + std::to_string(i));
+    if (std::fabs(audio.samples[i]) > kMaxSampleMagnitude)
+      fail(path, "sample " + std::to_string(i) + " is " + std::to_string(audio.samples[i]) +
+                     ", beyond " + std::to_string(int(kMaxSampleMagnitude)) +
+                     " times full scale (a broken float file?)");
+  }
   return audio;
 }
 

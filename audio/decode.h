@@ -1,6 +1,7 @@
 #pragma once
 // Reading speech from any file libsndfile understands (WAV, FLAC, OGG/Vorbis, ...), at its
 // own sample rate, mixed down to one channel.
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -14,9 +15,22 @@ struct Audio {
   double duration() const { return static_cast<double>(samples.size()) / sample_rate; }
 };
 
+// What the header says, without decoding: for cheap checks before the work.
+struct AudioInfo {
+  int sample_rate = 0;
+  int channels = 0;
+  int64_t frames = -1;  // -1 when the format does not say
+};
+// Throws naming the file when it is missing, not a regular file, empty or not audio.
+AudioInfo probe(const std::filesystem::path& path);
+
+// Samples beyond this many times full scale are refused: they are not speech but a broken
+// float file, and their squares overflow float32 in the analysis.
+inline constexpr float kMaxSampleMagnitude = 1000.0f;
+
 // Channels are averaged, so a stereo file with equal channels reads as that channel.
 // Throws naming the file when it is missing, empty, not audio, truncated, holds no samples
-// or holds non-finite samples.
+// or holds non-finite samples or samples beyond kMaxSampleMagnitude.
 Audio decode(const std::filesystem::path& path);
 
 // Peak amplitude below -80 dBFS: no speech to be found, only the recording's noise floor.

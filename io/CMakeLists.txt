@@ -1,4 +1,4 @@
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
-add_library(vkg_io atomic_file.cpp input_file.cpp npy.cpp npz.cpp)
+add_library(vkg_io atomic_file.cpp input_file.cpp npy.cpp npz.cpp outputs.cpp)
 vkg_target_defaults(vkg_io)
 target_link_libraries(vkg_io PRIVATE PkgConfig::LIBZIP)

@@ -55,16 +55,19 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write) {
+  const std::string name = file.destination().string();
+  std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(name + ": cannot open for writing");
+  write(out);
+  out.flush();
+  if (!out) throw std::runtime_error(name + ": write failed (disk full?)");
+}
+
 void write_file_atomic(const std::filesystem::path& destination,
                        const std::function<void(std::ostream&)>& write) {
   AtomicFile file(destination);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(destination.string() + ": cannot open for writing");
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error(destination.string() + ": write failed (disk full?)");
-  }
+  write_to(file, write);
   file.commit();
 }
 

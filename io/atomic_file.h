@@ -30,6 +30,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Streams `write` into the temporary file of `file` without committing it (for a set of
+// outputs committed together, io/outputs.h); throws naming the destination.
+void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write);
+
 // Streams `write` into a temporary file and commits it; throws naming the destination.
 void write_file_atomic(const std::filesystem::path& destination,
                        const std::function<void(std::ostream&)>& write);

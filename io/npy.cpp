@@ -284,12 +284,16 @@ std::string shape_string(const std::vector<size_t>& shape) {
   return s + "]";
 }
 
+namespace {
+
 std::optional<size_t> checked_product(const std::vector<size_t>& shape, size_t item_size) {
   size_t n = item_size;
   for (size_t d : shape)
     if (__builtin_mul_overflow(n, d, &n)) return std::nullopt;
   return n;
 }
+
+}  // namespace
 
 NpyHeader parse_npy_header(std::string_view bytes, const std::string& where) {
   if (bytes.size() < 10 || bytes.substr(0, 6) != kMagic)
@@ -400,6 +404,42 @@ std::string serialize_npy(const Array& a) {
 void write_npy(const std::filesystem::path& path, const Array& array) {
   std::string bytes = serialize_npy(array);
   write_file_atomic(path, std::as_bytes(std::span(bytes)));
+}
+
+void write_npy(AtomicFile& file, const Array& array) {
+  std::string bytes = serialize_npy(array);
+  write_to(file,
+           [&](std::ostream& out) { out.write(bytes.data(), std::streamsize(bytes.size())); });
+}
+
+NpyStreamWriter::NpyStreamWriter(AtomicFile& file, std::string dtype, std::vector<size_t> shape)
+    : file_(file), out_(file.temp_path(), std::ios::binary | std::ios::trunc) {
+  if (dtype != "<f4") throw std::invalid_argument("NpyStreamWriter: only <f4 is streamed");
+  if (!out_) throw std::runtime_error(file.destination().string() + ": cannot open for writing");
+  Array header_only;
+  header_only.dtype = std::move(dtype);
+  header_only.shape = std::move(shape);
+  auto count = checked_product(header_only.shape, 1);
+  if (!count) throw std::invalid_argument("NpyStreamWriter: the shape overflows");
+  expected_ = *count;
+  std::string header = serialize_npy(header_only);  // no data yet: the header alone
+  out_.write(header.data(), std::streamsize(header.size()));
+}
+
+void NpyStreamWriter::append(std::span<const float> values) {
+  if (values.size() > expected_ - written_)
+    throw std::logic_error(file_.destination().string() + ": more values than the shape holds");
+  out_.write(reinterpret_cast<const char*>(values.data()), std::streamsize(values.size_bytes()));
+  if (!out_) throw std::runtime_error(file_.destination().string() + ": write failed (disk full?)");
+  written_ += values.size();
+}
+
+void NpyStreamWriter::finish() {
+  if (written_ != expected_)
+    throw std::logic_error(file_.destination().string() + ": " + std::to_string(written_) + " of " +
+                           std::to_string(expected_) + " values written");
+  out_.close();
+  if (!out_) throw std::runtime_error(file_.destination().string() + ": write failed (disk full?)");
 }
 
 Array make_array(std::span<const float> v, std::vector<size_t> s) {

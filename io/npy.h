@@ -5,12 +5,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace vkg::io {
+
+class AtomicFile;
 
 struct Array {
   std::string dtype;  // NumPy descr as stored: "<f4", "<f8", "<i4", "|u1", "<U7", ...
@@ -46,6 +49,24 @@ Array parse_npy(std::string_view bytes, const std::string& where);
 Array read_npy(const std::filesystem::path& path);
 std::string serialize_npy(const Array& array);
 void write_npy(const std::filesystem::path& path, const Array& array);
+// Into `file`'s temporary file, not committed (io/outputs.h).
+void write_npy(AtomicFile& file, const Array& array);
+
+// Writes a C-order .npy of a known shape in pieces, header first, so that a long result
+// never has to be held whole. Every element must be appended before finish().
+class NpyStreamWriter {
+ public:
+  NpyStreamWriter(AtomicFile& file, std::string dtype, std::vector<size_t> shape);
+  void append(std::span<const float> values);  // dtype "<f4" only
+  // Throws unless exactly the shape's element count was appended; flushes and closes.
+  void finish();
+
+ private:
+  AtomicFile& file_;
+  std::ofstream out_;
+  size_t expected_ = 0;
+  size_t written_ = 0;
+};
 
 Array make_array(std::span<const float> values, std::vector<size_t> shape);
 Array make_array(std::span<const double> values, std::vector<size_t> shape);

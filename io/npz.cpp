@@ -168,6 +168,13 @@ void write_npz(const std::filesystem::path& path,
                const std::vector<std::pair<std::string, Array>>& members,
                NpzCompression compression) {
   AtomicFile out(path);
+  write_npz(out, members, compression);
+  out.commit();
+}
+
+void write_npz(AtomicFile& out, const std::vector<std::pair<std::string, Array>>& members,
+               NpzCompression compression) {
+  const std::filesystem::path& path = out.destination();
   int code = 0;
   zip_t* archive = zip_open(out.temp_path().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &code);
   if (!archive)
@@ -197,7 +204,6 @@ void write_npz(const std::filesystem::path& path,
       fail("cannot set compression of " + key);
   }
   if (zip_close(archive) != 0) fail("cannot write archive");
-  out.commit();
 }
 
 }  // namespace vkg::io

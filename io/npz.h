@@ -62,5 +62,8 @@ enum class NpzCompression { Stored, Deflated };
 void write_npz(const std::filesystem::path& path,
                const std::vector<std::pair<std::string, Array>>& members,
                NpzCompression compression = NpzCompression::Deflated);
+// Into `file`'s temporary file, not committed (io/outputs.h).
+void write_npz(AtomicFile& file, const std::vector<std::pair<std::string, Array>>& members,
+               NpzCompression compression = NpzCompression::Deflated);
 
 }  // namespace vkg::io

@@ -1,5 +1,6 @@
 // vkgesture features: the network's speech input, 29 values per video frame, as .npy.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "audio/import.h"
 #include "io/error.h"
 #include "io/npy.h"
+#include "io/outputs.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -27,7 +29,52 @@ struct FeaturesArgs {
 };
 
 bool is_npy(const std::filesystem::path& path) {
-  return path.extension() == ".npy";
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".npy";
+}
+
+// Speech analysis needs the 300-3400 Hz band, so below this there is nothing to analyse.
+constexpr int kMinSampleRate = 4000;
+constexpr int kMaxSampleRate = 1000000;
+// Longer than any speech recording (about four days at 30 fps): a rate or length gone wrong.
+constexpr double kMaxVideoFrames = 1e7;
+
+void require_plausible_length(const std::filesystem::path& input, double duration, double fps) {
+  if (duration * fps > kMaxVideoFrames) {
+    char text[160];
+    std::snprintf(text, sizeof text, ": %.4g s at %g fps is %.4g video frames, more than %.0f",
+                  duration, fps, duration * fps, kMaxVideoFrames);
+    throw InputError(input.string() + text);
+  }
+}
+
+[[noreturn]] void too_short(const std::filesystem::path& input, double duration, double fps) {
+  char text[120];
+  std::snprintf(text, sizeof text, ": %.3f s is shorter than half a frame at %g fps", duration,
+                fps);
+  throw InputError(input.string() + text);
+}
+
+// Checks that need only the header, before the audio is decoded and analysed.
+void check_audio_header(const std::filesystem::path& input, double fps) {
+  audio::AudioInfo info = audio::probe(input);
+  if (info.sample_rate < kMinSampleRate || info.sample_rate > kMaxSampleRate)
+    throw InputError(input.string() + ": sample rate " + std::to_string(info.sample_rate) +
+                     " Hz; speech features need " + std::to_string(kMinSampleRate) + " to " +
+                     std::to_string(kMaxSampleRate) + " Hz");
+  if (info.frames >= 0) {
+    double duration = double(info.frames) / info.sample_rate;
+    if (std::llround(duration * fps) == 0) too_short(input, duration, fps);
+    require_plausible_length(input, duration, fps);
+  }
+}
+
+void require_finite_features(const audio::FeatureTrack& track) {
+  for (size_t i = 0; i < track.values.size(); ++i)
+    if (!std::isfinite(track.values[i]))
+      throw std::runtime_error("internal failure: non-finite feature at frame " +
+                               std::to_string(i / audio::kFeatureDims) + " (nothing was written)");
 }
 
 std::string statistics(const audio::FeatureTrack& track) {
@@ -47,6 +94,8 @@ std::string statistics(const audio::FeatureTrack& track) {
 }
 
 void run(const FeaturesArgs& args) {
+  io::Outputs outputs({args.input});
+  io::AtomicFile& out = outputs.add(args.output, "--out");
   audio::FeatureOptions options{args.fps, args.normalize};
   audio::FeatureTrack track;
   std::string source;
@@ -57,6 +106,7 @@ void run(const FeaturesArgs& args) {
                        ": give --feature-fps, the frame rate of the imported features");
     audio::FeatureTrack imported = audio::read_feature_file(args.input, args.feature_fps);
     duration = static_cast<double>(imported.frames()) / args.feature_fps;
+    require_plausible_length(args.input, duration, args.fps);
     track = audio::to_video_rate(std::move(imported), options);
     char text[80];
     std::snprintf(text, sizeof text, "imported at %g fps", args.feature_fps);
@@ -65,6 +115,7 @@ void run(const FeaturesArgs& args) {
     if (args.feature_fps != 0)
       throw InputError("--feature-fps applies to imported .npy features, not to audio (" +
                        args.input.string() + ")");
+    check_audio_header(args.input, args.fps);
     audio::Audio decoded = audio::decode(args.input);
     track = audio::speech_features(decoded, options, args.input.string());
     duration = decoded.duration();
@@ -73,14 +124,11 @@ void run(const FeaturesArgs& args) {
                   decoded.channels == 1 ? "" : "s");
     source = text;
   }
-  if (track.frames() == 0) {
-    char text[120];
-    std::snprintf(text, sizeof text, ": %.3f s is shorter than half a frame at %g fps", duration,
-                  args.fps);
-    throw InputError(args.input.string() + text);
-  }
-  io::write_npy(args.output, io::make_array(std::span<const float>(track.values),
-                                            {track.frames(), audio::kFeatureDims}));
+  if (track.frames() == 0) too_short(args.input, duration, args.fps);
+  require_finite_features(track);
+  io::write_npy(out, io::make_array(std::span<const float>(track.values),
+                                    {track.frames(), audio::kFeatureDims}));
+  outputs.commit();
   std::printf("%s: %zu frames at %g fps, %.3f s (%s)%s, %s\n", args.output.string().c_str(),
               track.frames(), args.fps, duration, source.c_str(),
               args.normalize ? ", normalised" : "", statistics(track).c_str());
@@ -97,12 +145,12 @@ void add_features(CLI::App& app) {
       ->required();
   cmd->add_option("--out", args->output, "Output .npy (float32 [frames, 29])")->required();
   cmd->add_option("--fps", args->fps, "Video frame rate; a clip of d seconds gets round(d*fps)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
   cmd->add_flag("--normalize", args->normalize, "Per-utterance mean/variance normalisation");
   cmd->add_option("--feature-fps", args->feature_fps,
                   "Frame rate of imported .npy features (DeepSpeech: 50)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1.0, 10000.0));
   cmd->callback([args] { run(*args); });
 }
 

@@ -5,6 +5,8 @@
 
 #include "body/model.h"
 #include "body/procedural.h"
+#include "io/npz.h"
+#include "io/outputs.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -19,9 +21,12 @@ void add_make_model(CLI::App& app) {
   cmd->add_option("--out", options->out, "Destination .npz")->required();
   cmd->add_option("--seed", options->seed, "Seed of the random bases (shape fields, hand PCA)");
   cmd->callback([options] {
-    body::write_procedural_model(options->out, options->seed);
-    // Reading it back is cheap and proves the file loads through the ordinary loader.
-    body::Model model = body::load_model(options->out);
+    io::Outputs outputs;
+    io::AtomicFile& file = outputs.add(options->out, "--out");
+    io::write_npz(file, body::procedural_model_arrays(options->seed));
+    // Reading it back before it replaces anything proves it loads through the ordinary loader.
+    body::Model model = body::load_model(file.temp_path());
+    outputs.commit();
     std::printf("wrote %s: %d vertices, %d faces, %d joints, %.1f MB\n", options->out.c_str(),
                 model.num_vertices, model.num_faces(), body::kJoints,
                 double(std::filesystem::file_size(options->out)) / 1e6);

@@ -2,14 +2,19 @@
 // GPU (render/skinning.h) or with the CPU reference (body/lbs.h, --cpu).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "body/lbs.h"
 #include "body/model.h"
 #include "body/motion.h"
 #include "io/npy.h"
+#include "io/outputs.h"
 #include "render/skinning.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
@@ -26,7 +31,22 @@ struct Options {
   std::string hands;  // empty: the motion file's hands_convention, else absolute
 };
 
+// Refuses to write what no input should produce: a non-finite value means our own failure.
+void require_finite_output(std::span<const float> values, const char* what, size_t first_frame) {
+  for (float v : values)
+    if (!std::isfinite(v))
+      throw std::runtime_error(std::string("internal failure: non-finite ") + what +
+                               " from frame " + std::to_string(first_frame) +
+                               " on (nothing was written)");
+}
+
 void run(const Options& o) {
+  // Every output location is checked before any work, and nothing is renamed into place
+  // unless every output was written.
+  io::Outputs outputs({o.model, o.motion});
+  io::AtomicFile& vertices_file = outputs.add(o.out, "--out");
+  io::AtomicFile* joints_file = o.joints.empty() ? nullptr : &outputs.add(o.joints, "--joints");
+
   body::MotionReadOptions read_options;
   if (!o.hands.empty()) read_options.hands = body::parse_hand_convention(o.hands, "--hands");
   // The model's header, then the motion, then the model's arrays: cheap checks first.
@@ -37,36 +57,46 @@ void run(const Options& o) {
   body::Model model = body::load_model(o.model, {coefficients.betas, coefficients.expression});
   for (const auto& note : coefficients.notes) std::printf("note: %s\n", note.c_str());
   const size_t T = size_t(motion.frames), V = size_t(model.num_vertices);
-  std::vector<body::FrameParams<double>> frames;
-  for (int t = 0; t < motion.frames; ++t) frames.push_back(motion.frame(model, t));
 
-  std::vector<float> vertices, joints;
-  vertices.reserve(T * V * 3);
-  joints.reserve(T * body::kAllJoints * 3);
+  // Frames go to the files batch by batch: memory stays bounded by the batch, not the clip.
+  io::NpyStreamWriter vertices(vertices_file, "<f4", {T, V, 3});
+  std::optional<io::NpyStreamWriter> joints;
+  if (joints_file)
+    joints.emplace(*joints_file, "<f4", std::vector<size_t>{T, size_t(body::kAllJoints), 3});
+  auto emit = [&](std::span<const float> v, std::span<const float> j, size_t first) {
+    require_finite_output(v, "vertices", first);
+    vertices.append(v);
+    if (joints) {
+      require_finite_output(j, "joints", first);
+      joints->append(j);
+    }
+  };
   auto start = std::chrono::steady_clock::now();
   if (o.cpu) {
-    for (const auto& f : frames) {
-      body::Posed<double> posed = body::lbs(model, f);
-      vertices.insert(vertices.end(), posed.vertices.begin(), posed.vertices.end());
-      joints.insert(joints.end(), posed.joints.begin(), posed.joints.end());
+    for (int t = 0; t < motion.frames; ++t) {
+      body::Posed<double> posed = body::lbs(model, motion.frame(model, t));
+      std::vector<float> v(posed.vertices.begin(), posed.vertices.end());
+      std::vector<float> j(posed.joints.begin(), posed.joints.end());
+      emit(v, j, size_t(t));
     }
   } else {
     Device device;
-    render::GpuSkinning gpu(device, model, std::min<uint32_t>(o.batch, uint32_t(T)));
+    render::GpuSkinning gpu(device, model,
+                            std::min<uint32_t>(o.batch, uint32_t(std::min<size_t>(T, 4096))));
+    std::vector<body::FrameParams<double>> batch;
     for (size_t first = 0; first < T; first += gpu.max_batch()) {
       uint32_t count = uint32_t(std::min<size_t>(gpu.max_batch(), T - first));
-      gpu.skin(std::span(frames).subspan(first, count));
-      auto v = gpu.download_positions(count), j = gpu.download_joints(count);
-      vertices.insert(vertices.end(), v.begin(), v.end());
-      joints.insert(joints.end(), j.begin(), j.end());
+      batch.clear();
+      for (uint32_t i = 0; i < count; ++i) batch.push_back(motion.frame(model, int(first + i)));
+      gpu.skin(batch);
+      emit(gpu.download_positions(count),
+           joints ? gpu.download_joints(count) : std::vector<float>{}, first);
     }
   }
+  vertices.finish();
+  if (joints) joints->finish();
+  outputs.commit();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  io::write_npy(o.out, io::make_array(std::span<const float>(vertices), {T, V, 3}));
-  if (!o.joints.empty())
-    io::write_npy(o.joints,
-                  io::make_array(std::span<const float>(joints), {T, size_t(body::kAllJoints), 3}));
   std::printf("skinned %zu frames x %zu vertices on the %s in %.2f s -> %s%s%s\n", T, V,
               o.cpu ? "CPU (reference)" : "GPU", seconds, o.out.c_str(),
               o.joints.empty() ? "" : ", ", o.joints.c_str());
