@@ -9,12 +9,16 @@ function(vkg_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VKG_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}")
 endfunction()
 
-# A command-line case: `vkgesture ARGS...` must exit non-zero with one line on stderr
-# of the form "error: ..." matching REGEX. ENV sets variables for that run.
+# A command-line case: `vkgesture ARGS...` must exit non-zero (exactly CODE when given: 2 for
+# bad input, 1 for an internal failure) with one line on stderr of the form "error: ..."
+# matching REGEX. ENV sets variables for that run.
 function(vkg_add_cli_failure_test name)
-  cmake_parse_arguments(T "" "REGEX" "ARGS;ENV" ${ARGN})
+  cmake_parse_arguments(T "" "REGEX;CODE" "ARGS;ENV" ${ARGN})
+  if(NOT DEFINED T_CODE)
+    set(T_CODE any)
+  endif()
   add_test(NAME ${name}
-           COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_failure.sh "${T_REGEX}"
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_failure.sh "${T_REGEX}" ${T_CODE}
                    env ${T_ENV} $<TARGET_FILE:vkgesture> ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()

@@ -15,17 +15,17 @@ add_test(NAME cli_truncated_model
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_truncated_model PROPERTIES FIXTURES_REQUIRED body_model
                                                     FIXTURES_SETUP truncated_model)
-vkg_add_cli_failure_test(cli_make_model_bad_folder REGEX "no-such-folder"
+vkg_add_cli_failure_test(cli_make_model_bad_folder CODE 2 REGEX "no-such-folder"
   ARGS make-model --out no-such-folder/body.npz)
-vkg_add_cli_failure_test(cli_skin_missing_model REGEX "absent.npz: no such file"
+vkg_add_cli_failure_test(cli_skin_missing_model CODE 2 REGEX "absent.npz: no such file"
   ARGS skin --model absent.npz --motion absent.npz --out v.npy)
-vkg_add_cli_failure_test(cli_skin_model_not_npz REGEX "CMakeLists.txt: not a readable npz"
+vkg_add_cli_failure_test(cli_skin_model_not_npz CODE 2 REGEX "CMakeLists.txt: not a readable npz"
   ARGS skin --model ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --motion x.npz --out v.npy)
-vkg_add_cli_failure_test(cli_skin_truncated_model REGEX "truncated.npz"
+vkg_add_cli_failure_test(cli_skin_truncated_model CODE 2 REGEX "truncated.npz"
   ARGS skin --model truncated.npz --motion body.npz --out v.npy)
-vkg_add_cli_failure_test(cli_skin_motion_missing_poses REGEX "body.npz: missing key 'poses'"
+vkg_add_cli_failure_test(cli_skin_motion_missing_poses CODE 2 REGEX "body.npz: missing key 'poses'"
   ARGS skin --model body.npz --motion body.npz --out v.npy)
-vkg_add_cli_failure_test(cli_skin_missing_motion REGEX "absent_motion.npz: no such file"
+vkg_add_cli_failure_test(cli_skin_missing_motion CODE 2 REGEX "absent_motion.npz: no such file"
   ARGS skin --model body.npz --motion absent_motion.npz --out v.npy)
 set_tests_properties(cli_skin_truncated_model PROPERTIES FIXTURES_REQUIRED truncated_model)
 set_tests_properties(cli_skin_motion_missing_poses cli_skin_missing_motion

@@ -1,4 +1,4 @@
-vkg_add_cli_failure_test(cli_unknown_command REGEX "." ARGS no-such-command)
+vkg_add_cli_failure_test(cli_unknown_command CODE 2 REGEX "." ARGS no-such-command)
 vkg_add_cli_failure_test(cli_devices_no_such_device
   REGEX "VKG_DEVICE=nosuchdevice matches no Vulkan device" ENV VKG_DEVICE=nosuchdevice ARGS devices)
 vkg_add_cli_failure_test(cli_conformance_no_match REGEX "no conformance case matches"
@@ -7,3 +7,8 @@ add_test(NAME cli_profile_table COMMAND vkgesture --profile conformance --filter
 set_tests_properties(cli_profile_table PROPERTIES PASS_REGULAR_EXPRESSION "GPU time by dispatch.*\nfill +14 ")
 add_test(NAME cli_devices_lists_the_chosen_device COMMAND vkgesture devices)
 set_tests_properties(cli_devices_lists_the_chosen_device PROPERTIES PASS_REGULAR_EXPRESSION "\\* [0-9]+: .*chosen: [0-9]+ ")
+
+# Output safety and hostile inputs through the whole command line (exit 2, one line).
+vkg_add_test(hostile_cli_test SOURCES hostile_cli_test.cpp LIBS vkg_body vkg_io)
+target_compile_definitions(hostile_cli_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(hostile_cli_test vkgesture)
