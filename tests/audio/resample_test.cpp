@@ -85,6 +85,19 @@ TEST(Resample, CoprimeRatesUseTheSameKernel) {
   EXPECT_LT(max_interior_error(got, testing::sample(s, 16000, 0.1), 16000), 3e-5);
 }
 
+// 44101 -> 16000 has 16000 phases: the grid of interpolated phases keeps the same accuracy
+// as the exact table of 44100 -> 16000, in the pass band and the stop band.
+TEST(Resample, RatesWithoutCommonFactorsKeepTheAccuracy) {
+  const Signal s = sum_of_tones({110, 1234.5, 3100, 6900});
+  for (int rate : {44101, 96001}) {
+    SCOPED_TRACE(rate);
+    auto got = resample(testing::sample(s, rate, 0.3), rate, 16000);
+    EXPECT_LT(max_interior_error(got, testing::sample(s, 16000, 0.3), 16000), 3e-5);
+    auto x = testing::sample(testing::tone(12000, 0.5), rate, 0.3);
+    EXPECT_LT(interior_rms(resample(x, rate, 16000), 16000), 1e-5 * interior_rms(x, rate));
+  }
+}
+
 // Linear interpolation would fold these back into the speech band at about -10 dB.
 TEST(Resample, RejectsContentAboveTheNewNyquist) {
   for (double hz : {9000.0, 12000.0, 20000.0}) {
