@@ -139,6 +139,20 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
   read_shapedirs(npz, options, model);
   model.j_regressor = read_floats(npz, "J_regressor", {size_t(kJoints), V});
   model.weights = read_floats(npz, "weights", {V, size_t(kJoints)});
+  // A vertex bound to no joint (or pulled by negative weights) would not move with the body.
+  for (size_t v = 0; v < V; ++v) {
+    double sum = 0;
+    for (int j = 0; j < kJoints; ++j) {
+      double w = model.weights[v * kJoints + j];
+      if (w < 0)
+        fail(npz.where("weights"), "vertex " + std::to_string(v) + " has a negative weight " +
+                                       std::to_string(w) + " for joint " + std::to_string(j));
+      sum += w;
+    }
+    if (sum < 1e-6)
+      fail(npz.where("weights"), "vertex " + std::to_string(v) +
+                                     " has all-zero skinning weights; expected weights summing to 1");
+  }
   model.parents = read_parents(npz);
   const char* side_suffix[2] = {"l", "r"};
   for (int s = 0; s < 2; ++s) {

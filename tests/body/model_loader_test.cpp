@@ -183,6 +183,20 @@ TEST(ModelLoader, NonFiniteValuesAndBadIndicesAreNamed) {
   member(members, "kintree_table") = io::make_array(std::span<const int64_t>(k), {2, 55});
   EXPECT_NE(load_error(members, "badtree").find("badtree.npz: kintree_table: joint 7"),
             std::string::npos);
+
+  // Once accepted: a vertex that no joint moves, and integer vertex positions.
+  members = small_arrays();
+  std::vector<float> w = io::to_float(member(members, "weights"), "w");
+  std::fill_n(w.begin() + 55 * 300, 55, 0.0f);
+  member(members, "weights") = io::make_array(std::span<const float>(w), {10475, 55});
+  EXPECT_NE(load_error(members, "zero_weights")
+                .find("zero_weights.npz: weights: vertex 300 has all-zero skinning weights"),
+            std::string::npos);
+  members = small_arrays();
+  std::vector<int32_t> iv(10475 * 3, 0);
+  member(members, "v_template") = io::make_array(std::span<const int32_t>(iv), {10475, 3});
+  EXPECT_NE(load_error(members, "int_template").find("v_template: expected float32 or float64"),
+            std::string::npos);
 }
 
 TEST(ModelLoader, TruncatedFileIsAnErrorNamingIt) {
