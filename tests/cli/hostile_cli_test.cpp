@@ -3,6 +3,7 @@
 // block or never end, and values that would produce Inf/NaN. Each must exit 2 with one line
 // naming the file, before any work, leaving every file as it was.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -208,6 +209,40 @@ TEST(OutputSafety, SkinWritesBothOutputsWhenAllSucceeded) {
   EXPECT_EQ(io::read_npy(j).shape, (std::vector<size_t>{3, 127, 3}));
   for (const auto& entry : fs::directory_iterator(scratch()))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// Peak resident memory (bytes) of one vkgesture run, which must succeed.
+long peak_memory_of(const std::vector<std::string>& args) {
+  pid_t child = ::fork();
+  if (child == 0) {
+    std::vector<char*> argv = {const_cast<char*>(VKGESTURE_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!::freopen("/dev/null", "w", stdout)) ::_exit(126);
+    ::execv(VKGESTURE_BINARY, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  ::wait4(child, &status, 0, &usage);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  return usage.ru_maxrss * 1024L;
+}
+
+// Frames stream to the files batch by batch: four times the frames, the same memory (the
+// whole clip was once held about 3.5 times, 892 MB for 2000 frames).
+TEST(OutputSafety, SkinMemoryDoesNotGrowWithTheClip) {
+  long peak[2];
+  int frames[2] = {50, 200};
+  for (int i = 0; i < 2; ++i) {
+    auto motion = write_motion("long_" + std::to_string(frames[i]) + ".npz", frames[i]);
+    peak[i] = peak_memory_of({"skin", "--batch", "16", "--model", model_file().string(), "--motion",
+                              motion.string(), "--out", (scratch() / "long_v.npy").string(),
+                              "--joints", (scratch() / "long_j.npy").string()});
+  }
+  // 150 more frames of output are 19 MB of vertices alone.
+  EXPECT_LT(peak[1] - peak[0], 8L << 20) << peak[0] << " -> " << peak[1];
+  EXPECT_EQ(io::read_npy(scratch() / "long_v.npy").shape, (std::vector<size_t>{200, 10475, 3}));
 }
 
 TEST(HostileInputs, FifosDevicesAndFoldersAreRefusedAtOnce) {
