@@ -18,6 +18,23 @@ find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
+# Instrumented builds, each in its own build folder: VKG_FUZZ (clang: libFuzzer targets in
+# tests/fuzz/, tools/fuzz.sh) and VKG_SANITIZE (ASan + UBSan, tools/test.sh --sanitize).
+option(VKG_FUZZ "Build the libFuzzer targets (clang) with ASan and UBSan" OFF)
+option(VKG_SANITIZE "Build everything with ASan and UBSan" OFF)
+if(VKG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VKG_FUZZ=ON needs clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VKG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings as errors on the project's own code only; third-party headers come in as SYSTEM.
 function(vkg_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
