@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/error.h"
+
 namespace vkg::io {
 namespace {
 
@@ -32,8 +34,7 @@ AtomicFile::AtomicFile(std::filesystem::path destination)
     : destination_(std::move(destination)), temp_(temp_name_for(destination_)) {
   auto folder = destination_.parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
-    throw std::runtime_error(destination_.string() + ": folder " + folder.string() +
-                             " does not exist");
+    throw InputError(destination_.string() + ": folder " + folder.string() + " does not exist");
 }
 
 AtomicFile::~AtomicFile() {
@@ -54,16 +55,19 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write) {
+  const std::string name = file.destination().string();
+  std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(name + ": cannot open for writing");
+  write(out);
+  out.flush();
+  if (!out) throw std::runtime_error(name + ": write failed (disk full?)");
+}
+
 void write_file_atomic(const std::filesystem::path& destination,
                        const std::function<void(std::ostream&)>& write) {
   AtomicFile file(destination);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(destination.string() + ": cannot open for writing");
-    write(out);
-    out.flush();
-    if (!out) throw std::runtime_error(destination.string() + ": write failed (disk full?)");
-  }
+  write_to(file, write);
   file.commit();
 }
 

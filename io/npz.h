@@ -24,7 +24,7 @@ class NpzReader {
   // max_member_bytes of array data.
   explicit NpzReader(const std::filesystem::path& path,
                      size_t max_member_bytes = kDefaultMaxMemberBytes);
-  static constexpr size_t kDefaultMaxMemberBytes = size_t(4) << 30;
+  static constexpr size_t kDefaultMaxMemberBytes = size_t(1) << 30;
   ~NpzReader();
   NpzReader(const NpzReader&) = delete;
   NpzReader& operator=(const NpzReader&) = delete;
@@ -61,6 +61,9 @@ enum class NpzCompression { Stored, Deflated };
 // Writes every member (key without ".npy") through a temporary file renamed into place.
 void write_npz(const std::filesystem::path& path,
                const std::vector<std::pair<std::string, Array>>& members,
+               NpzCompression compression = NpzCompression::Deflated);
+// Into `file`'s temporary file, not committed (io/outputs.h).
+void write_npz(AtomicFile& file, const std::vector<std::pair<std::string, Array>>& members,
                NpzCompression compression = NpzCompression::Deflated);
 
 }  // namespace vkg::io
