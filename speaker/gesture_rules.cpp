@@ -61,12 +61,13 @@ Rotation rz(double a) {
 void set(std::vector<double>& row, int joint, const Rotation& r) {
   const Eigen::AngleAxisd aa(r);
   const Eigen::Vector3d v = aa.axis() * aa.angle();
-  for (int c = 0; c < 3; ++c) row[size_t(3 * joint + c)] = std::abs(aa.angle()) < 1e-12 ? 0 : v[c];
+  for (int c = 0; c < 3; ++c)
+    row[3 * size_t(joint) + size_t(c)] = std::abs(aa.angle()) < 1e-12 ? 0 : v[c];
 }
 // A rotation about one axis, written exactly (no round trip through a matrix), so that the
 // joint-limit checks read the angle itself.
 void set_axis(std::vector<double>& row, int joint, int axis, double angle) {
-  for (int c = 0; c < 3; ++c) row[size_t(3 * joint + c)] = c == axis ? angle : 0;
+  for (int c = 0; c < 3; ++c) row[3 * size_t(joint) + size_t(c)] = c == axis ? angle : 0;
 }
 
 double smoothstep(double x) {
@@ -185,7 +186,10 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     } else {
       use[size_t(g.chance(style.other_hand) ? 1 - dominant : dominant)] = true;
     }
-    const double lift = style.amplitude * (0.45 + 0.55 * beat.strength) * g.uniform(0.75, 1.25);
+    // Louder syllables, bigger strokes: the nucleus loudness from 0.85 (6 dB below the clip's
+    // loud end, where quiet stressed syllables sit) to 1 takes the stroke from half to full.
+    const double level = std::clamp((beat.strength - 0.85) / 0.15, 0.0, 1.0);
+    const double lift = style.amplitude * (0.5 + 0.5 * level) * g.uniform(0.85, 1.15);
     const double lateral = g.uniform(-1, 1);
     const double flick = g.uniform(0.5, 1.0);
     const double prepare = g.uniform(0.15, 0.25) / style.tempo;
@@ -286,7 +290,9 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
             rz(0.6 * style.sway * idle(s, 6)));
 
     // Jaw and face follow loudness; the brows rise with the nods.
-    set_axis(row, kJaw, 0, std::clamp(style.jaw_gain * loud, 0.0, 0.5));
+    // The articulation varies a little over time (+-10 % of the gain), as a person's does.
+    const double articulation = 1 + 0.1 * idle(s, 2);
+    set_axis(row, kJaw, 0, std::clamp(style.jaw_gain * articulation * loud, 0.0, 0.5));
     double* expression = m.expressions.data() + size_t(t) * kExpressions;
     expression[0] = 2.0 * loud;
     expression[1] = -1.0 * loud;
@@ -315,13 +321,12 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
                                      0.0, 1.0);
       const int first = side == 0 ? kLeftHandFirst : kRightHandFirst;
       const auto& mean = model.hand_mean[size_t(side)];
-      for (int j = 0; j < 15; ++j)
-        for (int c = 0; c < 3; ++c) row[size_t(3 * (first + j) + c)] = mean[size_t(3 * j + c)];
+      std::copy(mean.begin(), mean.end(), row.begin() + 3 * first);
       for (int finger = 0; finger < 4; ++finger)
         for (int bone = 0; bone < 3; ++bone) {
           const int j = 3 * finger + bone;
           const double flex = (curl - 0.3) * 0.9 * (1.0 - 0.2 * bone);
-          row[size_t(3 * (first + j) + 2)] += -sign * flex;
+          row[3 * (size_t(first) + size_t(j)) + 2] += -sign * flex;
         }
     }
     std::copy(row.begin(), row.end(), m.poses.begin() + size_t(t) * body::kFullPose);
@@ -339,13 +344,15 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
 const std::vector<RuleRow>& rule_table() {
   static const std::vector<RuleRow> rows = {
       {"jaw", "smoothed loudness",
-       "opening (rotation about x) = jaw_gain x loudness, clamped to [0, 0.5] rad"},
+       "opening (rotation about x) = jaw_gain x (1 + 0.1 x slow sway) x loudness, clamped to [0, "
+       "0.5] rad"},
       {"expression 0, 1", "smoothed loudness", "2 x loudness and -1 x loudness"},
       {"expression 2", "pitch accents", "brow raise with the same bump as the head nod"},
       {"elbows, shoulders", "stressed onsets (beats)",
-       "preparation raises the hand 150-250 ms before the onset (divided by tempo), the stroke "
-       "ends at the onset below the resting line with zero speed, hold 80-150 ms, retraction "
-       "300-500 ms; lift = amplitude x (0.45 + 0.55 x syllable loudness) x U(0.75, 1.25)"},
+       "preparation raises the hand up and forward from 150-250 ms before the onset (divided by "
+       "tempo), the stroke drives it down to an apex below the resting line at the onset, where "
+       "it stops; hold 80-150 ms; retraction 0.4-0.7 s, settling 1 s later; lift = amplitude x "
+       "(0.5 + 0.5 x clamp((nucleus loudness - 0.85) / 0.15, 0, 1)) x U(0.85, 1.15)"},
       {"which hand", "per beat, seeded",
        "both with p = both_hands, else the other hand with "
        "p = other_hand, else the dominant hand; a beat is "

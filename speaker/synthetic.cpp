@@ -42,6 +42,7 @@ Clip speak_clip(const Style& style, Random& r, double target, const std::filesys
   auto silence = [&](double seconds) {
     clip.samples.insert(clip.samples.end(), size_t(std::lround(seconds * clip.rate)), 0.0f);
   };
+  size_t before_pause = 0;
   while (true) {
     Utterance u;
     u.text = compose_sentence(r);
@@ -60,10 +61,14 @@ Clip speak_clip(const Style& style, Random& r, double target, const std::filesys
     }
     const double now = double(clip.samples.size()) / clip.rate;
     const double length = double(phrase.samples.size()) / clip.rate;
-    if (!clip.sentences.empty() && now + length + 0.3 > kMaxClipSeconds) break;
+    if (!clip.sentences.empty() && now + length + 0.3 > kMaxClipSeconds) {
+      clip.samples.resize(before_pause);  // no phrase follows this pause
+      break;
+    }
     clip.samples.insert(clip.samples.end(), phrase.samples.begin(), phrase.samples.end());
     clip.sentences.push_back(u.text);
     if (double(clip.samples.size()) / clip.rate + 0.3 >= target) break;
+    before_pause = clip.samples.size();
     silence(pause);
   }
   silence(0.3);
@@ -95,6 +100,20 @@ nlohmann::ordered_json style_json(const Style& s) {
   return j;
 }
 
+// A folder that already holds a speaker would end up mixing two of them (an older run's
+// extra clips would stay beside the new ones), so it is refused rather than overwritten.
+void refuse_existing_speaker(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out, ec)) return;
+  for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::string ext = entry.path().extension().string();
+    if (name == "speaker.json" || (name.rfind("clip_", 0) == 0 && (ext == ".wav" || ext == ".npz")))
+      throw InputError(out.string() + ": already holds a speaker (" + name +
+                       "); give an empty or new folder");
+  }
+}
+
 body::Model load(const SpeakerOptions& o) {
   if (o.model_path.empty()) return body::load_procedural_model();
   return body::load_model(o.model_path);
@@ -108,6 +127,7 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
     throw InputError("--minutes must be in (0, 600], got " + std::to_string(o.minutes));
   if (o.out.empty()) throw InputError("--out: an output folder is needed");
   const body::Model model = load(o);
+  refuse_existing_speaker(o.out);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec || !std::filesystem::is_directory(o.out))

@@ -24,11 +24,13 @@ vkg_add_cli_failure_test(speaker_cli_out_is_a_file REGEX "CMakeLists\\.txt: cann
 vkg_add_cli_failure_test(speaker_cli_no_espeak REGEX "needs the Debian package espeak-ng"
                          ARGS make-speaker --out no_espeak_speaker --minutes 0.1
                          ENV PATH=/nonexistent)
+vkg_add_cli_failure_test(speaker_cli_folder_holds_a_speaker REGEX "existing_speaker: already holds a speaker \\(speaker\\.json\\)"
+                         ARGS make-speaker --out ${CMAKE_CURRENT_SOURCE_DIR}/data/existing_speaker --minutes 0.1)
 
-# evaluate's bad inputs.
-vkg_add_cli_failure_test(speaker_cli_evaluate_missing REGEX "nowhere\\.npz: no such file"
+# evaluate's bad inputs (InputErrors: exit code 2).
+vkg_add_cli_failure_test(speaker_cli_evaluate_missing REGEX "nowhere\\.npz: no such file" CODE 2
                          ARGS evaluate --reference nowhere.npz --motion nowhere.npz)
 vkg_add_cli_failure_test(speaker_cli_evaluate_empty_folder
-                         REGEX "speaker: no motion \\.npz files"
+                         REGEX "speaker: no motion \\.npz files" CODE 2
                          ARGS evaluate --reference ${CMAKE_CURRENT_SOURCE_DIR}
                               --motion ${CMAKE_CURRENT_SOURCE_DIR})
