@@ -12,6 +12,13 @@
 
 namespace vkg::speaker {
 namespace fs = std::filesystem;
+namespace {
+
+InputError missing(const std::string& name, const fs::path& present, const std::string& what) {
+  return InputError("clip '" + name + "': " + present.string() + " has no " + what + " beside it");
+}
+
+}  // namespace
 
 std::vector<ClipFiles> find_clips(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a folder");
@@ -34,12 +41,9 @@ std::vector<ClipFiles> find_clips(const fs::path& dir) {
   for (auto& [name, files] : by_name) {
     if (files.motion.empty()) {
       if (files.audio.empty()) continue;  // a stray .npy is someone else's array
-      throw InputError("clip '" + name + "': " + files.audio.string() + " has no motion " + name +
-                       ".npz beside it");
+      throw no_motion(name, files.audio);
     }
-    if (files.audio.empty() && files.features.empty())
-      throw InputError("clip '" + name + "': " + files.motion.string() +
-                       " has no speech: expected " + name + ".wav or " + name + ".npy beside it");
+    if (files.audio.empty() && files.features.empty()) throw no_speech(name, files.motion);
     clips.push_back(files);
   }
   if (clips.empty())

@@ -148,6 +148,7 @@ std::vector<EvaluationClip> read_evaluation_clips(const EvaluationPaths& paths) 
 EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model) {
   if (clips.empty()) throw InputError("evaluate: no clips");
   std::vector<NamedMotion> references;
+  references.reserve(clips.size());
   for (const EvaluationClip& c : clips) references.push_back({c.name, &c.reference});
   const SpeakerModel s = fit_motion_model(references, model, Posture::Auto);
   const body::JointSubset subset = body::joint_subset(model);

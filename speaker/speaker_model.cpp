@@ -13,6 +13,10 @@ using nlohmann::json;
 
 constexpr int kFormatVersion = 1;
 
+InputError bad_field(const std::string& where, const std::string& key, const std::string& what) {
+  return InputError(where + ": speaker field '" + key + "' " + what);
+}
+
 std::vector<double> read_vector(const json& j, const std::string& key, size_t size,
                                 const std::string& where) {
   if (!j.contains(key) || !j[key].is_array())
@@ -25,7 +29,7 @@ std::vector<double> read_vector(const json& j, const std::string& key, size_t si
   v.reserve(a.size());
   for (const json& x : a) {
     if (!x.is_number() || !std::isfinite(x.get<double>()))
-      throw InputError(where + ": speaker field '" + key + "' holds a non-finite or non-number");
+      throw bad_field(where, key, "holds a non-finite or non-number");
     v.push_back(x.get<double>());
   }
   return v;
@@ -48,7 +52,7 @@ ChannelStats read_stats(const json& j, const std::string& key, size_t channels,
   s.mean = read_vector(o, "mean", channels, where + ": " + key);
   s.scale = read_vector(o, "scale", channels, where + ": " + key);
   for (double x : s.scale)
-    if (!(x > 0)) throw InputError(where + ": " + key + ": scale values must be positive");
+    if (!(x > 0)) throw bad_field(where, key, "has a scale that is not positive");
   return s;
 }
 
