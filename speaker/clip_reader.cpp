@@ -14,8 +14,14 @@ namespace vkg::speaker {
 namespace fs = std::filesystem;
 namespace {
 
-InputError missing(const std::string& name, const fs::path& present, const std::string& what) {
-  return InputError("clip '" + name + "': " + present.string() + " has no " + what + " beside it");
+InputError no_motion(const std::string& name, const fs::path& audio) {
+  return InputError("clip '" + name + "': " + audio.string() + " has no motion " + name +
+                    ".npz beside it");
+}
+
+InputError no_speech(const std::string& name, const fs::path& motion) {
+  return InputError("clip '" + name + "': " + motion.string() + " has no speech: expected " + name +
+                    ".wav or " + name + ".npy beside it");
 }
 
 }  // namespace
