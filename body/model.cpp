@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "body/joint_map.h"
+#include "io/error.h"
 #include "io/npz.h"
 
 namespace vkg::body {
@@ -11,7 +12,15 @@ namespace {
 using io::kAny;
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw std::runtime_error(where + ": " + what);
+  throw InputError(where + ": " + what);
+}
+
+// Columns 0..offset-1 are body shape, the rest expression.
+size_t expression_offset_for(size_t columns, const std::string& where) {
+  if (columns == 400) return 300;
+  if (columns == 20) return 10;
+  fail(where, "expected 400 (300 shape + 100 expression) or 20 (10 + 10) columns, got " +
+                  std::to_string(columns));
 }
 
 std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
@@ -27,6 +36,7 @@ std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key
 
 std::vector<int64_t> read_ints(const io::NpzReader& npz, const std::string& key,
                                const std::vector<size_t>& shape) {
+  if (!npz.contains(key)) fail(npz.path().string(), "missing key '" + key + "'");
   io::Array array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   return io::to_int(array, npz.where(key));
@@ -69,14 +79,7 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
   io::Array array = npz.read("shapedirs");
   io::require_shape(array, {size_t(model.num_vertices), 3, kAny}, where);
   size_t columns = array.shape[2];
-  size_t expression_offset;
-  if (columns == 400)
-    expression_offset = 300;
-  else if (columns == 20)
-    expression_offset = 10;
-  else
-    fail(where, "expected 400 (300 shape + 100 expression) or 20 (10 + 10) columns, got " +
-                    std::to_string(columns));
+  size_t expression_offset = expression_offset_for(columns, where);
   size_t body_columns = expression_offset, expression_columns = columns - expression_offset;
   if (options.num_betas < 0 || size_t(options.num_betas) > body_columns)
     fail(where, "asked for " + std::to_string(options.num_betas) +
@@ -104,6 +107,16 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
 
 }  // namespace
 
+ShapeColumns shape_columns(const std::filesystem::path& path) {
+  io::NpzReader npz(path);
+  io::NpyHeader header = npz.header("shapedirs");
+  const std::string where = npz.where("shapedirs");
+  if (header.shape.size() != 3)
+    fail(where, "expected shape [V, 3, columns], got " + io::shape_string(header.shape));
+  size_t offset = expression_offset_for(header.shape[2], where);
+  return {int(offset), int(header.shape[2] - offset)};
+}
+
 Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
   io::NpzReader npz(path);
   for (const char* key : {"v_template", "f", "shapedirs", "posedirs", "J_regressor", "weights",
@@ -126,6 +139,20 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
   read_shapedirs(npz, options, model);
   model.j_regressor = read_floats(npz, "J_regressor", {size_t(kJoints), V});
   model.weights = read_floats(npz, "weights", {V, size_t(kJoints)});
+  // A vertex bound to no joint (or pulled by negative weights) would not move with the body.
+  for (size_t v = 0; v < V; ++v) {
+    double sum = 0;
+    for (int j = 0; j < kJoints; ++j) {
+      double w = model.weights[v * kJoints + j];
+      if (w < 0)
+        fail(npz.where("weights"), "vertex " + std::to_string(v) + " has a negative weight " +
+                                       std::to_string(w) + " for joint " + std::to_string(j));
+      sum += w;
+    }
+    if (sum < 1e-6)
+      fail(npz.where("weights"), "vertex " + std::to_string(v) +
+                                     " has all-zero skinning weights; expected weights summing to 1");
+  }
   model.parents = read_parents(npz);
   const char* side_suffix[2] = {"l", "r"};
   for (int s = 0; s < 2; ++s) {
@@ -138,6 +165,12 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
                                          read_ints(npz, "lmk_faces_idx", {size_t(kFaceLandmarks)}),
                                          int64_t(model.num_faces()), "face");
   model.landmark_bary = read_floats(npz, "lmk_bary_coords", {model.landmark_faces.size(), 3});
+  if (npz.contains("dynamic_lmk_faces_idx") || npz.contains("dynamic_lmk_bary_coords")) {
+    model.contour_faces = checked_indices(npz, "dynamic_lmk_faces_idx",
+                                          read_ints(npz, "dynamic_lmk_faces_idx", {79, 17}),
+                                          int64_t(model.num_faces()), "face");
+    model.contour_bary = read_floats(npz, "dynamic_lmk_bary_coords", {79, 17, 3});
+  }
   // The largest array last: every cheaper check has passed by then.
   model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   return model;

@@ -7,6 +7,8 @@
 #include <span>
 #include <string>
 
+#include "io/input_file.h"  // read_file, for the callers that found it here
+
 namespace vkg::io {
 
 class AtomicFile {
@@ -28,12 +30,13 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Streams `write` into the temporary file of `file` without committing it (for a set of
+// outputs committed together, io/outputs.h); throws naming the destination.
+void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write);
+
 // Streams `write` into a temporary file and commits it; throws naming the destination.
 void write_file_atomic(const std::filesystem::path& destination,
                        const std::function<void(std::ostream&)>& write);
 void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes);
-
-// Reads a whole file; throws naming the file when it cannot be opened or read.
-std::string read_file(const std::filesystem::path& path);
 
 }  // namespace vkg::io

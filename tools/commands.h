@@ -16,5 +16,6 @@ void add_forward(CLI::App& app);
 void add_train_step(CLI::App& app);
 void add_fit(CLI::App& app);
 void add_make_keypoints(CLI::App& app);
+void add_evaluate(CLI::App& app);
 
 }  // namespace vkg::cli

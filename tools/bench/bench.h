@@ -32,5 +32,6 @@ void register_conv_benchmarks();
 void register_skin_benchmarks();
 void register_fit_benchmarks();
 void register_make_speaker_benchmarks();
+void register_dataset_benchmarks();
 
 }  // namespace vkg::bench
