@@ -151,6 +151,41 @@ Dr2Losses Dr2Step::run(const Dr2Batch& b) {
   return l;
 }
 
+namespace {
+
+OptimizerState download_state(const Buffer& moments, const Adam& adam) {
+  std::vector<float> all = moments.download<float>();
+  OptimizerState s;
+  s.m.assign(all.begin(), all.begin() + std::ptrdiff_t(all.size() / 2));
+  s.v.assign(all.begin() + std::ptrdiff_t(all.size() / 2), all.end());
+  s.step = adam.step();
+  return s;
+}
+
+void upload_state(Buffer& moments, Adam& adam, const OptimizerState& s) {
+  if ((s.m.size() + s.v.size()) * 4 != moments.size() || s.m.size() != s.v.size())
+    throw std::invalid_argument("optimizer state of " + std::to_string(s.m.size()) +
+                                " moments for a buffer of " + std::to_string(moments.size() / 8));
+  moments.upload(std::span<const float>(s.m));
+  moments.upload(std::span<const float>(s.v), s.m.size() * 4);
+  adam.set_completed_steps(uint32_t(s.step));
+}
+
+}  // namespace
+
+OptimizerState Dr2Step::generator_state() const {
+  return download_state(*g_moments_, *g_adam_);
+}
+
+OptimizerState Dr2Step::discriminator_state() const {
+  return d_moments_ ? download_state(*d_moments_, *d_adam_) : OptimizerState{};
+}
+
+void Dr2Step::restore(const OptimizerState& generator, const OptimizerState& discriminator) {
+  upload_state(*g_moments_, *g_adam_, generator);
+  if (d_moments_) upload_state(*d_moments_, *d_adam_, discriminator);
+}
+
 uint64_t Dr2Step::device_bytes() const {
   return graph_->activation_bytes() + g_moments_->size() + (d_moments_ ? d_moments_->size() : 0);
 }

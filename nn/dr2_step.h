@@ -14,6 +14,7 @@
 #include <span>
 
 #include "nn/audio2gestures.h"
+#include "nn/checkpoint.h"
 #include "nn/discriminator.h"
 #include "nn/ops/optimizer.h"
 
@@ -52,11 +53,11 @@ class Dr2Step {
   // Writes the batch, runs the step, returns its losses (unweighted, before the updates).
   Dr2Losses run(const Dr2Batch& batch);
   uint32_t batch() const { return batch_; }
-  Adam& generator_optimizer() { return *g_adam_; }
   Adam* discriminator_optimizer() { return d_adam_.get(); }
-  // The Adam moments, for checkpoints: [m | v] of the trainable parameters.
-  const Buffer& generator_moments() const { return *g_moments_; }
-  const Buffer* discriminator_moments() const { return d_moments_.get(); }
+  // The optimizers' moments and step counts, for checkpoints and resuming.
+  OptimizerState generator_state() const;
+  OptimizerState discriminator_state() const;  // empty without the GAN
+  void restore(const OptimizerState& generator, const OptimizerState& discriminator);
   uint64_t device_bytes() const;
 
  private:

@@ -14,6 +14,8 @@ void add_make_speaker(CLI::App& app);
 void add_skin(CLI::App& app);
 void add_forward(CLI::App& app);
 void add_train_step(CLI::App& app);
+void add_train(CLI::App& app);
+void add_generate(CLI::App& app);
 void add_fit(CLI::App& app);
 void add_make_keypoints(CLI::App& app);
 void add_evaluate(CLI::App& app);

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   vkg::cli::add_skin(app);
   vkg::cli::add_forward(app);
   vkg::cli::add_train_step(app);
+  vkg::cli::add_train(app);
+  vkg::cli::add_generate(app);
   vkg::cli::add_fit(app);
   vkg::cli::add_make_keypoints(app);
   vkg::cli::add_evaluate(app);

@@ -1,0 +1,250 @@
+#include "nn/trainer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <stdexcept>
+
+#include "io/error.h"
+#include "nn/weights.h"
+
+namespace vkg::nn {
+namespace {
+
+using speaker::WindowStart;
+
+constexpr uint32_t kValidationBatch = 16;
+constexpr size_t kInitialPoses = 16;
+
+// A stream of its own for every (seed, step): splitmix64 of the pair.
+std::mt19937_64 step_rng(uint64_t seed, int64_t step) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * uint64_t(step + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return std::mt19937_64(z ^ (z >> 31));
+}
+
+}  // namespace
+
+std::string TrainOptions::to_json() const {
+  nlohmann::json j = {{"batch", batch},
+                      {"sigma", sigma},
+                      {"noise_frames", noise_frames},
+                      {"gan", gan},
+                      {"lr", lr},
+                      {"seed", seed},
+                      {"width", width},
+                      {"w_l1", losses.w_l1},
+                      {"w_velocity", losses.w_velocity},
+                      {"w_first", losses.w_first},
+                      {"w_gan", losses.w_gan}};
+  return j.dump();
+}
+
+// Eval-mode generator on a batch of validation windows, recorded once.
+struct Trainer::Validation {
+  Recording rec;
+  Graph graph;
+  Value features, pose, out;
+  Validation(Device& device, const Audio2Gestures& net, uint32_t batch)
+      : rec(device), graph(rec, Pass::Eval) {
+    const auto& c = net.config();
+    features = graph.input({batch, c.frames, c.features});
+    pose = graph.input({batch, c.pose()});
+    auto o = net(graph, features, pose);
+    out = concat(graph, {o.face, o.body, o.hands});
+  }
+};
+
+Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOptions& options)
+    : device_(device), data_(data), options_(options) {
+  if (data.training_windows().empty())
+    throw InputError("the dataset has no training window: every training clip is shorter than " +
+                     std::to_string(speaker::kWindow) + " frames");
+  if (options.batch == 0) throw InputError("--batch must be at least 1");
+  config_.translation = data.speaker().layout.standing;
+  config_.width = options.width;
+  if (int(config_.outputs()) != data.parameters())
+    throw std::logic_error("dataset parameters do not match the network's outputs");
+  generator_ = std::make_unique<Audio2Gestures>(g_store_, config_);
+  g_store_.allocate(device, options.seed);
+  Dr2Options losses = options.losses;
+  losses.gan = options.gan;
+  losses.generator = {options.lr, options.gan ? 0.5 : 0.9, 0.999};
+  losses.discriminator = {options.lr, 0.5, 0.999};
+  if (options.gan) {
+    discriminator_ = std::make_unique<PatchDiscriminator>(d_store_, config_.outputs());
+    d_store_.allocate(device, options.seed + 1);
+  }
+  step_ = std::make_unique<Dr2Step>(device, *generator_, g_store_, discriminator_.get(),
+                                    options.gan ? &d_store_ : nullptr, options.batch, losses);
+}
+
+Trainer::~Trainer() = default;
+
+void Trainer::draw_batch(int64_t step) {
+  const uint32_t n = options_.batch, frames = config_.frames, face = config_.face();
+  const uint32_t outputs = config_.outputs(), pose = config_.pose();
+  const auto& windows = data_.training_windows();
+  std::mt19937_64 rng = step_rng(options_.seed, step);
+  std::uniform_int_distribution<size_t> pick(0, windows.size() - 1);
+  std::vector<WindowStart> x(n), y(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    x[i] = windows[pick(rng)];
+    y[i] = windows[pick(rng)];
+  }
+  features_.resize(size_t(n) * frames * config_.features);
+  params_x_.resize(size_t(n) * outputs * frames);
+  params_y_.resize(params_x_.size());
+  std::vector<float> unused(features_.size());
+  data_.fill_batch(x, features_, params_x_);
+  data_.fill_batch(y, unused, params_y_);
+
+  std::normal_distribution<double> noise(0.0, options_.sigma);
+  target_ = params_x_;
+  pose_x_.resize(size_t(n) * pose);
+  pose_y_.resize(size_t(n) * pose);
+  for (uint32_t i = 0; i < n; ++i)
+    for (uint32_t c = 0; c < pose; ++c) {
+      size_t row = (size_t(i) * outputs + face + c) * frames;
+      double xi_x = options_.sigma > 0 ? noise(rng) : 0.0;
+      double xi_y = options_.sigma > 0 ? noise(rng) : 0.0;
+      pose_x_[size_t(i) * pose + c] = float(params_x_[row] + xi_x);
+      pose_y_[size_t(i) * pose + c] = float(params_y_[row] + xi_y);
+      for (uint32_t t = 0; t < std::min(options_.noise_frames, frames); ++t)
+        target_[row + t] += float((1.0 - double(t) / options_.noise_frames) * xi_x);
+    }
+}
+
+Dr2Losses Trainer::step() {
+  draw_batch(steps_);
+  Dr2Losses losses = step_->run({features_, pose_x_, target_, pose_y_, params_x_});
+  ++steps_;
+  return losses;
+}
+
+ValidationL1 Trainer::validate() {
+  const auto& windows = data_.validation_windows();
+  ValidationL1 v;
+  if (windows.empty()) return v;
+  const uint32_t batch = uint32_t(std::min<size_t>(kValidationBatch, windows.size()));
+  if (!validation_) validation_ = std::make_unique<Validation>(device_, *generator_, batch);
+  Validation& val = *validation_;
+  const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
+  const uint32_t body_end = face + config_.body();
+  std::vector<float> features(size_t(batch) * frames * config_.features);
+  std::vector<float> params(size_t(batch) * outputs * frames), pose(size_t(batch) * config_.pose());
+  double sums[3] = {0, 0, 0};
+  for (size_t first = 0; first < windows.size(); first += batch) {
+    std::vector<WindowStart> chunk(batch);
+    size_t real = std::min<size_t>(batch, windows.size() - first);
+    for (uint32_t i = 0; i < batch; ++i) chunk[i] = windows[first + std::min<size_t>(i, real - 1)];
+    data_.fill_batch(chunk, features, params);
+    for (uint32_t i = 0; i < batch; ++i)
+      for (uint32_t c = 0; c < config_.pose(); ++c)
+        pose[size_t(i) * config_.pose() + c] = params[(size_t(i) * outputs + face + c) * frames];
+    val.graph.upload(val.features.tensor, features);
+    val.graph.upload(val.pose.tensor, pose);
+    val.rec.submit();
+    std::vector<float> out = val.graph.download(val.out.tensor);
+    for (size_t i = 0; i < real; ++i)
+      for (uint32_t c = 0; c < outputs; ++c)
+        for (uint32_t t = 0; t < frames; ++t) {
+          size_t at = (i * outputs + c) * frames + t;
+          sums[c < face ? 0 : c < body_end ? 1 : 2] += std::abs(double(out[at]) - params[at]);
+        }
+  }
+  v.windows = windows.size();
+  const double w = double(windows.size()) * frames;
+  v.face = sums[0] / (w * face);
+  v.body = sums[1] / (w * config_.body());
+  v.hands = sums[2] / (w * config_.hands());
+  return v;
+}
+
+ValidationL1 Trainer::mean_pose_baseline() const {
+  const auto& windows = data_.validation_windows();
+  ValidationL1 v;
+  if (windows.empty()) return v;
+  const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
+  const uint32_t body_end = face + config_.body();
+  std::vector<float> features(size_t(frames) * config_.features), params(size_t(outputs) * frames);
+  double sums[3] = {0, 0, 0};
+  for (const WindowStart& w : windows) {
+    data_.fill_batch(std::span<const WindowStart>(&w, 1), features, params);
+    for (uint32_t c = 0; c < outputs; ++c)
+      for (uint32_t t = 0; t < frames; ++t)
+        sums[c < face       ? 0
+             : c < body_end ? 1
+                            : 2] += std::abs(double(params[size_t(c) * frames + t]));
+  }
+  v.windows = windows.size();
+  const double w = double(windows.size()) * frames;
+  v.face = sums[0] / (w * face);
+  v.body = sums[1] / (w * config_.body());
+  v.hands = sums[2] / (w * config_.hands());
+  return v;
+}
+
+void Trainer::save(const std::filesystem::path& path) const {
+  CheckpointParts parts;
+  parts.generator = &g_store_;
+  parts.discriminator = options_.gan ? &d_store_ : nullptr;
+  parts.generator_optimizer = step_->generator_state();
+  parts.discriminator_optimizer = step_->discriminator_state();
+  // Each BatchNorm counts its training forwards: the generator runs twice a step (paired
+  // and unpaired), the discriminator three times (the generator's pass, real, fake).
+  parts.generator_batches = 2 * steps_;
+  parts.discriminator_batches = 3 * steps_;
+  nlohmann::json poses = nlohmann::json::array();
+  const auto& windows = data_.training_windows();
+  const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
+  std::vector<float> features(size_t(frames) * config_.features), params(size_t(outputs) * frames);
+  for (size_t k = 0; k < std::min(kInitialPoses, windows.size()); ++k) {
+    const WindowStart& w = windows[k * windows.size() / std::min(kInitialPoses, windows.size())];
+    data_.fill_batch(std::span<const WindowStart>(&w, 1), features, params);
+    std::vector<float> pose(config_.pose());
+    for (uint32_t c = 0; c < config_.pose(); ++c) pose[c] = params[size_t(face + c) * frames];
+    poses.push_back(pose);
+  }
+  parts.metadata = {{"vkgesture.config", options_.to_json()},
+                    {"vkgesture.speaker", data_.speaker().to_json()},
+                    {"vkgesture.step", std::to_string(steps_)},
+                    {"vkgesture.initial_poses", poses.dump()}};
+  write_checkpoint(path, parts);
+}
+
+void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
+  Audio2GesturesConfig saved = weights_config(file, where);
+  if (saved.width != config_.width || saved.translation != config_.translation)
+    throw InputError(where + ": the checkpoint is of a network of width " +
+                     std::to_string(saved.width) + (saved.translation ? " with" : " without") +
+                     " translation, this run trains width " + std::to_string(config_.width) +
+                     (config_.translation ? " with" : " without") + " translation");
+  load_generator_weights(file, g_store_, where);
+  OptimizerState g, d;
+  if (!read_optimizer_state(file, "generator", g_store_.registry().trainable_floats(), g, where))
+    throw InputError(where + ": no optimizer state to resume from (optim.generator.*)");
+  if (options_.gan) {
+    std::vector<float> flat(d_store_.registry().total_floats());
+    d_store_.registry().from_safetensors(file, "disc.", flat, where);
+    d_store_.upload(flat);
+    if (!read_optimizer_state(file, "discriminator", d_store_.registry().trainable_floats(), d,
+                              where))
+      throw InputError(where + ": no discriminator optimizer state (optim.discriminator.*)");
+  }
+  step_->restore(g, d);
+  const std::string& step = metadata(file, "vkgesture.step", where);
+  try {
+    steps_ = std::stoll(step);
+  } catch (const std::exception&) {
+    throw InputError(where + ": __metadata__ 'vkgesture.step' is not a number: " + step);
+  }
+}
+
+uint64_t Trainer::device_bytes() const {
+  return step_->device_bytes();
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,201 @@
+// vkgesture train: the audio2gestures network on one speaker folder (*.wav + *.npz pairs),
+// the DR² step replayed on the device; checkpoints atomically every --checkpoint-every steps,
+// at the end and on SIGINT/SIGTERM; --resume continues the run in --out exactly.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "body/model.h"
+#include "body/procedural.h"
+#include "io/atomic_file.h"
+#include "io/error.h"
+#include "io/outputs.h"
+#include "nn/trainer.h"
+#include "runtime/device.h"
+#include "speaker/dataset.h"
+#include "tools/commands.h"
+
+namespace vkg::cli {
+namespace {
+
+std::atomic<int> g_stop_signal{0};
+
+extern "C" void request_stop(int signal) {
+  g_stop_signal = signal;
+}
+
+struct TrainArgs {
+  std::filesystem::path data, out, model, log;
+  int64_t steps = 2000;
+  double minutes = 0;  // 0: no time budget
+  int64_t checkpoint_every = 500;
+  int64_t validate_every = 100;
+  bool resume = false;
+  bool no_gan = false;
+  nn::TrainOptions options;
+};
+
+std::string csv_row(int64_t step, const nn::Dr2Losses& l, const nn::ValidationL1* v,
+                    double windows_per_second) {
+  char row[400];
+  int n = std::snprintf(row, sizeof row, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,",
+                        static_cast<long long>(step), l.face, l.body, l.hands, l.velocity,
+                        l.first_x, l.first_y, l.gan_generator, l.gan_discriminator);
+  if (v)
+    n += std::snprintf(row + n, sizeof row - size_t(n), "%.6f,%.6f,%.6f,", v->face, v->body,
+                       v->hands);
+  else
+    n += std::snprintf(row + n, sizeof row - size_t(n), ",,,");
+  std::snprintf(row + n, sizeof row - size_t(n), "%.2f", windows_per_second);
+  return row;
+}
+
+constexpr const char* kCsvHeader =
+    "step,face,body,hands,velocity,first_x,first_y,gan_generator,gan_discriminator,"
+    "val_face,val_body,val_hands,windows_per_second";
+
+// The rows of an earlier run up to `step`, so that a resumed run's log continues it.
+std::vector<std::string> earlier_rows(const std::filesystem::path& log, int64_t step) {
+  std::vector<std::string> rows;
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line))
+    if (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= step) rows.push_back(line);
+  return rows;
+}
+
+void write_log(const std::filesystem::path& log, const std::vector<std::string>& rows) {
+  io::write_file_atomic(log, [&](std::ostream& out) {
+    out << kCsvHeader << "\n";
+    for (const auto& r : rows) out << r << "\n";
+  });
+}
+
+void run(TrainArgs& args) {
+  io::check_output_path(args.out, "--out");
+  if (args.log.empty()) args.log = std::filesystem::path(args.out).replace_extension(".loss.csv");
+  io::check_output_path(args.log, "--log");
+  if (args.resume && !std::filesystem::exists(args.out))
+    throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
+  args.options.gan = !args.no_gan;
+
+  body::Model model =
+      args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
+  speaker::DatasetOptions data_options;
+  data_options.seed = uint32_t(args.options.seed);
+  speaker::Dataset data = speaker::Dataset::load(args.data, model, data_options);
+  std::printf("dataset: %s\n", data.summary().c_str());
+
+  Device device;
+  nn::Trainer trainer(device, data, args.options);
+  std::vector<std::string> rows;
+  if (args.resume) {
+    trainer.resume(io::read_safetensors(args.out), args.out.string());
+    rows = earlier_rows(args.log, trainer.steps_done());
+    std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
+  }
+  nn::ValidationL1 baseline = trainer.mean_pose_baseline();
+  std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu windows)\n",
+              baseline.face, baseline.body, baseline.hands, baseline.windows);
+
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  const bool terminal = ::isatty(STDOUT_FILENO);
+  using Clock = std::chrono::steady_clock;
+  const auto begin = Clock::now();
+  auto last = begin;
+  int64_t last_step = trainer.steps_done();
+  nn::Dr2Losses losses;
+  while (trainer.steps_done() < args.steps && !g_stop_signal) {
+    double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
+    if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
+    losses = trainer.step();
+    int64_t s = trainer.steps_done();
+    bool validate = s % args.validate_every == 0 || s == args.steps;
+    double rate = 0;
+    if (validate || terminal) {
+      double dt = std::chrono::duration<double>(Clock::now() - last).count();
+      rate = dt > 0 ? double(s - last_step) * args.options.batch / dt : 0;
+    }
+    if (validate) {
+      nn::ValidationL1 v = trainer.validate();
+      rows.push_back(csv_row(s, losses, &v, rate));
+      std::printf(
+          "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
+          "body %.4f hands %.4f, %.1f windows/s\n",
+          terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
+          v.face, v.body, v.hands, rate);
+      last = Clock::now();
+      last_step = s;
+    } else {
+      rows.push_back(csv_row(s, losses, nullptr, 0));
+      if (terminal) {
+        std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
+                    static_cast<long long>(s), static_cast<long long>(args.steps),
+                    (losses.face + losses.body + losses.hands) / 3, losses.velocity, rate);
+        std::fflush(stdout);
+      }
+    }
+    if (s % args.checkpoint_every == 0) {
+      trainer.save(args.out);
+      write_log(args.log, rows);
+    }
+  }
+  trainer.save(args.out);
+  write_log(args.log, rows);
+  double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
+  std::printf("%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s; device memory %.1f MB\n",
+              terminal ? "\n" : "", args.out.string().c_str(),
+              static_cast<long long>(trainer.steps_done()), args.options.batch, seconds,
+              g_stop_signal ? " (interrupted: checkpoint written)" : "", args.log.string().c_str(),
+              double(trainer.device_bytes()) / 1e6);
+}
+
+}  // namespace
+
+void add_train(CLI::App& app) {
+  auto args = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand("train", "Train the audio2gestures network on a speaker folder");
+  cmd->add_option("--data", args->data, "Speaker folder: NAME.wav + NAME.npz pairs")->required();
+  cmd->add_option("--out", args->out, "Checkpoint .safetensors (written atomically)")->required();
+  cmd->add_option("--model", args->model, "SMPL-X body model .npz (default: the procedural one)");
+  cmd->add_option("--steps", args->steps, "Total training steps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--minutes", args->minutes, "Stop after this much time (checkpoint written)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--batch", args->options.batch, "Windows per step")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--sigma", args->options.sigma, "Noise of seed Eq. 1 (normalised units)")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  cmd->add_option("--lr", args->options.lr, "Adam learning rate")
+      ->check(CLI::Range(1e-8, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--width", args->options.width, "Network width (256: DESIGN.md's table)")
+      ->check(CLI::Range(8, 1024))
+      ->capture_default_str();
+  cmd->add_flag("--no-gan", args->no_gan, "Reconstruction only: no discriminator");
+  cmd->add_option("--seed", args->options.seed, "Seed of initialisation, split and batches")
+      ->capture_default_str();
+  cmd->add_flag("--resume", args->resume, "Continue the run whose checkpoint is --out");
+  cmd->add_option("--checkpoint-every", args->checkpoint_every, "Steps between checkpoints")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--validate-every", args->validate_every, "Steps between validation passes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--log", args->log, "Loss curve CSV (default: OUT with .loss.csv)");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace vkg::cli
