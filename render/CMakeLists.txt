@@ -1,3 +1,3 @@
-add_library(vkg_render skinning.cpp)
+add_library(vkg_render camera.cpp raster.cpp skinning.cpp)
 vkg_target_defaults(vkg_render)
 target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body)

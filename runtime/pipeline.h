@@ -72,6 +72,8 @@ class PipelineCache {
   PipelineCache& operator=(const PipelineCache&) = delete;
 
   const Pipeline& get(const PipelineDesc& desc);
+  // The driver's cache object, shared with graphics pipelines (runtime/graphics_pipeline.h).
+  VkPipelineCache handle() const { return cache_; }
   size_t size() const { return pipelines_.size(); }
   // Names of the shaders that have at least one pipeline.
   std::set<std::string> shaders() const;

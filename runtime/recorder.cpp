@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "runtime/device.h"
@@ -13,29 +14,55 @@ namespace vkg {
 namespace {
 
 constexpr uint32_t kSetsPerPool = 256;
-constexpr VkAccessFlags kAllWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-constexpr VkAccessFlags kAllAccess = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                                     VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+constexpr VkPipelineStageFlags kShaderStages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT |
+                                               VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                                               VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+constexpr VkPipelineStageFlags kDepthStages =
+    VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+// What a render pass touches: the shaders that pull vertices, and the attachments.
+constexpr VkPipelineStageFlags kGraphicsStages =
+    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | kDepthStages |
+    VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+constexpr VkPipelineStageFlags kTrackedStages =
+    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | kGraphicsStages;
+constexpr VkAccessFlags kAllWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
+                                     VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                                     VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
-VkPipelineStageFlags stage_of(bool transfer) {
-  return transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+template <typename Stage>
+VkPipelineStageFlags stage_of(Stage stage) {
+  switch (stage) {
+    case Stage::Compute:
+      return VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+    case Stage::Transfer:
+      return VK_PIPELINE_STAGE_TRANSFER_BIT;
+    case Stage::Graphics:
+      return kGraphicsStages;
+  }
+  return VK_PIPELINE_STAGE_ALL_COMMANDS_BIT;
 }
 
 // The writes the stages in `stages` can make (what a barrier must make available).
 VkAccessFlags writes_of(VkPipelineStageFlags stages) {
   VkAccessFlags a = 0;
-  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT) a |= VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & kShaderStages) a |= VK_ACCESS_SHADER_WRITE_BIT;
   if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT) a |= VK_ACCESS_TRANSFER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT)
+    a |= VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  if (stages & kDepthStages) a |= VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
   return a;
 }
 
 // Every access the stages in `stages` can make (what a barrier must make visible).
 VkAccessFlags accesses_of(VkPipelineStageFlags stages) {
   VkAccessFlags a = 0;
-  if (stages & VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT)
-    a |= VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+  if (stages & kShaderStages) a |= VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
   if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT)
     a |= VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT)
+    a |= VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  if (stages & kDepthStages)
+    a |= VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
   return a;
 }
 
@@ -45,6 +72,24 @@ void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags
   barrier.srcAccessMask = src_access;
   barrier.dstAccessMask = dst_access;
   vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
+// The barrier before a command: every write of `src` made visible to `dst`, and the image
+// layout transitions in `images` (their access masks are derived from the same stages).
+// With no earlier command to wait for (src 0), it waits on the previous submit's commands.
+void command_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     std::vector<VkImageMemoryBarrier> images) {
+  if (src == 0) src = VK_PIPELINE_STAGE_ALL_COMMANDS_BIT;
+  VkAccessFlags src_access = src == VK_PIPELINE_STAGE_ALL_COMMANDS_BIT ? 0 : writes_of(src);
+  VkMemoryBarrier memory{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  memory.srcAccessMask = src_access;
+  memory.dstAccessMask = accesses_of(dst);
+  for (VkImageMemoryBarrier& b : images) {
+    b.srcAccessMask = src_access;
+    b.dstAccessMask = accesses_of(dst);
+  }
+  vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &memory, 0, nullptr, uint32_t(images.size()),
+                       images.data());
 }
 
 }  // namespace
@@ -92,8 +137,17 @@ VkDescriptorSet Recording::allocate_set(VkDescriptorSetLayout layout) {
   return set;
 }
 
-void Recording::track(Op& op, const std::vector<Access>& accesses) {
+void Recording::track(Op& op, const std::vector<Access>& accesses,
+                      const std::vector<ImageUse>& images) {
   if (encoded_) throw std::logic_error("Recording: cannot add commands after the first submit");
+  // An image needs a barrier when its layout changes, or on a write-involving reuse.
+  for (const ImageUse& u : images) {
+    VkImage h = u.image->handle();
+    auto [layout, first_use] = layouts_.try_emplace(h, VK_IMAGE_LAYOUT_UNDEFINED);
+    if (layout->second != u.layout) op.barrier_before = true;
+    for (const ImageAccess& p : pending_images_)
+      if (p.image == h && (p.write || u.write)) op.barrier_before = true;
+  }
   for (const Access& a : accesses) {
     for (const Access& p : pending_) {
       bool overlap = a.buffer == p.buffer && a.begin < p.end && p.begin < a.end;
@@ -105,12 +159,29 @@ void Recording::track(Op& op, const std::vector<Access>& accesses) {
     if (op.barrier_before) break;
   }
   if (op.barrier_before) {
-    for (const Access& p : pending_) op.src_stages |= stage_of(p.transfer);
+    for (const Access& p : pending_) op.src_stages |= stage_of(p.stage);
+    for (const ImageAccess& p : pending_images_) op.src_stages |= stage_of(p.stage);
     pending_.clear();
+    pending_images_.clear();
     ++barriers_;
   }
-  for (const Access& a : accesses) op.dst_stages |= stage_of(a.transfer);
+  for (const Access& a : accesses) op.dst_stages |= stage_of(a.stage);
   pending_.insert(pending_.end(), accesses.begin(), accesses.end());
+  for (const ImageUse& u : images) {
+    op.dst_stages |= stage_of(u.stage);
+    pending_images_.push_back({u.image->handle(), u.write, u.stage});
+    VkImageLayout& layout = layouts_[u.image->handle()];
+    if (layout == u.layout) continue;
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.oldLayout = layout;
+    b.newLayout = u.layout;
+    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = u.image->handle();
+    b.subresourceRange = {u.image->aspect(), 0, 1, 0, 1};
+    op.image_barriers.push_back(b);
+    layout = u.layout;
+  }
 }
 
 void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers,
@@ -169,7 +240,7 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
       writes[i].pBufferInfo = &infos[i];
     }
     accesses.push_back(
-        {r.buffer->handle(), r.offset, r.offset + r.size, binding_writes(kind), false});
+        {r.buffer->handle(), r.offset, r.offset + r.size, binding_writes(kind), Stage::Compute});
   }
   vkUpdateDescriptorSets(device_.handle(), static_cast<uint32_t>(writes.size()), writes.data(), 0,
                          nullptr);
@@ -195,8 +266,8 @@ void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes,
   op.src_offset = src_offset;
   op.dst_offset = dst_offset;
   op.bytes = bytes;
-  track(op, {{src.handle(), src_offset, src_offset + bytes, false, true},
-             {dst.handle(), dst_offset, dst_offset + bytes, true, true}});
+  track(op, {{src.handle(), src_offset, src_offset + bytes, false, Stage::Transfer},
+             {dst.handle(), dst_offset, dst_offset + bytes, true, Stage::Transfer}});
   ops_.push_back(std::move(op));
 }
 
@@ -212,8 +283,92 @@ void Recording::fill(const Buffer& dst, uint32_t word, VkDeviceSize offset, VkDe
   op.dst_offset = offset;
   op.bytes = bytes;
   op.word = word;
-  track(op, {{dst.handle(), offset, offset + bytes, true, true}});
+  track(op, {{dst.handle(), offset, offset + bytes, true, Stage::Transfer}});
   ops_.push_back(std::move(op));
+}
+
+void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
+                     std::span<const BufferRange> buffers, uint32_t vertex_count,
+                     std::array<float, 4> clear_colour, std::string label) {
+  const GraphicsPipelineDesc& desc = pipeline.desc();
+  if (buffers.size() != desc.bindings.size())
+    throw std::invalid_argument(desc.vertex_shader + ": " + std::to_string(buffers.size()) +
+                                " buffers given for " + std::to_string(desc.bindings.size()) +
+                                " bindings");
+  Op op{Kind::Draw};
+  op.graphics = &pipeline;
+  op.target = &target;
+  op.vertex_count = vertex_count;
+  op.clear = clear_colour;
+  op.label = label.empty() ? desc.vertex_shader : std::move(label);
+  op.set = allocate_set(pipeline.set_layout());
+  std::vector<Access> accesses;
+  std::vector<VkDescriptorBufferInfo> infos(buffers.size());
+  std::vector<VkWriteDescriptorSet> writes(buffers.size());
+  for (uint32_t i = 0; i < buffers.size(); ++i) {
+    const BufferRange& r = buffers[i];
+    if (!r.buffer->valid() || r.offset + r.size > r.buffer->size() ||
+        r.buffer->size() > device_.info().max_storage_buffer_range)
+      throw std::invalid_argument(desc.vertex_shader + ": binding " + std::to_string(i) +
+                                  " is empty, overrun or past the storage-buffer range");
+    infos[i] = {r.buffer->handle(), 0, VK_WHOLE_SIZE};
+    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i].dstSet = op.set;
+    writes[i].dstBinding = i;
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].pBufferInfo = &infos[i];
+    accesses.push_back({r.buffer->handle(), r.offset, r.offset + r.size, false, Stage::Graphics});
+  }
+  vkUpdateDescriptorSets(device_.handle(), uint32_t(writes.size()), writes.data(), 0, nullptr);
+  std::vector<ImageUse> images = {
+      {&target.colour(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, true, Stage::Graphics},
+      {&target.depth(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, true, Stage::Graphics}};
+  if (target.resolve())
+    images.push_back(
+        {target.resolve(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, true, Stage::Graphics});
+  track(op, accesses, images);
+  ops_.push_back(std::move(op));
+}
+
+void Recording::copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset) {
+  if (src.samples() != VK_SAMPLE_COUNT_1_BIT || src.is_depth())
+    throw std::invalid_argument("Recording::copy: only single-sampled colour images copy out");
+  VkDeviceSize bytes = VkDeviceSize(src.width()) * src.height() * src.texel_bytes();
+  if (dst_offset + bytes > dst.size())
+    throw std::out_of_range("Recording::copy: the image overruns the buffer");
+  Op op{Kind::CopyImage};
+  op.label = "copy image";
+  op.src_image = &src;
+  op.dst = dst.handle();
+  op.dst_offset = dst_offset;
+  op.bytes = bytes;
+  track(op, {{dst.handle(), dst_offset, dst_offset + bytes, true, Stage::Transfer}},
+        {{&src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, false, Stage::Transfer}});
+  ops_.push_back(std::move(op));
+}
+
+void Recording::encode_draw(const Op& op) {
+  const RenderTarget& target = *op.target;
+  VkClearValue clears[3]{};
+  std::memcpy(clears[0].color.float32, op.clear.data(), sizeof(float) * 4);
+  clears[1].depthStencil = {1.0f, 0};
+  VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  begin.renderPass = target.render_pass();
+  begin.framebuffer = target.framebuffer();
+  begin.renderArea = {{0, 0}, {target.width(), target.height()}};
+  begin.clearValueCount = target.resolve() ? 3 : 2;
+  begin.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd_, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, op.graphics->handle());
+  vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, op.graphics->layout(), 0, 1,
+                          &op.set, 0, nullptr);
+  VkViewport viewport{0, 0, float(target.width()), float(target.height()), 0, 1};
+  VkRect2D scissor{{0, 0}, {target.width(), target.height()}};
+  vkCmdSetViewport(cmd_, 0, 1, &viewport);
+  vkCmdSetScissor(cmd_, 0, 1, &scissor);
+  vkCmdDraw(cmd_, op.vertex_count, 1, 0, 0);
+  vkCmdEndRenderPass(cmd_);
 }
 
 void Recording::encode() {
@@ -236,8 +391,8 @@ void Recording::encode() {
   VKG_VK(vkBeginCommandBuffer, cmd_, &begin);
   // Work from earlier submits and host writes become visible to this one.
   memory_barrier(cmd_, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                 kAllWrites | VK_ACCESS_HOST_WRITE_BIT,
-                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, kAllAccess);
+                 kAllWrites | VK_ACCESS_HOST_WRITE_BIT, kTrackedStages,
+                 accesses_of(kTrackedStages));
   if (profile_) {
     vkCmdResetQueryPool(cmd_, queries_, 0, static_cast<uint32_t>(ops_.size() + 1));
     vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
@@ -245,9 +400,7 @@ void Recording::encode() {
   const Pipeline* bound = nullptr;
   for (uint32_t i = 0; i < ops_.size(); ++i) {
     const Op& op = ops_[i];
-    if (op.barrier_before)
-      memory_barrier(cmd_, op.src_stages, writes_of(op.src_stages), op.dst_stages,
-                     accesses_of(op.dst_stages));
+    if (op.barrier_before) command_barrier(cmd_, op.src_stages, op.dst_stages, op.image_barriers);
     switch (op.kind) {
       case Kind::Dispatch:
         if (bound != op.pipeline) {
@@ -269,11 +422,23 @@ void Recording::encode() {
       case Kind::Fill:
         vkCmdFillBuffer(cmd_, op.dst, op.dst_offset, op.bytes, op.word);
         break;
+      case Kind::Draw:
+        encode_draw(op);
+        break;
+      case Kind::CopyImage: {
+        VkBufferImageCopy region{};
+        region.bufferOffset = op.dst_offset;
+        region.imageSubresource = {op.src_image->aspect(), 0, 0, 1};
+        region.imageExtent = {op.src_image->width(), op.src_image->height(), 1};
+        vkCmdCopyImageToBuffer(cmd_, op.src_image->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               op.dst, 1, &region);
+        break;
+      }
     }
     if (profile_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, i + 1);
   }
-  memory_barrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                 kAllWrites, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  memory_barrier(cmd_, kTrackedStages, kAllWrites, VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_HOST_READ_BIT);
   VKG_VK(vkEndCommandBuffer, cmd_);
   encoded_ = true;
 }

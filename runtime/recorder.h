@@ -2,18 +2,25 @@
 // A Recording collects dispatches, copies and fills, inserts the barriers they need from
 // each buffer's last access, and encodes them once into a command buffer that can be
 // submitted any number of times. Two reads of one buffer need no barrier; read-after-write,
-// write-after-read and write-after-write on overlapping ranges get one.
+// write-after-read and write-after-write on overlapping ranges get one. Images (render
+// target attachments) are tracked the same way, and each barrier before a command that
+// needs an image in another layout also transitions it; the first use of an image in a
+// recording transitions it from VK_IMAGE_LAYOUT_UNDEFINED (its old contents are dropped).
 #include <vulkan/vulkan.h>
 
 #include <array>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "runtime/buffer.h"
+#include "runtime/graphics_pipeline.h"
+#include "runtime/image.h"
 #include "runtime/pipeline.h"
+#include "runtime/render_pass.h"
 
 namespace vkg {
 
@@ -59,6 +66,14 @@ class Recording {
   void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0,
             VkDeviceSize bytes = VK_WHOLE_SIZE);
 
+  // One render pass over `target`: clears colour to `clear_colour` and depth to 1, then draws
+  // `vertex_count` vertices (no vertex buffers: the vertex shader pulls from `buffers`).
+  void draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
+            std::span<const BufferRange> buffers, uint32_t vertex_count,
+            std::array<float, 4> clear_colour, std::string label = {});
+  // Copies a single-sampled colour image into `dst` at `dst_offset`, rows tightly packed.
+  void copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset = 0);
+
   // A device buffer of `bytes` that lives as long as this recording: room for what an op
   // passes between its own dispatches (tracked like any other buffer, so reuse is safe).
   const Buffer& scratch(VkDeviceSize bytes);
@@ -80,13 +95,25 @@ class Recording {
   std::vector<Timing> timings() const;
 
  private:
+  enum class Stage : uint8_t { Compute, Transfer, Graphics };
   struct Access {
     VkBuffer buffer;
     VkDeviceSize begin, end;
     bool write;
-    bool transfer;
+    Stage stage;
   };
-  enum class Kind { Dispatch, Copy, Fill };
+  struct ImageUse {
+    const Image* image;
+    VkImageLayout layout;
+    bool write;
+    Stage stage;
+  };
+  struct ImageAccess {
+    VkImage image;
+    bool write;
+    Stage stage;
+  };
+  enum class Kind { Dispatch, Copy, Fill, Draw, CopyImage };
   struct Op {
     Kind kind;
     bool barrier_before = false;
@@ -102,16 +129,28 @@ class Recording {
     VkBuffer src = VK_NULL_HANDLE, dst = VK_NULL_HANDLE;
     VkDeviceSize src_offset = 0, dst_offset = 0, bytes = 0;
     uint32_t word = 0;
+    // draw
+    const GraphicsPipeline* graphics = nullptr;
+    const RenderTarget* target = nullptr;
+    uint32_t vertex_count = 0;
+    std::array<float, 4> clear{};
+    // image copy (into dst at dst_offset)
+    const Image* src_image = nullptr;
+    // layout transitions done by the barrier before this command
+    std::vector<VkImageMemoryBarrier> image_barriers;
   };
 
-  void track(Op& op, const std::vector<Access>& accesses);
+  void track(Op& op, const std::vector<Access>& accesses, const std::vector<ImageUse>& images = {});
   VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
   void encode();
+  void encode_draw(const Op& op);
 
   Device& device_;
   bool profile_;
   std::vector<Op> ops_;
   std::vector<Access> pending_;  // accesses since the last barrier
+  std::vector<ImageAccess> pending_images_;
+  std::map<VkImage, VkImageLayout> layouts_;  // each image's layout at the end so far
   std::vector<VkDescriptorPool> pools_;
   std::vector<std::unique_ptr<Buffer>> scratch_;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;

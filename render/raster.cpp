@@ -1,0 +1,129 @@
+#include "render/raster.h"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "render/skinning.h"
+
+namespace vkg::render {
+namespace {
+
+// The C++ mirror of shaders/common/mesh_frame.glsl (std430).
+struct MeshFrame {
+  float rotation[3][4];
+  float translation[4];
+  float intrinsics[4];
+  float viewport[4];
+  float colour[4];
+  uint32_t offsets[4];
+};
+static_assert(sizeof(MeshFrame) == 128, "MeshFrame must match mesh_frame.glsl");
+
+MeshFrame frame_block(const Camera& c, uint32_t first_vertex, const std::array<float, 3>& colour) {
+  MeshFrame f{};
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) f.rotation[r][k] = float(c.rotation[3 * r + k]);
+  for (int k = 0; k < 3; ++k) f.translation[k] = float(c.translation[k]);
+  f.intrinsics[0] = float(c.fx);
+  f.intrinsics[1] = float(c.fy);
+  f.intrinsics[2] = float(c.cx);
+  f.intrinsics[3] = float(c.cy);
+  f.viewport[0] = float(c.width);
+  f.viewport[1] = float(c.height);
+  f.viewport[2] = float(c.near);
+  f.viewport[3] = float(c.far);
+  for (int k = 0; k < 3; ++k) f.colour[k] = colour[k];
+  f.offsets[0] = first_vertex;
+  return f;
+}
+
+}  // namespace
+
+Pass parse_pass(const std::string& name) {
+  if (name == "shaded") return Pass::Shaded;
+  if (name == "normal") return Pass::Normal;
+  if (name == "depth") return Pass::Depth;
+  if (name == "parts") return Pass::Parts;
+  throw std::invalid_argument("unknown pass '" + name + "' (shaded, normal, depth or parts)");
+}
+
+std::vector<uint32_t> part_labels(const body::Model& model) {
+  std::vector<uint32_t> labels(size_t(model.num_vertices));
+  for (size_t v = 0; v < labels.size(); ++v) {
+    const double* w = &model.weights[v * body::kJoints];
+    uint32_t best = 0;
+    for (uint32_t j = 1; j < uint32_t(body::kJoints); ++j)
+      if (w[j] > w[best]) best = j;
+    labels[v] = best;
+  }
+  return labels;
+}
+
+Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
+                       RasterOptions options)
+    : device_(device),
+      options_(options),
+      vertex_count_(uint32_t(model.num_vertices)),
+      corner_count_(uint32_t(model.faces.size())) {
+  if (options_.width == 0 || options_.height == 0 || options_.ring == 0)
+    throw std::invalid_argument("Rasterizer: empty size or ring");
+  frames_ = uint32_t(vertices.size() / (VkDeviceSize(vertex_count_) * kSkinnedVertexFloats * 4));
+  if (frames_ == 0)
+    throw std::invalid_argument("Rasterizer: vertex buffer smaller than one frame of the model");
+  bool shaded = options_.pass == Pass::Shaded;
+  samples_ = shaded ? supported_samples(device, options_.msaa) : VK_SAMPLE_COUNT_1_BIT;
+  VkFormat format = shaded ? VK_FORMAT_R8G8B8A8_UNORM : VK_FORMAT_R32G32B32A32_SFLOAT;
+
+  corners_ = Buffer::of(device, std::span<const uint32_t>(model.faces));
+  std::vector<uint32_t> labels = part_labels(model);
+  parts_ = Buffer::of(device, std::span<const uint32_t>(labels));
+
+  uint32_t w = options_.width, h = options_.height;
+  colour_ = std::make_unique<Image>(device, w, h, format, samples_);
+  if (samples_ != VK_SAMPLE_COUNT_1_BIT) resolve_ = std::make_unique<Image>(device, w, h, format);
+  depth_ = std::make_unique<Image>(device, w, h, VK_FORMAT_D32_SFLOAT, samples_);
+  target_ = std::make_unique<RenderTarget>(device, *colour_, resolve_.get(), *depth_);
+  pipeline_ = std::make_unique<GraphicsPipeline>(
+      device, *target_,
+      GraphicsPipelineDesc{"mesh.vert",
+                           "mesh.frag",
+                           {Binding::Read, Binding::Read, Binding::Read, Binding::Read},
+                           {uint32_t(options_.pass)},
+                           true});
+
+  std::array<float, 4> clear{0, 0, 0, 0};
+  if (shaded) clear = {options_.background[0], options_.background[1], options_.background[2], 0};
+  VkDeviceSize image_bytes = VkDeviceSize(w) * h * bytes_per_pixel();
+  slots_.resize(options_.ring);
+  for (Slot& s : slots_) {
+    s.frame = Buffer(device, sizeof(MeshFrame), MemoryUse::Host);
+    s.readback = Buffer(device, image_bytes, MemoryUse::Host);
+    s.recording = std::make_unique<Recording>(device);
+    s.recording->draw(*target_, *pipeline_, {{vertices, corners_, parts_, s.frame}}, corner_count_,
+                      clear, "raster");
+    s.recording->copy(target_->output(), s.readback);
+  }
+}
+
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::render(uint32_t slot, uint32_t frame, const Camera& camera) {
+  if (slot >= slots_.size()) throw std::out_of_range("Rasterizer: no such ring slot");
+  if (camera.width != options_.width || camera.height != options_.height)
+    throw std::invalid_argument("Rasterizer: the camera's image size differs from the target's");
+  if (frame >= frames_)
+    throw std::out_of_range("Rasterizer: frame " + std::to_string(frame) +
+                            " is past the skinned batch of " + std::to_string(frames_));
+  MeshFrame block = frame_block(camera, frame * vertex_count_, options_.colour);
+  Slot& s = slots_[slot];
+  s.frame.upload(&block, sizeof(block));
+  s.recording->submit();
+}
+
+std::span<const std::byte> Rasterizer::pixels(uint32_t slot) const {
+  const Buffer& b = slots_.at(slot).readback;
+  return {static_cast<const std::byte*>(b.data()), size_t(b.size())};
+}
+
+}  // namespace vkg::render

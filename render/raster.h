@@ -1,0 +1,87 @@
+#pragma once
+// The offscreen rasterizer: draws frames of the GPU skinning's output (no CPU round trip)
+// with mesh.vert/mesh.frag into a colour + depth target (multisampled and resolved for the
+// shaded pass), and copies each frame into one of a ring of host-visible buffers. Each ring
+// slot has its own recording (render pass + image copy, encoded once) and its own per-frame
+// block, so the host can read slot k while the GPU renders into slot k+1.
+//
+// Passes: shaded (RGBA8, display-encoded; alpha is the body's coverage, 0 on the background)
+// and the conditioning maps for neural renderers, float RGBA32 without multisampling: unit
+// camera-space normals, camera-space depth in metres, part labels (the joint with the
+// vertex's largest skinning weight); alpha 1 on the body, 0 on the background (all zero).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "body/model.h"
+#include "render/camera.h"
+#include "runtime/buffer.h"
+#include "runtime/device.h"
+#include "runtime/graphics_pipeline.h"
+#include "runtime/image.h"
+#include "runtime/recorder.h"
+#include "runtime/render_pass.h"
+
+namespace vkg::render {
+
+enum class Pass : uint32_t { Shaded = 0, Normal = 1, Depth = 2, Parts = 3 };
+Pass parse_pass(const std::string& name);  // "shaded" | "normal" | "depth" | "parts"
+
+struct RasterOptions {
+  uint32_t width = 1080, height = 1080;
+  uint32_t msaa = 4;  // shaded pass only; clamped to what the device supports
+  Pass pass = Pass::Shaded;
+  std::array<float, 3> colour{0.70f, 0.72f, 0.78f};   // material, display-encoded
+  std::array<float, 3> background{1.0f, 1.0f, 1.0f};  // shaded pass, display-encoded
+  uint32_t ring = 2;                                  // readback slots
+};
+
+// Each vertex's label: the joint with its largest skinning weight (ties: the lower joint).
+std::vector<uint32_t> part_labels(const body::Model& model);
+
+class Rasterizer {
+ public:
+  // `vertices` is GpuSkinning::vertices() (float32 [batch, V, 6]) of `model`; it must
+  // outlive the rasterizer.
+  Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
+             RasterOptions options);
+  ~Rasterizer();
+  Rasterizer(const Rasterizer&) = delete;
+  Rasterizer& operator=(const Rasterizer&) = delete;
+
+  // Renders frame `frame` of the skinned batch seen by `camera` into ring slot `slot` and
+  // waits for it.
+  void render(uint32_t slot, uint32_t frame, const Camera& camera);
+  // The slot's image, rows top to bottom: RGBA8 (shaded) or 4 float32 per pixel.
+  std::span<const std::byte> pixels(uint32_t slot) const;
+
+  const RasterOptions& options() const { return options_; }
+  uint32_t samples() const { return uint32_t(samples_); }
+  uint32_t ring_size() const { return uint32_t(slots_.size()); }
+  uint32_t bytes_per_pixel() const { return options_.pass == Pass::Shaded ? 4 : 16; }
+
+ private:
+  struct Slot {
+    Buffer frame;     // the MeshFrame block, host-written before each submit
+    Buffer readback;  // the copied-out image
+    std::unique_ptr<Recording> recording;
+  };
+
+  Device& device_;
+  RasterOptions options_;
+  uint32_t vertex_count_;
+  uint32_t corner_count_;
+  uint32_t frames_ = 0;  // frames the vertex buffer holds
+  VkSampleCountFlagBits samples_;
+  Buffer corners_, parts_;
+  std::unique_ptr<Image> colour_, resolve_, depth_;
+  std::unique_ptr<RenderTarget> target_;
+  std::unique_ptr<GraphicsPipeline> pipeline_;
+  std::vector<Slot> slots_;
+};
+
+}  // namespace vkg::render

@@ -1,0 +1,36 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Pulls each triangle corner of the skinned mesh from the GPU skinning's output (float32
+// [frames, V, 6]: position, unit normal) and projects it with an OpenCV pinhole camera.
+// One vertex per corner: gl_VertexIndex indexes the face list.
+#include "mesh_frame.glsl"
+
+layout(std430, binding = 0) readonly buffer Vertices { float vertices[]; };
+layout(std430, binding = 1) readonly buffer Corners { uint corners[]; };
+layout(std430, binding = 2) readonly buffer Parts { uint parts[]; };
+layout(std430, binding = 3) readonly buffer Frame { MeshFrame frame; };
+
+layout(location = 0) out vec3 camera_position;
+layout(location = 1) out vec3 camera_normal;
+layout(location = 2) flat out uint part;
+
+void main() {
+  uint v = corners[gl_VertexIndex];
+  uint at = (frame.offsets.x + v) * 6u;
+  vec3 p = vec3(vertices[at], vertices[at + 1u], vertices[at + 2u]);
+  vec3 n = vec3(vertices[at + 3u], vertices[at + 4u], vertices[at + 5u]);
+  vec3 q = vec3(dot(frame.rotation[0].xyz, p), dot(frame.rotation[1].xyz, p),
+                dot(frame.rotation[2].xyz, p)) + frame.translation.xyz;
+  camera_position = q;
+  camera_normal = vec3(dot(frame.rotation[0].xyz, n), dot(frame.rotation[1].xyz, n),
+                       dot(frame.rotation[2].xyz, n));
+  part = parts[v];
+  // Pixel u (OpenCV) sits at framebuffer x = u + 0.5, so ndc = 2 (u + 0.5) / width - 1; all
+  // of it times z, the clip w. Depth maps [near, far] to [0, 1].
+  vec4 k = frame.intrinsics;
+  float w = frame.viewport.x, h = frame.viewport.y, near = frame.viewport.z, far = frame.viewport.w;
+  float z = q.z;
+  gl_Position = vec4(2.0 * (k.x * q.x + (k.z + 0.5) * z) / w - z,
+                     2.0 * (k.y * q.y + (k.w + 0.5) * z) / h - z,
+                     (z - near) * far / (far - near), z);
+}

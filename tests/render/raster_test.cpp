@@ -1,0 +1,261 @@
+// The rasterizer against a CPU projection of the same mesh: silhouette area and bounding
+// box, an empty scene, occlusion by depth, the 127 joints on the silhouette, unit normals
+// facing the camera, part labels and depth against the CPU z-buffer, and the readback ring.
+#include "render/raster.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "body/lbs.h"
+#include "body/random_pose.h"
+#include "render/skinning.h"
+#include "tests/body/procedural_fixture.h"
+#include "tests/common/test_device.h"
+#include "tests/render/cpu_raster.h"
+
+namespace vkg::render {
+namespace {
+
+using testing_support::device;
+using testing_support::procedural_model;
+
+constexpr uint32_t kSize = 256;
+
+// The rest pose turned to face the fitting camera (180 degrees about x: y up becomes image
+// up, the body's front faces -z), its box centred on the optical axis 10 m away.
+body::FrameParams<double> facing_camera(const body::Model& model) {
+  auto p = body::FrameParams<double>::zero(model);
+  p.global_orient = {std::numbers::pi, 0, 0};
+  body::Posed<double> posed = body::lbs(model, p);
+  double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+  for (size_t i = 0; i < posed.vertices.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], posed.vertices[i]);
+    hi[i % 3] = std::max(hi[i % 3], posed.vertices[i]);
+  }
+  p.translation = {-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, 10.0};
+  return p;
+}
+
+struct Render {
+  std::vector<std::byte> pixels;
+  uint32_t bytes_per_pixel;
+  uint32_t samples;
+  float value(uint32_t x, uint32_t y, int channel) const {  // float passes
+    float f;
+    std::memcpy(&f, &pixels[(size_t(y) * kSize + x) * 16 + channel * 4], 4);
+    return f;
+  }
+  uint8_t byte(uint32_t x, uint32_t y, int channel) const {  // shaded pass
+    return uint8_t(pixels[(size_t(y) * kSize + x) * 4 + channel]);
+  }
+  bool body(uint32_t x, uint32_t y) const {
+    return bytes_per_pixel == 4 ? byte(x, y, 3) >= 128 : value(x, y, 3) > 0.5f;
+  }
+  int64_t area() const {
+    int64_t n = 0;
+    for (uint32_t y = 0; y < kSize; ++y)
+      for (uint32_t x = 0; x < kSize; ++x) n += body(x, y);
+    return n;
+  }
+  std::array<int, 4> bounds() const {
+    std::array<int, 4> b{int(kSize), int(kSize), -1, -1};
+    for (uint32_t y = 0; y < kSize; ++y)
+      for (uint32_t x = 0; x < kSize; ++x)
+        if (body(x, y)) {
+          b = {std::min(b[0], int(x)), std::min(b[1], int(y)), std::max(b[2], int(x)),
+               std::max(b[3], int(y))};
+        }
+    return b;
+  }
+};
+
+Render render(const body::FrameParams<double>& frame, const Camera& camera, Pass pass,
+              uint32_t msaa = 1) {
+  const body::Model& model = procedural_model();
+  GpuSkinning skinning(device(), model, 1);
+  skinning.skin(std::span(&frame, 1));
+  RasterOptions options;
+  options.width = options.height = kSize;
+  options.pass = pass;
+  options.msaa = msaa;
+  Rasterizer raster(device(), model, skinning.vertices(), options);
+  raster.render(0, 0, camera);
+  auto px = raster.pixels(0);
+  return {std::vector<std::byte>(px.begin(), px.end()), raster.bytes_per_pixel(), raster.samples()};
+}
+
+Camera camera_for(const body::Posed<double>& posed) {
+  Camera c = fitting_camera(kSize, kSize);
+  std::vector<float> points(posed.vertices.begin(), posed.vertices.end());
+  fit_depth_range(c, points);
+  return c;
+}
+
+TEST(Rasterizer, SilhouetteMatchesTheCpuProjection) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  testing::CpuRaster cpu = testing::rasterize(camera, posed.vertices, model.faces);
+  ASSERT_GT(cpu.area(), 2000);  // the body covers a good part of the frame
+
+  Render gpu = render(frame, camera, Pass::Parts);
+  EXPECT_NEAR(double(gpu.area()), double(cpu.area()), 0.005 * double(cpu.area()));
+  auto gb = gpu.bounds(), cb = cpu.bounds();
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(gb[k], cb[k], 1) << "bound " << k;
+
+  // Multisampled shaded pass: alpha is the covered fraction of each pixel, so its sum
+  // estimates the area without the bias of thresholding edge pixels.
+  Render shaded = render(frame, camera, Pass::Shaded, 4);
+  EXPECT_GT(shaded.samples, 1u);
+  double coverage = 0;
+  for (size_t i = 3; i < shaded.pixels.size(); i += 4) coverage += double(shaded.pixels[i]) / 255;
+  EXPECT_NEAR(coverage, double(cpu.area()), 0.01 * double(cpu.area()));
+  auto sb = shaded.bounds();
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(sb[k], cb[k], 2) << "bound " << k;
+}
+
+TEST(Rasterizer, EmptySceneIsPureBackground) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  frame.translation[2] = -10;  // behind the camera
+  Camera camera = fitting_camera(kSize, kSize);
+  Render gpu = render(frame, camera, Pass::Shaded, 4);
+  for (size_t i = 0; i < gpu.pixels.size(); i += 4) {
+    ASSERT_EQ(uint8_t(gpu.pixels[i]), 255) << "pixel " << i / 4;
+    ASSERT_EQ(uint8_t(gpu.pixels[i + 1]), 255);
+    ASSERT_EQ(uint8_t(gpu.pixels[i + 2]), 255);
+    ASSERT_EQ(uint8_t(gpu.pixels[i + 3]), 0);
+  }
+}
+
+TEST(Rasterizer, AnArmInFrontOfTheTorsoOccludesIt) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  // Left upper arm straight forward, forearm bent across the chest (rotations about y).
+  frame.body_pose[3 * 15 + 1] = -std::numbers::pi / 2;  // joint 16, left shoulder
+  frame.body_pose[3 * 17 + 1] = -std::numbers::pi / 2;  // joint 18, left elbow
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  auto joint = [&](int j) {
+    return Vec3{posed.joints[3 * j], posed.joints[3 * j + 1], posed.joints[3 * j + 2]};
+  };
+  Vec3 elbow = joint(18), wrist = joint(20), chest = joint(9);
+  Vec3 mid{(elbow[0] + wrist[0]) / 2, (elbow[1] + wrist[1]) / 2, (elbow[2] + wrist[2]) / 2};
+  auto at = camera.project(mid);
+  uint32_t x = uint32_t(std::lround(at[0])), y = uint32_t(std::lround(at[1]));
+  // The forearm is well in front of the chest, and the chest lies behind this pixel.
+  ASSERT_LT(camera.to_camera(mid)[2], camera.to_camera(chest)[2] - 0.15);
+
+  Render parts = render(frame, camera, Pass::Parts);
+  Render depth = render(frame, camera, Pass::Depth);
+  ASSERT_TRUE(parts.body(x, y));
+  int label = int(parts.value(x, y, 0));
+  EXPECT_TRUE(label == 18 || label == 20) << "label " << label;
+  EXPECT_NEAR(depth.value(x, y, 0), camera.to_camera(mid)[2], 0.08);
+}
+
+TEST(Rasterizer, TheProjected127JointsLandOnTheSilhouette) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  body::RandomPoseRange range;
+  range.angle = 0.3;
+  auto random = body::random_frames(model, 1, 5, range)[0];
+  frame.body_pose = random.body_pose;
+  frame.left_hand = random.left_hand;
+  frame.right_hand = random.right_hand;
+  frame.jaw = random.jaw;
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  Render gpu = render(frame, camera, Pass::Shaded, 4);
+  int off = 0;
+  for (int j = 0; j < body::kAllJoints; ++j) {
+    auto px =
+        camera.project({posed.joints[3 * j], posed.joints[3 * j + 1], posed.joints[3 * j + 2]});
+    int x = int(std::lround(px[0])), y = int(std::lround(px[1]));
+    bool hit = false;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (x + dx >= 0 && y + dy >= 0 && x + dx < int(kSize) && y + dy < int(kSize))
+          hit = hit || gpu.body(uint32_t(x + dx), uint32_t(y + dy));
+    off += !hit;
+    EXPECT_TRUE(hit) << "joint " << j << " at (" << x << ", " << y << ")";
+  }
+  EXPECT_EQ(off, 0);
+}
+
+TEST(Rasterizer, NormalsAreUnitAndFaceTheCamera) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  Render gpu = render(frame, camera, Pass::Normal);
+  int64_t body = 0, facing = 0;
+  double worst = 0;
+  for (uint32_t y = 0; y < kSize; ++y)
+    for (uint32_t x = 0; x < kSize; ++x) {
+      if (!gpu.body(x, y)) {
+        ASSERT_EQ(gpu.value(x, y, 0), 0.0f);
+        continue;
+      }
+      double n = std::hypot(gpu.value(x, y, 0), gpu.value(x, y, 1), gpu.value(x, y, 2));
+      worst = std::max(worst, std::abs(n - 1));
+      ++body;
+      facing += gpu.value(x, y, 2) < 0.05f;  // towards the camera is -z
+    }
+  ASSERT_GT(body, 2000);
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_GT(double(facing), 0.95 * double(body));  // back faces culled, not front faces
+}
+
+TEST(Rasterizer, PartLabelsAndDepthMatchTheCpuZBuffer) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  auto random = body::random_frames(model, 1, 9, {})[0];
+  frame.body_pose = random.body_pose;
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  testing::CpuRaster cpu = testing::rasterize(camera, posed.vertices, model.faces);
+  Render parts = render(frame, camera, Pass::Parts);
+  Render depth = render(frame, camera, Pass::Depth);
+  std::vector<uint32_t> labels = part_labels(model);
+  int64_t both = 0, label_ok = 0, depth_ok = 0;
+  for (uint32_t y = 0; y < kSize; ++y)
+    for (uint32_t x = 0; x < kSize; ++x) {
+      int32_t t = cpu.triangle[size_t(y) * kSize + x];
+      if (t < 0 || !parts.body(x, y)) continue;
+      ++both;
+      uint32_t label = uint32_t(parts.value(x, y, 0));
+      const uint32_t* f = &model.faces[3 * size_t(t)];
+      label_ok += label == labels[f[0]] || label == labels[f[1]] || label == labels[f[2]];
+      double z = cpu.depth[size_t(y) * kSize + x];
+      depth_ok += std::abs(depth.value(x, y, 0) - z) < 1e-4 * z;
+    }
+  ASSERT_GT(both, 2000);
+  EXPECT_GT(double(label_ok), 0.99 * double(both));
+  EXPECT_GT(double(depth_ok), 0.99 * double(both));
+}
+
+TEST(Rasterizer, RingSlotsKeepTheirFrames) {
+  const body::Model& model = procedural_model();
+  std::vector<body::FrameParams<double>> frames = {facing_camera(model), facing_camera(model)};
+  frames[1].translation[0] += 0.5;  // moved right
+  GpuSkinning skinning(device(), model, 2);
+  skinning.skin(frames);
+  RasterOptions options;
+  options.width = options.height = kSize;
+  Rasterizer raster(device(), model, skinning.vertices(), options);
+  ASSERT_EQ(raster.ring_size(), 2u);
+  Camera camera = camera_for(body::lbs(model, frames[0]));
+  raster.render(0, 0, camera);
+  std::vector<std::byte> first(raster.pixels(0).begin(), raster.pixels(0).end());
+  raster.render(1, 1, camera);
+  EXPECT_TRUE(std::equal(first.begin(), first.end(), raster.pixels(0).begin()));
+  EXPECT_FALSE(std::equal(first.begin(), first.end(), raster.pixels(1).begin()));
+  EXPECT_THROW(raster.render(0, 2, camera), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace vkg::render
