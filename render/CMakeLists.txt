@@ -1,3 +1,5 @@
-add_library(vkg_render camera.cpp raster.cpp skinning.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_library(vkg_render camera.cpp pictures.cpp raster.cpp render_motion.cpp skinning.cpp video.cpp)
 vkg_target_defaults(vkg_render)
-target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body)
+target_include_directories(vkg_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body PRIVATE ${OpenCV_LIBS})

@@ -11,5 +11,6 @@ void add_bench(CLI::App& app);
 void add_features(CLI::App& app);
 void add_make_model(CLI::App& app);
 void add_skin(CLI::App& app);
+void add_render(CLI::App& app);
 
 }  // namespace vkg::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   vkg::cli::add_features(app);
   vkg::cli::add_make_model(app);
   vkg::cli::add_skin(app);
+  vkg::cli::add_render(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,3 +7,6 @@ vkg_add_test(raster_test
 vkg_add_test(skin_command_test SOURCES skin_command_test.cpp LIBS vkg_body)
 target_compile_definitions(skin_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(skin_command_test vkgesture)
+vkg_add_test(render_command_test SOURCES render_command_test.cpp LIBS vkg_body)
+target_compile_definitions(render_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(render_command_test vkgesture)

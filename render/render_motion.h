@@ -1,0 +1,51 @@
+#pragma once
+// A whole motion rendered frame by frame: GPU skinning in batches, then each frame of a
+// batch rasterized into the next readback slot while a worker thread hands the previous
+// slot's pixels to the consumer (encoding, PNG writing), so the two overlap.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+
+#include "body/model.h"
+#include "body/motion.h"
+#include "render/camera.h"
+#include "render/raster.h"
+#include "runtime/device.h"
+
+namespace vkg::render {
+
+enum class CameraKind { Fit, Framing, Orbit };
+CameraKind parse_camera(const std::string& name);  // "fit" | "framing" | "orbit"
+
+struct RenderJob {
+  RasterOptions raster;
+  CameraKind camera = CameraKind::Fit;
+  double fps = 30;
+  int64_t frames = -1;  // frames to render; -1: the motion's length at `fps`
+  uint32_t batch = 32;  // frames skinned per GPU batch
+};
+
+// Motion frame shown at video frame t: the nearest one in time, the last one held.
+int motion_frame_at(const body::Motion& motion, double fps, int64_t t);
+
+// Sample points of the posed surface over the motion and its up/forward directions (from
+// the pelvis, neck and hips), for the framing camera.
+struct MeasuredMotion {
+  std::vector<float> points;
+  Vec3 up, forward;
+};
+MeasuredMotion measure_motion(Device& device, const body::Model& model, const body::Motion& motion);
+
+// The camera of video frame t of `frames`.
+Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_t width,
+                        uint32_t height, int64_t t, int64_t frames);
+
+// Renders the job's frames and calls consume(t, pixels) for each in order, on a worker
+// thread; pixels are valid during the call only (see Rasterizer::pixels for the layout).
+// An exception from consume stops the rendering and is rethrown here.
+void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
+                   const RenderJob& job,
+                   const std::function<void(int64_t, std::span<const std::byte>)>& consume);
+
+}  // namespace vkg::render

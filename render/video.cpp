@@ -1,0 +1,191 @@
+#include "render/video.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+extern char** environ;
+
+namespace vkg::render {
+namespace {
+
+std::string ffmpeg_program() {
+  const char* env = std::getenv("VKG_FFMPEG");
+  return env && *env ? env : "ffmpeg";
+}
+
+std::string unique_suffix() {
+  std::random_device rd;
+  return std::to_string(getpid()) + "-" + std::to_string(rd());
+}
+
+// The last non-empty line ffmpeg wrote to its log.
+std::string last_line(const std::filesystem::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+std::string format_fps(double fps) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", fps);
+  return text;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(std::filesystem::path destination, VideoSettings settings)
+    : destination_(std::move(destination)), settings_(std::move(settings)) {
+  if (settings_.width % 2 || settings_.height % 2)
+    throw std::invalid_argument("an H.264 yuv420p video needs an even width and height, got " +
+                                std::to_string(settings_.width) + "x" +
+                                std::to_string(settings_.height));
+  std::filesystem::path folder = destination_.parent_path();
+  if (folder.empty()) folder = ".";
+  std::string suffix = unique_suffix();
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on a prepended literal here.
+  std::string temp_name(1, '.');
+  temp_name += destination_.filename().string();
+  temp_name += ".tmp-";
+  temp_name += suffix;
+  temp_name += ".mp4";
+  temp_ = folder / temp_name;
+  log_ = std::filesystem::temp_directory_path() / ("vkgesture-ffmpeg-" + suffix + ".log");
+
+  std::vector<std::string> args = {
+      ffmpeg_program(),
+      "-hide_banner",
+      "-loglevel",
+      "error",
+      "-nostdin",
+      "-y",
+      "-f",
+      "rawvideo",
+      "-pix_fmt",
+      "rgba",
+      "-s",
+      std::to_string(settings_.width) + "x" + std::to_string(settings_.height),
+      "-framerate",
+      format_fps(settings_.fps),
+      "-i",
+      "pipe:0"};
+  if (!settings_.audio.empty()) args.insert(args.end(), {"-i", settings_.audio.string()});
+  args.insert(args.end(), {"-map", "0:v"});
+  if (!settings_.audio.empty())
+    args.insert(args.end(), {"-map", "1:a", "-c:a", "aac", "-b:a", "128k"});
+  args.insert(args.end(), {"-c:v", "libx264", "-preset", settings_.preset, "-crf",
+                           std::to_string(settings_.crf), "-pix_fmt", "yuv420p", "-movflags",
+                           "+faststart", "-metadata", "comment=" + settings_.tag, "-metadata",
+                           "description=" + settings_.tag, "-f", "mp4", temp_.string()});
+
+  int fds[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
+    throw std::runtime_error(std::string("socketpair for ffmpeg: ") + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int status = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  if (status != 0) {
+    close(fds[0]);
+    pid_ = -1;
+    std::filesystem::remove(log_);
+    if (status == ENOENT)
+      throw std::runtime_error("cannot run '" + args[0] +
+                               "': not found; install the Debian package ffmpeg");
+    throw std::runtime_error("cannot run '" + args[0] + "': " + std::strerror(status));
+  }
+  socket_ = fds[0];
+}
+
+VideoWriter::~VideoWriter() {
+  if (socket_ >= 0) close(socket_);
+  if (pid_ > 0) {
+    if (!finished_) kill(pid_, SIGKILL);
+    int status;
+    waitpid(pid_, &status, 0);
+  }
+  std::error_code ignored;
+  std::filesystem::remove(temp_, ignored);
+  std::filesystem::remove(log_, ignored);
+}
+
+void VideoWriter::fail(const std::string& what) {
+  if (socket_ >= 0) close(socket_);
+  socket_ = -1;
+  int status = wait_for_exit();
+  std::string detail = last_line(log_);
+  std::string exit = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                       : "was killed by signal " + std::to_string(WTERMSIG(status));
+  std::error_code ignored;
+  std::filesystem::remove(temp_, ignored);
+  throw std::runtime_error("ffmpeg " + exit + " " + what + " writing " + destination_.string() +
+                           " (no file written)" + (detail.empty() ? "" : ": " + detail));
+}
+
+int VideoWriter::wait_for_exit() {
+  int status = 0;
+  if (pid_ > 0) {
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+  }
+  return status;
+}
+
+void VideoWriter::write(std::span<const std::byte> rgba) {
+  if (finished_ || socket_ < 0) throw std::logic_error("VideoWriter: write after finish");
+  size_t want = size_t(settings_.width) * settings_.height * 4;
+  if (rgba.size() != want)
+    throw std::invalid_argument("VideoWriter: frame of " + std::to_string(rgba.size()) +
+                                " bytes, expected " + std::to_string(want));
+  const std::byte* p = rgba.data();
+  size_t left = rgba.size();
+  while (left > 0) {
+    ssize_t n = send(socket_, p, left, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("after " + std::to_string(frames_) + " frames");
+    p += n;
+    left -= size_t(n);
+  }
+  ++frames_;
+}
+
+void VideoWriter::finish() {
+  if (finished_) return;
+  shutdown(socket_, SHUT_WR);
+  close(socket_);
+  socket_ = -1;
+  int status = wait_for_exit();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string detail = last_line(log_);
+    std::error_code ignored;
+    std::filesystem::remove(temp_, ignored);
+    throw std::runtime_error("ffmpeg failed at the end of " + std::to_string(frames_) +
+                             " frames writing " + destination_.string() + " (no file written)" +
+                             (detail.empty() ? "" : ": " + detail));
+  }
+  std::filesystem::rename(temp_, destination_);
+  finished_ = true;
+}
+
+}  // namespace vkg::render

@@ -1,0 +1,234 @@
+// `vkgesture render` end to end, as a user runs it: the MP4 checked with ffprobe (one H.264
+// stream of the size and frame count, one AAC stream as long as the speech, the synthetic-
+// content tag) and decoded (the mark in its corner), PNG sequences and conditioning maps,
+// and the failures: no ffmpeg, ffmpeg dying mid-stream, bad options.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "body/motion.h"
+
+namespace vkg {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path& scratch() {
+  static fs::path dir = [] {
+    auto d = fs::temp_directory_path() / ("vkg_render_cmd_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result shell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
+  int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A body model, a 45-frame motion with zero orientation and translation (the body at the
+// camera's origin: only the framing camera sees it) and 1.37 s of speech-like audio.
+struct Inputs {
+  fs::path model = scratch() / "body.npz", motion = scratch() / "motion.npz",
+           audio = scratch() / "speech.wav";
+  Inputs() {
+    if (fs::exists(audio)) return;
+    EXPECT_EQ(shell(std::string(VKGESTURE_BINARY) + " make-model --out " + model.string()).status,
+              0);
+    body::Motion m;
+    m.frames = 45;
+    m.poses.assign(size_t(m.frames) * 165, 0.0);
+    for (int t = 0; t < m.frames; ++t) m.poses[size_t(t) * 165 + 3 * 16 + 2] = -0.02 * t;
+    m.translation.assign(size_t(m.frames) * 3, 0.0);
+    m.betas.assign(10, 0.0);
+    m.expressions.assign(size_t(m.frames) * 10, 0.0);
+    body::write_motion(motion, m);
+    EXPECT_EQ(shell("ffmpeg -v error -y -f lavfi -i sine=frequency=220:duration=1.37 -ar 16000 " +
+                    audio.string())
+                  .status,
+              0);
+  }
+  std::string args() const {
+    return std::string(VKGESTURE_BINARY) + " render --model " + model.string() + " --motion " +
+           motion.string();
+  }
+};
+
+const Inputs& inputs() {
+  static Inputs in;
+  return in;
+}
+
+std::string probe(const fs::path& video) {
+  return shell(
+             "ffprobe -v error -show_entries "
+             "stream=codec_type,codec_name,width,height,nb_frames,duration,pix_fmt "
+             "-show_entries format_tags=comment,description -of default=nw=1 " +
+             video.string())
+      .output;
+}
+
+// The first decoded frame as RGB bytes.
+std::string first_frame(const fs::path& video) {
+  return shell("ffmpeg -v error -i " + video.string() + " -frames:v 1 -f rawvideo -pix_fmt rgb24 -")
+      .output;
+}
+
+// Counts of dark and bright pixels in the bottom-right corner (a quarter wide, a tenth high).
+std::pair<int, int> corner_tones(const std::string& rgb, int w, int h) {
+  int dark = 0, bright = 0;
+  for (int y = h - h / 10; y < h; ++y)
+    for (int x = w - w / 4; x < w; ++x) {
+      const auto* p = reinterpret_cast<const uint8_t*>(&rgb[(size_t(y) * w + x) * 3]);
+      int grey = (p[0] + p[1] + p[2]) / 3;
+      dark += grey < 90;
+      bright += grey > 200;
+    }
+  return {dark, bright};
+}
+
+std::string value_of(const std::string& text, const std::string& key, int occurrence = 0) {
+  size_t at = 0;
+  for (int i = 0; i <= occurrence; ++i) {
+    at = text.find(key + "=", at);
+    if (at == std::string::npos) return {};
+    at += key.size() + 1;
+  }
+  return text.substr(at, text.find('\n', at) - at);
+}
+
+TEST(RenderCommand, Mp4HasOneH264AndOneAacStreamTheTagAndTheMark) {
+  const Inputs& in = inputs();
+  fs::path out = scratch() / "speech.mp4";
+  Result r = shell(in.args() + " --audio " + in.audio.string() +
+                   " --camera framing --size 256x192 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string info = probe(out);
+  EXPECT_EQ(value_of(info, "codec_name", 0), "h264") << info;
+  EXPECT_EQ(value_of(info, "codec_type", 0), "video");
+  EXPECT_EQ(value_of(info, "width"), "256");
+  EXPECT_EQ(value_of(info, "height"), "192");
+  EXPECT_EQ(value_of(info, "pix_fmt"), "yuv420p");
+  EXPECT_EQ(value_of(info, "nb_frames", 0), "41");  // round(1.37 s x 30): the audio is the clock
+  EXPECT_EQ(value_of(info, "codec_name", 1), "aac");
+  EXPECT_EQ(value_of(info, "codec_type", 1), "audio");
+  EXPECT_NEAR(std::stod(value_of(info, "duration", 1)), 1.37, 1.0 / 30);
+  EXPECT_EQ(info.find("codec_type", info.find("codec_type=audio") + 1), std::string::npos)
+      << "exactly two streams";
+  for (const char* tag : {"TAG:comment", "TAG:description"}) {
+    std::string text = value_of(info, tag);
+    EXPECT_NE(text.find("vkgesture"), std::string::npos) << tag << ": " << info;
+    EXPECT_NE(text.find("synthetic"), std::string::npos) << tag;
+  }
+  auto [dark, bright] = corner_tones(first_frame(out), 256, 192);
+  EXPECT_GT(dark, 50);    // the mark's box
+  EXPECT_GT(bright, 20);  // its letters (and the white background around)
+
+  fs::path unmarked = scratch() / "unmarked.mp4";
+  ASSERT_EQ(
+      shell(in.args() + " --camera framing --size 256x192 --no-mark --out " + unmarked.string())
+          .status,
+      0);
+  auto [dark2, bright2] = corner_tones(first_frame(unmarked), 256, 192);
+  EXPECT_EQ(dark2, 0);  // plain background where the mark was
+  EXPECT_GT(bright2, 1000);
+  EXPECT_EQ(value_of(probe(unmarked), "nb_frames", 0), "45");  // no audio: the motion's length
+}
+
+// Width and height from a PNG's IHDR chunk.
+std::pair<uint32_t, uint32_t> png_size(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char b[24] = {};
+  f.read(reinterpret_cast<char*>(b), 24);
+  auto be = [&](int at) {
+    return uint32_t(b[at]) << 24 | uint32_t(b[at + 1]) << 16 | uint32_t(b[at + 2]) << 8 | b[at + 3];
+  };
+  EXPECT_EQ(b[1], 'P');
+  return {be(16), be(20)};
+}
+
+TEST(RenderCommand, FolderOutputWritesPngSequencesAndConditioningMaps) {
+  const Inputs& in = inputs();
+  for (std::string pass : {"shaded", "normal", "depth", "parts"}) {
+    fs::path dir = scratch() / ("png_" + pass);
+    Result r = shell(in.args() + " --camera framing --size 96x128 --fps 10 --pass " + pass +
+                     " --out " + dir.string() + "/");
+    ASSERT_EQ(r.status, 0) << r.output;
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      ++files;
+      EXPECT_EQ(png_size(e.path()), (std::pair<uint32_t, uint32_t>{96, 128})) << e.path();
+    }
+    EXPECT_EQ(files, 15) << pass;  // 45 frames at 30 fps shown at 10 fps
+    std::string first = (pass == "shaded" ? "frame" : pass) + "_000000.png";
+    EXPECT_TRUE(fs::exists(dir / first)) << first;
+  }
+}
+
+TEST(RenderCommand, MissingFfmpegNamesThePackage) {
+  const Inputs& in = inputs();
+  fs::path out = scratch() / "missing.mp4";
+  Result r =
+      shell("VKG_FFMPEG=/nonexistent/ffmpeg " + in.args() + " --size 64x64 --out " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("install the Debian package ffmpeg"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCommand, FfmpegDyingMidStreamLeavesNoFile) {
+  const Inputs& in = inputs();
+  fs::path dir = scratch() / "dying";
+  fs::create_directories(dir);
+  fs::path fake = scratch() / "dying_ffmpeg.sh";
+  {
+    std::ofstream f(fake);
+    f << "#!/bin/sh\nhead -c 50000 > /dev/null\necho 'simulated encoder crash' >&2\nexit 3\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  fs::path out = dir / "video.mp4";
+  Result r = shell("VKG_FFMPEG=" + fake.string() + " " + in.args() + " --size 64x64 --out " +
+                   out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("ffmpeg exited with status 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("simulated encoder crash"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir)) << "neither the video nor a temporary file is left";
+}
+
+TEST(RenderCommand, BadOptionsAreInputErrors) {
+  const Inputs& in = inputs();
+  fs::path out = scratch() / "bad.mp4";
+  for (std::string bad : {" --size 65x64", " --size 0x10", " --size big", " --pass depth",
+                          " --camera sideways", " --color 2,0,0"}) {
+    Result r = shell(in.args() + bad + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
+  }
+  Result r =
+      shell(std::string(VKGESTURE_BINARY) + " render --model " + in.model.string() + " --motion " +
+            (scratch() / "nonexistent.npz").string() + " --out " + out.string());
+  EXPECT_NE(r.status, 0) << r.output;  // the motion reader's own error
+  EXPECT_NE(r.output.find("nonexistent.npz"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace vkg

@@ -1,0 +1,190 @@
+// vkgesture render: a motion rendered offscreen on the GPU, streamed to an MP4 through
+// ffmpeg (with the speech muxed in) or written as a PNG sequence; also the conditioning
+// maps for neural renderers (--pass normal|depth|parts).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "audio/clock.h"
+#include "audio/decode.h"
+#include "body/model.h"
+#include "body/motion.h"
+#include "io/error.h"
+#include "render/pictures.h"
+#include "render/render_motion.h"
+#include "render/video.h"
+#include "runtime/device.h"
+#include "tools/commands.h"
+
+namespace vkg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string model, motion, audio, out, size = "1080x1080", camera = "fit", pass = "shaded";
+  std::string colour = "0.70,0.72,0.78", background;
+  double fps = 30;
+  uint32_t msaa = 4;
+  bool no_mark = false;
+};
+
+std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w == 0 ||
+      h == 0 || w > 8192 || h > 8192)
+    throw InputError("--size: expected WIDTHxHEIGHT (1..8192 each), got '" + text + "'");
+  return {w, h};
+}
+
+std::array<float, 3> parse_colour(const std::string& text) {
+  std::array<float, 3> c{};
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &c[0], &c[1], &c[2], &extra) != 3 ||
+      std::any_of(c.begin(), c.end(), [](float v) { return !(v >= 0 && v <= 1); }))
+    throw InputError("--color: expected three values in [0, 1] like 0.7,0.72,0.78, got '" + text +
+                     "'");
+  return c;
+}
+
+bool is_folder(const std::string& out) {
+  return !out.empty() && (out.back() == '/' || fs::is_directory(out));
+}
+
+// The conditioning maps as pictures: normals as (n + 1) / 2 in RGB, depth in millimetres
+// (16-bit), part labels + 1 (0 is the background).
+void write_pass_png(render::Pass pass, const fs::path& path, uint32_t w, uint32_t h,
+                    std::span<const std::byte> pixels) {
+  const float* f = reinterpret_cast<const float*>(pixels.data());
+  size_t n = size_t(w) * h;
+  if (pass == render::Pass::Depth) {
+    std::vector<uint16_t> mm(n);
+    for (size_t i = 0; i < n; ++i)
+      mm[i] =
+          f[4 * i + 3] > 0.5f ? uint16_t(std::clamp(std::lround(f[4 * i] * 1000), 1L, 65535L)) : 0;
+    render::write_png16(path, w, h, mm);
+    return;
+  }
+  render::Picture p{w, h, std::vector<std::byte>(n * 4)};
+  auto* out = reinterpret_cast<uint8_t*>(p.rgba.data());
+  for (size_t i = 0; i < n; ++i) {
+    bool body = f[4 * i + 3] > 0.5f;
+    for (int k = 0; k < 3; ++k) {
+      float v = pass == render::Pass::Normal ? (f[4 * i + k] + 1) * 127.5f : f[4 * i] + 1;
+      out[4 * i + k] = body ? uint8_t(std::clamp(std::lround(v), 0L, 255L)) : 0;
+    }
+    out[4 * i + 3] = 255;
+  }
+  render::write_png(path, p);
+}
+
+void run(const Options& o) {
+  auto [width, height] = parse_size(o.size);
+  render::RenderJob job;
+  job.raster.width = width;
+  job.raster.height = height;
+  job.raster.msaa = o.msaa;
+  job.raster.colour = parse_colour(o.colour);
+  job.fps = o.fps;
+  try {
+    job.raster.pass = render::parse_pass(o.pass);
+    job.camera = render::parse_camera(o.camera);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  bool folder = is_folder(o.out);
+  if (!folder && job.raster.pass != render::Pass::Shaded)
+    throw InputError("--pass " + o.pass + " writes PNGs: give --out a folder ending in /");
+
+  body::Model model = body::load_model(o.model);
+  body::Motion motion = body::read_motion(o.motion, model.num_betas, model.num_expression);
+  if (!o.audio.empty()) {
+    audio::Audio speech = audio::decode(o.audio);
+    audio::Clock clock(o.fps, speech.sample_rate, int64_t(speech.samples.size()));
+    job.frames = clock.frames();  // the audio is the clock: the video covers it to the frame
+  }
+  std::optional<render::Picture> background;
+  if (!o.background.empty()) background = render::read_picture(o.background, width, height);
+
+  Device device;
+  std::unique_ptr<render::VideoWriter> video;
+  if (folder) {
+    fs::create_directories(o.out);
+  } else {
+    render::VideoSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.fps = o.fps;
+    settings.audio = o.audio;
+    try {
+      video = std::make_unique<render::VideoWriter>(o.out, settings);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--size: ") + e.what());
+    }
+  }
+  render::Picture frame{width, height, std::vector<std::byte>(size_t(width) * height * 4)};
+  int64_t count = 0;
+  auto start = std::chrono::steady_clock::now();
+  render::render_motion(device, model, motion, job, [&](int64_t t, std::span<const std::byte> px) {
+    ++count;
+    if (job.raster.pass != render::Pass::Shaded) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
+      write_pass_png(job.raster.pass, fs::path(o.out) / name, width, height, px);
+      return;
+    }
+    std::memcpy(frame.rgba.data(), px.data(), frame.rgba.size());
+    if (background) render::composite_over(frame, job.raster.background, *background);
+    if (!o.no_mark) render::draw_mark(frame);
+    if (video) {
+      video->write(frame.rgba);
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%06lld.png", static_cast<long long>(t));
+      render::write_png(fs::path(o.out) / name, frame);
+    }
+  });
+  if (video) video->finish();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf(
+      "rendered %lld frames of %ux%u (%s pass, %s camera) in %.2f s (%.1f frames/s) -> %s\n",
+      static_cast<long long>(count), width, height, o.pass.c_str(), o.camera.c_str(), seconds,
+      double(count) / seconds, o.out.c_str());
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "Render a motion to an MP4 (or PNGs) on the GPU");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
+  cmd->add_option("--motion", o->motion, "Motion .npz")->required();
+  cmd->add_option("--audio", o->audio, "Speech to mux as AAC; sets the frame count");
+  cmd->add_option("--out", o->out, "video.mp4, or a folder (DIR/) for a PNG sequence")->required();
+  cmd->add_option("--size", o->size, "WIDTHxHEIGHT (even for MP4)")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "Frames per second")
+      ->check(CLI::Range(1.0, 240.0))
+      ->capture_default_str();
+  cmd->add_option("--msaa", o->msaa, "Samples per pixel (clamped to the device's limit)")
+      ->check(CLI::IsMember({1u, 2u, 4u, 8u}))
+      ->capture_default_str();
+  cmd->add_option("--camera", o->camera, "fit (the fitting camera) | framing | orbit")
+      ->capture_default_str();
+  cmd->add_option("--pass", o->pass, "shaded | normal | depth | parts (PNG folder only)")
+      ->capture_default_str();
+  cmd->add_option("--color", o->colour, "Material colour r,g,b in [0,1]")->capture_default_str();
+  cmd->add_option("--background", o->background, "Image to composite the body over");
+  cmd->add_flag("--no-mark", o->no_mark,
+                "Omit the visible 'generated' mark (disclosing synthetic content is then the "
+                "user's responsibility)");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace vkg::cli
