@@ -62,10 +62,7 @@ std::vector<uint32_t> part_labels(const body::Model& model) {
 
 Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
                        RasterOptions options)
-    : device_(device),
-      options_(options),
-      vertex_count_(uint32_t(model.num_vertices)),
-      corner_count_(uint32_t(model.faces.size())) {
+    : device_(device), options_(options), vertex_count_(uint32_t(model.num_vertices)) {
   if (options_.width == 0 || options_.height == 0 || options_.ring == 0)
     throw std::invalid_argument("Rasterizer: empty size or ring");
   frames_ = uint32_t(vertices.size() / (VkDeviceSize(vertex_count_) * kSkinnedVertexFloats * 4));
@@ -88,7 +85,7 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
       device, *target_,
       GraphicsPipelineDesc{"mesh.vert",
                            "mesh.frag",
-                           {Binding::Read, Binding::Read, Binding::Read, Binding::Read},
+                           {Binding::Read, Binding::Read, Binding::Read},
                            {uint32_t(options_.pass)},
                            true});
 
@@ -100,8 +97,8 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
     s.frame = Buffer(device, sizeof(MeshFrame), MemoryUse::Host);
     s.readback = Buffer(device, image_bytes, MemoryUse::Host);
     s.recording = std::make_unique<Recording>(device);
-    s.recording->draw(*target_, *pipeline_, {{vertices, corners_, parts_, s.frame}}, corner_count_,
-                      clear, "raster");
+    s.recording->draw(*target_, *pipeline_, {{vertices, parts_, s.frame}}, corners_, clear,
+                      "raster");
     s.recording->copy(target_->output(), s.readback);
   }
 }

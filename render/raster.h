@@ -74,10 +74,9 @@ class Rasterizer {
   Device& device_;
   RasterOptions options_;
   uint32_t vertex_count_;
-  uint32_t corner_count_;
   uint32_t frames_ = 0;  // frames the vertex buffer holds
   VkSampleCountFlagBits samples_;
-  Buffer corners_, parts_;
+  Buffer corners_, parts_;  // the face list (index buffer), per-vertex labels
   std::unique_ptr<Image> colour_, resolve_, depth_;
   std::unique_ptr<RenderTarget> target_;
   std::unique_ptr<GraphicsPipeline> pipeline_;

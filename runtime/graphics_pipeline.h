@@ -1,10 +1,10 @@
 #pragma once
 // A graphics pipeline for one render target's pass: a vertex and a fragment shader from the
 // embedded SPIR-V, storage-buffer bindings (set 0, seen by both stages) that the vertex shader
-// pulls its vertices from (no vertex input state), specialization constants shared by both
-// stages (no push constants: per-frame values live in a buffer the host writes), triangle lists,
-// depth test and write (less), optional back-face culling with counter-clockwise front faces, and a
-// dynamic viewport covering the target.
+// pulls its vertices from (no vertex attributes; an index buffer picks gl_VertexIndex),
+// specialization constants shared by both stages (no push constants: per-frame values live in a
+// buffer the host writes), triangle lists, depth test and write (less), optional back-face culling
+// with counter-clockwise front faces, and a dynamic viewport covering the target.
 #include <vulkan/vulkan.h>
 
 #include <string>

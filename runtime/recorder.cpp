@@ -19,9 +19,11 @@ constexpr VkPipelineStageFlags kShaderStages = VK_PIPELINE_STAGE_COMPUTE_SHADER_
                                                VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
 constexpr VkPipelineStageFlags kDepthStages =
     VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-// What a render pass touches: the shaders that pull vertices, and the attachments.
+// What a render pass touches: the index buffer, the shaders that pull vertices, and the
+// attachments.
 constexpr VkPipelineStageFlags kGraphicsStages =
-    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | kDepthStages |
+    VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+    VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | kDepthStages |
     VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
 constexpr VkPipelineStageFlags kTrackedStages =
     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | kGraphicsStages;
@@ -59,6 +61,7 @@ VkAccessFlags accesses_of(VkPipelineStageFlags stages) {
   if (stages & kShaderStages) a |= VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
   if (stages & VK_PIPELINE_STAGE_TRANSFER_BIT)
     a |= VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  if (stages & VK_PIPELINE_STAGE_VERTEX_INPUT_BIT) a |= VK_ACCESS_INDEX_READ_BIT;
   if (stages & VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT)
     a |= VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
   if (stages & kDepthStages)
@@ -288,7 +291,7 @@ void Recording::fill(const Buffer& dst, uint32_t word, VkDeviceSize offset, VkDe
 }
 
 void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
-                     std::span<const BufferRange> buffers, uint32_t vertex_count,
+                     std::span<const BufferRange> buffers, const Buffer& indices,
                      std::array<float, 4> clear_colour, std::string label) {
   const GraphicsPipelineDesc& desc = pipeline.desc();
   if (buffers.size() != desc.bindings.size())
@@ -298,7 +301,11 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
   Op op{Kind::Draw};
   op.graphics = &pipeline;
   op.target = &target;
-  op.vertex_count = vertex_count;
+  if (!indices.valid() || indices.size() % 12)
+    throw std::invalid_argument(desc.vertex_shader +
+                                ": the index buffer must hold whole triangles");
+  op.indices = indices.handle();
+  op.index_count = uint32_t(indices.size() / 4);
   op.clear = clear_colour;
   op.label = label.empty() ? desc.vertex_shader : std::move(label);
   op.set = allocate_set(pipeline.set_layout());
@@ -321,6 +328,7 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
     accesses.push_back({r.buffer->handle(), r.offset, r.offset + r.size, false, Stage::Graphics});
   }
   vkUpdateDescriptorSets(device_.handle(), uint32_t(writes.size()), writes.data(), 0, nullptr);
+  accesses.push_back({indices.handle(), 0, indices.size(), false, Stage::Graphics});
   std::vector<ImageUse> images = {
       {&target.colour(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, true, Stage::Graphics},
       {&target.depth(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, true, Stage::Graphics}};
@@ -367,7 +375,8 @@ void Recording::encode_draw(const Op& op) {
   VkRect2D scissor{{0, 0}, {target.width(), target.height()}};
   vkCmdSetViewport(cmd_, 0, 1, &viewport);
   vkCmdSetScissor(cmd_, 0, 1, &scissor);
-  vkCmdDraw(cmd_, op.vertex_count, 1, 0, 0);
+  vkCmdBindIndexBuffer(cmd_, op.indices, 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd_, op.index_count, 1, 0, 0, 0);
   vkCmdEndRenderPass(cmd_);
 }
 

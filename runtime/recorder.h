@@ -67,9 +67,10 @@ class Recording {
             VkDeviceSize bytes = VK_WHOLE_SIZE);
 
   // One render pass over `target`: clears colour to `clear_colour` and depth to 1, then draws
-  // `vertex_count` vertices (no vertex buffers: the vertex shader pulls from `buffers`).
+  // the triangles listed in `indices` (uint32, three per triangle). There are no vertex
+  // buffers: the vertex shader pulls its data from `buffers` at gl_VertexIndex.
   void draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
-            std::span<const BufferRange> buffers, uint32_t vertex_count,
+            std::span<const BufferRange> buffers, const Buffer& indices,
             std::array<float, 4> clear_colour, std::string label = {});
   // Copies a single-sampled colour image into `dst` at `dst_offset`, rows tightly packed.
   void copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset = 0);
@@ -132,7 +133,8 @@ class Recording {
     // draw
     const GraphicsPipeline* graphics = nullptr;
     const RenderTarget* target = nullptr;
-    uint32_t vertex_count = 0;
+    VkBuffer indices = VK_NULL_HANDLE;
+    uint32_t index_count = 0;
     std::array<float, 4> clear{};
     // image copy (into dst at dst_offset)
     const Image* src_image = nullptr;

@@ -10,7 +10,7 @@
 
 layout(constant_id = 0) const uint kPass = 0;
 
-layout(std430, binding = 3) readonly buffer Frame { MeshFrame frame; };
+layout(std430, binding = 2) readonly buffer Frame { MeshFrame frame; };
 
 layout(location = 0) in vec3 camera_position;
 layout(location = 1) in vec3 camera_normal;
@@ -35,10 +35,18 @@ void main() {
     if (dot(n, to_eye) < 0.0) n = -n;  // interpolated normals can tip over at silhouettes
     float key = max(dot(n, kKey), 0.0);
     float fill = max(dot(n, kFill), 0.0);
-    float rim = pow(1.0 - max(dot(n, to_eye), 0.0), 3.0) * (0.5 + 0.5 * max(dot(n, kRim), 0.0));
-    float specular = pow(max(dot(n, normalize(kKey + to_eye)), 0.0), 40.0);
-    vec3 base = frame.colour.rgb;
-    vec3 linear = base * (0.12 + 0.85 * key + 0.3 * fill) + vec3(0.35 * rim + 0.15 * specular);
-    colour = vec4(pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+    // Powers by multiplication and a square-root display encoding (gamma 2): pow() is an
+    // exp/log pair per call on a CPU driver, and this shader runs for every covered pixel.
+    float edge = 1.0 - max(dot(n, to_eye), 0.0);
+    float rim = edge * edge * edge * (0.5 + 0.5 * max(dot(n, kRim), 0.0));
+    float s = max(dot(n, normalize(kKey + to_eye)), 0.0);
+    s *= s;
+    s *= s;
+    s *= s;
+    s *= s;
+    s *= s;  // s^32
+    vec3 base = frame.colour.rgb * frame.colour.rgb;  // display-encoded colour to linear
+    vec3 linear = base * (0.12 + 0.85 * key + 0.3 * fill) + vec3(0.35 * rim + 0.15 * s);
+    colour = vec4(sqrt(clamp(linear, 0.0, 1.0)), 1.0);
   }
 }

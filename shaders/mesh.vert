@@ -2,20 +2,20 @@
 #extension GL_GOOGLE_include_directive : require
 // Pulls each triangle corner of the skinned mesh from the GPU skinning's output (float32
 // [frames, V, 6]: position, unit normal) and projects it with an OpenCV pinhole camera.
-// One vertex per corner: gl_VertexIndex indexes the face list.
+// The draw is indexed by the face list, so gl_VertexIndex is the mesh vertex (and the
+// driver's vertex cache shades each vertex about once instead of once per corner).
 #include "mesh_frame.glsl"
 
 layout(std430, binding = 0) readonly buffer Vertices { float vertices[]; };
-layout(std430, binding = 1) readonly buffer Corners { uint corners[]; };
-layout(std430, binding = 2) readonly buffer Parts { uint parts[]; };
-layout(std430, binding = 3) readonly buffer Frame { MeshFrame frame; };
+layout(std430, binding = 1) readonly buffer Parts { uint parts[]; };
+layout(std430, binding = 2) readonly buffer Frame { MeshFrame frame; };
 
 layout(location = 0) out vec3 camera_position;
 layout(location = 1) out vec3 camera_normal;
 layout(location = 2) flat out uint part;
 
 void main() {
-  uint v = corners[gl_VertexIndex];
+  uint v = gl_VertexIndex;
   uint at = (frame.offsets.x + v) * 6u;
   vec3 p = vec3(vertices[at], vertices[at + 1u], vertices[at + 2u]);
   vec3 n = vec3(vertices[at + 3u], vertices[at + 4u], vertices[at + 5u]);

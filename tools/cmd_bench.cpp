@@ -66,6 +66,7 @@ void add_bench(CLI::App& app) {
     bench::register_gemm_benchmarks();
     bench::register_conv_benchmarks();
     bench::register_skin_benchmarks();
+    bench::register_render_benchmarks();
     std::string filter_flag =
         "--benchmark_filter=" + (filter->empty() ? std::string(".") : *filter);
     std::string time_flag = "--benchmark_min_time=" + std::to_string(*min_time);

@@ -30,5 +30,6 @@ inline benchmark::Counter rate(double per_iteration) {
 void register_gemm_benchmarks();
 void register_conv_benchmarks();
 void register_skin_benchmarks();
+void register_render_benchmarks();
 
 }  // namespace vkg::bench

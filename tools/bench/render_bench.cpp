@@ -1,0 +1,136 @@
+// Rendered frames per second: skinning + rasterization (4x MSAA) + readback at 512x512 and
+// 1080x1080, and `render` end to end (those plus the mark and libx264 veryfast through the
+// ffmpeg pipe) beside libx264 alone encoding the same frames, at 1080x1080.
+#include <unistd.h>
+#include <filesystem>
+#include <string>
+
+#include "body/motion.h"
+#include "body/procedural.h"
+#include "body/random_pose.h"
+#include "render/pictures.h"
+#include "render/raster.h"
+#include "render/render_motion.h"
+#include "render/skinning.h"
+#include "render/video.h"
+#include "tools/bench/bench.h"
+
+namespace vkg::bench {
+namespace {
+
+constexpr uint32_t kBatch = 32;
+constexpr int kVideoFrames = 90;
+
+const body::Model& model() {
+  static const body::Model m = body::load_procedural_model();
+  return m;
+}
+
+// A speaker-like clip: small random pose changes, the body facing the fitting camera 25 m
+// away (where a full body fills a 1080-pixel frame at focal 5000).
+const body::Motion& motion() {
+  static const body::Motion m = [] {
+    body::RandomPoseRange range;
+    range.angle = 0.25;
+    range.translation = 0;
+    auto frames = body::random_frames(model(), kVideoFrames, 99, range);
+    body::Motion out;
+    out.frames = kVideoFrames;
+    for (auto& f : frames) {
+      f.global_orient = {3.14159265358979, 0, 0};
+      f.translation = {0, 0.3, 25};
+      auto pose = body::to_full_pose(f);
+      out.poses.insert(out.poses.end(), pose.begin(), pose.end());
+      out.translation.insert(out.translation.end(), f.translation.begin(), f.translation.end());
+      out.expressions.insert(out.expressions.end(), 10, 0.0);
+    }
+    out.betas.assign(10, 0.0);
+    return out;
+  }();
+  return m;
+}
+
+std::filesystem::path scratch_video() {
+  return std::filesystem::temp_directory_path() /
+         ("vkgesture-bench-" + std::to_string(getpid()) + ".mp4");
+}
+
+void run_raster(benchmark::State& state, uint32_t size) {
+  std::vector<body::FrameParams<double>> frames;
+  for (int t = 0; t < int(kBatch); ++t) frames.push_back(motion().frame(model(), t));
+  render::GpuSkinning skinning(device(), model(), kBatch);
+  render::RasterOptions options;
+  options.width = options.height = size;
+  render::Rasterizer raster(device(), model(), skinning.vertices(), options);
+  render::Camera camera = render::fitting_camera(size, size);
+  camera.near = 20;
+  camera.far = 30;
+  std::vector<std::byte> out(size_t(size) * size * 4);
+  for (auto _ : state) {
+    skinning.skin(frames);
+    for (uint32_t i = 0; i < kBatch; ++i) {
+      raster.render(i % raster.ring_size(), i, camera);
+      auto px = raster.pixels(i % raster.ring_size());
+      std::copy(px.begin(), px.end(), out.begin());
+    }
+  }
+  state.counters["frames/s"] = rate(kBatch);
+}
+
+void run_end_to_end(benchmark::State& state) {
+  render::RenderJob job;  // 1080x1080, 4x MSAA, fitting camera
+  for (auto _ : state) {
+    render::VideoWriter video(scratch_video(), {});
+    render::Picture frame{1080, 1080, std::vector<std::byte>(1080 * 1080 * 4)};
+    render::render_motion(device(), model(), motion(), job,
+                          [&](int64_t, std::span<const std::byte> px) {
+                            std::copy(px.begin(), px.end(), frame.rgba.begin());
+                            render::draw_mark(frame);
+                            video.write(frame.rgba);
+                          });
+    video.finish();
+  }
+  std::filesystem::remove(scratch_video());
+  state.counters["frames/s"] = rate(kVideoFrames);
+}
+
+void run_encode_only(benchmark::State& state) {
+  // The same frames, rendered once beforehand, then only encoded.
+  std::vector<std::vector<std::byte>> frames;
+  render::RenderJob job;
+  render::render_motion(
+      device(), model(), motion(), job,
+      [&](int64_t, std::span<const std::byte> px) { frames.emplace_back(px.begin(), px.end()); });
+  for (auto _ : state) {
+    render::VideoWriter video(scratch_video(), {});
+    for (const auto& f : frames) video.write(f);
+    video.finish();
+  }
+  std::filesystem::remove(scratch_video());
+  state.counters["frames/s"] = rate(kVideoFrames);
+}
+
+}  // namespace
+
+void register_render_benchmarks() {
+  for (uint32_t size : {512u, 1080u}) {
+    std::string name = "render/raster/" + std::to_string(size);
+    benchmark::RegisterBenchmark(name.c_str(), run_raster, size)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    add_comparison({"render " + std::to_string(size) + "² (skin + raster 4x MSAA + readback)", name,
+                    "", "frames/s"});
+  }
+  benchmark::RegisterBenchmark("render/end_to_end/1080", run_end_to_end)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(2);
+  benchmark::RegisterBenchmark("render/libx264_only/1080", run_encode_only)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(2);
+  add_comparison({"render 1080x1080 end to end vs x264", "render/end_to_end/1080",
+                  "render/libx264_only/1080", "frames/s"});
+}
+
+}  // namespace vkg::bench
