@@ -12,9 +12,22 @@ namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
-bool env_flag(const char* name) {
-  const char* value = std::getenv(name);
-  return value && std::string_view(value) != "0" && *value;
+// VKG_VALIDATION: unset, empty or "0" is off; "core" is the core checks only; any other
+// value ("1", "sync") adds synchronization validation, which reports hazards between
+// commands that the recorder's barriers failed to order.
+enum class Validation { Off, Core, Sync };
+
+Validation validation_from_env() {
+  const char* value = std::getenv("VKG_VALIDATION");
+  if (!value || !*value || std::string_view(value) == "0") return Validation::Off;
+  if (std::string_view(value) == "core") return Validation::Core;
+  return Validation::Sync;
+}
+
+// Synchronization hazards are errors to this project whatever severity the layer gives them.
+bool is_hazard(const VkDebugUtilsMessengerCallbackDataEXT* data) {
+  return data && data->pMessageIdName &&
+         std::string_view(data->pMessageIdName).starts_with("SYNC-");
 }
 
 bool layer_available(const char* name) {
@@ -30,13 +43,16 @@ bool layer_available(const char* name) {
 }  // namespace
 
 Instance::Instance() {
-  bool validate = env_flag("VKG_VALIDATION");
-  if (validate && !layer_available(kValidationLayer)) {
-    std::fprintf(stderr,
-                 "warning: VKG_VALIDATION=1 but %s is not installed (vulkan-validationlayers)\n",
-                 kValidationLayer);
-    validate = false;
+  Validation mode = validation_from_env();
+  if (mode != Validation::Off && !layer_available(kValidationLayer)) {
+    std::fprintf(
+        stderr,
+        "warning: VKG_VALIDATION is set but %s is not installed (vulkan-validationlayers)\n",
+        kValidationLayer);
+    mode = Validation::Off;
   }
+  bool validate = mode != Validation::Off;
+  sync_validation_ = mode == Validation::Sync;
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "vkgesture";
@@ -64,7 +80,16 @@ Instance::Instance() {
   info.ppEnabledLayerNames = layers.data();
   info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
+  VkValidationFeatureEnableEXT sync_feature =
+      VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = &sync_feature;
   if (validate) info.pNext = &messenger_info;  // also covers instance creation itself
+  if (sync_validation_) {
+    features.pNext = info.pNext;
+    info.pNext = &features;
+  }
   VkResult result = vkCreateInstance(&info, nullptr, &instance_);
   if (result == VK_ERROR_INCOMPATIBLE_DRIVER)
     throw std::runtime_error(
@@ -112,7 +137,7 @@ VkBool32 VKAPI_PTR Instance::on_message(VkDebugUtilsMessageSeverityFlagBitsEXT s
                                         const VkDebugUtilsMessengerCallbackDataEXT* data,
                                         void* user) {
   auto* self = static_cast<Instance*>(user);
-  bool error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  bool error = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) || is_hazard(data);
   std::string text = (error ? "validation error: " : "validation warning: ") +
                      std::string(data && data->pMessage ? data->pMessage : "");
   std::fprintf(stderr, "%s\n", text.c_str());

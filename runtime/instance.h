@@ -1,6 +1,7 @@
 #pragma once
-// The Vulkan instance, with the Khronos validation layer when VKG_VALIDATION=1 and the
-// layer is installed. Validation messages are kept and counted so tests can fail on them.
+// The Vulkan instance, with the Khronos validation layer when VKG_VALIDATION is set and the
+// layer is installed ("1" or "sync": core and synchronization validation; "core": core only).
+// Validation messages are kept and counted (hazards as errors) so tests can fail on them.
 #include <vulkan/vulkan.h>
 
 #include <mutex>
@@ -20,6 +21,7 @@ class Instance {
   std::vector<VkPhysicalDevice> physical_devices() const;
 
   bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+  bool sync_validation_enabled() const { return validation_enabled() && sync_validation_; }
   size_t validation_error_count() const;
   std::vector<std::string> validation_messages() const;
 
@@ -31,6 +33,7 @@ class Instance {
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  bool sync_validation_ = false;
   mutable std::mutex mutex_;
   std::vector<std::string> messages_;
   size_t error_count_ = 0;

@@ -17,6 +17,14 @@ constexpr VkAccessFlags kAllWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRAN
 constexpr VkAccessFlags kAllAccess = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
                                      VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
 
+// Every stage a recorded command can run in. A barrier waits on the stages of the accesses
+// pending before it and blocks all of these after it: it then orders every later command,
+// whatever its kind, after everything before it, which is what lets the recorder forget the
+// pending accesses. (Blocking only the next command's stages would leave e.g. a copy after
+// two dispatches unordered against the first dispatch's write.)
+constexpr VkPipelineStageFlags kTrackedStages =
+    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+
 VkPipelineStageFlags stage_of(bool transfer) {
   return transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
 }
@@ -106,10 +114,10 @@ void Recording::track(Op& op, const std::vector<Access>& accesses) {
   }
   if (op.barrier_before) {
     for (const Access& p : pending_) op.src_stages |= stage_of(p.transfer);
+    op.dst_stages = kTrackedStages;
     pending_.clear();
     ++barriers_;
   }
-  for (const Access& a : accesses) op.dst_stages |= stage_of(a.transfer);
   pending_.insert(pending_.end(), accesses.begin(), accesses.end());
 }
 
@@ -236,8 +244,7 @@ void Recording::encode() {
   VKG_VK(vkBeginCommandBuffer, cmd_, &begin);
   // Work from earlier submits and host writes become visible to this one.
   memory_barrier(cmd_, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                 kAllWrites | VK_ACCESS_HOST_WRITE_BIT,
-                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, kAllAccess);
+                 kAllWrites | VK_ACCESS_HOST_WRITE_BIT, kTrackedStages, kAllAccess);
   if (profile_) {
     vkCmdResetQueryPool(cmd_, queries_, 0, static_cast<uint32_t>(ops_.size() + 1));
     vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
@@ -272,8 +279,8 @@ void Recording::encode() {
     }
     if (profile_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, i + 1);
   }
-  memory_barrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                 kAllWrites, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  memory_barrier(cmd_, kTrackedStages, kAllWrites, VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_HOST_READ_BIT);
   VKG_VK(vkEndCommandBuffer, cmd_);
   encoded_ = true;
 }

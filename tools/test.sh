@@ -15,8 +15,10 @@ cmake --build "$build" -j "$jobs"
 # ctest runs one suite per core; each lavapipe instance then gets one thread, so
 # parallel suites do not oversubscribe the cores.
 export LP_NUM_THREADS=${LP_NUM_THREADS:-1}
+# With the layer installed, every suite runs under core and synchronization validation
+# (VKG_VALIDATION=sync); any error or hazard fails the suite that caused it.
 if [ -f /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ]; then
-  export VKG_VALIDATION=${VKG_VALIDATION:-1}
+  export VKG_VALIDATION=${VKG_VALIDATION:-sync}
 fi
 cd "$build"
 ctest --output-on-failure -j "$jobs" --timeout 600 "$@"

@@ -9,6 +9,7 @@
 
 #include "runtime/device.h"
 #include "runtime/fill.h"
+#include "runtime/instance.h"
 #include "runtime/spirv.h"
 #include "tests/common/test_device.h"
 
@@ -86,10 +87,14 @@ TEST_F(CacheFolder, CacheIsWrittenAndACorruptOneIsIgnored) {
 
 TEST(Device, ValidationIsOnWhenAskedAndInstalled) {
   const char* flag = std::getenv("VKG_VALIDATION");
-  bool asked = flag && std::string(flag) == "1";
+  std::string value = flag ? flag : "";
+  bool asked = !value.empty() && value != "0";
   bool installed =
       std::filesystem::exists("/usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json");
-  EXPECT_EQ(testing_support::device().instance().validation_enabled(), asked && installed);
+  const Instance& instance = testing_support::device().instance();
+  EXPECT_EQ(instance.validation_enabled(), asked && installed);
+  // "1" and "sync" add synchronization validation; "core" leaves it off.
+  EXPECT_EQ(instance.sync_validation_enabled(), asked && installed && value != "core");
 }
 
 }  // namespace

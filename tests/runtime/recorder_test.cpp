@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "nn/ops/eltwise.h"
+#include "nn/ops/loss.h"
 #include "runtime/fill.h"
 #include "runtime/gemm.h"
 #include "tests/common/test_device.h"
@@ -68,6 +69,86 @@ TEST(Recorder, CopiesAndFillsAreTracked) {
   EXPECT_EQ(got[32], 3.0f);
   EXPECT_EQ(got[63], 3.0f);
   for (float v : a.download<float>()) ASSERT_EQ(v, 0.0f);
+}
+
+// Mixed chains of dispatches, copies and fills: each is a case where a barrier that blocked
+// only the next command's stages left a later command of the other kind unordered against an
+// earlier write. The values are right on an in-order device either way; what fails is
+// synchronization validation (VKG_VALIDATION=1), which counts the hazard as an error.
+class MixedChain : public ::testing::Test {
+ protected:
+  void SetUp() override { errors_before_ = device().validation_errors(); }
+  void TearDown() override {
+    EXPECT_EQ(device().validation_errors(), errors_before_)
+        << "validation (with synchronization checks when VKG_VALIDATION=1) reported a hazard";
+  }
+
+ private:
+  size_t errors_before_ = 0;
+};
+
+TEST_F(MixedChain, DispatchWriteThenDispatchReadThenCopyRead) {
+  Device& d = device();
+  Buffer x(d, 64 * 4), y(d, 64 * 4), z(d, 64 * 4);
+  Recording rec(d);
+  record_fill(rec, x, -2.0f, 0, 64);                                   // compute writes x
+  nn::record_leaky_relu(rec, Tensor(x, {64}), Tensor(y, {64}), 0.5f);  // compute reads x
+  rec.copy(x, z, 64 * 4);                                              // transfer reads x
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 1u);  // the one barrier must also hold the copy back
+  for (float v : y.download<float>()) ASSERT_EQ(v, -1.0f);
+  for (float v : z.download<float>()) ASSERT_EQ(v, -2.0f);
+}
+
+TEST_F(MixedChain, FillBetweenDispatches) {
+  Device& d = device();
+  std::vector<float> ones(64, 1.0f);
+  Buffer a = Buffer::of<float>(d, ones), x(d, 64 * 4), z(d, 64 * 4);
+  Recording rec(d);
+  nn::record_leaky_relu(rec, Tensor(a, {64}), Tensor(x, {64}), 0.5f);  // reads a, writes x
+  rec.fill(a, 0);  // zeroes a (after the read): the barrier before it is compute -> all
+  nn::record_leaky_relu(rec, Tensor(x, {64}), Tensor(z, {64}), 0.5f);  // reads x
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  for (float v : z.download<float>()) ASSERT_EQ(v, 1.0f);
+  for (float v : a.download<float>()) ASSERT_EQ(v, 0.0f);
+}
+
+TEST_F(MixedChain, CopyThenDispatchThenCopy) {
+  Device& d = device();
+  std::vector<float> values(64, -4.0f);
+  Buffer src = Buffer::of<float>(d, values), x(d, 64 * 4), y(d, 64 * 4), out(d, 64 * 4);
+  Recording rec(d);
+  rec.copy(src, x, 64 * 4);                                             // transfer writes x
+  nn::record_leaky_relu(rec, Tensor(x, {64}), Tensor(y, {64}), 0.25f);  // compute reads x
+  rec.copy(x, out, 64 * 4);                                             // transfer reads x
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  for (float v : y.download<float>()) ASSERT_EQ(v, -1.0f);
+  for (float v : out.download<float>()) ASSERT_EQ(v, -4.0f);
+}
+
+TEST_F(MixedChain, LossGradientThenHostCopyThenBackward) {
+  // A training step's shape: the loss writes its value and the gradient; the value is
+  // copied to a host buffer for logging; a backward kernel then reads the gradient.
+  Device& d = device();
+  const uint32_t n = 32;
+  std::vector<float> pred(n), target(n, 0.0f), x(n, 1.0f);
+  for (uint32_t i = 0; i < n; ++i) pred[i] = (i % 2) ? 1.0f : -1.0f;
+  Buffer gpred = Buffer::of<float>(d, pred), gtarget = Buffer::of<float>(d, target),
+         gx = Buffer::of<float>(d, x), value(d, 4), grad(d, n * 4), dx(d, n * 4),
+         logged(d, 4, MemoryUse::Host);
+  Recording rec(d);
+  rec.fill(grad, 0);
+  nn::record_l1_loss(rec, Tensor(gpred, {n}), Tensor(gtarget, {n}), Tensor(value, {1}),
+                     Tensor(grad, {n}));
+  rec.copy(value, logged, 4);
+  nn::record_leaky_relu_backward(rec, Tensor(gx, {n}), Tensor(grad, {n}), Tensor(dx, {n}), 0.2f);
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 2u);  // fill -> loss, loss -> copy (which must cover dx too)
+  EXPECT_FLOAT_EQ(logged.download<float>()[0], 1.0f);
+  std::vector<float> got = dx.download<float>();
+  for (uint32_t i = 0; i < n; ++i) ASSERT_FLOAT_EQ(got[i], pred[i] / float(n)) << i;
 }
 
 TEST(Recorder, ScratchBuffersLiveWithTheRecordingAndAreTracked) {
