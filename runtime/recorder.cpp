@@ -63,7 +63,7 @@ Recording::Recording(Device& device, bool profile)
 
 Recording::~Recording() {
   VkDevice d = device_.handle();
-  if (in_flight_ &&
+  if (submitted_ != completed_ &&
       vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS) {
     for (std::unique_ptr<Buffer>& buffer : scratch_) buffer.release();  // still in use
     return;
@@ -191,6 +191,24 @@ const Buffer& Recording::scratch(VkDeviceSize bytes) {
   return *scratch_.back();
 }
 
+std::span<std::byte> Recording::upload(const Buffer& dst, VkDeviceSize offset, VkDeviceSize bytes) {
+  if (offset > dst.size()) throw std::out_of_range("Recording::upload: offset past the buffer");
+  if (bytes == VK_WHOLE_SIZE) bytes = dst.size() - offset;
+  scratch_.push_back(std::make_unique<Buffer>(device_, bytes, MemoryUse::Host));
+  const Buffer& staging = *scratch_.back();
+  copy(staging, dst, bytes, 0, offset);
+  return {static_cast<std::byte*>(staging.data()), bytes};
+}
+
+const Buffer& Recording::download(const Buffer& src, VkDeviceSize offset, VkDeviceSize bytes) {
+  if (offset > src.size()) throw std::out_of_range("Recording::download: offset past the buffer");
+  if (bytes == VK_WHOLE_SIZE) bytes = src.size() - offset;
+  scratch_.push_back(std::make_unique<Buffer>(device_, bytes, MemoryUse::Host));
+  const Buffer& staging = *scratch_.back();
+  copy(src, staging, bytes, offset, 0);
+  return staging;
+}
+
 void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes,
                      VkDeviceSize src_offset, VkDeviceSize dst_offset) {
   if (src_offset + bytes > src.size() || dst_offset + bytes > dst.size())
@@ -285,16 +303,37 @@ void Recording::encode() {
   encoded_ = true;
 }
 
-void Recording::submit() {
-  if (in_flight_)
-    throw std::runtime_error("Recording::submit: the previous submission never completed");
+Ticket Recording::start() {
+  if (submitted_ != completed_ && !finished(submitted_))
+    throw std::runtime_error(
+        "Recording::start: the previous submission has not finished (wait for its ticket; "
+        "after a reported hang the recording cannot be replayed)");
   if (!encoded_) encode();
   VKG_VK(vkResetFences, device_.handle(), 1, &fence_);
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
   VKG_VK(vkQueueSubmit, device_.queue(), 1, &submit, fence_);
-  in_flight_ = true;
+  return Ticket(*this, ++submitted_);
+}
+
+bool Recording::finished(uint64_t serial) {
+  if (serial <= completed_) return true;
+  VkResult result = vkGetFenceStatus(device_.handle(), fence_);
+  if (result == VK_NOT_READY) return false;
+  vk_check(result, "vkGetFenceStatus");
+  mark_completed();
+  return true;
+}
+
+void Recording::mark_completed() {
+  completed_ = submitted_;
+  if (profile_ && Profile::global().enabled())
+    for (const Timing& t : timings()) Profile::global().add(t.label, t.milliseconds);
+}
+
+void Recording::wait(uint64_t serial) {
+  if (serial <= completed_) return;
   auto timeout = gpu_timeout();
   VkResult result =
       vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE, uint64_t(timeout.count()));
@@ -306,9 +345,15 @@ void Recording::submit() {
                              " s (hang? raise VKG_GPU_TIMEOUT for very long work)");
   }
   vk_check(result, "vkWaitForFences");
-  in_flight_ = false;
-  if (profile_ && Profile::global().enabled())
-    for (const Timing& t : timings()) Profile::global().add(t.label, t.milliseconds);
+  mark_completed();
+}
+
+void Ticket::wait() const {
+  recording_->wait(serial_);
+}
+
+bool Ticket::done() const {
+  return recording_->finished(serial_);
 }
 
 std::vector<Recording::Timing> Recording::timings() const {

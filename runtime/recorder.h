@@ -36,6 +36,23 @@ struct Groups {
   uint32_t x = 1, y = 1, z = 1;
 };
 
+class Recording;
+
+// One submission of a Recording. wait() blocks until the GPU has finished it (with the
+// VKG_GPU_TIMEOUT hang check); done() asks without blocking. A ticket outlived by its
+// recording must not be used.
+class Ticket {
+ public:
+  void wait() const;
+  bool done() const;
+
+ private:
+  friend class Recording;
+  Ticket(Recording& rec, uint64_t serial) : recording_(&rec), serial_(serial) {}
+  Recording* recording_;
+  uint64_t serial_;
+};
+
 class Recording {
  public:
   explicit Recording(Device& device, bool profile = false);
@@ -59,12 +76,27 @@ class Recording {
   void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0,
             VkDeviceSize bytes = VK_WHOLE_SIZE);
 
+  // Transfers recorded into the recording, so a step needs no blocking staging submit per
+  // buffer on a discrete GPU. upload() gives host memory that every replay copies into
+  // `dst` at this point: write it before start(). download() gives a host buffer that holds
+  // `src`'s bytes as they were at this point, readable once the replay's ticket is waited for.
+  // Both live as long as the recording. bytes = VK_WHOLE_SIZE means up to the buffer's end.
+  std::span<std::byte> upload(const Buffer& dst, VkDeviceSize offset = 0,
+                              VkDeviceSize bytes = VK_WHOLE_SIZE);
+  const Buffer& download(const Buffer& src, VkDeviceSize offset = 0,
+                         VkDeviceSize bytes = VK_WHOLE_SIZE);
+
   // A device buffer of `bytes` that lives as long as this recording: room for what an op
   // passes between its own dispatches (tracked like any other buffer, so reuse is safe).
   const Buffer& scratch(VkDeviceSize bytes);
 
-  // Encodes on first use, then submits and waits. Every call replays the same commands.
-  void submit();
+  // Encodes on first use and submits without waiting: the host can prepare the next step
+  // (e.g. write the next batch into another input buffer) while this one runs. Every call
+  // replays the same commands; a recording runs once at a time, so starting it again before
+  // its previous submission finished is an error (double-buffer with two recordings).
+  [[nodiscard]] Ticket start();
+  // start() and wait for it.
+  void submit() { start().wait(); }
 
   size_t barrier_count() const { return barriers_; }
   size_t dispatch_count() const { return dispatches_; }
@@ -104,6 +136,10 @@ class Recording {
     uint32_t word = 0;
   };
 
+  friend class Ticket;
+  void wait(uint64_t serial);
+  bool finished(uint64_t serial);
+  void mark_completed();
   void track(Op& op, const std::vector<Access>& accesses);
   VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
   void encode();
@@ -118,7 +154,9 @@ class Recording {
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   bool encoded_ = false;
-  bool in_flight_ = false;  // submitted and not yet seen complete (a reported hang)
+  uint64_t submitted_ = 0;  // serial of the latest submission
+  uint64_t completed_ = 0;  // serial of the latest one seen finished
+
   size_t barriers_ = 0;
   size_t dispatches_ = 0;
 };

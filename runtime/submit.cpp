@@ -54,6 +54,13 @@ void submit_once(Device& device, const std::function<void(VkCommandBuffer)>& rec
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VKG_VK(vkBeginCommandBuffer, cmd, &begin);
+  // Queue order alone orders nothing: earlier submissions' reads and writes must be made to
+  // finish (and their writes visible) before this command buffer's copies touch the memory.
+  VkMemoryBarrier after_earlier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  after_earlier.srcAccessMask = VK_ACCESS_MEMORY_WRITE_BIT;
+  after_earlier.dstAccessMask = VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                       0, 1, &after_earlier, 0, nullptr, 0, nullptr);
   record(cmd);
   VKG_VK(vkEndCommandBuffer, cmd);
   submit_and_wait(device, cmd, "vkQueueSubmit (staging copy)");

@@ -16,6 +16,7 @@ std::chrono::nanoseconds gpu_timeout();
 // Submits `cmd` with a fresh fence and waits; throws on a hang or device loss.
 void submit_and_wait(Device& device, VkCommandBuffer cmd, const char* what);
 
+// Records a command buffer that first waits for all earlier GPU work, submits it and waits.
 void submit_once(Device& device, const std::function<void(VkCommandBuffer)>& record);
 
 }  // namespace vkg

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 
 #include "nn/ops/eltwise.h"
 #include "nn/ops/loss.h"
@@ -192,6 +193,80 @@ TEST(Recorder, ReplayingOneRecordingEqualsSeparateSubmits) {
   EXPECT_EQ(a, b);
   EXPECT_NEAR(a[1], 100 * dy[1], 1e-5);
   EXPECT_NEAR(a[0], 100 * 0.2f * dy[0], 1e-5);
+}
+
+TEST(Recorder, StartReturnsATicketAndTheHostWorksWhileTheGpuRuns) {
+  Device& d = device();
+  const uint32_t n = 512;
+  Buffer a(d, n * n * 4), b(d, n * n * 4), c(d, n * n * 4);
+  Recording gemm(d);
+  gemm.fill(a, 0x3f800000);  // 1.0f
+  gemm.fill(b, 0x40000000);  // 2.0f
+  record_gemm(gemm, {n, n, n}, a, b, c);
+  gemm.submit();  // builds the pipelines, so the next start() only submits
+
+  Ticket ticket = gemm.start();
+  // A recording runs once at a time: a second start before the first finished is refused
+  // unless the GPU already finished it (a 268 MFLOP GEMM outlasts one host call here).
+  if (!ticket.done()) {
+    EXPECT_THROW((void)gemm.start(), std::runtime_error);
+  }
+  std::vector<float> next_batch(n, 3.0f);  // host work overlapping the GPU's
+  Buffer staged = Buffer::of<float>(d, next_batch);
+  ticket.wait();
+  EXPECT_TRUE(ticket.done());
+  ticket.wait();  // waiting again returns at once
+  std::vector<float> got = c.download<float>();
+  EXPECT_EQ(got.front(), 2.0f * n);
+  EXPECT_EQ(got.back(), 2.0f * n);
+  gemm.start().wait();  // replayable after the wait
+}
+
+TEST(Recorder, TwoRecordingsDoubleBufferTheInput) {
+  // Step t runs from slot t % 2 while the host writes batch t + 1 into the other slot.
+  Device& d = device();
+  const uint32_t n = 256;
+  Buffer slot[2] = {Buffer(d, n * 4), Buffer(d, n * 4)},
+         out[2] = {Buffer(d, n * 4), Buffer(d, n * 4)};
+  Recording step0(d), step1(d);
+  Recording* steps[2] = {&step0, &step1};
+  for (int s = 0; s < 2; ++s)
+    nn::record_leaky_relu(*steps[s], Tensor(slot[s], {n}), Tensor(out[s], {n}), 0.5f);
+  auto batch = [&](int t) { return std::vector<float>(n, -float(t + 1)); };
+  slot[0].upload<float>(batch(0));
+  Ticket running = step0.start();
+  for (int t = 1; t <= 4; ++t) {
+    slot[t % 2].upload<float>(batch(t));  // the other slot, while step t - 1 runs
+    running.wait();
+    EXPECT_EQ(out[(t - 1) % 2].download<float>()[7], -0.5f * float(t)) << "step " << t - 1;
+    running = steps[t % 2]->start();
+  }
+  running.wait();
+  EXPECT_EQ(out[0].download<float>()[0], -0.5f * 5.0f);
+}
+
+TEST_F(MixedChain, RecordedUploadAndDownloadFollowEachReplay) {
+  Device& d = device();
+  const uint32_t n = 64;
+  Buffer x(d, n * 4), y(d, n * 4);
+  Recording rec(d);
+  std::span<std::byte> input = rec.upload(x);
+  ASSERT_EQ(input.size(), n * 4u);
+  nn::record_leaky_relu(rec, Tensor(x, {n}), Tensor(y, {n}), 0.5f);
+  const Buffer& result = rec.download(y, 4 * 4, 8 * 4);  // elements 4..11
+  ASSERT_EQ(result.size(), 8 * 4u);
+  EXPECT_EQ(rec.barrier_count(), 2u);  // upload copy -> dispatch -> download copy
+  for (float value : {-2.0f, 6.0f}) {
+    std::vector<float> batch(n, value);
+    batch[5] = -10.0f;
+    std::memcpy(input.data(), batch.data(), input.size());
+    rec.start().wait();
+    std::vector<float> got = result.download<float>();
+    EXPECT_EQ(got[0], value < 0 ? 0.5f * value : value);
+    EXPECT_EQ(got[1], -5.0f);
+  }
+  EXPECT_THROW(rec.upload(x, 0, 8), std::logic_error);  // no commands after the first start
+  EXPECT_THROW(Recording(d).download(y, n * 4 + 4), std::out_of_range);
 }
 
 TEST(Recorder, AddingAfterSubmitIsRefused) {
