@@ -95,6 +95,15 @@ void register_conv_benchmarks() {
                                               t.make({256, 128, 4, 4}), t.make({256}), c3);
           },
           {256, 128 * 16, n * 64});
+  // audio.c1: Conv2d(1, 32, 4, stride 2) on 128 x 29, time padded (1, 1) -> 64 x 13. Its
+  // weight gradient is a reduction of 13 312 terms into only 32 x 16 outputs.
+  const nn::Conv2dParams c1{2, 2, 1, 1, 0, 0};
+  add_row("audio.c1 conv2d bwd weight",
+          [=](Recording& rec, Tensors& t) {
+            nn::record_conv2d_backward_weight(rec, t.make({n, 1, 128, 29}), t.make({n, 32, 64, 13}),
+                                              t.make({32, 1, 4, 4}), nn::Tensor(), c1);
+          },
+          {32, 16, n * 64 * 13});
   // audio.unet.up.3: ConvTranspose1d(512, 256, 4, 2, 1), 64 -> 128.
   const nn::ConvTranspose1dParams up{2, 1};
   add_row("unet.up convT1d fwd",
@@ -136,6 +145,12 @@ void register_conv_benchmarks() {
                                               t.make({256, 288, 3}), t.make({256}), dec);
           },
           {256, 288 * 3, n * 128});
+  // Its bias gradient alone: 256 sums of N x T = 2048 terms (the GEMM of dy with a ones column).
+  add_row("decoder conv1d bwd bias",
+          [=](Recording& rec, Tensors& t) {
+            nn::record_bias_backward(rec, t.make({n, 256, 128}), t.make({256}));
+          },
+          {256, 1, n * 128});
 }
 
 }  // namespace vkg::bench
