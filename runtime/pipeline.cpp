@@ -1,5 +1,6 @@
 #include "runtime/pipeline.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -38,6 +39,55 @@ bool header_matches(const std::string& blob, const VkPhysicalDeviceProperties& p
          std::memcmp(blob.data() + 16, props.pipelineCacheUUID, VK_UUID_SIZE) == 0;
 }
 
+const char* binding_name(Binding b) {
+  switch (b) {
+    case Binding::Read:
+      return "Read";
+    case Binding::Write:
+      return "Write";
+    case Binding::ReadWrite:
+      return "ReadWrite";
+    case Binding::TexelFloat:
+      return "TexelFloat";
+    case Binding::TexelFloat4:
+      return "TexelFloat4";
+  }
+  return "?";
+}
+
+// The recorder trusts the declared access for its barriers, so a binding declared Read that
+// the shader writes would silently lose them. Each declared binding must match the
+// module: a storage buffer whose readonly/writeonly qualifiers say exactly the declared
+// access, or a texel buffer for the texel kinds.
+void check_bindings(const PipelineDesc& desc, std::span<const uint32_t> words) {
+  std::vector<ShaderBinding> found = reflect_bindings(words);
+  auto fail = [&](uint32_t i, const std::string& why) {
+    throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) + " declared " +
+                                binding_name(desc.bindings[i]) + " but " + why);
+  };
+  for (uint32_t i = 0; i < desc.bindings.size(); ++i) {
+    auto it = std::find_if(found.begin(), found.end(),
+                           [&](const ShaderBinding& b) { return b.binding == i; });
+    if (it == found.end()) fail(i, "the shader has no such binding");
+    Binding kind = desc.bindings[i];
+    if (kind == Binding::TexelFloat || kind == Binding::TexelFloat4) {
+      if (!it->texel_buffer) fail(i, "the shader's binding is not a samplerBuffer");
+      continue;
+    }
+    if (!it->storage_buffer) fail(i, "the shader's binding is not a storage buffer");
+    bool reads = !it->non_readable, writes = !it->non_writable;
+    if (kind == Binding::Read && writes) fail(i, "the shader may write it (not readonly)");
+    if (kind == Binding::Write && reads) fail(i, "the shader may read it (not writeonly)");
+    if (kind != Binding::Read && !writes) fail(i, "the shader declares it readonly");
+    if (kind != Binding::Write && !reads) fail(i, "the shader declares it writeonly");
+  }
+  for (const ShaderBinding& b : found)
+    if (b.binding >= desc.bindings.size())
+      throw std::invalid_argument(desc.shader + ": the shader uses binding " +
+                                  std::to_string(b.binding) + " but only " +
+                                  std::to_string(desc.bindings.size()) + " are declared");
+}
+
 }  // namespace
 
 bool binding_writes(Binding b) {
@@ -47,6 +97,7 @@ bool binding_writes(Binding b) {
 Pipeline::Pipeline(Device& device, VkPipelineCache cache, PipelineDesc desc)
     : device_(device), desc_(std::move(desc)) {
   std::span<const uint32_t> words = find_shader(desc_.shader);
+  check_bindings(desc_, words);
 
   std::vector<VkDescriptorSetLayoutBinding> bindings(desc_.bindings.size());
   for (uint32_t i = 0; i < bindings.size(); ++i) {

@@ -15,7 +15,7 @@ layout(binding = 2) readonly buffer Gamma { float gamma[]; };
 layout(binding = 3) readonly buffer Beta { float beta[]; };
 layout(binding = 4) buffer RunningMean { float running_mean[]; };
 layout(binding = 5) buffer RunningVar { float running_var[]; };
-layout(binding = 6) buffer Saved { float saved[]; };  // mean[C] then invstd[C]
+layout(binding = 6) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
 layout(push_constant) uniform Params {
   uint batch, channels, spatial;
   uint offset_x, offset_y, offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;

@@ -52,7 +52,7 @@ float load_x(uint k, uint j) {
   uint kh = r / KW, kw = r % KW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, kh, kw);
   int at = col_x[j] + int(c * p.H * p.W + kh * p.W + kw);
-  float v = texelFetch(X, inside ? at : 0).x;
+  float v = texelFetch(X, inside ? at : int(p.offset_x)).x;  // a padded tap reads x[0]
   return inside ? v : 0.0;
 }
 

@@ -64,7 +64,7 @@ float load_w(uint k, uint i) {
   uint c = k / AA, r = k % AA;
   uint kh = ry + SH * (r / AW), kw = rx + SW * (r % AW);
   bool inside = ALL_TAPS || (kh < KH && kw < KW);
-  uint at = inside ? row_w[i] + c * p.O * KH * KW + kh * KW + kw : 0u;
+  uint at = inside ? row_w[i] + c * p.O * KH * KW + kh * KW + kw : p.offset_w;  // or w[0]
   float v = VEC_TAPS || VEC_ROWS ? texelFetch(Wt, int(at >> 2))[at & 3u] : texelFetch(Wt, int(at)).x;
   return inside ? v : 0.0;
 }
@@ -74,7 +74,7 @@ float load_x(uint k, uint j) {
   uint a = r / AW, b = r % AW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, a, b);
   int at = col_at[j] + int(c * p.H * p.W) - int(a * p.W + b);
-  float v = texelFetch(X, inside ? at : 0).x;
+  float v = texelFetch(X, inside ? at : int(p.offset_x)).x;  // a padded tap reads x[0]
   return inside ? v : 0.0;
 }
 

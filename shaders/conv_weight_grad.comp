@@ -57,7 +57,7 @@ Depth depth(uint k) {
 float load_x(Depth d, uint j) {
   bool inside = uint(d.h + col_kh[j]) < p.H && uint(d.w + col_kw[j]) < p.W;
   int at = d.x + col_off[j];
-  float v = texelFetch(X, inside ? at : 0).x;
+  float v = texelFetch(X, inside ? at : int(p.offset_x)).x;  // a padded tap reads x[0]
   return inside ? v : 0.0;
 }
 

@@ -54,16 +54,18 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
                    options.eps,
                    options.momentum};
   using B = Binding;
-  B running = train ? B::ReadWrite : B::Read;
-  // The saved-stats binding is unused in eval mode; x stands in for it as a read.
+  // The bindings are declared as the shader declares them, in both modes (eval only reads
+  // the running statistics, and the disjoint ranges of layers need no extra barriers). The
+  // saved-stats binding is unused in eval mode: y, written by this dispatch anyway, stands
+  // in for it.
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"batchnorm.comp",
-       {B::Read, B::Write, B::Read, B::Read, running, running, train ? B::Write : B::Read},
+       {B::Read, B::Write, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::Write},
        {train},
        sizeof(push)});
   rec.dispatch(pipeline,
                {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
-                bn.running_var.range(), train ? saved->range() : x.range()},
+                bn.running_var.range(), train ? saved->range() : y.range()},
                {l.channels}, push, op);
 }
 

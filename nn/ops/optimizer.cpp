@@ -82,8 +82,9 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
   expect_same("sgd", params, "grads", grads);
   bool momentum = options_.momentum != 0.0;
   if (momentum) expect_same("sgd", params, "momentum buffer", buffer);
-  // Without momentum the buffer binding is unused; the gradient stands in for it as a read.
-  const Tensor& b = momentum ? buffer : grads;
+  // Without momentum the buffer binding is unused; the parameters, which this dispatch
+  // reads and writes anyway, stand in for it with the access the shader declares.
+  const Tensor& b = momentum ? buffer : params;
   struct {
     uint32_t count, offset_param, offset_grad, offset_buf;
     float momentum, weight_decay;
@@ -95,10 +96,7 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
          float(options_.weight_decay)};
   using B = Binding;
   const Pipeline& pipeline = rec.device().pipelines().get(
-      {"sgd.comp",
-       {B::ReadWrite, B::Read, momentum ? B::ReadWrite : B::Read, B::Read},
-       {momentum},
-       sizeof(push)});
+      {"sgd.comp", {B::ReadWrite, B::Read, B::ReadWrite, B::Read}, {momentum}, sizeof(push)});
   rec.dispatch(pipeline, {params.range(), grads.range(), b.range(), state_},
                grid_stride_groups(params.numel()), push, "sgd");
 }

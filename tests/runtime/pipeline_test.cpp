@@ -38,6 +38,64 @@ TEST(Pipelines, KeyedByShaderAndConstants) {
   EXPECT_NE(&pa, &cache.get(b));
 }
 
+TEST(Spirv, BindingsAreReflectedWithTheirQualifiers) {
+  // eltwise_backward.comp: readonly x, readonly dy, read-write dx.
+  std::vector<ShaderBinding> b = reflect_bindings(find_shader("eltwise_backward.comp"));
+  ASSERT_EQ(b.size(), 3u);
+  for (uint32_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(b[i].binding, i);
+    EXPECT_TRUE(b[i].storage_buffer);
+    EXPECT_FALSE(b[i].texel_buffer);
+    EXPECT_FALSE(b[i].non_readable);
+  }
+  EXPECT_TRUE(b[0].non_writable);
+  EXPECT_TRUE(b[1].non_writable);
+  EXPECT_FALSE(b[2].non_writable);
+  std::vector<ShaderBinding> fill = reflect_bindings(find_shader("fill.comp"));
+  ASSERT_EQ(fill.size(), 1u);
+  EXPECT_TRUE(fill[0].non_readable);
+  EXPECT_FALSE(fill[0].non_writable);
+  // conv.comp reads x, the weight and the bias through samplerBuffers.
+  std::vector<ShaderBinding> conv = reflect_bindings(find_shader("conv.comp"));
+  ASSERT_EQ(conv.size(), 4u);
+  EXPECT_TRUE(conv[0].texel_buffer);
+  EXPECT_TRUE(conv[3].storage_buffer);
+  std::vector<uint32_t> garbage = {1, 2, 3, 4, 5, 6};
+  EXPECT_THROW(reflect_bindings(garbage), std::invalid_argument);
+}
+
+TEST(Pipelines, ABindingDeclaredWithTheWrongAccessIsRejected) {
+  PipelineCache& cache = testing_support::device().pipelines();
+  auto message = [&](const PipelineDesc& desc) -> std::string {
+    try {
+      cache.get(desc);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  // dx is read and written: declaring it Read would drop the barriers after this dispatch.
+  EXPECT_EQ(
+      message({"eltwise_backward.comp", {Binding::Read, Binding::Read, Binding::Read}, {0}, 20}),
+      "eltwise_backward.comp: binding 2 declared Read but the shader may write it (not "
+      "readonly)");
+  EXPECT_EQ(message({"fill.comp", {Binding::ReadWrite}, {}, 12}),
+            "fill.comp: binding 0 declared ReadWrite but the shader declares it writeonly");
+  EXPECT_EQ(
+      message(
+          {"eltwise_backward.comp", {Binding::Write, Binding::Read, Binding::ReadWrite}, {0}, 20}),
+      "eltwise_backward.comp: binding 0 declared Write but the shader may read it (not "
+      "writeonly)");
+  EXPECT_EQ(message({"fill.comp", {Binding::TexelFloat}, {}, 12}),
+            "fill.comp: binding 0 declared TexelFloat but the shader's binding is not a "
+            "samplerBuffer");
+  EXPECT_EQ(message({"fill.comp", {Binding::Write, Binding::Read}, {}, 12}),
+            "fill.comp: binding 1 declared Read but the shader has no such binding");
+  EXPECT_EQ(message({"eltwise_backward.comp", {Binding::Read, Binding::Read}, {0}, 20}),
+            "eltwise_backward.comp: the shader uses binding 2 but only 2 are declared");
+  EXPECT_EQ(message({"fill.comp", {Binding::Write}, {}, 12}), "accepted");
+}
+
 // Each Device here reads and writes the pipeline cache in a private folder.
 class CacheFolder : public ::testing::Test {
  protected:
