@@ -25,11 +25,17 @@ constexpr VkPipelineStageFlags kGraphicsStages =
     VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
     VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | kDepthStages |
     VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-constexpr VkPipelineStageFlags kTrackedStages =
-    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | kGraphicsStages;
 constexpr VkAccessFlags kAllWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
                                      VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
                                      VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+
+// Every stage a recorded command can run in. A barrier waits on the stages of the accesses
+// pending before it and blocks all of these after it: it then orders every later command,
+// whatever its kind, after everything before it, which is what lets the recorder forget the
+// pending accesses. (Blocking only the next command's stages would leave e.g. a copy after
+// two dispatches unordered against the first dispatch's write.)
+constexpr VkPipelineStageFlags kTrackedStages =
+    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT | kGraphicsStages;
 
 template <typename Stage>
 VkPipelineStageFlags stage_of(Stage stage) {
@@ -103,7 +109,7 @@ Recording::Recording(Device& device, bool profile)
 
 Recording::~Recording() {
   VkDevice d = device_.handle();
-  if (in_flight_ &&
+  if (submitted_ != completed_ &&
       vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS) {
     for (std::unique_ptr<Buffer>& buffer : scratch_) buffer.release();  // still in use
     return;
@@ -146,8 +152,8 @@ void Recording::track(Op& op, const std::vector<Access>& accesses,
   // An image needs a barrier when its layout changes, or on a write-involving reuse.
   for (const ImageUse& u : images) {
     VkImage h = u.image->handle();
-    auto [layout, first_use] = layouts_.try_emplace(h, VK_IMAGE_LAYOUT_UNDEFINED);
-    if (layout->second != u.layout) op.barrier_before = true;
+    VkImageLayout current = layouts_.try_emplace(h, VK_IMAGE_LAYOUT_UNDEFINED).first->second;
+    if (current != u.layout) op.barrier_before = true;
     for (const ImageAccess& p : pending_images_)
       if (p.image == h && (p.write || u.write)) op.barrier_before = true;
   }
@@ -164,14 +170,13 @@ void Recording::track(Op& op, const std::vector<Access>& accesses,
   if (op.barrier_before) {
     for (const Access& p : pending_) op.src_stages |= stage_of(p.stage);
     for (const ImageAccess& p : pending_images_) op.src_stages |= stage_of(p.stage);
+    op.dst_stages = kTrackedStages;
     pending_.clear();
     pending_images_.clear();
     ++barriers_;
   }
-  for (const Access& a : accesses) op.dst_stages |= stage_of(a.stage);
   pending_.insert(pending_.end(), accesses.begin(), accesses.end());
   for (const ImageUse& u : images) {
-    op.dst_stages |= stage_of(u.stage);
     pending_images_.push_back({u.image->handle(), u.write, u.stage});
     VkImageLayout& layout = layouts_[u.image->handle()];
     if (layout == u.layout) continue;
@@ -255,6 +260,24 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
 const Buffer& Recording::scratch(VkDeviceSize bytes) {
   scratch_.push_back(std::make_unique<Buffer>(device_, bytes));
   return *scratch_.back();
+}
+
+std::span<std::byte> Recording::upload(const Buffer& dst, VkDeviceSize offset, VkDeviceSize bytes) {
+  if (offset > dst.size()) throw std::out_of_range("Recording::upload: offset past the buffer");
+  if (bytes == VK_WHOLE_SIZE) bytes = dst.size() - offset;
+  scratch_.push_back(std::make_unique<Buffer>(device_, bytes, MemoryUse::Host));
+  const Buffer& staging = *scratch_.back();
+  copy(staging, dst, bytes, 0, offset);
+  return {static_cast<std::byte*>(staging.data()), bytes};
+}
+
+const Buffer& Recording::download(const Buffer& src, VkDeviceSize offset, VkDeviceSize bytes) {
+  if (offset > src.size()) throw std::out_of_range("Recording::download: offset past the buffer");
+  if (bytes == VK_WHOLE_SIZE) bytes = src.size() - offset;
+  scratch_.push_back(std::make_unique<Buffer>(device_, bytes, MemoryUse::Host));
+  const Buffer& staging = *scratch_.back();
+  copy(src, staging, bytes, offset, 0);
+  return staging;
 }
 
 void Recording::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes,
@@ -452,16 +475,37 @@ void Recording::encode() {
   encoded_ = true;
 }
 
-void Recording::submit() {
-  if (in_flight_)
-    throw std::runtime_error("Recording::submit: the previous submission never completed");
+Ticket Recording::start() {
+  if (submitted_ != completed_ && !finished(submitted_))
+    throw std::runtime_error(
+        "Recording::start: the previous submission has not finished (wait for its ticket; "
+        "after a reported hang the recording cannot be replayed)");
   if (!encoded_) encode();
   VKG_VK(vkResetFences, device_.handle(), 1, &fence_);
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
   VKG_VK(vkQueueSubmit, device_.queue(), 1, &submit, fence_);
-  in_flight_ = true;
+  return Ticket(*this, ++submitted_);
+}
+
+bool Recording::finished(uint64_t serial) {
+  if (serial <= completed_) return true;
+  VkResult result = vkGetFenceStatus(device_.handle(), fence_);
+  if (result == VK_NOT_READY) return false;
+  vk_check(result, "vkGetFenceStatus");
+  mark_completed();
+  return true;
+}
+
+void Recording::mark_completed() {
+  completed_ = submitted_;
+  if (profile_ && Profile::global().enabled())
+    for (const Timing& t : timings()) Profile::global().add(t.label, t.milliseconds);
+}
+
+void Recording::wait(uint64_t serial) {
+  if (serial <= completed_) return;
   auto timeout = gpu_timeout();
   VkResult result =
       vkWaitForFences(device_.handle(), 1, &fence_, VK_TRUE, uint64_t(timeout.count()));
@@ -473,9 +517,15 @@ void Recording::submit() {
                              " s (hang? raise VKG_GPU_TIMEOUT for very long work)");
   }
   vk_check(result, "vkWaitForFences");
-  in_flight_ = false;
-  if (profile_ && Profile::global().enabled())
-    for (const Timing& t : timings()) Profile::global().add(t.label, t.milliseconds);
+  mark_completed();
+}
+
+void Ticket::wait() const {
+  recording_->wait(serial_);
+}
+
+bool Ticket::done() const {
+  return recording_->finished(serial_);
 }
 
 std::vector<Recording::Timing> Recording::timings() const {
