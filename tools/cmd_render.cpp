@@ -2,6 +2,7 @@
 // ffmpeg (with the speech muxed in) or written as a PNG sequence; also the conditioning
 // maps for neural renderers (--pass normal|depth|parts).
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,9 +17,11 @@
 #include "body/model.h"
 #include "body/motion.h"
 #include "io/error.h"
+#include "render/keypoints.h"
 #include "render/pictures.h"
 #include "render/render_motion.h"
 #include "render/video.h"
+#include "render/video_reader.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
 
@@ -29,7 +32,7 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string model, motion, audio, out, size = "1080x1080", camera = "fit", pass = "shaded";
-  std::string colour = "0.70,0.72,0.78", background;
+  std::string colour = "0.70,0.72,0.78", background, overlay;
   double fps = 30;
   uint32_t msaa = 4;
   bool no_mark = false;
@@ -52,6 +55,12 @@ std::array<float, 3> parse_colour(const std::string& text) {
     throw InputError("--color: expected three values in [0, 1] like 0.7,0.72,0.78, got '" + text +
                      "'");
   return c;
+}
+
+bool is_image(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp";
 }
 
 bool is_folder(const std::string& out) {
@@ -110,8 +119,16 @@ void run(const Options& o) {
     audio::Clock clock(o.fps, speech.sample_rate, int64_t(speech.samples.size()));
     job.frames = clock.frames();  // the audio is the clock: the video covers it to the frame
   }
-  std::optional<render::Picture> background;
-  if (!o.background.empty()) background = render::read_picture(o.background, width, height);
+  std::optional<render::Picture> still;
+  std::unique_ptr<render::VideoReader> footage;
+  if (!o.background.empty()) {
+    if (is_image(o.background))
+      still = render::read_picture(o.background, width, height);
+    else
+      footage = std::make_unique<render::VideoReader>(o.background, width, height, o.fps);
+  }
+  std::vector<render::OverlayPoints> keypoints;
+  if (!o.overlay.empty()) keypoints = render::read_overlay_folder(o.overlay);
 
   Device device;
   std::unique_ptr<render::VideoWriter> video;
@@ -141,7 +158,9 @@ void run(const Options& o) {
       return;
     }
     std::memcpy(frame.rgba.data(), px.data(), frame.rgba.size());
-    if (background) render::composite_over(frame, job.raster.background, *background);
+    if (still) render::composite_over(frame, job.raster.background, *still);
+    if (footage) render::composite_over(frame, job.raster.background, footage->next());
+    if (size_t(t) < keypoints.size()) render::draw_keypoints(frame, keypoints[size_t(t)]);
     if (!o.no_mark) render::draw_mark(frame);
     if (video) {
       video->write(frame.rgba);
@@ -180,7 +199,10 @@ void add_render(CLI::App& app) {
   cmd->add_option("--pass", o->pass, "shaded | normal | depth | parts (PNG folder only)")
       ->capture_default_str();
   cmd->add_option("--color", o->colour, "Material colour r,g,b in [0,1]")->capture_default_str();
-  cmd->add_option("--background", o->background, "Image to composite the body over");
+  cmd->add_option("--background", o->background,
+                  "Image (.png/.jpg) or video to composite the body over (fitting QA)");
+  cmd->add_option("--overlay", o->overlay,
+                  "Folder of OpenPose *_keypoints.json (one per frame) drawn over the render");
   cmd->add_flag("--no-mark", o->no_mark,
                 "Omit the visible 'generated' mark (disclosing synthetic content is then the "
                 "user's responsibility)");

@@ -6,12 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "body/motion.h"
@@ -182,6 +184,80 @@ TEST(RenderCommand, FolderOutputWritesPngSequencesAndConditioningMaps) {
     std::string first = (pass == "shaded" ? "frame" : pass) + "_000000.png";
     EXPECT_TRUE(fs::exists(dir / first)) << first;
   }
+}
+
+// The RGB of pixel (x, y) of the first frame of a picture or video, decoded by ffmpeg.
+std::array<int, 3> pixel(const fs::path& file, int w, int x, int y) {
+  std::string rgb = first_frame(file);
+  size_t at = (size_t(y) * w + x) * 3;
+  if (rgb.size() < at + 3) return {-1, -1, -1};
+  return {uint8_t(rgb[at]), uint8_t(rgb[at + 1]), uint8_t(rgb[at + 2])};
+}
+
+bool near(const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(a[k] - b[k]) > 40) return false;
+  return true;
+}
+
+TEST(RenderCommand, BackgroundImageOrVideoShowsWhereTheBodyIsNot) {
+  const Inputs& in = inputs();
+  fs::path image = scratch() / "red.png", video = scratch() / "blue.mp4";
+  ASSERT_EQ(
+      shell("ffmpeg -v error -y -f lavfi -i color=c=red:s=32x32 -frames:v 1 " + image.string())
+          .status,
+      0);
+  ASSERT_EQ(shell("ffmpeg -v error -y -f lavfi -i color=c=blue:s=80x60:d=1 -pix_fmt yuv420p " +
+                  video.string())
+                .status,
+            0);
+  for (auto [background, colour] : {std::pair{image, std::array<int, 3>{255, 0, 0}},
+                                    std::pair{video, std::array<int, 3>{0, 0, 255}}}) {
+    fs::path dir = scratch() / ("bg_" + background.stem().string());
+    Result r = shell(in.args() + " --camera framing --size 64x48 --no-mark --background " +
+                     background.string() + " --out " + dir.string() + "/");
+    ASSERT_EQ(r.status, 0) << r.output;
+    fs::path first = dir / "frame_000000.png";
+    EXPECT_TRUE(near(pixel(first, 64, 1, 1), colour)) << background;
+    EXPECT_FALSE(near(pixel(first, 64, 32, 24), colour)) << "the body covers the centre";
+  }
+  Result r = shell(in.args() + " --background " + (scratch() / "none.mp4").string() + " --out " +
+                   (scratch() / "x").string() + "/");
+  EXPECT_EQ(r.status, 2) << r.output;
+}
+
+TEST(RenderCommand, OverlayDrawsOpenPoseKeypoints) {
+  const Inputs& in = inputs();
+  fs::path keypoints = scratch() / "keypoints";
+  fs::create_directories(keypoints);
+  for (int t = 0; t < 3; ++t) {
+    // Neck (1) to mid hip (8) down the left edge, where the body is not.
+    std::ostringstream body;
+    for (int i = 0; i < 25; ++i) {
+      bool on = i == 1 || i == 8;
+      body << (i ? "," : "") << (on ? 4 : 0) << ","
+           << (i == 1   ? 6
+               : i == 8 ? 40
+                        : 0)
+           << "," << (on ? 0.9 : 0.0);
+    }
+    std::ofstream(keypoints / ("clip_" + std::to_string(100000000000 + t) + "_keypoints.json"))
+        << R"({"version":1.3,"people":[{"pose_keypoints_2d":[)" << body.str() << "]}]}";
+  }
+  fs::path dir = scratch() / "overlay";
+  Result r = shell(in.args() + " --camera framing --size 64x48 --no-mark --overlay " +
+                   keypoints.string() + " --out " + dir.string() + "/");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(near(pixel(dir / "frame_000000.png", 64, 4, 24), {255, 60, 40}));
+  EXPECT_TRUE(near(pixel(dir / "frame_000005.png", 64, 4, 24), {255, 255, 255}))
+      << "frames past the keypoint files get no overlay";
+
+  std::ofstream(keypoints / "clip_100000000009_keypoints.json")
+      << R"({"people":[{"pose_keypoints_2d":[1,2]}]})";
+  r = shell(in.args() + " --overlay " + keypoints.string() + " --out " + dir.string() + "/");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("clip_100000000009_keypoints.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pose_keypoints_2d"), std::string::npos) << r.output;
 }
 
 TEST(RenderCommand, MissingFfmpegNamesThePackage) {
