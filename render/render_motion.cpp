@@ -82,8 +82,10 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
           : std::max<int64_t>(1, std::llround(motion.frames * job.fps / motion.frame_rate));
   MeasuredMotion measured = measure_motion(device, model, motion);
   // The orbit turns; fit and framing cameras are the same for every frame.
-  Camera fixed =
-      camera_for_frame(job.camera, measured, job.raster.width, job.raster.height, 0, total);
+  bool turning = job.camera == CameraKind::Orbit && !job.fixed_camera;
+  Camera fixed = job.fixed_camera ? *job.fixed_camera
+                                  : camera_for_frame(job.camera, measured, job.raster.width,
+                                                     job.raster.height, 0, total);
   uint32_t batch = uint32_t(std::clamp<int64_t>(job.batch, 1, std::max<int64_t>(total, 1)));
   GpuSkinning skinning(device, model, batch);
   Rasterizer raster(device, model, skinning.vertices(), job.raster);
@@ -151,10 +153,9 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
           if (failure) break;
           busy[slot] = true;
         }
-        Camera camera = job.camera == CameraKind::Orbit
-                            ? camera_for_frame(job.camera, measured, job.raster.width,
-                                               job.raster.height, t, total)
-                            : fixed;
+        Camera camera = turning ? camera_for_frame(job.camera, measured, job.raster.width,
+                                                   job.raster.height, t, total)
+                                : fixed;
         raster.render(slot, i, camera);
         {
           std::lock_guard lock(mutex);

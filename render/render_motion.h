@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 
 #include "body/model.h"
@@ -24,6 +25,9 @@ struct RenderJob {
   double fps = 30;
   int64_t frames = -1;  // frames to render; -1: the motion's length at `fps`
   uint32_t batch = 32;  // frames skinned per GPU batch
+  // When set, used for every frame instead of the `camera` kind's (a picture that must share
+  // another render's camera).
+  std::optional<Camera> fixed_camera;
 };
 
 // Motion frame shown at video frame t: the nearest one in time, the last one held.

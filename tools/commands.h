@@ -12,5 +12,7 @@ void add_features(CLI::App& app);
 void add_make_model(CLI::App& app);
 void add_skin(CLI::App& app);
 void add_render(CLI::App& app);
+void add_contact_sheet(CLI::App& app);
+void add_trace(CLI::App& app);
 
 }  // namespace vkg::cli

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   vkg::cli::add_make_model(app);
   vkg::cli::add_skin(app);
   vkg::cli::add_render(app);
+  vkg::cli::add_contact_sheet(app);
+  vkg::cli::add_trace(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

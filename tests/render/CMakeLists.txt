@@ -4,6 +4,9 @@ vkg_add_test(render_test
 vkg_add_test(raster_test
   SOURCES raster_test.cpp cpu_raster.cpp
   LIBS vkg_render vkg_body_test_common vkg_test_common)
+vkg_add_test(sheets_test
+  SOURCES sheets_test.cpp
+  LIBS vkg_render vkg_body_test_common vkg_test_common)
 vkg_add_test(skin_command_test SOURCES skin_command_test.cpp LIBS vkg_body)
 target_compile_definitions(skin_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(skin_command_test vkgesture)
