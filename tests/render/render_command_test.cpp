@@ -224,6 +224,32 @@ TEST(RenderCommand, BackgroundImageOrVideoShowsWhereTheBodyIsNot) {
   Result r = shell(in.args() + " --background " + (scratch() / "none.mp4").string() + " --out " +
                    (scratch() / "x").string() + "/");
   EXPECT_EQ(r.status, 2) << r.output;
+  fs::path garbage = scratch() / "garbage.png";
+  std::ofstream(garbage) << "\x89PNG truncated";
+  r = shell(in.args() + " --background " + garbage.string() + " --out " +
+            (scratch() / "x").string() + "/");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("garbage.png"), std::string::npos) << r.output;
+}
+
+TEST(SheetCommands, WritePngsOfTheRequestedSizeAndRejectBadOptions) {
+  const Inputs& in = inputs();
+  std::string common = " --model " + in.model.string() + " --motion " + in.motion.string();
+  std::string binary = VKGESTURE_BINARY;
+  fs::path sheet = scratch() / "sheet.png", trace = scratch() / "trace.png";
+  Result r = shell(binary + " contact-sheet" + common + " --count 6 --columns 3 --cell 64 --out " +
+                   sheet.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(png_size(sheet), (std::pair<uint32_t, uint32_t>{192, 128}));
+  r = shell(binary + " trace" + common + " --size 200 --out " + trace.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(png_size(trace), (std::pair<uint32_t, uint32_t>{200, 200}));
+  for (std::string bad : {" trace --keyframe 45", " contact-sheet --camera sideways"}) {
+    fs::path out = scratch() / "bad_sheet.png";
+    r = shell(binary + bad + common + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 TEST(RenderCommand, OverlayDrawsOpenPoseKeypoints) {
