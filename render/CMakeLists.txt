@@ -1,6 +1,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(vkg_render camera.cpp keypoints.cpp pictures.cpp raster.cpp render_motion.cpp sheets.cpp skinning.cpp
-  video.cpp video_reader.cpp)
+  video.cpp video_reader.cpp reference/raster.cpp)
 vkg_target_defaults(vkg_render)
 target_include_directories(vkg_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

@@ -16,5 +16,6 @@ std::vector<Case> concat_cases();
 std::vector<Case> loss_cases();
 std::vector<Case> optimizer_cases();
 std::vector<Case> skin_cases();
+std::vector<Case> raster_cases();
 
 }  // namespace vkg::conformance

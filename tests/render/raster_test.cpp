@@ -10,10 +10,10 @@
 
 #include "body/lbs.h"
 #include "body/random_pose.h"
+#include "render/reference/raster.h"
 #include "render/skinning.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/common/test_device.h"
-#include "tests/render/cpu_raster.h"
 
 namespace vkg::render {
 namespace {
@@ -98,7 +98,7 @@ TEST(Rasterizer, SilhouetteMatchesTheCpuProjection) {
   auto frame = facing_camera(model);
   body::Posed<double> posed = body::lbs(model, frame);
   Camera camera = camera_for(posed);
-  testing::CpuRaster cpu = testing::rasterize(camera, posed.vertices, model.faces);
+  reference::CpuRaster cpu = reference::rasterize(camera, posed.vertices, model.faces);
   ASSERT_GT(cpu.area(), 2000);  // the body covers a good part of the frame
 
   Render gpu = render(frame, camera, Pass::Parts);
@@ -217,7 +217,7 @@ TEST(Rasterizer, PartLabelsAndDepthMatchTheCpuZBuffer) {
   frame.body_pose = random.body_pose;
   body::Posed<double> posed = body::lbs(model, frame);
   Camera camera = camera_for(posed);
-  testing::CpuRaster cpu = testing::rasterize(camera, posed.vertices, model.faces);
+  reference::CpuRaster cpu = reference::rasterize(camera, posed.vertices, model.faces);
   Render parts = render(frame, camera, Pass::Parts);
   Render depth = render(frame, camera, Pass::Depth);
   std::vector<uint32_t> labels = part_labels(model);

@@ -1,10 +1,10 @@
-#include "tests/render/cpu_raster.h"
+#include "render/reference/raster.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace vkg::render::testing {
+namespace vkg::render::reference {
 
 int64_t CpuRaster::area() const {
   return std::count_if(triangle.begin(), triangle.end(), [](int32_t t) { return t >= 0; });
@@ -66,4 +66,4 @@ CpuRaster rasterize(const Camera& camera, std::span<const double> vertices,
   return r;
 }
 
-}  // namespace vkg::render::testing
+}  // namespace vkg::render::reference

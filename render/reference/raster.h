@@ -1,14 +1,15 @@
 #pragma once
-// A CPU reference rasterizer for the render tests: pixel centres (OpenCV: u = i, v = j)
+// The CPU reference of the rasterizer (tests and conformance): pixel centres (OpenCV: u = i, v = j)
 // inside a projected triangle are covered; the nearest triangle wins (depth from 1/z
 // interpolated in screen space, as perspective-correct rasterizers do).
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "render/camera.h"
 
-namespace vkg::render::testing {
+namespace vkg::render::reference {
 
 struct CpuRaster {
   uint32_t width = 0, height = 0;
@@ -23,4 +24,4 @@ struct CpuRaster {
 CpuRaster rasterize(const Camera& camera, std::span<const double> vertices,
                     std::span<const uint32_t> faces);
 
-}  // namespace vkg::render::testing
+}  // namespace vkg::render::reference
