@@ -257,5 +257,82 @@ TEST(Rasterizer, RingSlotsKeepTheirFrames) {
   EXPECT_THROW(raster.render(0, 2, camera), std::out_of_range);
 }
 
+// The recorder places image barriers itself: one before the first draw (attachments from
+// UNDEFINED to their attachment layouts), one before each copy-out (colour to
+// TRANSFER_SRC), one before a second draw into the same images (back to attachment
+// layouts, and the write-after-read on the resolved image); a copy into a buffer the host
+// will read needs nothing more. Replays give the same pixels.
+TEST(RecorderImages, BarriersAndLayoutTransitionsArePlacedByTheRecorder) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  GpuSkinning skinning(device(), model, 1);
+  skinning.skin(std::span(&frame, 1));
+  Image colour(device(), kSize, kSize, VK_FORMAT_R8G8B8A8_UNORM, VK_SAMPLE_COUNT_4_BIT);
+  Image resolve(device(), kSize, kSize, VK_FORMAT_R8G8B8A8_UNORM);
+  Image depth(device(), kSize, kSize, VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_4_BIT);
+  RenderTarget target(device(), colour, &resolve, depth);
+  GraphicsPipeline pipeline(
+      device(), target,
+      {"mesh.vert", "mesh.frag", {Binding::Read, Binding::Read, Binding::Read}, {0}, true});
+  std::vector<uint32_t> labels = part_labels(model);
+  Buffer faces = Buffer::of(device(), std::span<const uint32_t>(model.faces));
+  Buffer parts = Buffer::of(device(), std::span<const uint32_t>(labels));
+  Buffer block(device(), 128, MemoryUse::Host);
+  Camera camera = camera_for(body::lbs(model, frame));
+  {
+    // The MeshFrame block as raster.cpp fills it (rows of R, t, intrinsics, viewport, colour).
+    float f[32] = {1,
+                   0,
+                   0,
+                   0,
+                   0,
+                   1,
+                   0,
+                   0,
+                   0,
+                   0,
+                   1,
+                   0,
+                   0,
+                   0,
+                   0,
+                   0,
+                   float(camera.fx),
+                   float(camera.fy),
+                   float(camera.cx),
+                   float(camera.cy),
+                   float(kSize),
+                   float(kSize),
+                   float(camera.near),
+                   float(camera.far),
+                   0.7f,
+                   0.7f,
+                   0.7f,
+                   0};
+    block.upload(f, sizeof(f));
+  }
+  Buffer first(device(), VkDeviceSize(kSize) * kSize * 4, MemoryUse::Host);
+  Buffer second(device(), first.size(), MemoryUse::Host);
+  Recording rec(device());
+  rec.draw(target, pipeline, {{skinning.vertices(), parts, block}}, faces, {1, 1, 1, 0});
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  rec.copy(resolve, first);
+  EXPECT_EQ(rec.barrier_count(), 2u);
+  rec.draw(target, pipeline, {{skinning.vertices(), parts, block}}, faces, {0, 0, 0, 0});
+  EXPECT_EQ(rec.barrier_count(), 3u);
+  rec.copy(resolve, second);
+  EXPECT_EQ(rec.barrier_count(), 4u);
+  rec.submit();
+  auto a = first.download<uint8_t>(), b = second.download<uint8_t>();
+  EXPECT_EQ(a[3], 0);    // corner: background, alpha 0
+  EXPECT_EQ(a[0], 255);  // white clear
+  EXPECT_EQ(b[0], 0);    // black clear in the second pass
+  size_t centre = (size_t(kSize / 2) * kSize + kSize / 2) * 4;
+  EXPECT_EQ(a[centre + 3], 255);  // the body
+  EXPECT_EQ(a[centre], b[centre]);
+  rec.submit();  // a replay starts the images from UNDEFINED again
+  EXPECT_EQ(first.download<uint8_t>(), a);
+}
+
 }  // namespace
 }  // namespace vkg::render
