@@ -118,8 +118,8 @@ void register_render_benchmarks() {
     benchmark::RegisterBenchmark(name.c_str(), run_raster, size)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    add_comparison({"render " + std::to_string(size) + "² (skin + raster 4x MSAA + readback)", name,
-                    "", "frames/s"});
+    std::string side = std::to_string(size);
+    add_comparison({"render " + side + "x" + side + " skin+raster+readback", name, "", "frames/s"});
   }
   benchmark::RegisterBenchmark("render/end_to_end/1080", run_end_to_end)
       ->Unit(benchmark::kMillisecond)
