@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -43,6 +44,10 @@ void write_png16(const std::filesystem::path& path, uint32_t width, uint32_t hei
 }
 
 Picture read_picture(const std::filesystem::path& path, uint32_t width, uint32_t height) {
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(path.string() + ": no such image file");
+  // OpenCV would also print its own warning for an unreadable file; the error below says it.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (bgr.empty())
     throw InputError(path.string() + ": not an image OpenCV can read (PNG, JPEG, ...)");
