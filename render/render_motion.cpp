@@ -22,6 +22,11 @@ CameraKind parse_camera(const std::string& name) {
   throw std::invalid_argument("unknown camera '" + name + "' (fit, framing or orbit)");
 }
 
+int64_t frame_count(const body::Motion& motion, const RenderJob& job) {
+  if (job.frames >= 0) return job.frames;
+  return std::max<int64_t>(1, std::llround(motion.frames * job.fps / motion.frame_rate));
+}
+
 int motion_frame_at(const body::Motion& motion, double fps, int64_t t) {
   double at = std::round(double(t) * motion.frame_rate / fps);
   return int(std::clamp(at, 0.0, double(motion.frames - 1)));
@@ -76,10 +81,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
                    const RenderJob& job,
                    const std::function<void(int64_t, std::span<const std::byte>)>& consume) {
   if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
-  int64_t total =
-      job.frames >= 0
-          ? job.frames
-          : std::max<int64_t>(1, std::llround(motion.frames * job.fps / motion.frame_rate));
+  int64_t total = frame_count(motion, job);
   MeasuredMotion measured = measure_motion(device, model, motion);
   // The orbit turns; fit and framing cameras are the same for every frame.
   bool turning = job.camera == CameraKind::Orbit && !job.fixed_camera;

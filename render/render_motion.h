@@ -30,6 +30,9 @@ struct RenderJob {
   std::optional<Camera> fixed_camera;
 };
 
+// Frames the job renders: job.frames, or the motion's length at job.fps.
+int64_t frame_count(const body::Motion& motion, const RenderJob& job);
+
 // Motion frame shown at video frame t: the nearest one in time, the last one held.
 int motion_frame_at(const body::Motion& motion, double fps, int64_t t);
 

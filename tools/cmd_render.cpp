@@ -12,6 +12,8 @@
 #include <optional>
 #include <string>
 
+#include <unistd.h>
+
 #include "audio/clock.h"
 #include "audio/decode.h"
 #include "body/model.h"
@@ -149,8 +151,13 @@ void run(const Options& o) {
   render::Picture frame{width, height, std::vector<std::byte>(size_t(width) * height * 4)};
   int64_t count = 0;
   auto start = std::chrono::steady_clock::now();
+  const int64_t total = render::frame_count(motion, job);
+  const bool progress = isatty(fileno(stderr));
   render::render_motion(device, model, motion, job, [&](int64_t t, std::span<const std::byte> px) {
     ++count;
+    if (progress)
+      std::fprintf(stderr, "\rframe %lld / %lld", static_cast<long long>(count),
+                   static_cast<long long>(total));
     if (job.raster.pass != render::Pass::Shaded) {
       char name[32];
       std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
@@ -170,6 +177,7 @@ void run(const Options& o) {
       render::write_png(fs::path(o.out) / name, frame);
     }
   });
+  if (progress) std::fprintf(stderr, "\n");
   if (video) video->finish();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
