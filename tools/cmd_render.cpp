@@ -120,6 +120,9 @@ void run(const Options& o) {
     audio::Audio speech = audio::decode(o.audio);
     audio::Clock clock(o.fps, speech.sample_rate, int64_t(speech.samples.size()));
     job.frames = clock.frames();  // the audio is the clock: the video covers it to the frame
+    if (job.frames == 0)
+      throw InputError(o.audio + ": shorter than half a frame at " + std::to_string(o.fps) +
+                       " fps; nothing to render");
   }
   std::optional<render::Picture> still;
   std::unique_ptr<render::VideoReader> footage;
