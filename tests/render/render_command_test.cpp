@@ -324,6 +324,13 @@ TEST(RenderCommand, BadOptionsAreInputErrors) {
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
     EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
   }
+  fs::path blip = scratch() / "blip.wav";  // 10 ms: not even half a frame
+  ASSERT_EQ(
+      shell("ffmpeg -v error -y -f lavfi -i sine=duration=0.01 -ar 16000 " + blip.string()).status,
+      0);
+  Result short_audio = shell(in.args() + " --audio " + blip.string() + " --out " + out.string());
+  EXPECT_EQ(short_audio.status, 2) << short_audio.output;
+  EXPECT_NE(short_audio.output.find("blip.wav"), std::string::npos) << short_audio.output;
   Result r =
       shell(std::string(VKGESTURE_BINARY) + " render --model " + in.model.string() + " --motion " +
             (scratch() / "nonexistent.npz").string() + " --out " + out.string());
