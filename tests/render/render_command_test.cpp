@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -140,6 +141,15 @@ TEST(RenderCommand, Mp4HasOneH264AndOneAacStreamTheTagAndTheMark) {
     std::string text = value_of(info, tag);
     EXPECT_NE(text.find("vkgesture"), std::string::npos) << tag << ": " << info;
     EXPECT_NE(text.find("synthetic"), std::string::npos) << tag;
+  }
+  {
+    // +faststart: the index (moov) precedes the media data (mdat).
+    std::ifstream f(out, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    size_t moov = bytes.find("moov"), mdat = bytes.find("mdat");
+    ASSERT_NE(moov, std::string::npos);
+    ASSERT_NE(mdat, std::string::npos);
+    EXPECT_LT(moov, mdat);
   }
   auto [dark, bright] = corner_tones(first_frame(out), 256, 192);
   EXPECT_GT(dark, 50);    // the mark's box
