@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "body/joint_map.h"
 #include "render/skinning.h"
 
 namespace vkg::render {
@@ -17,10 +18,16 @@ struct MeshFrame {
   float viewport[4];
   float colour[4];
   uint32_t offsets[4];
+  float floor_centre[4];
+  float floor_u[4];
+  float floor_v[4];
+  float floor_colour[4];
 };
-static_assert(sizeof(MeshFrame) == 128, "MeshFrame must match mesh_frame.glsl");
+static_assert(sizeof(MeshFrame) == 192, "MeshFrame must match mesh_frame.glsl");
 
-MeshFrame frame_block(const Camera& c, uint32_t first_vertex, const std::array<float, 3>& colour) {
+MeshFrame frame_block(const Camera& c, uint32_t frame, uint32_t vertex_count,
+                      const RasterOptions& options) {
+  const std::array<float, 3>& colour = options.colour;
   MeshFrame f{};
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) f.rotation[r][k] = float(c.rotation[3 * r + k]);
@@ -34,11 +41,30 @@ MeshFrame frame_block(const Camera& c, uint32_t first_vertex, const std::array<f
   f.viewport[2] = float(c.near);
   f.viewport[3] = float(c.far);
   for (int k = 0; k < 3; ++k) f.colour[k] = colour[k];
-  f.offsets[0] = first_vertex;
+  f.offsets[0] = frame * vertex_count;
+  f.offsets[1] = frame * uint32_t(body::kAllJoints);
+  f.offsets[2] = vertex_count;
+  if (const auto& floor = options.floor) {
+    for (int k = 0; k < 3; ++k) {
+      f.floor_centre[k] = float(floor->centre[k]);
+      f.floor_u[k] = float(floor->u[k]);
+      f.floor_v[k] = float(floor->v[k]);
+      f.floor_colour[k] = floor->colour[k];
+    }
+    f.floor_centre[3] = float(floor->half);
+  }
   return f;
 }
 
 }  // namespace
+
+std::array<Vec3, 4> Floor::corners() const {
+  std::array<Vec3, 4> out;
+  const double s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < 3; ++k) out[c][k] = centre[k] + half * (s[c][0] * u[k] + s[c][1] * v[k]);
+  return out;
+}
 
 Pass parse_pass(const std::string& name) {
   if (name == "shaded") return Pass::Shaded;
@@ -61,7 +87,7 @@ std::vector<uint32_t> part_labels(const body::Model& model) {
 }
 
 Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
-                       RasterOptions options)
+                       RasterOptions options, const Buffer* joints)
     : device_(device), options_(options), vertex_count_(uint32_t(model.num_vertices)) {
   if (options_.width == 0 || options_.height == 0 || options_.ring == 0)
     throw std::invalid_argument("Rasterizer: empty size or ring");
@@ -72,7 +98,17 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
   samples_ = shaded ? supported_samples(device, options_.msaa) : VK_SAMPLE_COUNT_1_BIT;
   VkFormat format = shaded ? VK_FORMAT_R8G8B8A8_UNORM : VK_FORMAT_R32G32B32A32_SFLOAT;
 
-  corners_ = Buffer::of(device, std::span<const uint32_t>(model.faces));
+  if (!shaded) options_.floor.reset();
+  if (options_.floor && !joints)
+    throw std::invalid_argument("Rasterizer: the floor's shadow needs the skinned joints");
+  std::vector<uint32_t> corners = model.faces;
+  if (options_.floor)
+    for (uint32_t c : {0u, 1u, 2u, 0u, 2u, 3u}) corners.push_back(vertex_count_ + c);
+  corners_ = Buffer::of(device, std::span<const uint32_t>(corners));
+  if (!joints) {
+    no_joints_ = Buffer(device, 16);
+    joints = &no_joints_;
+  }
   std::vector<uint32_t> labels = part_labels(model);
   parts_ = Buffer::of(device, std::span<const uint32_t>(labels));
 
@@ -85,7 +121,7 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
       device, *target_,
       GraphicsPipelineDesc{"mesh.vert",
                            "mesh.frag",
-                           {Binding::Read, Binding::Read, Binding::Read},
+                           {Binding::Read, Binding::Read, Binding::Read, Binding::Read},
                            {uint32_t(options_.pass)},
                            true});
 
@@ -97,7 +133,7 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
     s.frame = Buffer(device, sizeof(MeshFrame), MemoryUse::Host);
     s.readback = Buffer(device, image_bytes, MemoryUse::Host);
     s.recording = std::make_unique<Recording>(device);
-    s.recording->draw(*target_, *pipeline_, {{vertices, parts_, s.frame}}, corners_, clear,
+    s.recording->draw(*target_, *pipeline_, {{vertices, parts_, s.frame, *joints}}, corners_, clear,
                       "raster");
     s.recording->copy(target_->output(), s.readback);
   }
@@ -112,7 +148,7 @@ void Rasterizer::render(uint32_t slot, uint32_t frame, const Camera& camera) {
   if (frame >= frames_)
     throw std::out_of_range("Rasterizer: frame " + std::to_string(frame) +
                             " is past the skinned batch of " + std::to_string(frames_));
-  MeshFrame block = frame_block(camera, frame * vertex_count_, options_.colour);
+  MeshFrame block = frame_block(camera, frame, vertex_count_, options_);
   Slot& s = slots_[slot];
   s.frame.upload(&block, sizeof(block));
   s.recording->submit();

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,6 +29,14 @@
 
 namespace vkg::render {
 
+// A square floor under the body (shaded pass only), with a soft contact shadow.
+struct Floor {
+  Vec3 centre{}, u{1, 0, 0}, v{0, 0, -1};  // unit axes in the floor, u x v pointing up
+  double half = 1.5;                       // half the side, metres
+  std::array<float, 3> colour{0.86f, 0.86f, 0.88f};
+  std::array<Vec3, 4> corners() const;
+};
+
 enum class Pass : uint32_t { Shaded = 0, Normal = 1, Depth = 2, Parts = 3 };
 Pass parse_pass(const std::string& name);  // "shaded" | "normal" | "depth" | "parts"
 
@@ -38,6 +47,7 @@ struct RasterOptions {
   std::array<float, 3> colour{0.70f, 0.72f, 0.78f};   // material, display-encoded
   std::array<float, 3> background{1.0f, 1.0f, 1.0f};  // shaded pass, display-encoded
   uint32_t ring = 2;                                  // readback slots
+  std::optional<Floor> floor;                         // shaded pass only
 };
 
 // Each vertex's label: the joint with its largest skinning weight (ties: the lower joint).
@@ -45,10 +55,10 @@ std::vector<uint32_t> part_labels(const body::Model& model);
 
 class Rasterizer {
  public:
-  // `vertices` is GpuSkinning::vertices() (float32 [batch, V, 6]) of `model`; it must
-  // outlive the rasterizer.
+  // `vertices` is GpuSkinning::vertices() (float32 [batch, V, 6]) of `model` and `joints`
+  // GpuSkinning::joints() (needed for the floor's shadow); they must outlive the rasterizer.
   Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
-             RasterOptions options);
+             RasterOptions options, const Buffer* joints = nullptr);
   ~Rasterizer();
   Rasterizer(const Rasterizer&) = delete;
   Rasterizer& operator=(const Rasterizer&) = delete;
@@ -76,7 +86,8 @@ class Rasterizer {
   uint32_t vertex_count_;
   uint32_t frames_ = 0;  // frames the vertex buffer holds
   VkSampleCountFlagBits samples_;
-  Buffer corners_, parts_;  // the face list (index buffer), per-vertex labels
+  Buffer corners_, parts_;  // the face list (index buffer; + the floor), per-vertex labels
+  Buffer no_joints_;        // bound in place of the joints when there is no floor
   std::unique_ptr<Image> colour_, resolve_, depth_;
   std::unique_ptr<RenderTarget> target_;
   std::unique_ptr<GraphicsPipeline> pipeline_;

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -63,6 +64,41 @@ MeasuredMotion measure_motion(Device& device, const body::Model& model,
   return m;
 }
 
+Floor floor_under(const MeasuredMotion& m) {
+  auto dot = [](const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto unit = [&](Vec3 a) {
+    double n = std::sqrt(dot(a, a));
+    return Vec3{a[0] / n, a[1] / n, a[2] / n};
+  };
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  Vec3 up = unit(m.up);
+  double along = dot(m.forward, up);
+  Vec3 front = unit(
+      {m.forward[0] - along * up[0], m.forward[1] - along * up[1], m.forward[2] - along * up[2]});
+  Floor f;
+  f.u = cross(front, up);
+  f.v = cross(up, f.u);  // u x v = up
+  size_t n = m.points.size() / 3;
+  Vec3 mean{};
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 p{m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
+    for (int k = 0; k < 3; ++k) mean[k] += p[k] / double(n);
+    lowest = std::min(lowest, dot(p, up));
+  }
+  double drop = dot(mean, up) - lowest;
+  for (int k = 0; k < 3; ++k) f.centre[k] = mean[k] - drop * up[k];
+  double spread = 0;
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 d{m.points[3 * i] - mean[0], m.points[3 * i + 1] - mean[1], m.points[3 * i + 2] - mean[2]};
+    spread = std::max({spread, std::abs(dot(d, f.u)), std::abs(dot(d, f.v))});
+  }
+  f.half = std::max(1.5, 1.5 * spread);
+  return f;
+}
+
 Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_t width,
                         uint32_t height, int64_t t, int64_t frames) {
   if (kind == CameraKind::Fit) {
@@ -83,14 +119,24 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
   int64_t total = frame_count(motion, job);
   MeasuredMotion measured = measure_motion(device, model, motion);
+  RasterOptions options = job.raster;
+  std::vector<float> depth_points = measured.points;  // what each camera's depth range holds
+  if (job.floor && options.pass == Pass::Shaded) {
+    options.floor = floor_under(measured);
+    for (const Vec3& c : options.floor->corners())
+      depth_points.insert(depth_points.end(), {float(c[0]), float(c[1]), float(c[2])});
+  }
+  auto camera_at = [&](int64_t t) {
+    Camera c = camera_for_frame(job.camera, measured, options.width, options.height, t, total);
+    fit_depth_range(c, depth_points);
+    return c;
+  };
   // The orbit turns; fit and framing cameras are the same for every frame.
   bool turning = job.camera == CameraKind::Orbit && !job.fixed_camera;
-  Camera fixed = job.fixed_camera ? *job.fixed_camera
-                                  : camera_for_frame(job.camera, measured, job.raster.width,
-                                                     job.raster.height, 0, total);
+  Camera fixed = job.fixed_camera ? *job.fixed_camera : camera_at(0);
   uint32_t batch = uint32_t(std::clamp<int64_t>(job.batch, 1, std::max<int64_t>(total, 1)));
   GpuSkinning skinning(device, model, batch);
-  Rasterizer raster(device, model, skinning.vertices(), job.raster);
+  Rasterizer raster(device, model, skinning.vertices(), options, &skinning.joints());
   uint32_t ring = raster.ring_size();
 
   // Slots handed to the worker in order; a slot is free again once consumed.
@@ -155,9 +201,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
           if (failure) break;
           busy[slot] = true;
         }
-        Camera camera = turning ? camera_for_frame(job.camera, measured, job.raster.width,
-                                                   job.raster.height, t, total)
-                                : fixed;
+        Camera camera = turning ? camera_at(t) : fixed;
         raster.render(slot, i, camera);
         {
           std::lock_guard lock(mutex);

@@ -28,6 +28,7 @@ struct RenderJob {
   // When set, used for every frame instead of the `camera` kind's (a picture that must share
   // another render's camera).
   std::optional<Camera> fixed_camera;
+  bool floor = false;  // a floor under the motion's lowest point, with a contact shadow
 };
 
 // Frames the job renders: job.frames, or the motion's length at job.fps.
@@ -43,6 +44,10 @@ struct MeasuredMotion {
   Vec3 up, forward;
 };
 MeasuredMotion measure_motion(Device& device, const body::Model& model, const body::Motion& motion);
+
+// A floor square in the plane through the lowest sampled point, perpendicular to up,
+// centred under the points and a little wider than their spread (at least 3 m).
+Floor floor_under(const MeasuredMotion& measured);
 
 // The camera of video frame t of `frames`.
 Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_t width,

@@ -5,16 +5,20 @@
 //   1 normal: the unit camera-space normal (xyz), alpha 1
 //   2 depth:  camera-space z in metres (x), alpha 1
 //   3 parts:  the body-part label (x: the joint with the vertex's largest skinning weight)
-// The background keeps the clear colour (alpha 0 in the conditioning passes).
+// The background keeps the clear colour (alpha 0 in the conditioning passes). The optional
+// floor is drawn in the shaded pass only: its colour darkened by a soft contact shadow, a
+// sum of blobs under the joints near it that widen and fade with their height.
 #include "mesh_frame.glsl"
 
 layout(constant_id = 0) const uint kPass = 0;
 
 layout(std430, binding = 2) readonly buffer Frame { MeshFrame frame; };
+layout(std430, binding = 3) readonly buffer Joints { float joints[]; };
 
 layout(location = 0) in vec3 camera_position;
 layout(location = 1) in vec3 camera_normal;
 layout(location = 2) flat in uint part;
+layout(location = 3) in vec3 world_position;
 layout(location = 0) out vec4 colour;
 
 // Lights in camera space (x right, y down, z forward), as directions towards the light.
@@ -22,7 +26,31 @@ const vec3 kKey = normalize(vec3(-0.55, -0.65, -1.0));  // upper left, in front
 const vec3 kFill = normalize(vec3(0.8, -0.1, -0.6));    // right, in front
 const vec3 kRim = normalize(vec3(0.2, -0.6, 1.0));      // above, behind
 
+// Pelvis, knees, ankles, feet, big/small toes and heels (SMPL-X joints).
+const uint kShadowJoints[13] = uint[](0u, 4u, 5u, 7u, 8u, 10u, 11u, 60u, 61u, 62u, 63u, 64u, 65u);
+
+vec4 floor_colour() {
+  vec3 up = normalize(cross(frame.floor_u.xyz, frame.floor_v.xyz));
+  float light = 1.0;
+  for (int i = 0; i < 13; ++i) {
+    uint at = (frame.offsets.y + kShadowJoints[i]) * 3u;
+    vec3 q = vec3(joints[at], joints[at + 1u], joints[at + 2u]);
+    float height = max(dot(q - frame.floor_centre.xyz, up), 0.0);
+    vec3 d = world_position - q;
+    d -= dot(d, up) * up;
+    float radius = 0.08 + 0.4 * height;
+    light *= 1.0 - 0.6 * exp(-dot(d, d) / (radius * radius)) * exp(-height / 0.5);
+  }
+  vec3 base = frame.floor_colour.rgb;
+  return vec4(sqrt(base * base * light), 1.0);
+}
+
 void main() {
+  if (part == kFloorPart) {
+    if (kPass != 0u) discard;  // the conditioning maps show the body only
+    colour = floor_colour();
+    return;
+  }
   vec3 n = normalize(camera_normal);
   if (kPass == 1u) {
     colour = vec4(n, 1.0);

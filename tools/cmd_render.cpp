@@ -38,6 +38,7 @@ struct Options {
   double fps = 30;
   uint32_t msaa = 4;
   bool no_mark = false;
+  bool floor = false;
 };
 
 std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
@@ -104,6 +105,7 @@ void run(const Options& o) {
   job.raster.msaa = o.msaa;
   job.raster.colour = parse_colour(o.colour);
   job.fps = o.fps;
+  job.floor = o.floor;
   try {
     job.raster.pass = render::parse_pass(o.pass);
     job.camera = render::parse_camera(o.camera);
@@ -214,6 +216,7 @@ void add_render(CLI::App& app) {
                   "Image (.png/.jpg) or video to composite the body over (fitting QA)");
   cmd->add_option("--overlay", o->overlay,
                   "Folder of OpenPose *_keypoints.json (one per frame) drawn over the render");
+  cmd->add_flag("--floor", o->floor, "A floor under the body with a soft contact shadow");
   cmd->add_flag("--no-mark", o->no_mark,
                 "Omit the visible 'generated' mark (disclosing synthetic content is then the "
                 "user's responsibility)");

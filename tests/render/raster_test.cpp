@@ -11,6 +11,7 @@
 #include "body/lbs.h"
 #include "body/random_pose.h"
 #include "render/reference/raster.h"
+#include "render/render_motion.h"
 #include "render/skinning.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/common/test_device.h"
@@ -257,6 +258,76 @@ TEST(Rasterizer, RingSlotsKeepTheirFrames) {
   EXPECT_THROW(raster.render(0, 2, camera), std::out_of_range);
 }
 
+// The floor: present in the shaded pass beside the body, darker near the feet (the contact
+// shadow) than far from them, and absent from the conditioning maps.
+TEST(Rasterizer, FloorWithAContactShadowInTheShadedPassOnly) {
+  const body::Model& model = procedural_model();
+  body::Motion motion;
+  motion.frames = 1;
+  motion.poses.assign(165, 0.0);
+  motion.poses[0] = std::numbers::pi;
+  motion.translation = {0, 0, 10};
+  motion.betas.assign(10, 0.0);
+  motion.expressions.assign(10, 0.0);
+  MeasuredMotion measured = measure_motion(device(), model, motion);
+  Floor floor = floor_under(measured);
+  body::Posed<double> posed = body::lbs(model, motion.frame(model, 0));
+  // On the floor: beside the left heel (10 cm to the body's left), and 1.2 m further out.
+  const double* heel = &posed.joints[3 * 62];
+  auto on_floor = [&](double outward) {
+    Vec3 p{heel[0], floor.centre[1], heel[2]};  // the floor is y = const here (y down)
+    p[0] += outward;  // +x is the body's left (the orientation only turns about x)
+    return p;
+  };
+  // A camera above and in front, looking down at the feet (fitting convention: y down).
+  Camera camera = fitting_camera(kSize, kSize);
+  camera.fx = camera.fy = 300;
+  Vec3 eye{0, floor.centre[1] - 2.5, 5}, target{0, floor.centre[1], 10};
+  Vec3 z{target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]};
+  double zn = std::hypot(z[0], z[1], z[2]);
+  for (double& c : z) c /= zn;
+  Vec3 y{0, 1 - z[1] * z[1], -z[1] * z[2]};  // down, made perpendicular to z
+  double yn = std::hypot(y[0], y[1], y[2]);
+  for (double& c : y) c /= yn;
+  Vec3 x{y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0]};
+  camera.rotation = {x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]};
+  for (int r = 0; r < 3; ++r)
+    camera.translation[r] =
+        -(camera.rotation[3 * r] * eye[0] + camera.rotation[3 * r + 1] * eye[1] +
+          camera.rotation[3 * r + 2] * eye[2]);
+  camera.near = 1;
+  camera.far = 20;
+  auto render_with = [&](Pass pass, bool with_floor) {
+    RenderJob job;
+    job.raster.width = job.raster.height = kSize;
+    job.raster.pass = pass;
+    job.fixed_camera = camera;
+    job.floor = with_floor;
+    Render out{{}, pass == Pass::Shaded ? 4u : 16u, 1};
+    render_motion(device(), model, motion, job, [&](int64_t, std::span<const std::byte> px) {
+      out.pixels.assign(px.begin(), px.end());
+    });
+    return out;
+  };
+  Render with = render_with(Pass::Shaded, true), without = render_with(Pass::Shaded, false);
+  auto pixel_of = [&](const Vec3& p) {
+    auto uv = camera.project(p);
+    return std::pair<uint32_t, uint32_t>(uint32_t(std::lround(uv[0])),
+                                         uint32_t(std::lround(uv[1])));
+  };
+  auto [nx, ny] = pixel_of(on_floor(0.1));
+  auto [fx, fy] = pixel_of(on_floor(1.2));
+  ASSERT_LT(std::max({nx, ny, fx, fy}), kSize);
+  EXPECT_EQ(without.byte(fx, fy, 0), 255);  // background without a floor
+  EXPECT_EQ(without.byte(nx, ny, 0), 255) << "the near point is not on the body";
+  int near = with.byte(nx, ny, 0), far = with.byte(fx, fy, 0);
+  EXPECT_LT(far, 250);  // the floor, a little darker than the background
+  EXPECT_LT(near, far - 15) << "contact shadow beside the heel";
+
+  Render depth = render_with(Pass::Depth, true);
+  EXPECT_EQ(depth.value(fx, fy, 3), 0.0f);  // no floor in the conditioning maps
+}
+
 // The recorder places image barriers itself: one before the first draw (attachments from
 // UNDEFINED to their attachment layouts), one before each copy-out (colour to
 // TRANSFER_SRC), one before a second draw into the same images (back to attachment
@@ -271,17 +342,21 @@ TEST(RecorderImages, BarriersAndLayoutTransitionsArePlacedByTheRecorder) {
   Image resolve(device(), kSize, kSize, VK_FORMAT_R8G8B8A8_UNORM);
   Image depth(device(), kSize, kSize, VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_4_BIT);
   RenderTarget target(device(), colour, &resolve, depth);
-  GraphicsPipeline pipeline(
-      device(), target,
-      {"mesh.vert", "mesh.frag", {Binding::Read, Binding::Read, Binding::Read}, {0}, true});
+  GraphicsPipeline pipeline(device(), target,
+                            {"mesh.vert",
+                             "mesh.frag",
+                             {Binding::Read, Binding::Read, Binding::Read, Binding::Read},
+                             {0},
+                             true});
   std::vector<uint32_t> labels = part_labels(model);
   Buffer faces = Buffer::of(device(), std::span<const uint32_t>(model.faces));
   Buffer parts = Buffer::of(device(), std::span<const uint32_t>(labels));
-  Buffer block(device(), 128, MemoryUse::Host);
+  Buffer block(device(), 192, MemoryUse::Host);
   Camera camera = camera_for(body::lbs(model, frame));
   {
-    // The MeshFrame block as raster.cpp fills it (rows of R, t, intrinsics, viewport, colour).
-    float f[32] = {1,
+    // The MeshFrame block as raster.cpp fills it: rows of R, t, intrinsics, viewport, colour,
+    // offsets (first vertex, first joint, vertices per frame), no floor.
+    float f[48] = {1,
                    0,
                    0,
                    0,
@@ -309,16 +384,19 @@ TEST(RecorderImages, BarriersAndLayoutTransitionsArePlacedByTheRecorder) {
                    0.7f,
                    0.7f,
                    0};
+    uint32_t vertices = uint32_t(model.num_vertices);
+    std::memcpy(&f[30], &vertices, 4);
     block.upload(f, sizeof(f));
   }
+  Buffer joints(device(), 16);
   Buffer first(device(), VkDeviceSize(kSize) * kSize * 4, MemoryUse::Host);
   Buffer second(device(), first.size(), MemoryUse::Host);
   Recording rec(device());
-  rec.draw(target, pipeline, {{skinning.vertices(), parts, block}}, faces, {1, 1, 1, 0});
+  rec.draw(target, pipeline, {{skinning.vertices(), parts, block, joints}}, faces, {1, 1, 1, 0});
   EXPECT_EQ(rec.barrier_count(), 1u);
   rec.copy(resolve, first);
   EXPECT_EQ(rec.barrier_count(), 2u);
-  rec.draw(target, pipeline, {{skinning.vertices(), parts, block}}, faces, {0, 0, 0, 0});
+  rec.draw(target, pipeline, {{skinning.vertices(), parts, block, joints}}, faces, {0, 0, 0, 0});
   EXPECT_EQ(rec.barrier_count(), 3u);
   rec.copy(resolve, second);
   EXPECT_EQ(rec.barrier_count(), 4u);
