@@ -2,18 +2,25 @@
 // A Recording collects dispatches, copies and fills, inserts the barriers they need from
 // each buffer's last access, and encodes them once into a command buffer that can be
 // submitted any number of times. Two reads of one buffer need no barrier; read-after-write,
-// write-after-read and write-after-write on overlapping ranges get one.
+// write-after-read and write-after-write on overlapping ranges get one. Images (render
+// target attachments) are tracked the same way, and each barrier before a command that
+// needs an image in another layout also transitions it; the first use of an image in a
+// recording transitions it from VK_IMAGE_LAYOUT_UNDEFINED (its old contents are dropped).
 #include <vulkan/vulkan.h>
 
 #include <array>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "runtime/buffer.h"
+#include "runtime/graphics_pipeline.h"
+#include "runtime/image.h"
 #include "runtime/pipeline.h"
+#include "runtime/render_pass.h"
 
 namespace vkg {
 
@@ -34,6 +41,23 @@ struct BufferRange {
 
 struct Groups {
   uint32_t x = 1, y = 1, z = 1;
+};
+
+class Recording;
+
+// One submission of a Recording. wait() blocks until the GPU has finished it (with the
+// VKG_GPU_TIMEOUT hang check); done() asks without blocking. A ticket outlived by its
+// recording must not be used.
+class Ticket {
+ public:
+  void wait() const;
+  bool done() const;
+
+ private:
+  friend class Recording;
+  Ticket(Recording& rec, uint64_t serial) : recording_(&rec), serial_(serial) {}
+  Recording* recording_;
+  uint64_t serial_;
 };
 
 class Recording {
@@ -59,12 +83,35 @@ class Recording {
   void fill(const Buffer& dst, uint32_t word, VkDeviceSize offset = 0,
             VkDeviceSize bytes = VK_WHOLE_SIZE);
 
+  // One render pass over `target`: clears colour to `clear_colour` and depth to 1, then draws
+  // the triangles listed in `indices` (uint32, three per triangle). There are no vertex
+  // buffers: the vertex shader pulls its data from `buffers` at gl_VertexIndex.
+  void draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
+            std::span<const BufferRange> buffers, const Buffer& indices,
+            std::array<float, 4> clear_colour, std::string label = {});
+  // Copies a single-sampled colour image into `dst` at `dst_offset`, rows tightly packed.
+  void copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset = 0);
+  // Transfers recorded into the recording, so a step needs no blocking staging submit per
+  // buffer on a discrete GPU. upload() gives host memory that every replay copies into
+  // `dst` at this point: write it before start(). download() gives a host buffer that holds
+  // `src`'s bytes as they were at this point, readable once the replay's ticket is waited for.
+  // Both live as long as the recording. bytes = VK_WHOLE_SIZE means up to the buffer's end.
+  std::span<std::byte> upload(const Buffer& dst, VkDeviceSize offset = 0,
+                              VkDeviceSize bytes = VK_WHOLE_SIZE);
+  const Buffer& download(const Buffer& src, VkDeviceSize offset = 0,
+                         VkDeviceSize bytes = VK_WHOLE_SIZE);
+
   // A device buffer of `bytes` that lives as long as this recording: room for what an op
   // passes between its own dispatches (tracked like any other buffer, so reuse is safe).
   const Buffer& scratch(VkDeviceSize bytes);
 
-  // Encodes on first use, then submits and waits. Every call replays the same commands.
-  void submit();
+  // Encodes on first use and submits without waiting: the host can prepare the next step
+  // (e.g. write the next batch into another input buffer) while this one runs. Every call
+  // replays the same commands; a recording runs once at a time, so starting it again before
+  // its previous submission finished is an error (double-buffer with two recordings).
+  [[nodiscard]] Ticket start();
+  // start() and wait for it.
+  void submit() { start().wait(); }
 
   size_t barrier_count() const { return barriers_; }
   size_t dispatch_count() const { return dispatches_; }
@@ -80,13 +127,25 @@ class Recording {
   std::vector<Timing> timings() const;
 
  private:
+  enum class Stage : uint8_t { Compute, Transfer, Graphics };
   struct Access {
     VkBuffer buffer;
     VkDeviceSize begin, end;
     bool write;
-    bool transfer;
+    Stage stage;
   };
-  enum class Kind { Dispatch, Copy, Fill };
+  struct ImageUse {
+    const Image* image;
+    VkImageLayout layout;
+    bool write;
+    Stage stage;
+  };
+  struct ImageAccess {
+    VkImage image;
+    bool write;
+    Stage stage;
+  };
+  enum class Kind { Dispatch, Copy, Fill, Draw, CopyImage };
   struct Op {
     Kind kind;
     bool barrier_before = false;
@@ -102,23 +161,42 @@ class Recording {
     VkBuffer src = VK_NULL_HANDLE, dst = VK_NULL_HANDLE;
     VkDeviceSize src_offset = 0, dst_offset = 0, bytes = 0;
     uint32_t word = 0;
+    // draw
+    const GraphicsPipeline* graphics = nullptr;
+    const RenderTarget* target = nullptr;
+    VkBuffer indices = VK_NULL_HANDLE;
+    uint32_t index_count = 0;
+    std::array<float, 4> clear{};
+    // image copy (into dst at dst_offset)
+    const Image* src_image = nullptr;
+    // layout transitions done by the barrier before this command
+    std::vector<VkImageMemoryBarrier> image_barriers;
   };
 
-  void track(Op& op, const std::vector<Access>& accesses);
+  friend class Ticket;
+  void wait(uint64_t serial);
+  bool finished(uint64_t serial);
+  void mark_completed();
+  void track(Op& op, const std::vector<Access>& accesses, const std::vector<ImageUse>& images = {});
   VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
   void encode();
+  void encode_draw(const Op& op);
 
   Device& device_;
   bool profile_;
   std::vector<Op> ops_;
   std::vector<Access> pending_;  // accesses since the last barrier
+  std::vector<ImageAccess> pending_images_;
+  std::map<VkImage, VkImageLayout> layouts_;  // each image's layout at the end so far
   std::vector<VkDescriptorPool> pools_;
   std::vector<std::unique_ptr<Buffer>> scratch_;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   bool encoded_ = false;
-  bool in_flight_ = false;  // submitted and not yet seen complete (a reported hang)
+  uint64_t submitted_ = 0;  // serial of the latest submission
+  uint64_t completed_ = 0;  // serial of the latest one seen finished
+
   size_t barriers_ = 0;
   size_t dispatches_ = 0;
 };

@@ -19,5 +19,8 @@ void add_generate(CLI::App& app);
 void add_fit(CLI::App& app);
 void add_make_keypoints(CLI::App& app);
 void add_evaluate(CLI::App& app);
+void add_render(CLI::App& app);
+void add_contact_sheet(CLI::App& app);
+void add_trace(CLI::App& app);
 
 }  // namespace vkg::cli

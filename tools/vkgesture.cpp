@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   vkg::cli::add_fit(app);
   vkg::cli::add_make_keypoints(app);
   vkg::cli::add_evaluate(app);
+  vkg::cli::add_render(app);
+  vkg::cli::add_contact_sheet(app);
+  vkg::cli::add_trace(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

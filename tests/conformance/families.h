@@ -17,5 +17,6 @@ std::vector<Case> loss_cases();
 std::vector<Case> optimizer_cases();
 std::vector<Case> skin_cases();
 std::vector<Case> velocity_cases();
+std::vector<Case> raster_cases();
 
 }  // namespace vkg::conformance

@@ -33,5 +33,6 @@ void register_skin_benchmarks();
 void register_fit_benchmarks();
 void register_make_speaker_benchmarks();
 void register_dataset_benchmarks();
+void register_render_benchmarks();
 
 }  // namespace vkg::bench

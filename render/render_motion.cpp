@@ -1,0 +1,225 @@
+#include "render/render_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "body/joint_map.h"
+#include "render/skinning.h"
+
+namespace vkg::render {
+
+CameraKind parse_camera(const std::string& name) {
+  if (name == "fit") return CameraKind::Fit;
+  if (name == "framing") return CameraKind::Framing;
+  if (name == "orbit") return CameraKind::Orbit;
+  throw std::invalid_argument("unknown camera '" + name + "' (fit, framing or orbit)");
+}
+
+int64_t frame_count(const body::Motion& motion, const RenderJob& job) {
+  if (job.frames >= 0) return job.frames;
+  return std::max<int64_t>(1, std::llround(motion.frames * job.fps / motion.frame_rate));
+}
+
+int motion_frame_at(const body::Motion& motion, double fps, int64_t t) {
+  double at = std::round(double(t) * motion.frame_rate / fps);
+  return int(std::clamp(at, 0.0, double(motion.frames - 1)));
+}
+
+MeasuredMotion measure_motion(Device& device, const body::Model& model,
+                              const body::Motion& motion) {
+  if (motion.frames <= 0) throw std::invalid_argument("measure_motion: an empty motion");
+  // At most 64 evenly spread frames, every 4th vertex: enough for the extent of the motion.
+  int samples = std::min(motion.frames, 64);
+  std::vector<body::FrameParams<double>> frames;
+  for (int i = 0; i < samples; ++i)
+    frames.push_back(
+        motion.frame(model, int(int64_t(i) * (motion.frames - 1) / std::max(1, samples - 1))));
+  GpuSkinning skinning(device, model, uint32_t(samples));
+  skinning.skin(frames);
+  std::vector<float> positions = skinning.download_positions(uint32_t(samples));
+  std::vector<float> joints = skinning.download_joints(uint32_t(samples));
+  MeasuredMotion m;
+  for (size_t v = 0; v < positions.size() / 3; v += 4)
+    m.points.insert(m.points.end(), positions.begin() + 3 * v, positions.begin() + 3 * v + 3);
+  Vec3 up{}, side{};
+  for (int f = 0; f < samples; ++f) {
+    const float* j = &joints[size_t(f) * body::kAllJoints * 3];
+    for (int k = 0; k < 3; ++k) {
+      up[k] += j[3 * 12 + k] - j[3 * 0 + k];   // pelvis -> neck
+      side[k] += j[3 * 1 + k] - j[3 * 2 + k];  // right hip -> left hip
+    }
+  }
+  m.up = up;
+  // The body's front: left x up (SMPL-X: +x left, +y up, +z front).
+  m.forward = {side[1] * up[2] - side[2] * up[1], side[2] * up[0] - side[0] * up[2],
+               side[0] * up[1] - side[1] * up[0]};
+  return m;
+}
+
+Floor floor_under(const MeasuredMotion& m) {
+  auto dot = [](const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto unit = [&](Vec3 a) {
+    double n = std::sqrt(dot(a, a));
+    return Vec3{a[0] / n, a[1] / n, a[2] / n};
+  };
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  Vec3 up = unit(m.up);
+  double along = dot(m.forward, up);
+  Vec3 front = unit(
+      {m.forward[0] - along * up[0], m.forward[1] - along * up[1], m.forward[2] - along * up[2]});
+  Floor f;
+  f.u = cross(front, up);
+  f.v = cross(up, f.u);  // u x v = up
+  size_t n = m.points.size() / 3;
+  Vec3 mean{};
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 p{m.points[3 * i], m.points[3 * i + 1], m.points[3 * i + 2]};
+    for (int k = 0; k < 3; ++k) mean[k] += p[k] / double(n);
+    lowest = std::min(lowest, dot(p, up));
+  }
+  double drop = dot(mean, up) - lowest;
+  for (int k = 0; k < 3; ++k) f.centre[k] = mean[k] - drop * up[k];
+  double spread = 0;
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 d{m.points[3 * i] - mean[0], m.points[3 * i + 1] - mean[1], m.points[3 * i + 2] - mean[2]};
+    spread = std::max({spread, std::abs(dot(d, f.u)), std::abs(dot(d, f.v))});
+  }
+  f.half = std::max(1.5, 1.5 * spread);
+  return f;
+}
+
+Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_t width,
+                        uint32_t height, int64_t t, int64_t frames) {
+  if (kind == CameraKind::Fit) {
+    Camera c = fitting_camera(width, height);
+    fit_depth_range(c, measured.points);
+    return c;
+  }
+  MotionExtent extent{measured.points, measured.up, measured.forward};
+  double azimuth = kind == CameraKind::Orbit
+                       ? 2 * std::numbers::pi * double(t) / double(std::max<int64_t>(frames, 1))
+                       : 0;
+  return framing_camera(extent, width, height, azimuth);
+}
+
+void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
+                   const RenderJob& job,
+                   const std::function<void(int64_t, std::span<const std::byte>)>& consume) {
+  if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
+  int64_t total = frame_count(motion, job);
+  MeasuredMotion measured = measure_motion(device, model, motion);
+  RasterOptions options = job.raster;
+  std::vector<float> depth_points = measured.points;  // what each camera's depth range holds
+  if (job.floor && options.pass == Pass::Shaded) {
+    options.floor = floor_under(measured);
+    for (const Vec3& c : options.floor->corners())
+      depth_points.insert(depth_points.end(), {float(c[0]), float(c[1]), float(c[2])});
+  }
+  auto camera_at = [&](int64_t t) {
+    Camera c = camera_for_frame(job.camera, measured, options.width, options.height, t, total);
+    fit_depth_range(c, depth_points);
+    return c;
+  };
+  // The orbit turns; fit and framing cameras are the same for every frame.
+  bool turning = job.camera == CameraKind::Orbit && !job.fixed_camera;
+  Camera fixed = job.fixed_camera ? *job.fixed_camera : camera_at(0);
+  uint32_t batch = uint32_t(std::clamp<int64_t>(job.batch, 1, std::max<int64_t>(total, 1)));
+  GpuSkinning skinning(device, model, batch);
+  Rasterizer raster(device, model, skinning.vertices(), options, &skinning.joints());
+  uint32_t ring = raster.ring_size();
+
+  // Slots handed to the worker in order; a slot is free again once consumed.
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::pair<int64_t, uint32_t>> ready;
+  std::vector<bool> busy(ring, false);
+  bool done = false;
+  std::exception_ptr failure;
+  std::thread worker([&] {
+    for (;;) {
+      std::pair<int64_t, uint32_t> item;
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return !ready.empty() || done || failure; });
+        if (ready.empty() || failure) return;
+        item = ready.front();
+        ready.pop_front();
+      }
+      try {
+        consume(item.first, raster.pixels(item.second));
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        failure = std::current_exception();
+      }
+      {
+        std::lock_guard lock(mutex);
+        busy[item.second] = false;
+      }
+      changed.notify_all();
+    }
+  });
+
+  auto failed = [&] {
+    std::lock_guard lock(mutex);
+    return bool(failure);
+  };
+  auto finish = [&] {
+    {
+      std::lock_guard lock(mutex);
+      done = true;
+    }
+    changed.notify_all();
+    worker.join();
+  };
+  try {
+    std::vector<body::FrameParams<double>> frames;
+    for (int64_t first = 0; first < total && !failed(); first += batch) {
+      uint32_t count = uint32_t(std::min<int64_t>(batch, total - first));
+      frames.clear();
+      for (uint32_t i = 0; i < count; ++i)
+        frames.push_back(motion.frame(model, motion_frame_at(motion, job.fps, first + i)));
+      // Skinning overwrites the vertices: every slot's rendering is done (render() waits),
+      // and the worker only reads readback buffers.
+      skinning.skin(frames);
+      for (uint32_t i = 0; i < count; ++i) {
+        int64_t t = first + i;
+        uint32_t slot = uint32_t(t % ring);
+        {
+          std::unique_lock lock(mutex);
+          changed.wait(lock, [&] { return !busy[slot] || failure; });
+          if (failure) break;
+          busy[slot] = true;
+        }
+        Camera camera = turning ? camera_at(t) : fixed;
+        raster.render(slot, i, camera);
+        {
+          std::lock_guard lock(mutex);
+          ready.emplace_back(t, slot);
+        }
+        changed.notify_all();
+      }
+    }
+  } catch (...) {
+    {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+    }
+    finish();
+    std::rethrow_exception(failure);
+  }
+  finish();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace vkg::render
