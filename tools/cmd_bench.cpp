@@ -66,6 +66,7 @@ void add_bench(CLI::App& app) {
     bench::register_gemm_benchmarks();
     bench::register_conv_benchmarks();
     bench::register_skin_benchmarks();
+    bench::register_model_benchmarks();
     bench::register_fit_benchmarks();
     bench::register_make_speaker_benchmarks();
     bench::register_dataset_benchmarks();

@@ -30,6 +30,7 @@ inline benchmark::Counter rate(double per_iteration) {
 void register_gemm_benchmarks();
 void register_conv_benchmarks();
 void register_skin_benchmarks();
+void register_model_benchmarks();
 void register_fit_benchmarks();
 void register_make_speaker_benchmarks();
 void register_dataset_benchmarks();

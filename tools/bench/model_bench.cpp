@@ -1,0 +1,100 @@
+// The audio2gestures network as DESIGN.md lays it out (width 256): training windows/s at
+// batch 16 for the reconstruction step (Adam) and the full DR² step (both branches, the
+// discriminator and both optimizers), ms per 128-frame inference window at batch 1, and the
+// seconds to generate 60 s of speech (1800 frames, 15 windows). No PyTorch baseline runs
+// here (python3-torch is not a dependency); the measured PyTorch figures are in the
+// README beside these rows.
+#include <vector>
+
+#include "nn/dr2_step.h"
+#include "nn/generate.h"
+#include "nn/reconstruction_step.h"
+#include "tests/conformance/conformance.h"
+#include "tools/bench/bench.h"
+
+namespace vkg::bench {
+namespace {
+
+constexpr uint32_t kBatch = 16;
+
+std::vector<float> values(size_t n, uint32_t seed) {
+  return conformance::random_floats(n, seed, -1.0f, 1.0f);
+}
+
+void reconstruction(benchmark::State& state) {
+  nn::ParameterStore store;
+  nn::Audio2Gestures net(store);
+  store.allocate(device(), 1);
+  nn::ReconstructionStep step(device(), net, store, kBatch, {});
+  auto f = values(kBatch * 128 * 29, 2), p = values(kBatch * 59, 3),
+       t = values(kBatch * 69 * 128, 4);
+  step.run(f, p, t);  // compiles the pipelines
+  for (auto _ : state) step.run(f, p, t);
+  state.counters["windows/s"] = rate(kBatch);
+  // 3 x the forward's 0.68 GFLOP per window (forward, backward-data, backward-weight).
+  state.counters["GFLOP/s"] = rate(kBatch * 3 * 0.68);
+}
+
+void dr2(benchmark::State& state) {
+  nn::ParameterStore g_store, d_store;
+  nn::Audio2Gestures net(g_store);
+  nn::PatchDiscriminator disc(d_store, 69);
+  g_store.allocate(device(), 1);
+  d_store.allocate(device(), 2);
+  nn::Dr2Step step(device(), net, g_store, &disc, &d_store, kBatch, {});
+  auto f = values(kBatch * 128 * 29, 2), px = values(kBatch * 59, 3), py = values(kBatch * 59, 5);
+  auto t = values(kBatch * 69 * 128, 4), r = values(kBatch * 69 * 128, 6);
+  nn::Dr2Batch batch{f, px, t, py, r};
+  step.run(batch);
+  for (auto _ : state) step.run(batch);
+  state.counters["windows/s"] = rate(kBatch);
+}
+
+void inference_window(benchmark::State& state) {
+  nn::ParameterStore store;
+  nn::Audio2Gestures net(store);
+  store.allocate(device(), 1);
+  nn::Generator gen(device(), net, store);
+  auto f = values(128 * 29, 2), p = values(59, 3);
+  gen.run(f, 128, p);
+  for (auto _ : state) gen.run(f, 128, p);
+  state.counters["windows/s"] = rate(1);
+}
+
+void generate_minute(benchmark::State& state) {
+  nn::ParameterStore store;
+  nn::Audio2Gestures net(store);
+  store.allocate(device(), 1);
+  nn::Generator gen(device(), net, store);
+  const uint32_t frames = 1800;
+  auto f = values(size_t(frames) * 29, 2), p = values(59, 3);
+  gen.run(f, frames, p);
+  for (auto _ : state) gen.run(f, frames, p);
+  state.counters["minutes/s"] = rate(1);
+}
+
+}  // namespace
+
+void register_model_benchmarks() {
+  benchmark::RegisterBenchmark("model/reconstruction_step/batch 16", reconstruction)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("model/dr2_step/batch 16", dr2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("model/inference_window/batch 1", inference_window)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("model/generate/60 s of speech", generate_minute)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  add_comparison({"training, reconstruction step (batch 16)", "model/reconstruction_step/batch 16",
+                  "", "windows/s"});
+  add_comparison(
+      {"training, full DR² step (batch 16)", "model/dr2_step/batch 16", "", "windows/s"});
+  add_comparison({"inference window (batch 1)", "model/inference_window/batch 1", "", "windows/s"});
+  add_comparison(
+      {"generation of 60 s of speech", "model/generate/60 s of speech", "", "minutes/s"});
+}
+
+}  // namespace vkg::bench
