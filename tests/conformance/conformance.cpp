@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <random>
+#include <utility>
 
 namespace vkg::conformance {
 
@@ -48,6 +50,37 @@ Result compare(std::span<const float> gpu, std::span<const double> ref, const To
   }
   r.elements = gpu.size();
   return r;
+}
+
+namespace {
+
+std::vector<std::string>& guard_damage() {
+  static std::vector<std::string> damage;
+  return damage;
+}
+
+}  // namespace
+
+void check_guards(const Buffer& buffer, size_t begin, size_t end, const std::string& what) {
+  std::vector<float> all = buffer.download<float>();
+  uint32_t guard_bits;
+  std::memcpy(&guard_bits, &kGuard, 4);
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (i >= begin && i < end) continue;
+    uint32_t bits;
+    std::memcpy(&bits, &all[i], 4);
+    if (bits != guard_bits) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "guard float %zu of %s (tensor at [%zu, %zu)) is %.9g", i,
+                    what.c_str(), begin, end, double(all[i]));
+      guard_damage().push_back(text);
+      return;
+    }
+  }
+}
+
+std::vector<std::string> take_guard_damage() {
+  return std::exchange(guard_damage(), {});
 }
 
 std::vector<KernelSummary> run_cases(Device& device, const std::string& filter) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/buffer.h"
 #include "runtime/device.h"
 
 namespace vkg::conformance {
@@ -55,6 +56,16 @@ struct KernelSummary {
 // Runs every case whose kernel or name contains `filter` (all when empty), grouped by kernel.
 std::vector<KernelSummary> run_cases(Device& device, const std::string& filter);
 void print_table(const std::vector<KernelSummary>& summaries);
+
+// Guards: the floats around each test tensor inside its buffer hold kGuard, a value no
+// kernel produces; check_guards() reports (to the running case, which then fails) any
+// guard of `buffer` outside the tensor's elements [begin, end) that no longer holds it.
+// A case that writes past its output, or into an input, fails even when the tensor
+// itself compares equal.
+constexpr float kGuard = -7777.25f;
+void check_guards(const Buffer& buffer, size_t begin, size_t end, const std::string& what);
+// The damage reported since the last call, one line each (cleared by the call).
+std::vector<std::string> take_guard_damage();
 
 // Deterministic inputs.
 std::vector<float> random_floats(size_t n, uint32_t seed, float lo = -1.0f, float hi = 1.0f);

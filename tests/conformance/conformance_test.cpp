@@ -7,6 +7,7 @@
 #include "runtime/spirv.h"
 #include "tests/common/test_device.h"
 #include "tests/conformance/conformance.h"
+#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {
@@ -20,6 +21,23 @@ TEST_P(Conformance, GpuMatchesReference) {
   EXPECT_EQ(r.failures, 0u) << c.kernel << " " << c.name << ": " << r.failures << " of "
                             << r.elements << " elements outside " << c.tolerance.str() << "; "
                             << r.first_failure;
+}
+
+TEST(Guards, AWriteIntoAGuardIsReportedAndAnIntactOneIsNot) {
+  Device& device = testing_support::device();
+  take_guard_damage();
+  std::vector<float> values = {1, 2, 3, 4};
+  {
+    Placed untouched(device, values, {4});
+    Placed hit(device, values, {4}, 3, 5);
+    Recording rec(device);
+    rec.fill(*hit.tensor().buffer, 0, (3 + 4) * 4, 4);  // the first float after the tensor
+    rec.submit();
+  }
+  std::vector<std::string> damage = take_guard_damage();
+  ASSERT_EQ(damage.size(), 1u);
+  EXPECT_NE(damage[0].find("guard float 7 of a 4 tensor"), std::string::npos) << damage[0];
+  EXPECT_TRUE(take_guard_damage().empty());
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {

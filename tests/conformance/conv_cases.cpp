@@ -66,7 +66,7 @@ std::vector<uint32_t> y_shape(const Spec& c) {
   }
 }
 
-// A tensor's values at `offset` inside a buffer with a few spare floats after it.
+// A tensor's values at `offset` inside a buffer of guards (a few after it too).
 struct Placed {
   Buffer buffer;
   nn::Tensor tensor;
@@ -76,14 +76,16 @@ struct Placed {
 
 Placed place(Device& device, std::vector<float> values, std::vector<uint32_t> shape,
              uint32_t offset) {
-  std::vector<float> all(offset + values.size() + 5, 0.25f);
+  std::vector<float> all(offset + values.size() + 5, kGuard);
   std::copy(values.begin(), values.end(), all.begin() + offset);
   Placed p{Buffer::of<float>(device, all), {}, std::move(values), offset};
   p.tensor = nn::Tensor(p.buffer, std::move(shape), offset);
   return p;
 }
 
+// The output tensor's values, after checking that the guards around it are intact.
 std::vector<float> region(const Placed& p) {
+  check_guards(p.buffer, p.offset, p.offset + p.values.size(), "the output");
   std::vector<float> all = p.buffer.download<float>();
   return {all.begin() + p.offset, all.begin() + p.offset + p.values.size()};
 }

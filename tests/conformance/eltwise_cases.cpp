@@ -3,6 +3,7 @@
 #include "nn/ops/eltwise.h"
 #include "nn/reference/eltwise.h"
 #include "tests/conformance/families.h"
+#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {
@@ -17,13 +18,12 @@ std::vector<float> away_from_zero(size_t n, uint32_t seed) {
 
 Result run_forward(Device& device, uint32_t n, float slope, const Tolerance& tol) {
   std::vector<float> x = away_from_zero(n, n);
-  // The output lives at an odd offset inside a larger buffer.
-  Buffer gx = Buffer::of<float>(device, x), gy(device, (n + 8) * 4);
+  // Input and output live at odd offsets inside larger buffers of guards.
+  Placed gx(device, x, {n}, 5), gy(device, std::vector<float>(n), {n});
   Recording rec(device);
-  nn::record_leaky_relu(rec, nn::Tensor(gx, {n}), nn::Tensor(gy, {n}, 3), slope);
+  nn::record_leaky_relu(rec, gx.tensor(), gy.tensor(), slope);
   rec.submit();
-  std::vector<float> y = gy.download<float>();
-  return compare(std::span(y).subspan(3, n), nn::reference::leaky_relu(x, slope), tol);
+  return compare(gy.read(), nn::reference::leaky_relu(x, slope), tol);
 }
 
 Result run_backward(Device& device, uint32_t n, float slope, bool accumulate,
@@ -31,16 +31,13 @@ Result run_backward(Device& device, uint32_t n, float slope, bool accumulate,
   std::vector<float> x = away_from_zero(n, n + 1);
   std::vector<float> dy = random_floats(n, n + 2);
   std::vector<float> prior = random_floats(n, n + 3);
-  Buffer gx = Buffer::of<float>(device, x), gdy = Buffer::of<float>(device, dy);
-  Buffer gdx = Buffer::of<float>(device, prior);
+  Placed gx(device, x, {n}), gdy(device, dy, {n}, 1), gdx(device, prior, {n}, 2);
   Recording rec(device);
-  nn::record_leaky_relu_backward(rec, nn::Tensor(gx, {n}), nn::Tensor(gdy, {n}),
-                                 nn::Tensor(gdx, {n}), slope, accumulate);
+  nn::record_leaky_relu_backward(rec, gx.tensor(), gdy.tensor(), gdx.tensor(), slope, accumulate);
   rec.submit();
   std::span<const float> added =
       accumulate ? std::span<const float>(prior) : std::span<const float>();
-  return compare(gdx.download<float>(), nn::reference::leaky_relu_backward(x, dy, slope, added),
-                 tol);
+  return compare(gdx.read(), nn::reference::leaky_relu_backward(x, dy, slope, added), tol);
 }
 
 }  // namespace

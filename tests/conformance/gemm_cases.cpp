@@ -2,6 +2,7 @@
 // transposes, alpha/beta, padded leading dimensions, batches with offsets, and exact
 // small-integer products.
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -30,7 +31,7 @@ Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol
     return inputs == Inputs::SmallInts ? random_small_ints(n, seed + salt)
                                        : random_floats(n, seed + salt);
   };
-  std::vector<float> a = make(na, 1), b = make(nb, 2), c = make(nc, 3);
+  std::vector<float> a = make(na, 1), b = make(nb, 2), c = make(nc + 5, 3);  // 5 past C
   if (s.beta == 0.0f)  // beta == 0 must not read C: poison it
     for (float& x : c) x = std::numeric_limits<float>::quiet_NaN();
 
@@ -49,9 +50,11 @@ Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol
 
   std::vector<double> scale;
   std::vector<double> want = reference::gemm(s, a, b, c, &scale);
-  // Elements outside the output matrix keep their value (NaN stays NaN): compare only C.
+  // Compare the output matrix; every other float of C's buffer (offset, padded leading
+  // dimension, gaps between batches) must keep its bits (NaN stays NaN).
   std::vector<float> got_c;
   std::vector<double> want_c, scale_c;
+  std::vector<bool> in_c(got.size(), false);
   for (uint32_t batch = 0; batch < s.batch; ++batch)
     for (uint32_t i = 0; i < s.m; ++i)
       for (uint32_t j = 0; j < s.n; ++j) {
@@ -59,8 +62,17 @@ Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol
         got_c.push_back(got[at]);
         want_c.push_back(want[at]);
         scale_c.push_back(scale[at]);
+        in_c[at] = true;
       }
-  return compare(got_c, want_c, tol, scale_c);
+  Result r = compare(got_c, want_c, tol, scale_c);
+  for (size_t at = 0; at < got.size(); ++at)
+    if (!in_c[at] && std::memcmp(&got[at], &c[at], 4) != 0) {
+      r.failures += 1;
+      r.first_failure = "float " + std::to_string(at) + " of C's buffer, outside C, changed to " +
+                        std::to_string(got[at]);
+      break;
+    }
+  return r;
 }
 
 std::string describe(const GemmShape& s) {

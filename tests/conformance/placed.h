@@ -1,6 +1,7 @@
 #pragma once
 // Test inputs placed inside larger device buffers at odd element offsets, so that every
-// kernel is exercised with non-zero tensor offsets and neighbours it must not touch.
+// kernel is exercised with non-zero tensor offsets and neighbours it must not touch: the
+// neighbours are guards (kGuard), checked when the Placed is released.
 #include <algorithm>
 #include <cstdint>
 #include <span>
@@ -9,17 +10,30 @@
 
 #include "nn/tensor.h"
 #include "runtime/buffer.h"
+#include "tests/conformance/conformance.h"
 
 namespace vkg::conformance {
+
+inline std::string shape_name(std::span<const uint32_t> shape) {
+  std::string s;
+  for (size_t i = 0; i < shape.size(); ++i) {
+    if (i) s += 'x';
+    s += std::to_string(shape[i]);
+  }
+  return s;
+}
 
 class Placed {
  public:
   Placed(Device& device, std::span<const float> values, std::vector<uint32_t> shape,
          uint32_t offset = 3, uint32_t after = 5)
       : offset_(offset), count_(static_cast<uint32_t>(values.size())), shape_(std::move(shape)) {
-    std::vector<float> all(offset + values.size() + after, 0.0f);
+    std::vector<float> all(offset + values.size() + after, kGuard);
     std::copy(values.begin(), values.end(), all.begin() + offset);
     buffer_ = Buffer::of<float>(device, all);
+  }
+  ~Placed() {
+    check_guards(buffer_, offset_, offset_ + count_, "a " + shape_name(shape_) + " tensor");
   }
   Placed(const Placed&) = delete;
   Placed& operator=(const Placed&) = delete;
@@ -39,14 +53,5 @@ class Placed {
   std::vector<uint32_t> shape_;
   Buffer buffer_;
 };
-
-inline std::string shape_name(std::span<const uint32_t> shape) {
-  std::string s;
-  for (size_t i = 0; i < shape.size(); ++i) {
-    if (i) s += 'x';
-    s += std::to_string(shape[i]);
-  }
-  return s;
-}
 
 }  // namespace vkg::conformance
