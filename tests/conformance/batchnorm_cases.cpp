@@ -186,7 +186,9 @@ std::vector<Case> batchnorm_cases() {
   const std::vector<std::vector<uint32_t>> shapes = {
       {1, 1, 2},     {3, 1, 1},  {3, 3, 7},    {1, 13, 64},  {3, 32, 65},   {1, 257, 7},
       {3, 257, 128}, {3, 13, 2}, {1, 32, 128}, {3, 3, 7, 5}, {1, 13, 2, 1}, {3, 32, 64, 13}};
-  const Tolerance tol{1e-6, 1e-4};
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
   std::vector<Case> cases;
   for (const auto& shape : shapes) {
     std::string name = shape_name(shape);

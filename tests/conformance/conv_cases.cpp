@@ -245,7 +245,9 @@ std::string describe(const Spec& c) {
 }  // namespace
 
 std::vector<Case> conv_cases() {
-  const Tolerance tol{1e-6, 1e-4};
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
   // One case a line (clang-format would pack them).
   // clang-format off
   std::vector<Spec> specs = {

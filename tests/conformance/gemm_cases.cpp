@@ -90,7 +90,9 @@ std::string describe(const GemmShape& s) {
 
 std::vector<Case> gemm_cases() {
   const uint32_t sizes[] = {1, 3, 7, 13, 17, 33, 64, 65, 129};
-  const Tolerance tol{1e-6, 1e-4};
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
   std::vector<Case> cases;
   uint32_t seed = 100;
   auto add = [&](const std::string& kernel, GemmShape s, Inputs inputs, Tolerance t) {

@@ -146,7 +146,9 @@ Result run(Device& device, Kind kind, const std::vector<uint32_t>& shape, const 
 std::vector<Case> loss_cases() {
   const std::vector<std::vector<uint32_t>> shapes = {
       {1, 1, 2}, {3, 13, 7}, {3, 35, 128}, {1, 257, 65}, {3, 1, 64}, {1, 3, 1}, {3, 32, 2}};
-  const Tolerance tol{1e-6, 1e-4};
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
   std::vector<Case> cases;
   for (Kind kind : {Kind::L1, Kind::Mse, Kind::Velocity, Kind::FirstFrame, Kind::Generator,
                     Kind::Discriminator})

@@ -97,7 +97,9 @@ Result run_sgd(Device& device, uint32_t n, const nn::SgdOptions& options, const 
 }  // namespace
 
 std::vector<Case> optimizer_cases() {
-  const Tolerance tol{1e-6, 1e-4};
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
   std::vector<Case> cases;
   struct AdamCase {
     const char* name;
