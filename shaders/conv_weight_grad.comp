@@ -7,6 +7,9 @@
 // columns (c, kh, kw), and k runs over (n, oh, ow): the reduction over the batch and time
 // happens inside one invocation in a fixed order, so the result is deterministic.
 // It always accumulates: gradients live in one buffer zeroed once per step.
+// SPLIT (few outputs, long reductions such as audio.c1's 32 x 16 over 13 312 terms): the
+// workgroups along z each take `k_chunk` consecutive k and store their block's sums in
+// slice z of a scratch buffer bound as DW; reduce_partials.comp adds the slices in order.
 
 #include "gemm_tile.glsl"
 #include "fastdiv.glsl"
@@ -14,6 +17,7 @@
 layout(constant_id = 5) const uint KH = 1;
 layout(constant_id = 6) const uint KW = 1;
 layout(constant_id = 7) const bool VEC_DY = false;  // 4-float fetches of dy along (oh, ow)
+layout(constant_id = 8) const bool SPLIT = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer DY;  // RGBA32F view when VEC_DY, else R32F
@@ -27,6 +31,7 @@ layout(push_constant) uniform Shape {
   uint offset_x, offset_dy, offset_dw;  // elements
   uint mul_p, shifts_p;                 // fast division by OH * OW
   uint mul_ow, shifts_ow;               // fast division by OW
+  uint k_chunk;                         // k per split (a multiple of KU), N * OH * OW unsplit
 } p;
 
 const uint KK = KH * KW;
@@ -103,16 +108,21 @@ void main() {
     col_off[j] = int(c * p.H * p.W) + col_kh[j] * int(p.W) + col_kw[j];
   }
 
-  tile_multiply(p.N * P);
+  uint k_begin = gl_WorkGroupID.z * p.k_chunk;
+  tile_multiply_range(k_begin, min(p.N * P, k_begin + p.k_chunk));
 
+  uint slice = SPLIT ? gl_WorkGroupID.z * p.O * columns : p.offset_dw;
   for (uint i = 0; i < TM; ++i) {
     uint o = m0 + i;
     if (o >= p.O) break;
     for (uint j = 0; j < TN; ++j) {
       uint column = n0 + j;
       if (column >= columns) break;
-      uint at = p.offset_dw + o * columns + column;
-      DW[at] += tile_acc[i][j / 4][j % 4];
+      uint at = slice + o * columns + column;
+      if (SPLIT)
+        DW[at] = tile_acc[i][j / 4][j % 4];
+      else
+        DW[at] += tile_acc[i][j / 4][j % 4];
     }
   }
 }

@@ -1,8 +1,10 @@
 #include "nn/ops/conv.h"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
+#include "nn/ops/reduce.h"
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
 #include "runtime/gemm.h"
@@ -71,7 +73,13 @@ void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t ran
 // The GEMM's tile, made twice as tall on CPU drivers when the output still gives several
 // workgroups: gathered operands cost more per element than the GEMM's plain fetches, and a
 // taller block uses each gathered column value for 32 rows instead of 16.
+std::optional<GemmTile>& forced_tile() {
+  static std::optional<GemmTile> tile;
+  return tile;
+}
+
 GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns) {
+  if (forced_tile()) return *forced_tile();
   GemmTile tile = plan_gemm_tile(device, uint64_t(rows) * columns);
   if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && tile.tile_m == 16) {
     GemmTile tall = tile;
@@ -217,23 +225,41 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   check_texel_limit(device, op, "dy", dy);
   uint32_t p = g.oh * g.ow;
   FastDivisor by_p = fast_divisor(p), by_ow = fast_divisor(g.ow);
+  bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
+  uint32_t columns = g.c * g.kh * g.kw;
+  GemmTile tile = plan_conv_tile(device, g.o, columns);
+  Groups groups = tile_groups(tile, g.o, columns);
+  // Few output blocks over a long reduction (audio.c1: one block, 13 312 terms): split the
+  // reduction along z, each split a whole number of k steps.
+  uint32_t terms = g.n * p;
+  uint32_t splits = reduction_splits(device, uint64_t(groups.x) * groups.y, terms, 512);
+  uint32_t chunk = terms;
+  if (splits > 1) {
+    chunk = (terms + splits - 1) / splits;
+    chunk = (chunk + tile.k_unroll - 1) / tile.k_unroll * tile.k_unroll;
+    splits = (terms + chunk - 1) / chunk;
+  }
+  groups.z = splits;
+  const Buffer* partials =
+      splits > 1 ? &rec.scratch(uint64_t(splits) * g.o * columns * 4) : nullptr;
   struct {
     GeometryPush geometry;
     uint32_t offset_x, offset_dy, offset_dw;
     uint32_t mul_p, shifts_p, mul_ow, shifts_ow;
-  } push{geometry_push(g), x.offset,    dy.offset,        dw.offset,
-         by_p.multiplier,  by_p.shifts, by_ow.multiplier, by_ow.shifts};
-  bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
-  uint32_t columns = g.c * g.kh * g.kw;
-  GemmTile tile = plan_conv_tile(device, g.o, columns);
+    uint32_t k_chunk;
+  } push{geometry_push(g),         x.offset,        dy.offset,
+         partials ? 0 : dw.offset, by_p.multiplier, by_p.shifts,
+         by_ow.multiplier,         by_ow.shifts,    chunk};
   const Pipeline& pipeline = device.pipelines().get(
       {"conv_weight_grad.comp",
        {Binding::TexelFloat, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat,
         Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy},
+       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy,
+        partials != nullptr},
        sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), dy.range(), dw.range()}, tile_groups(tile, g.o, columns), push,
-               op);
+  rec.dispatch(pipeline, {x.range(), dy.range(), partials ? BufferRange(*partials) : dw.range()},
+               groups, push, op);
+  if (partials) record_reduce_partials(rec, *partials, splits, dw, op);
 }
 
 // The geometry of a Conv2d from x and w, checking the shapes of x, w, and the output.
@@ -288,6 +314,15 @@ Tensor as_4d(const Tensor& t) {
 }
 
 }  // namespace
+
+ForcedConvTile::ForcedConvTile(const GemmTile& tile) {
+  if (forced_tile()) throw std::logic_error("ForcedConvTile: a tile is already forced");
+  forced_tile() = tile;
+}
+
+ForcedConvTile::~ForcedConvTile() {
+  forced_tile().reset();
+}
 
 uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uint32_t pad_lo,
                           uint32_t pad_hi) {
@@ -430,12 +465,21 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
                                 ", expected N x O or N x O x T");
   uint32_t t = dy.numel() / (dy.dim(0) * dy.dim(1));
   expect_shape(op, "db", db, {dy.dim(1)});
+  uint32_t n = dy.dim(0), o = dy.dim(1), terms = n * t;
+  // One workgroup per channel, split along the batch and time when the channels are few.
+  uint32_t splits = reduction_splits(rec.device(), o, terms, 1024);
+  uint32_t chunk = (terms + splits - 1) / splits;
+  const Buffer* partials = splits > 1 ? &rec.scratch(uint64_t(splits) * o * 4) : nullptr;
   struct {
-    uint32_t n, o, t, offset_dy, offset_db;
-  } push{dy.dim(0), dy.dim(1), t, dy.offset, db.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"conv_bias_grad.comp", {Binding::Read, Binding::ReadWrite}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {dy.range(), db.range()}, Groups{(dy.dim(1) + 63) / 64}, push, op);
+    uint32_t n, o, t, offset_dy, offset_db, chunk;
+  } push{n, o, t, dy.offset, partials ? 0 : db.offset, chunk};
+  const Pipeline& pipeline = rec.device().pipelines().get({"conv_bias_grad.comp",
+                                                           {Binding::Read, Binding::ReadWrite},
+                                                           {uint32_t(partials != nullptr)},
+                                                           sizeof(push)});
+  rec.dispatch(pipeline, {dy.range(), partials ? BufferRange(*partials) : db.range()},
+               Groups{o, splits}, push, op);
+  if (partials) record_reduce_partials(rec, *partials, splits, db, op);
 }
 
 }  // namespace vkg::nn

@@ -12,6 +12,7 @@
 // audio.c3's backward-data, runs as a plain GEMM into a scratch buffer of the Recording
 // (N x O x kH x kW x H x W floats of the transposed conv's terms) and a col2im pass.
 #include "nn/tensor.h"
+#include "runtime/gemm.h"
 
 namespace vkg::nn {
 
@@ -65,6 +66,18 @@ void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, con
 void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
                                              const Tensor& dw, const Tensor& db,
                                              const ConvTranspose1dParams& params);
+
+// While one of these lives, every conv kernel uses `tile` instead of the one this device's
+// type would get (the tile is planned by device type, so a CPU driver would never run the
+// GPU configuration): the conformance suite runs each plan on any device. Not thread-safe;
+// at most one at a time.
+class ForcedConvTile {
+ public:
+  explicit ForcedConvTile(const GemmTile& tile);
+  ~ForcedConvTile();
+  ForcedConvTile(const ForcedConvTile&) = delete;
+  ForcedConvTile& operator=(const ForcedConvTile&) = delete;
+};
 
 // db += sum over n and t of dy (N x O x T, or N x O for a linear layer).
 void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db);

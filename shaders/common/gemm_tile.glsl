@@ -33,11 +33,13 @@ void tile_load_one(uint k);
 uint tile_m0() { return gl_GlobalInvocationID.y * TM; }
 uint tile_n0() { return gl_GlobalInvocationID.x * TN; }
 
-void tile_multiply(uint K) {
+// tile_acc = the block's products summed over k in [k_begin, k_end), in k order (KU at a
+// time from k_begin, then the tail one by one).
+void tile_multiply_range(uint k_begin, uint k_end) {
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN4; ++j) tile_acc[i][j] = vec4(0.0);
-  uint k_main = K - K % KU;
-  for (uint k0 = 0; k0 < k_main; k0 += KU) {
+  uint k_main = k_end - (k_end - k_begin) % KU;
+  for (uint k0 = k_begin; k0 < k_main; k0 += KU) {
     tile_load(k0);
     for (uint i = 0; i < TM; ++i)
       for (uint j = 0; j < TN4; ++j) {
@@ -47,9 +49,11 @@ void tile_multiply(uint K) {
       }
   }
   // The k tail, one k at a time.
-  for (uint k = k_main; k < K; ++k) {
+  for (uint k = k_main; k < k_end; ++k) {
     tile_load_one(k);
     for (uint i = 0; i < TM; ++i)
       for (uint j = 0; j < TN4; ++j) tile_acc[i][j] += tile_a[i][0] * tile_b[0][j];
   }
 }
+
+void tile_multiply(uint K) { tile_multiply_range(0, K); }

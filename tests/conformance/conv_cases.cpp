@@ -264,6 +264,7 @@ std::vector<Case> conv_cases() {
       conv2d(3, 5, 9, 6, 6, 3, 7, {2, 2, 1, 0, 3, 3}),     // dy narrower than the kernel
       conv2d(3, 8, 9, 7, 5, 3, 2, {1, 1, 1, 1, 0, 1}),     // 6 taps, 4-float weight rows
       conv2d(1, 4, 5, 5, 3, 1, 1, {}),
+      conv2d(4, 1, 128, 29, 32, 4, 4, {2, 2, 1, 1, 0, 0}),  // audio.c1: split weight gradient
       // U-Net down, decoders, discriminator, then awkward shapes.
       conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
       conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
@@ -276,6 +277,7 @@ std::vector<Case> conv_cases() {
       conv1d(1, 13, 7, 3, 5, {3, 2, 1}),
       conv1d(1, 3, 40, 2, 33, {1, 0, 0}),     // more than 32 taps
       conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
+      conv1d(3, 4, 1000, 3, 3, {1, 1, 1}),    // split weight and bias gradients
       // U-Net up (fewer output channels), then awkward shapes.
       conv_transpose1d(3, 256, 8, 32, 4, {2, 1}),
       conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
@@ -319,6 +321,54 @@ std::vector<Case> conv_cases() {
     add("_backward_data", Pass::Data, !accumulate);
     add("_backward_weight", Pass::Weight, true);
   }
+
+  // Every tile plan on the awkward shapes, whatever this device would choose (as for GEMM):
+  // the GPU's 4 x 4 tile, the CPU's 16 x 16 one, the small CPU one, and an odd 8 x 12 tile
+  // with a 4-deep k step. (The CPU's tall 32 x 16 tile runs in the cases above on a CPU
+  // driver; forced on every shape its pipelines take lavapipe ~20 s each to compile.)
+  const std::pair<const char*, GemmTile> plans[] = {
+      {"gpu4x4", {4, 4, 8, 16, 16}},
+      {"cpu16x16", {16, 16, 8, 16, 8}},
+      {"cpu4x4", {4, 4, 8, 8, 8}},
+      {"tile8x12k4", {8, 12, 4, 3, 5}},
+  };
+  // clang-format off
+  const std::vector<Spec> awkward = {
+      conv2d(3, 3, 7, 13, 13, 3, 2, {2, 1, 0, 1, 2, 0}),
+      conv2d(1, 7, 9, 9, 7, 6, 6, {2, 2, 3, 3, 3, 3}),
+      conv2d(3, 5, 9, 6, 6, 3, 7, {2, 2, 1, 0, 3, 3}),
+      conv2d(3, 8, 9, 7, 5, 3, 2, {1, 1, 1, 1, 0, 1}),
+      conv1d(1, 13, 7, 3, 5, {3, 2, 1}),
+      conv1d(1, 3, 40, 2, 33, {1, 0, 0}),
+      conv1d(3, 24, 20, 17, 3, {1, 1, 1}),
+      conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),
+      conv_transpose1d(3, 3, 7, 5, 2, {3, 0}),
+      conv_transpose1d(3, 12, 9, 20, 4, {2, 1}),
+      linear(17, 65, 7),
+  };
+  // clang-format on
+  for (const auto& [plan_name, tile] : plans)
+    for (size_t index = 0; index < awkward.size(); ++index) {
+      const Spec& spec = awkward[index];
+      static const char* names[] = {"conv2d", "conv1d", "conv_transpose1d", "linear"};
+      std::string kernel = std::string(names[int(spec.op)]) + "_" + plan_name;
+      uint32_t offset = index % 2 ? 3 : 4;
+      std::string name = describe(spec) + (offset % 4 ? " odd offset" : "");
+      for (auto [suffix, pass] : {std::pair{"", Pass::Forward},
+                                  {"_backward_data", Pass::Data},
+                                  {"_backward_weight", Pass::Weight}}) {
+        uint32_t case_seed = seed;
+        seed += 10;
+        bool acc = pass == Pass::Weight || index % 2 == 1;
+        GemmTile forced = tile;
+        cases.push_back(
+            {kernel + suffix, name + (acc ? " accumulate" : ""), tol,
+             [spec, pass, acc, offset, case_seed, forced](Device& d, const Tolerance& t) {
+               nn::ForcedConvTile force(forced);
+               return run(d, spec, pass, acc, offset, case_seed, t);
+             }});
+      }
+    }
   return cases;
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "nn/ops/conv.h"
@@ -336,6 +337,76 @@ TEST(ConvGradients, ConvTranspose1dStrideAboveKernel) {
 
 TEST(ConvGradients, Linear) {
   check_against_finite_differences({Op::Linear, reference::linear_shape(5, 13, 7), {}, {}, {}});
+}
+
+}  // namespace
+}  // namespace vkg::nn
+
+namespace vkg::nn {
+namespace {
+
+// audio.c1's weight gradient (32 x 16 outputs over 16 * 64 * 13 terms) and a three-channel
+// bias gradient run as split reductions: several workgroups, partial sums in a scratch
+// buffer, a fixed-order final pass. Replays and fresh recordings give the same bits, and
+// the result matches the double-precision reference.
+TEST(SplitReductions, WeightAndBiasGradientsAreBitIdenticalRunToRun) {
+  const Conv2dParams c1{2, 2, 1, 1, 0, 0};
+  const uint32_t n = 16;
+  std::vector<float> x(n * 128 * 29), dy(n * 32 * 64 * 13);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> dist(-1.0f, 1.0f);
+  for (float& v : x) v = dist(rng);
+  for (float& v : dy) v = dist(rng);
+  DeviceTensor gx(x, {n, 1, 128, 29}), gdy(dy, {n, 32, 64, 13});
+  auto run = [&](int replays) {
+    DeviceTensor dw(std::vector<float>(32 * 16, 0.0f), {32, 1, 4, 4});
+    DeviceTensor db(std::vector<float>(32, 0.0f), {32});
+    Recording rec(device());
+    record_conv2d_backward_weight(rec, gx.tensor, gdy.tensor, dw.tensor, db.tensor, c1);
+    // Split: weight gradient + its final sum, and the bias gradient (32 channels: unsplit on
+    // a CPU driver, split on a GPU).
+    EXPECT_GE(rec.dispatch_count(), 3u);
+    for (int i = 0; i < replays; ++i) rec.submit();
+    std::vector<float> out = dw.read(), bias = db.read();
+    out.insert(out.end(), bias.begin(), bias.end());
+    return out;
+  };
+  std::vector<float> once = run(1), again = run(1), twice = run(2);
+  ASSERT_EQ(once.size(), again.size());
+  EXPECT_EQ(0, std::memcmp(once.data(), again.data(), once.size() * 4));
+  for (size_t i = 0; i < once.size(); ++i) ASSERT_EQ(twice[i], once[i] + once[i]) << i;
+
+  ConvShape s{n, 1, 128, 29, 32, 64, 13, 4, 4, 2, 2, 1, 0};
+  std::vector<double> scale;
+  std::vector<double> want = reference::conv_backward_weight<float>(s, x, dy, &scale);
+  for (size_t i = 0; i < want.size(); ++i)
+    ASSERT_NEAR(once[i], want[i], 1e-5 * scale[i] + 1e-7) << "dw element " << i;
+}
+
+TEST(SplitReductions, AFewChannelsOverALongTimeSplitTheBiasGradient) {
+  const uint32_t n = 3, c = 4, t = 1000, o = 3;
+  std::vector<float> x(n * c * t), dy(n * o * t);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> dist(-1.0f, 1.0f);
+  for (float& v : x) v = dist(rng);
+  for (float& v : dy) v = dist(rng);
+  DeviceTensor gx(x, {n, c, t}), gdy(dy, {n, o, t});
+  DeviceTensor dw(std::vector<float>(o * c * 3, 0.0f), {o, c, 3});
+  DeviceTensor db(std::vector<float>(o, 0.5f), {o});
+  Recording rec(device());
+  record_conv1d_backward_weight(rec, gx.tensor, gdy.tensor, dw.tensor, db.tensor, {1, 1, 1});
+  EXPECT_EQ(rec.dispatch_count(), 4u);  // both gradients split, each with its final sum
+  rec.submit();
+  std::vector<float> got = db.read();
+  for (uint32_t k = 0; k < o; ++k) {
+    double sum = 0.5, magnitude = 0.5;
+    for (uint32_t b = 0; b < n; ++b)
+      for (uint32_t i = 0; i < t; ++i) {
+        sum += dy[(b * o + k) * t + i];
+        magnitude += std::abs(dy[(b * o + k) * t + i]);
+      }
+    EXPECT_NEAR(got[k], sum, 1e-6 * magnitude) << "channel " << k;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,36 @@
+#include "nn/ops/reduce.h"
+
+#include <algorithm>
+
+#include "nn/ops/launch.h"
+#include "runtime/device.h"
+
+namespace vkg::nn {
+
+uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
+                          uint64_t min_terms) {
+  // lavapipe runs a workgroup per thread at a time: a few per core balance the load without
+  // writing many partial sums; a GPU wants many workgroups in flight.
+  uint64_t target = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 128;
+  if (groups >= target || terms < 2 * min_terms) return 1;
+  uint64_t splits = std::min((target + groups - 1) / groups, terms / min_terms);
+  return static_cast<uint32_t>(std::max<uint64_t>(splits, 1));
+}
+
+void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t splits,
+                            const Tensor& out, const char* label) {
+  if (uint64_t(splits) * out.numel() * 4 > partials.size())
+    throw std::invalid_argument(std::string(label) + ": " + std::to_string(splits) +
+                                " partial sums of " + out.shape_string() +
+                                " overrun the scratch buffer");
+  struct {
+    uint32_t count, splits, offset_out;
+  } push{out.numel(), splits, out.offset};
+  const Pipeline& pipeline = rec.device().pipelines().get(
+      {"reduce_partials.comp", {Binding::Read, Binding::ReadWrite}, {}, sizeof(push)});
+  rec.dispatch(pipeline,
+               {BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), out.range()},
+               grid_stride_groups(out.numel()), push, label);
+}
+
+}  // namespace vkg::nn

@@ -1,0 +1,19 @@
+#version 450
+// The fixed-order final step of a split reduction: out[i] += sum over s < splits of
+// partial[s * count + i], s ascending, so the result is the same bits on every run (no
+// float atomics). The split kernels wrote the partial sums into a scratch buffer.
+layout(local_size_x = 256) in;
+layout(binding = 0) readonly buffer Partials { float partial[]; };
+layout(binding = 1) buffer Out { float result[]; };
+layout(push_constant) uniform Shape {
+  uint count, splits, offset_out;
+} p;
+
+void main() {
+  uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
+    float sum = 0.0;
+    for (uint s = 0; s < p.splits; ++s) sum += partial[s * p.count + i];
+    result[p.offset_out + i] += sum;
+  }
+}
