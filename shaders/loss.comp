@@ -1,6 +1,9 @@
 #version 450
-// Mean-reduced losses of a prediction against a target, in one workgroup so that the sum
-// is reduced in a fixed order (deterministic; the loss tensors are small). The loss value
+// Mean-reduced losses of a prediction against a target; each workgroup takes a fixed
+// stretch of `chunk` elements and reduces its terms in a fixed order (deterministic, no
+// atomics). Unsplit (one workgroup) it writes the value itself; SPLIT, workgroup s stores
+// its share of the value in element s of a scratch buffer bound as `value`, and
+// reduce_partials.comp adds the shares in order. The loss value
 // scale * (sum of terms) / terms is written to value[offset_value] (added when ADD_VALUE,
 // so two halves of a loss can share one element), and weight * d(value)/d(pred) is added
 // to grad.
@@ -16,6 +19,7 @@
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint MODE = 0;
 layout(constant_id = 1) const bool ADD_VALUE = false;
+layout(constant_id = 2) const bool SPLIT = false;
 const uint L1 = 0, MSE = 1, VELOCITY_L1 = 2, FIRST_FRAME_L1 = 3, SQUARED_TO_CONSTANT = 4;
 
 layout(binding = 0) readonly buffer Pred { float pred[]; };
@@ -28,6 +32,7 @@ layout(push_constant) uniform Params {
   uint terms;  // the mean's denominator
   uint offset_pred, offset_target, offset_value, offset_grad;
   float scale, weight, constant;
+  uint chunk;  // elements per workgroup
 } p;
 
 void main() {
@@ -35,7 +40,8 @@ void main() {
   float per_term = p.scale / float(p.terms);
   float k = p.weight * per_term;
   float s = 0.0;
-  for (uint i = l; i < p.count; i += 256) {
+  uint begin = gl_WorkGroupID.x * p.chunk, end = min(p.count, begin + p.chunk);
+  for (uint i = begin + l; i < end; i += 256) {
     uint ip = p.offset_pred + i, it = p.offset_target + i, ig = p.offset_grad + i;
     if (MODE == L1) {
       float d = pred[ip] - target[it];
@@ -65,6 +71,9 @@ void main() {
   float total = workgroup_sum(s);
   if (l == 0) {
     float v = total * per_term;
-    value[p.offset_value] = ADD_VALUE ? value[p.offset_value] + v : v;
+    if (SPLIT)
+      value[gl_WorkGroupID.x] = v;
+    else
+      value[p.offset_value] = ADD_VALUE ? value[p.offset_value] + v : v;
   }
 }

@@ -7,7 +7,8 @@
 // A bias Tensor with no buffer means "no bias". Backward passes take dy (the gradient of
 // y) and ACCUMULATE into dw and db (gradients live in one buffer zeroed once per step);
 // dx is written, or added to when `accumulate` is set. Nothing uses float atomics: the
-// reductions over batch and time run inside one invocation in a fixed order.
+// reductions over batch and time run in a fixed order, inside one invocation, or for few
+// outputs over long reductions in fixed splits summed in order (nn/ops/reduce.h).
 // A transposed conv (or backward-data pass) whose input is narrower than the kernel, such as
 // audio.c3's backward-data, runs as a plain GEMM into a scratch buffer of the Recording
 // (N x O x kH x kW x H x W floats of the transposed conv's terms) and a col2im pass.

@@ -1,5 +1,6 @@
 #include "nn/ops/loss.h"
 
+#include "nn/ops/reduce.h"
 #include "runtime/device.h"
 
 namespace vkg::nn {
@@ -12,6 +13,7 @@ struct Push {
   uint32_t count, time, terms;
   uint32_t offset_pred, offset_target, offset_value, offset_grad;
   float scale, weight, constant;
+  uint32_t chunk = 0;  // set by dispatch()
 };
 
 void check_common(const char* op, const Tensor& pred, const Tensor& value, const Tensor& grad) {
@@ -23,14 +25,21 @@ void check_common(const char* op, const Tensor& pred, const Tensor& value, const
 }
 
 void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const Tensor& pred,
-              const Tensor& target, const Tensor& value, const Tensor& grad, const Push& push) {
+              const Tensor& target, const Tensor& value, const Tensor& grad, Push push) {
+  // Large losses split into stretches of at least 4096 elements, one workgroup each.
+  uint32_t splits = reduction_splits(rec.device(), 1, push.count, 4096);
+  push.chunk = (push.count + splits - 1) / splits;
+  const Buffer* shares = splits > 1 ? &rec.scratch(uint64_t(splits) * 4) : nullptr;
   const Pipeline& pipeline = rec.device().pipelines().get(
       {"loss.comp",
        {Binding::Read, Binding::Read, Binding::ReadWrite, Binding::ReadWrite},
-       {static_cast<uint32_t>(mode), add_value},
+       {static_cast<uint32_t>(mode), add_value, shares != nullptr},
        sizeof(Push)});
-  rec.dispatch(pipeline, {pred.range(), target.range(), value.range(), grad.range()}, {1}, push,
-               op);
+  rec.dispatch(
+      pipeline,
+      {pred.range(), target.range(), shares ? BufferRange(*shares) : value.range(), grad.range()},
+      {splits}, push, op);
+  if (shares) record_reduce_partials(rec, *shares, splits, value, op, add_value);
 }
 
 void elementwise(Recording& rec, const char* op, Mode mode, const Tensor& pred,

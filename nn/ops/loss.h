@@ -3,7 +3,8 @@
 // that writes the loss value to `value` (a tensor of one element, unweighted, for logging)
 // and ADDS weight * d(value)/d(pred) to `grad` (pred's shape), so that several losses and
 // the backward passes after them accumulate into the zeroed flat gradient buffer. The sum
-// is reduced in one workgroup in a fixed order: deterministic from run to run.
+// is reduced in fixed stretches (one workgroup each, split for large losses) and a
+// fixed-order final sum: deterministic from run to run.
 #include "nn/tensor.h"
 
 namespace vkg::nn {

@@ -18,7 +18,7 @@ uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
 }
 
 void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t splits,
-                            const Tensor& out, const char* label) {
+                            const Tensor& out, const char* label, bool add) {
   if (uint64_t(splits) * out.numel() * 4 > partials.size())
     throw std::invalid_argument(std::string(label) + ": " + std::to_string(splits) +
                                 " partial sums of " + out.shape_string() +
@@ -27,7 +27,7 @@ void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t spl
     uint32_t count, splits, offset_out;
   } push{out.numel(), splits, out.offset};
   const Pipeline& pipeline = rec.device().pipelines().get(
-      {"reduce_partials.comp", {Binding::Read, Binding::ReadWrite}, {}, sizeof(push)});
+      {"reduce_partials.comp", {Binding::Read, Binding::ReadWrite}, {add}, sizeof(push)});
   rec.dispatch(pipeline,
                {BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), out.range()},
                grid_stride_groups(out.numel()), push, label);

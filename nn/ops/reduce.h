@@ -15,8 +15,9 @@ namespace vkg::nn {
 uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
                           uint64_t min_terms);
 
-// out[i] += sum over s < splits of partials[s * out.numel() + i], s ascending.
+// out[i] += sum over s < splits of partials[s * out.numel() + i], s ascending (out[i] =
+// the sum when `add` is false).
 void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t splits,
-                            const Tensor& out, const char* label);
+                            const Tensor& out, const char* label, bool add = true);
 
 }  // namespace vkg::nn

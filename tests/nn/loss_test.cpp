@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 #include "nn/ops/loss.h"
@@ -241,6 +242,36 @@ TEST(Loss, RejectsMismatchedShapes) {
                std::invalid_argument);
   EXPECT_THROW(record_lsgan_generator_loss(rec, a.tensor(), one.tensor(), b.tensor()),
                std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vkg::nn
+
+namespace vkg::nn {
+namespace {
+
+// A body-sized loss (16 x 35 x 128) runs split: several workgroups, their shares of the
+// value in a scratch buffer, a fixed-order final sum. The same bits every run.
+TEST(LossSplit, ALargeLossIsSplitAndBitIdenticalRunToRun) {
+  const std::vector<uint32_t> shape = {16, 35, 128};
+  const uint32_t n = 16 * 35 * 128;
+  std::vector<float> pred = conformance::random_floats(n, 1),
+                     target = conformance::random_floats(n, 2);
+  Placed gp(device(), pred, shape), gt(device(), target, shape, 1);
+  auto run = [&] {
+    Placed value(device(), std::vector<float>(1, 0.0f), {1}, 2),
+        grad(device(), std::vector<float>(n, 0.0f), shape, 4);
+    Recording rec(device());
+    record_l1_loss(rec, gp.tensor(), gt.tensor(), value.tensor(), grad.tensor());
+    EXPECT_EQ(rec.dispatch_count(), 2u);  // the split loss and its final sum
+    rec.submit();
+    return value.read()[0];
+  };
+  float first = run(), second = run();
+  EXPECT_EQ(std::memcmp(&first, &second, 4), 0);
+  double sum = 0;
+  for (uint32_t i = 0; i < n; ++i) sum += std::abs(double(pred[i]) - target[i]);
+  EXPECT_NEAR(first, sum / n, 1e-6 * sum / n);
 }
 
 }  // namespace
