@@ -466,8 +466,9 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
   uint32_t t = dy.numel() / (dy.dim(0) * dy.dim(1));
   expect_shape(op, "db", db, {dy.dim(1)});
   uint32_t n = dy.dim(0), o = dy.dim(1), terms = n * t;
-  // One workgroup per channel, split along the batch and time when the channels are few.
-  uint32_t splits = reduction_splits(rec.device(), o, terms, 1024);
+  // One invocation per channel (64 a workgroup), split along the batch and time when the
+  // channels give too few workgroups.
+  uint32_t splits = reduction_splits(rec.device(), (o + 63) / 64, terms, 256);
   uint32_t chunk = (terms + splits - 1) / splits;
   const Buffer* partials = splits > 1 ? &rec.scratch(uint64_t(splits) * o * 4) : nullptr;
   struct {
@@ -478,7 +479,7 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
                                                            {uint32_t(partials != nullptr)},
                                                            sizeof(push)});
   rec.dispatch(pipeline, {dy.range(), partials ? BufferRange(*partials) : db.range()},
-               Groups{o, splits}, push, op);
+               Groups{(o + 63) / 64, splits}, push, op);
   if (partials) record_reduce_partials(rec, *partials, splits, db, op);
 }
 

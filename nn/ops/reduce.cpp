@@ -9,9 +9,9 @@ namespace vkg::nn {
 
 uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
                           uint64_t min_terms) {
-  // lavapipe runs a workgroup per thread at a time: a few per core balance the load without
-  // writing many partial sums; a GPU wants many workgroups in flight.
-  uint64_t target = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 128;
+  // lavapipe runs one workgroup per thread at a time: two per core balance the load (more
+  // only add partial sums and a dispatch, measured slower); a GPU wants many in flight.
+  uint64_t target = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 4 : 128;
   if (groups >= target || terms < 2 * min_terms) return 1;
   uint64_t splits = std::min((target + groups - 1) / groups, terms / min_terms);
   return static_cast<uint32_t>(std::max<uint64_t>(splits, 1));

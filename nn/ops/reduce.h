@@ -10,8 +10,8 @@
 namespace vkg::nn {
 
 // How many splits a reduction gets that would otherwise run as `groups` workgroups, each
-// output summing `terms` terms: enough workgroups for the device (a few per core on a CPU
-// driver, a hundred or more on a GPU), no stretch shorter than `min_terms`. 1 = unsplit.
+// output summing `terms` terms: enough workgroups for the device (4 on a CPU driver, 128 on
+// a GPU), no stretch shorter than `min_terms`. 1 = unsplit.
 uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
                           uint64_t min_terms);
 
