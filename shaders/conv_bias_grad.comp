@@ -1,21 +1,34 @@
 #version 450
-// Bias gradient of a convolution or linear layer: db[o] += sum_{n,t} dy[n][o][t], one
-// invocation per channel summing in a fixed order (deterministic, no atomics).
+// Bias gradient of a convolution or linear layer: db[o] += sum_{n,t} dy[n][o][t]. One
+// invocation per (channel, split) sums its fixed stretch of the N * T terms in order
+// (deterministic, no atomics; serial sums beat a tree of barriers on CPU drivers). Unsplit,
+// it adds the sum to db; split, it stores it in slice `split` of a scratch buffer bound as
+// the output, and reduce_partials.comp adds the slices in order.
 layout(local_size_x = 64) in;
+layout(constant_id = 0) const bool SPLIT = false;
 layout(binding = 0) readonly buffer Grad { float dy[]; };
 layout(binding = 1) buffer BiasGrad { float db[]; };
 layout(push_constant) uniform Shape {
   uint N, O, T;  // dy is N x O x T
   uint offset_dy, offset_db;
+  uint chunk;  // terms per split
 } p;
 
 void main() {
-  uint o = gl_GlobalInvocationID.x;
+  uint o = gl_GlobalInvocationID.x, split = gl_WorkGroupID.y;
   if (o >= p.O) return;
+  uint begin = split * p.chunk, end = min(p.N * p.T, begin + p.chunk);
+  uint n = begin / p.T, t = begin - n * p.T;
   float sum = 0.0;
-  for (uint n = 0; n < p.N; ++n) {
-    uint at = p.offset_dy + (n * p.O + o) * p.T;
-    for (uint t = 0; t < p.T; ++t) sum += dy[at + t];
+  for (uint m = begin; m < end; ++m) {
+    sum += dy[p.offset_dy + (n * p.O + o) * p.T + t];
+    if (++t == p.T) {
+      t = 0;
+      ++n;
+    }
   }
-  db[p.offset_db + o] += sum;
+  if (SPLIT)
+    db[split * p.O + o] = sum;
+  else
+    db[p.offset_db + o] += sum;
 }
