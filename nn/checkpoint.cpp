@@ -22,7 +22,7 @@ void add_optimizer(io::SafeTensors& file, const std::string& name, const Optimiz
 io::SafeTensors make_checkpoint(const CheckpointParts& parts) {
   io::SafeTensors file;
   file.tensors = parts.generator->registry().to_safetensors(parts.generator->download(), "",
-                                                            parts.discriminator_batches);
+                                                            parts.generator_batches);
   if (parts.discriminator) {
     auto d = parts.discriminator->registry().to_safetensors(parts.discriminator->download(),
                                                             "disc.", parts.discriminator_batches);

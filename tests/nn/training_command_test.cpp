@@ -1,0 +1,143 @@
+// `vkgesture train` and `vkgesture generate` on a tiny synthetic speaker, through the
+// command line only: a resumed run equals an uninterrupted one byte for byte, the checkpoint
+// carries what PyTorch and a resumed run need, SIGTERM leaves a usable checkpoint, generation
+// gives exactly the audio's frames and is reproducible, and bad checkpoints are named.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "audio/clock.h"
+#include "audio/decode.h"
+#include "io/atomic_file.h"
+#include "io/npz.h"
+#include "io/safetensors.h"
+
+namespace vkg {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path& dir() {
+  static const std::filesystem::path d = [] {
+    auto p =
+        std::filesystem::temp_directory_path() / ("vkg_training_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+Result run(const std::string& args) {
+  auto err = dir() / "stderr.txt";
+  std::string command = "cd " + dir().string() + " && " + VKGESTURE_BINARY + " " + args +
+                        " > /dev/null 2> " + err.string();
+  int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(err)};
+}
+
+const std::string kTrain = "train --data speaker --batch 2 --width 16 --validate-every 3 ";
+
+class TrainingCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Result r = run("make-speaker --out speaker --minutes 0.4 --seed 5");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+};
+
+int64_t scalar_i64(const io::SafeTensors& f, const std::string& name) {
+  int64_t v = 0;
+  std::memcpy(&v, f.at(name, "checkpoint").data.data(), 8);
+  return v;
+}
+
+TEST_F(TrainingCommand, ResumingEqualsAnUninterruptedRun) {
+  ASSERT_EQ(run(kTrain + "--steps 6 --out straight.safetensors").status, 0);
+  ASSERT_EQ(run(kTrain + "--steps 3 --out resumed.safetensors").status, 0);
+  Result r = run(kTrain + "--steps 6 --out resumed.safetensors --resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(io::read_file(dir() / "straight.safetensors"),
+            io::read_file(dir() / "resumed.safetensors"));
+
+  io::SafeTensors f = io::read_safetensors(dir() / "straight.safetensors");
+  EXPECT_EQ(f.metadata.at("format"), "pt");
+  EXPECT_EQ(f.metadata.at("vkgesture.step"), "6");
+  for (const char* key : {"vkgesture.config", "vkgesture.speaker", "vkgesture.initial_poses"})
+    EXPECT_TRUE(f.metadata.count(key)) << key;
+  // PyTorch's counters: the generator's BatchNorms ran twice a step, the discriminator's thrice.
+  EXPECT_EQ(scalar_i64(f, "audio.c1.bn.num_batches_tracked"), 12);
+  EXPECT_EQ(scalar_i64(f, "disc.c1.bn.num_batches_tracked"), 18);
+  EXPECT_EQ(scalar_i64(f, "optim.generator.step"), 6);
+  EXPECT_EQ(f.at("audio.unet.up.2.conv.weight", "checkpoint").shape,
+            (std::vector<size_t>{32, 16, 4}));
+  EXPECT_EQ(f.at("optim.generator.m", "checkpoint").dtype, "F32");
+  // The loss curve has a row per step.
+  std::string csv = io::read_file(dir() / "straight.loss.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+}
+
+TEST_F(TrainingCommand, GenerationHasTheAudiosFramesAndRepeats) {
+  ASSERT_EQ(run(kTrain + "--steps 2 --out g.safetensors").status, 0);
+  const auto wav = dir() / "speaker" / "clip_000.wav";
+  for (const char* out : {"m1.npz", "m2.npz"}) {
+    Result r =
+        run("generate --weights g.safetensors --audio " + wav.string() + " --seed 3 --out " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(io::read_file(dir() / "m1.npz"), io::read_file(dir() / "m2.npz"));
+  audio::Audio a = audio::decode(wav);
+  int64_t frames = audio::Clock(30, a.sample_rate, int64_t(a.samples.size())).frames();
+  io::NpzReader motion(dir() / "m1.npz");
+  EXPECT_EQ(motion.read("poses").shape, (std::vector<size_t>{size_t(frames), 165}));
+  EXPECT_EQ(motion.read("expressions").shape[0], size_t(frames));
+  EXPECT_TRUE(motion.contains("gender"));
+}
+
+TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {
+  std::string command = "cd " + dir().string() + " && (" + VKGESTURE_BINARY + " " + kTrain +
+                        "--steps 100000 --out stopped.safetensors > stopped.log 2>&1 & pid=$!; "
+                        "sleep 4; kill -TERM $pid; wait $pid)";
+  int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "train died of the signal instead of handling it";
+  EXPECT_EQ(WEXITSTATUS(status), 0) << io::read_file(dir() / "stopped.log");
+  EXPECT_THAT(io::read_file(dir() / "stopped.log"), HasSubstr("interrupted: checkpoint written"));
+  Result r = run("generate --weights stopped.safetensors --audio speaker/clip_001.wav --out s.npz");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST_F(TrainingCommand, CheckpointsWithoutTrainingStateAreNamed) {
+  ASSERT_EQ(run(kTrain + "--steps 1 --out full.safetensors").status, 0);
+  io::SafeTensors f = io::read_safetensors(dir() / "full.safetensors");
+  io::SafeTensors bare;
+  for (const auto& t : f.tensors)
+    if (!t.name.starts_with("disc.") && !t.name.starts_with("optim.")) bare.tensors.push_back(t);
+  io::write_safetensors(dir() / "bare.safetensors", bare);
+
+  Result r = run("generate --weights bare.safetensors --audio speaker/clip_000.wav --out x.npz");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("bare.safetensors: no __metadata__ 'vkgesture.speaker'"));
+  EXPECT_FALSE(std::filesystem::exists(dir() / "x.npz"));
+
+  std::filesystem::copy_file(dir() / "bare.safetensors", dir() / "resume_bare.safetensors");
+  r = run(kTrain + "--steps 3 --out resume_bare.safetensors --resume");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("no optimizer state to resume from"));
+
+  r = run(kTrain + "--steps 3 --out absent.safetensors --resume");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--resume needs the checkpoint"));
+}
+
+}  // namespace
+}  // namespace vkg
