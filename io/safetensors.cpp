@@ -212,24 +212,29 @@ void write_safetensors(const std::filesystem::path& path, const SafeTensors& fil
   write_file_atomic(path, std::as_bytes(std::span(bytes.data(), bytes.size())));
 }
 
-SafeTensor make_safetensor(std::string name, std::span<const float> values,
-                           std::vector<size_t> shape) {
+namespace {
+
+template <typename T>
+SafeTensor make_tensor(std::string name, const char* dtype, std::span<const T> values,
+                       std::vector<size_t> shape) {
   if (checked_count(shape) != values.size())
     throw std::invalid_argument("make_safetensor: " + std::to_string(values.size()) +
                                 " values for shape " + shape_text(shape));
-  SafeTensor t{std::move(name), "F32", std::move(shape), std::string(values.size() * 4, '\0')};
+  SafeTensor t{std::move(name), dtype, std::move(shape), std::string(values.size_bytes(), '\0')};
   std::memcpy(t.data.data(), values.data(), t.data.size());
   return t;
 }
 
+}  // namespace
+
+SafeTensor make_safetensor(std::string name, std::span<const float> values,
+                           std::vector<size_t> shape) {
+  return make_tensor(std::move(name), "F32", values, std::move(shape));
+}
+
 SafeTensor make_safetensor(std::string name, std::span<const int64_t> values,
                            std::vector<size_t> shape) {
-  if (checked_count(shape) != values.size())
-    throw std::invalid_argument("make_safetensor: " + std::to_string(values.size()) +
-                                " values for shape " + shape_text(shape));
-  SafeTensor t{std::move(name), "I64", std::move(shape), std::string(values.size() * 8, '\0')};
-  std::memcpy(t.data.data(), values.data(), t.data.size());
-  return t;
+  return make_tensor(std::move(name), "I64", values, std::move(shape));
 }
 
 std::vector<float> read_f32(const SafeTensor& tensor, const std::vector<size_t>& shape,

@@ -17,6 +17,34 @@ using speaker::WindowStart;
 constexpr uint32_t kValidationBatch = 16;
 constexpr size_t kInitialPoses = 16;
 
+// Sums of |y - target| per part (face, body, hands) over whole windows.
+struct PartSums {
+  const Audio2GesturesConfig& c;
+  double sums[3] = {0, 0, 0};
+  size_t windows = 0;
+  // One window's outputs x frames values of y against `target` (y may be all zeros).
+  void add(std::span<const float> y, std::span<const float> target) {
+    const uint32_t face = c.face(), body_end = face + c.body();
+    for (uint32_t ch = 0; ch < c.outputs(); ++ch)
+      for (uint32_t t = 0; t < c.frames; ++t) {
+        size_t at = size_t(ch) * c.frames + t;
+        double y_value = y.empty() ? 0.0 : double(y[at]);
+        sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(y_value - target[at]);
+      }
+    ++windows;
+  }
+  ValidationL1 mean() const {
+    ValidationL1 v;
+    v.windows = windows;
+    if (windows == 0) return v;
+    const double w = double(windows) * c.frames;
+    v.face = sums[0] / (w * c.face());
+    v.body = sums[1] / (w * c.body());
+    v.hands = sums[2] / (w * c.hands());
+    return v;
+  }
+};
+
 // A stream of its own for every (seed, step): splitmix64 of the pair.
 std::mt19937_64 step_rng(uint64_t seed, int64_t step) {
   uint64_t z = seed + 0x9e3779b97f4a7c15ull * uint64_t(step + 1);
@@ -126,65 +154,45 @@ Dr2Losses Trainer::step() {
 
 ValidationL1 Trainer::validate() {
   const auto& windows = data_.validation_windows();
-  ValidationL1 v;
-  if (windows.empty()) return v;
+  PartSums parts{config_};
+  if (windows.empty()) return parts.mean();
   const uint32_t batch = uint32_t(std::min<size_t>(kValidationBatch, windows.size()));
   if (!validation_) validation_ = std::make_unique<Validation>(device_, *generator_, batch);
   Validation& val = *validation_;
   const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
-  const uint32_t body_end = face + config_.body();
+  const size_t window_floats = size_t(outputs) * frames;
   std::vector<float> features(size_t(batch) * frames * config_.features);
-  std::vector<float> params(size_t(batch) * outputs * frames), pose(size_t(batch) * config_.pose());
-  double sums[3] = {0, 0, 0};
+  std::vector<float> params(batch * window_floats), pose(size_t(batch) * config_.pose());
   for (size_t first = 0; first < windows.size(); first += batch) {
-    std::vector<WindowStart> chunk(batch);
+    // The last batch repeats its last window to fill the recording; repeats are not counted.
     size_t real = std::min<size_t>(batch, windows.size() - first);
+    std::vector<WindowStart> chunk(batch);
     for (uint32_t i = 0; i < batch; ++i) chunk[i] = windows[first + std::min<size_t>(i, real - 1)];
     data_.fill_batch(chunk, features, params);
     for (uint32_t i = 0; i < batch; ++i)
       for (uint32_t c = 0; c < config_.pose(); ++c)
-        pose[size_t(i) * config_.pose() + c] = params[(size_t(i) * outputs + face + c) * frames];
+        pose[size_t(i) * config_.pose() + c] =
+            params[i * window_floats + size_t(face + c) * frames];
     val.graph.upload(val.features.tensor, features);
     val.graph.upload(val.pose.tensor, pose);
     val.rec.submit();
     std::vector<float> out = val.graph.download(val.out.tensor);
     for (size_t i = 0; i < real; ++i)
-      for (uint32_t c = 0; c < outputs; ++c)
-        for (uint32_t t = 0; t < frames; ++t) {
-          size_t at = (i * outputs + c) * frames + t;
-          sums[c < face ? 0 : c < body_end ? 1 : 2] += std::abs(double(out[at]) - params[at]);
-        }
+      parts.add(std::span<const float>(out).subspan(i * window_floats, window_floats),
+                std::span<const float>(params).subspan(i * window_floats, window_floats));
   }
-  v.windows = windows.size();
-  const double w = double(windows.size()) * frames;
-  v.face = sums[0] / (w * face);
-  v.body = sums[1] / (w * config_.body());
-  v.hands = sums[2] / (w * config_.hands());
-  return v;
+  return parts.mean();
 }
 
 ValidationL1 Trainer::mean_pose_baseline() const {
-  const auto& windows = data_.validation_windows();
-  ValidationL1 v;
-  if (windows.empty()) return v;
-  const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
-  const uint32_t body_end = face + config_.body();
-  std::vector<float> features(size_t(frames) * config_.features), params(size_t(outputs) * frames);
-  double sums[3] = {0, 0, 0};
-  for (const WindowStart& w : windows) {
+  PartSums parts{config_};
+  std::vector<float> features(size_t(config_.frames) * config_.features);
+  std::vector<float> params(size_t(config_.outputs()) * config_.frames);
+  for (const WindowStart& w : data_.validation_windows()) {
     data_.fill_batch(std::span<const WindowStart>(&w, 1), features, params);
-    for (uint32_t c = 0; c < outputs; ++c)
-      for (uint32_t t = 0; t < frames; ++t)
-        sums[c < face       ? 0
-             : c < body_end ? 1
-                            : 2] += std::abs(double(params[size_t(c) * frames + t]));
+    parts.add({}, params);
   }
-  v.windows = windows.size();
-  const double w = double(windows.size()) * frames;
-  v.face = sums[0] / (w * face);
-  v.body = sums[1] / (w * config_.body());
-  v.hands = sums[2] / (w * config_.hands());
-  return v;
+  return parts.mean();
 }
 
 void Trainer::save(const std::filesystem::path& path) const {
