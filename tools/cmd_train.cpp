@@ -93,6 +93,7 @@ void run(TrainArgs& args) {
   data_options.seed = uint32_t(args.options.seed);
   speaker::Dataset data = speaker::Dataset::load(args.data, model, data_options);
   std::printf("dataset: %s\n", data.summary().c_str());
+  std::fflush(stdout);
 
   Device device;
   nn::Trainer trainer(device, data, args.options);
