@@ -134,6 +134,7 @@ void run(TrainArgs& args) {
           "body %.4f hands %.4f, %.1f windows/s\n",
           terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
           v.face, v.body, v.hands, rate);
+      std::fflush(stdout);  // a log file follows the run, not its end
       last = Clock::now();
       last_step = s;
     } else {
