@@ -1,15 +1,27 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test on the chosen Vulkan device
-# (lavapipe on a machine without a GPU). Usage: tools/test.sh [ctest args...]
+# (lavapipe on a machine without a GPU). Usage: tools/test.sh [--sanitize] [ctest args...]
+# --sanitize builds with ASan + UBSan in build-sanitize/ and runs the suite there; any report
+# fails the test it came from (leaks inside the Vulkan driver stack are suppressed,
+# tools/lsan.supp).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
+sanitize=()
+if [ "${1:-}" = --sanitize ]; then
+  shift
+  sanitize=(-DVKG_SANITIZE=ON)
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tools/lsan.supp:print_suppressions=0}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+fi
+
 tools/setup-deps.sh
 
-build=${VKG_BUILD_DIR:-build}
+build=${VKG_BUILD_DIR:-build${sanitize:+-sanitize}}
 jobs=$(nproc)
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${sanitize[@]}"
 cmake --build "$build" -j "$jobs"
 
 # ctest runs one suite per core; each lavapipe instance then gets one thread, so
