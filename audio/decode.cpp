@@ -2,6 +2,7 @@
 
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -80,7 +81,7 @@ AudioInfo probe(const std::filesystem::path& path) {
   return out;
 }
 
-Audio decode(const std::filesystem::path& path) {
+Audio decode(const std::filesystem::path& path, int64_t max_samples) {
   SF_INFO info{};
   SndfilePtr file = open_audio(path, info);
   int major = info.format & SF_FORMAT_TYPEMASK;
@@ -89,13 +90,23 @@ Audio decode(const std::filesystem::path& path) {
   Audio audio;
   audio.sample_rate = info.samplerate;
   audio.channels = info.channels;
-  if (info.frames > 0 && info.frames < SF_COUNT_MAX)
-    audio.samples.reserve(static_cast<size_t>(info.frames));
-  const sf_count_t block = 16384;
+  if (info.frames > max_samples && info.frames < SF_COUNT_MAX)
+    fail(path, "the header declares " + std::to_string(info.frames) + " samples, more than the " +
+                   std::to_string(max_samples) + " this reader takes");
+  // What the header claims is only a hint: the reservation stays modest and the samples
+  // grow as they are actually decoded.
+  constexpr sf_count_t kReserveLimit = sf_count_t{1} << 22;
+  if (info.frames > 0)
+    audio.samples.reserve(static_cast<size_t>(std::min(info.frames, kReserveLimit)));
+  // About 4 MB of interleaved samples per read, whatever the channel count.
+  const sf_count_t block = std::max<sf_count_t>(1, (sf_count_t{1} << 20) / info.channels);
   std::vector<float> interleaved(static_cast<size_t>(block * info.channels));
   const float scale = 1.0f / static_cast<float>(info.channels);
   sf_count_t got;
   while ((got = sf_readf_float(file.get(), interleaved.data(), block)) > 0) {
+    if (static_cast<int64_t>(audio.samples.size()) + got > max_samples)
+      fail(path,
+           "holds more than the " + std::to_string(max_samples) + " samples this reader takes");
     for (sf_count_t i = 0; i < got; ++i) {
       const float* frame = interleaved.data() + i * info.channels;
       float sum = 0;

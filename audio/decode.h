@@ -28,10 +28,14 @@ AudioInfo probe(const std::filesystem::path& path);
 // float file, and their squares overflow float32 in the analysis.
 inline constexpr float kMaxSampleMagnitude = 1000.0f;
 
+// More samples than this (about 3 h at 48 kHz, 2 GiB of float32) are refused rather than
+// decoded: a few kilobytes of FLAC can claim, or even hold, far more.
+inline constexpr int64_t kMaxSamples = int64_t{1} << 29;
+
 // Channels are averaged, so a stereo file with equal channels reads as that channel.
 // Throws naming the file when it is missing, empty, not audio, truncated, holds no samples
 // or holds non-finite samples or samples beyond kMaxSampleMagnitude.
-Audio decode(const std::filesystem::path& path);
+Audio decode(const std::filesystem::path& path, int64_t max_samples = kMaxSamples);
 
 // Peak amplitude below -80 dBFS: no speech to be found, only the recording's noise floor.
 bool is_silent(const Audio& audio);

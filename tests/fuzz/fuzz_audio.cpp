@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto path = vkg::fuzz::scratch_file(data, size, suffix);
   try {
     vkg::audio::probe(path);
-    vkg::audio::decode(path);
+    // A cap within libFuzzer's memory limit: 16M samples, 64 MB.
+    vkg::audio::decode(path, int64_t{1} << 24);
   } catch (const vkg::InputError&) {
   }
   return 0;
