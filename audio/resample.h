@@ -2,8 +2,9 @@
 // Band-limited sample-rate conversion by a Kaiser-windowed sinc, polyphase: tabulated
 // exactly for each phase of the rational ratio between the two rates when that table is
 // small, else on a grid of 1024 phases interpolated linearly, so that the cost per output
-// sample does not depend on how the rates factor (44101 Hz costs what 44100 Hz does). Linear interpolation would fold the
-// 8-22 kHz content of a 44.1 kHz recording back into the speech band, so it is not used.
+// sample does not depend on how the rates factor (44101 Hz costs what 44100 Hz does). Linear
+// interpolation would fold the 8-22 kHz content of a 44.1 kHz recording back into the speech band,
+// so it is not used.
 //
 // The low-pass cuts at 95% of the lower Nyquist frequency (7.6 kHz when going to 16 kHz) and
 // spans 64 zero crossings each side. Measured (tests/audio/resample_test.cpp): tones up to

@@ -150,8 +150,9 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
       sum += w;
     }
     if (sum < 1e-6)
-      fail(npz.where("weights"), "vertex " + std::to_string(v) +
-                                     " has all-zero skinning weights; expected weights summing to 1");
+      fail(npz.where("weights"),
+           "vertex " + std::to_string(v) +
+               " has all-zero skinning weights; expected weights summing to 1");
   }
   model.parents = read_parents(npz);
   const char* side_suffix[2] = {"l", "r"};
