@@ -211,6 +211,18 @@ TEST(OutputSafety, SkinWritesBothOutputsWhenAllSucceeded) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 // Peak resident memory (bytes) of one vkgesture run, which must succeed.
 long peak_memory_of(const std::vector<std::string>& args) {
   pid_t child = ::fork();
@@ -232,6 +244,7 @@ long peak_memory_of(const std::vector<std::string>& args) {
 // Frames stream to the files batch by batch: four times the frames, the same memory (the
 // whole clip was once held about 3.5 times, 892 MB for 2000 frames).
 TEST(OutputSafety, SkinMemoryDoesNotGrowWithTheClip) {
+  if (kAddressSanitizer) GTEST_SKIP() << "under ASan, peak memory measures its quarantine";
   long peak[2];
   int frames[2] = {50, 200};
   for (int i = 0; i < 2; ++i) {
