@@ -347,8 +347,8 @@ namespace {
 
 // audio.c1's weight gradient (32 x 16 outputs over 16 * 64 * 13 terms) and a three-channel
 // bias gradient run as split reductions: several workgroups, partial sums in a scratch
-// buffer, a fixed-order final pass. Replays and fresh recordings give the same bits, and
-// the result matches the double-precision reference.
+// buffer, a fixed-order final pass (reduce_partials.comp). Replays and fresh recordings give
+// the same bits, and the result matches the double-precision reference.
 TEST(SplitReductions, WeightAndBiasGradientsAreBitIdenticalRunToRun) {
   const Conv2dParams c1{2, 2, 1, 1, 0, 0};
   const uint32_t n = 16;
