@@ -212,6 +212,11 @@ void write_safetensors(const std::filesystem::path& path, const SafeTensors& fil
   write_file_atomic(path, std::as_bytes(std::span(bytes.data(), bytes.size())));
 }
 
+void write_safetensors(AtomicFile& out, const SafeTensors& file) {
+  std::string bytes = serialize_safetensors(file);
+  write_to(out, [&](std::ostream& o) { o.write(bytes.data(), std::streamsize(bytes.size())); });
+}
+
 namespace {
 
 template <typename T>

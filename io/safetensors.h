@@ -18,6 +18,8 @@
 
 namespace vkg::io {
 
+class AtomicFile;
+
 struct SafeTensor {
   std::string name;
   std::string dtype;  // "F32", "F64", "I64", "I32", "I16", "I8", "U8", "BOOL", "F16", "BF16"
@@ -45,6 +47,8 @@ SafeTensors read_safetensors(const std::filesystem::path& path);
 std::string serialize_safetensors(const SafeTensors& file);
 // Atomic: a temporary file in the destination folder renamed into place.
 void write_safetensors(const std::filesystem::path& path, const SafeTensors& file);
+// Into an output reserved with io::Outputs, committed with the command's other outputs.
+void write_safetensors(AtomicFile& out, const SafeTensors& file);
 
 SafeTensor make_safetensor(std::string name, std::span<const float> values,
                            std::vector<size_t> shape);

@@ -129,15 +129,15 @@ void Trainer::draw_batch(int64_t step) {
   data_.fill_batch(x, features_, params_x_);
   data_.fill_batch(y, unused, params_y_);
 
-  std::normal_distribution<double> noise(0.0, options_.sigma);
+  std::normal_distribution<double> standard(0.0, 1.0);
   target_ = params_x_;
   pose_x_.resize(size_t(n) * pose);
   pose_y_.resize(size_t(n) * pose);
   for (uint32_t i = 0; i < n; ++i)
     for (uint32_t c = 0; c < pose; ++c) {
       size_t row = (size_t(i) * outputs + face + c) * frames;
-      double xi_x = options_.sigma > 0 ? noise(rng) : 0.0;
-      double xi_y = options_.sigma > 0 ? noise(rng) : 0.0;
+      double xi_x = options_.sigma * standard(rng);
+      double xi_y = options_.sigma * standard(rng);
       pose_x_[size_t(i) * pose + c] = float(params_x_[row] + xi_x);
       pose_y_[size_t(i) * pose + c] = float(params_y_[row] + xi_y);
       for (uint32_t t = 0; t < std::min(options_.noise_frames, frames); ++t)

@@ -7,6 +7,7 @@
 
 #include "io/error.h"
 #include "io/npy.h"
+#include "io/outputs.h"
 #include "io/safetensors.h"
 #include "nn/audio2gestures.h"
 #include "nn/layers.h"
@@ -30,6 +31,8 @@ std::vector<float> read_input(const std::filesystem::path& path, std::vector<siz
 }
 
 void run(const ForwardArgs& args) {
+  io::Outputs outputs({args.weights, args.features, args.pose});
+  io::AtomicFile& out_file = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
   nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
   std::vector<float> features = read_input(args.features, {config.frames, config.features});
@@ -51,8 +54,9 @@ void run(const ForwardArgs& args) {
   rec.submit();
   std::vector<float> values = g.download(y.tensor);
   io::require_finite(values, "forward output (the weights or inputs overflow)");
-  io::write_npy(args.out,
+  io::write_npy(out_file,
                 io::make_array(std::span<const float>(values), {config.outputs(), config.frames}));
+  outputs.commit();
   std::printf("%s: [%u, %u] = face %u, body %u, hands %u (eval mode, normalised units)\n",
               args.out.string().c_str(), config.outputs(), config.frames, config.face(),
               config.body(), config.hands());

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -67,8 +68,12 @@ std::vector<std::string> earlier_rows(const std::filesystem::path& log, int64_t 
   std::ifstream in(log);
   std::string line;
   std::getline(in, line);  // header
-  while (std::getline(in, line))
-    if (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= step) rows.push_back(line);
+  while (std::getline(in, line)) {
+    // A row that does not start with a step number is not ours: dropped, not fatal.
+    char* end = nullptr;
+    long long row_step = std::strtoll(line.c_str(), &end, 10);
+    if (end != line.c_str() && *end == ',' && row_step <= step) rows.push_back(line);
+  }
   return rows;
 }
 

@@ -8,6 +8,7 @@
 
 #include "io/error.h"
 #include "io/npz.h"
+#include "io/outputs.h"
 #include "io/safetensors.h"
 #include "nn/reconstruction_step.h"
 #include "nn/weights.h"
@@ -33,6 +34,8 @@ std::vector<float> read_member(const io::NpzReader& npz, const std::string& key,
 }
 
 void run(const TrainStepArgs& args) {
+  io::Outputs outputs({args.weights, args.batch});
+  io::AtomicFile& out = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
   nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
   io::NpzReader npz(args.batch);
@@ -64,7 +67,8 @@ void run(const TrainStepArgs& args) {
   io::SafeTensors updated = nn::generator_state_dict(store, batches + 1);
   for (const io::SafeTensor& t : updated.tensors)
     if (t.dtype == "F32") io::read_f32(t, t.shape, "the updated weights (the step diverged)");
-  io::write_safetensors(args.out, updated);
+  io::write_safetensors(out, updated);
+  outputs.commit();
   std::printf("%s: one %s step (lr %g) on %zu windows, loss %.6f before the update\n",
               args.out.string().c_str(), args.optimizer.c_str(), args.lr, n, loss);
 }
