@@ -226,7 +226,7 @@ SafeTensor make_tensor(std::string name, const char* dtype, std::span<const T> v
     throw std::invalid_argument("make_safetensor: " + std::to_string(values.size()) +
                                 " values for shape " + shape_text(shape));
   SafeTensor t{std::move(name), dtype, std::move(shape), std::string(values.size_bytes(), '\0')};
-  std::memcpy(t.data.data(), values.data(), t.data.size());
+  if (!values.empty()) std::memcpy(t.data.data(), values.data(), t.data.size());
   return t;
 }
 

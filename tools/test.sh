@@ -28,8 +28,12 @@ cmake --build "$build" -j "$jobs"
 # parallel suites do not oversubscribe the cores.
 export LP_NUM_THREADS=${LP_NUM_THREADS:-1}
 # With the layer installed, every suite runs under core and synchronization validation
-# (VKG_VALIDATION=sync); any error or hazard fails the suite that caused it.
-if [ -f /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ]; then
+# (VKG_VALIDATION=sync); any error or hazard fails the suite that caused it. A sanitizer run
+# checks our code, not our Vulkan use, and runs without the layer: the loader unloads it
+# before exit, so the allocations it keeps would be reported as leaks with no module name.
+if [ ${#sanitize[@]} -gt 0 ]; then
+  export VKG_VALIDATION=0
+elif [ -f /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ]; then
   export VKG_VALIDATION=${VKG_VALIDATION:-sync}
 fi
 cd "$build"

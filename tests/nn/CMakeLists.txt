@@ -30,5 +30,7 @@ add_dependencies(training_command_test vkgesture)
 # synchronization checks see every dispatch touch the whole buffer and report hazards
 # between disjoint tensors that the recorder rightly leaves unordered. Until bindings carry
 # their tensor's own range, these suites run under core validation only.
-set_property(TEST network_test interchange_command_test training_command_test APPEND PROPERTY ENVIRONMENT
-  "VKG_VALIDATION=core")
+if(NOT VKG_SANITIZE)
+  set_property(TEST network_test interchange_command_test training_command_test APPEND
+    PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
+endif()
