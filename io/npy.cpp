@@ -327,9 +327,11 @@ NpyHeader parse_npy_header(std::string_view bytes, const std::string& where) {
   return h;
 }
 
-Array parse_npy(std::string_view bytes, const std::string& where) {
-  NpyHeader h = parse_npy_header(bytes, where);
-  size_t payload = bytes.size() - h.data_offset;
+namespace {
+
+// An Array of the header's dtype, shape and order, once the `payload` bytes after the
+// header are exactly what its shape needs; the data is the caller's to fill.
+Array array_for(NpyHeader&& h, size_t payload, const std::string& where) {
   if (h.data_bytes != payload)
     fail(where, "array " + shape_string(h.shape) + " of " + h.dtype + " needs " +
                     std::to_string(h.data_bytes) + " bytes, file holds " + std::to_string(payload) +
@@ -338,7 +340,16 @@ Array parse_npy(std::string_view bytes, const std::string& where) {
   a.dtype = std::move(h.dtype);
   a.shape = std::move(h.shape);
   a.fortran_order = h.fortran_order;
-  a.data.assign(bytes.substr(h.data_offset));
+  return a;
+}
+
+}  // namespace
+
+Array parse_npy(std::string_view bytes, const std::string& where) {
+  NpyHeader h = parse_npy_header(bytes, where);
+  size_t offset = h.data_offset;
+  Array a = array_for(std::move(h), bytes.size() - offset, where);
+  a.data.assign(bytes.substr(offset));
   return a;
 }
 
@@ -364,17 +375,10 @@ Array read_npy(const std::filesystem::path& path) {
   head.resize(header_end);
   file.read_at(0, head.data(), head.size());
   NpyHeader h = parse_npy_header(head, where);
-  size_t payload = file.size() - h.data_offset;
-  if (h.data_bytes != payload)
-    fail(where, "array " + shape_string(h.shape) + " of " + h.dtype + " needs " +
-                    std::to_string(h.data_bytes) + " bytes, file holds " + std::to_string(payload) +
-                    (payload < h.data_bytes ? " (truncated)" : ""));
-  Array a;
-  a.dtype = std::move(h.dtype);
-  a.shape = std::move(h.shape);
-  a.fortran_order = h.fortran_order;
-  a.data.resize(h.data_bytes);
-  file.read_at(h.data_offset, a.data.data(), a.data.size());
+  size_t offset = h.data_offset;
+  Array a = array_for(std::move(h), file.size() - offset, where);
+  a.data.resize(file.size() - offset);
+  file.read_at(offset, a.data.data(), a.data.size());
   return a;
 }
 
@@ -544,6 +548,14 @@ void require_finite(std::span<const float> v, const std::string& where) {
 }
 void require_finite(std::span<const double> v, const std::string& where) {
   require_finite_impl(v, where);
+}
+
+std::vector<float> finite_floats(const Array& array, const std::vector<size_t>& shape,
+                                 const std::string& where) {
+  require_shape(array, shape, where);
+  std::vector<float> values = to_float(array, where);
+  require_finite(values, where);
+  return values;
 }
 
 }  // namespace vkg::io

@@ -89,6 +89,10 @@ void require_shape(const Array& array, const std::vector<size_t>& expected,
                    const std::string& where);
 // Throws naming the first non-finite element's index.
 void require_finite(std::span<const float> values, const std::string& where);
+// require_shape, to_float and require_finite in one: the values of an array that must have
+// exactly `shape` (kAny allowed) and hold only finite numbers.
+std::vector<float> finite_floats(const Array& array, const std::vector<size_t>& shape,
+                                 const std::string& where);
 void require_finite(std::span<const double> values, const std::string& where);
 
 std::string shape_string(const std::vector<size_t>& shape);

@@ -38,6 +38,23 @@ GradTarget grad_target(Graph& g, const Value& x) {
   return {t, add};
 }
 
+// The backward of y = op(x; weight, bias): the data gradient into x when x takes one, and the
+// weight and bias gradients unless the store was frozen when the forward ran. `data(dy, dx,
+// accumulate)` and `weights(x, dy, dw, db)` record the op's two backward passes.
+template <typename Data, typename Weights>
+void push_weighted_backward(Graph& g, const ParameterStore& store, const Value& x, const Value& y,
+                            size_t weight, size_t bias, Data data, Weights weights) {
+  g.on_backward([&g, &store, x, y, weight, bias, frozen = g.frozen(store), data, weights] {
+    if (!g.has_grad(y)) return;
+    Tensor dy = g.grad(y);
+    if (x.requires_grad()) {
+      GradTarget dx = grad_target(g, x);
+      data(dy, dx.tensor, dx.accumulate);
+    }
+    if (!frozen) weights(x.tensor, dy, store.grad(weight), store.grad(bias));
+  });
+}
+
 }  // namespace
 
 Conv2d::Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
@@ -56,18 +73,14 @@ Value Conv2d::operator()(Graph& g, const Value& x) const {
   Value y = g.make({x.dim(0), out_, oh, ow}, true);
   Tensor w = store_.value(weight_);
   record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
-                 frozen = g.frozen(store_)] {
-    if (!g.has_grad(y)) return;
-    Tensor dy = g.grad(y);
-    if (x.requires_grad()) {
-      GradTarget dx = grad_target(g, x);
-      record_conv2d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
-    }
-    if (!frozen)
-      record_conv2d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias),
-                                    params);
-  });
+  push_weighted_backward(
+      g, store_, x, y, weight_, bias_,
+      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
+        record_conv2d_backward_data(g.rec(), dy, w, dx, p, add);
+      },
+      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
+        record_conv2d_backward_weight(g.rec(), in, dy, dw, db, p);
+      });
   return y;
 }
 
@@ -84,18 +97,14 @@ Value Conv1d::operator()(Graph& g, const Value& x) const {
   Value y = g.make({x.dim(0), out_, t}, true);
   Tensor w = store_.value(weight_);
   record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
-                 frozen = g.frozen(store_)] {
-    if (!g.has_grad(y)) return;
-    Tensor dy = g.grad(y);
-    if (x.requires_grad()) {
-      GradTarget dx = grad_target(g, x);
-      record_conv1d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
-    }
-    if (!frozen)
-      record_conv1d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias),
-                                    params);
-  });
+  push_weighted_backward(
+      g, store_, x, y, weight_, bias_,
+      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
+        record_conv1d_backward_data(g.rec(), dy, w, dx, p, add);
+      },
+      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
+        record_conv1d_backward_weight(g.rec(), in, dy, dw, db, p);
+      });
   return y;
 }
 
@@ -113,18 +122,14 @@ Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
   Value y = g.make({x.dim(0), out_, l}, true);
   Tensor w = store_.value(weight_);
   record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  g.on_backward([&g, &store = store_, x, y, w, params = params_, weight = weight_, bias = bias_,
-                 frozen = g.frozen(store_)] {
-    if (!g.has_grad(y)) return;
-    Tensor dy = g.grad(y);
-    if (x.requires_grad()) {
-      GradTarget dx = grad_target(g, x);
-      record_conv_transpose1d_backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
-    }
-    if (!frozen)
-      record_conv_transpose1d_backward_weight(g.rec(), x.tensor, dy, store.grad(weight),
-                                              store.grad(bias), params);
-  });
+  push_weighted_backward(
+      g, store_, x, y, weight_, bias_,
+      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
+        record_conv_transpose1d_backward_data(g.rec(), dy, w, dx, p, add);
+      },
+      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
+        record_conv_transpose1d_backward_weight(g.rec(), in, dy, dw, db, p);
+      });
   return y;
 }
 
@@ -139,17 +144,14 @@ Value Linear::operator()(Graph& g, const Value& x) const {
   Value y = g.make({x.dim(0), out_}, true);
   Tensor w = store_.value(weight_);
   record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor);
-  g.on_backward([&g, &store = store_, x, y, w, weight = weight_, bias = bias_,
-                 frozen = g.frozen(store_)] {
-    if (!g.has_grad(y)) return;
-    Tensor dy = g.grad(y);
-    if (x.requires_grad()) {
-      GradTarget dx = grad_target(g, x);
-      record_linear_backward_data(g.rec(), dy, w, dx.tensor, dx.accumulate);
-    }
-    if (!frozen)
-      record_linear_backward_weight(g.rec(), x.tensor, dy, store.grad(weight), store.grad(bias));
-  });
+  push_weighted_backward(
+      g, store_, x, y, weight_, bias_,
+      [&g, w](const Tensor& dy, const Tensor& dx, bool add) {
+        record_linear_backward_data(g.rec(), dy, w, dx, add);
+      },
+      [&g](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
+        record_linear_backward_weight(g.rec(), in, dy, dw, db);
+      });
   return y;
 }
 

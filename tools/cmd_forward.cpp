@@ -22,21 +22,15 @@ struct ForwardArgs {
   std::filesystem::path weights, features, pose, out;
 };
 
-std::vector<float> read_input(const std::filesystem::path& path, std::vector<size_t> shape) {
-  io::Array a = io::read_npy(path);
-  io::require_shape(a, shape, path.string());
-  std::vector<float> values = io::to_float(a, path.string());
-  io::require_finite(values, path.string());
-  return values;
-}
-
 void run(const ForwardArgs& args) {
   io::Outputs outputs({args.weights, args.features, args.pose});
   io::AtomicFile& out_file = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
   nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
-  std::vector<float> features = read_input(args.features, {config.frames, config.features});
-  std::vector<float> pose = read_input(args.pose, {config.pose()});
+  std::vector<float> features = io::finite_floats(
+      io::read_npy(args.features), {config.frames, config.features}, args.features.string());
+  std::vector<float> pose =
+      io::finite_floats(io::read_npy(args.pose), {config.pose()}, args.pose.string());
 
   Device device;
   nn::ParameterStore store;

@@ -34,11 +34,7 @@ std::vector<float> initial_pose(const GenerateArgs& args, const io::SafeTensors&
                                 uint32_t size) {
   const std::string where = args.weights.string();
   if (!args.initial_pose.empty()) {
-    io::Array a = io::read_npy(args.initial_pose);
-    io::require_shape(a, {size}, args.initial_pose.string());
-    std::vector<float> pose = io::to_float(a, args.initial_pose.string());
-    io::require_finite(pose, args.initial_pose.string());
-    return pose;
+    return io::finite_floats(io::read_npy(args.initial_pose), {size}, args.initial_pose.string());
   }
   nlohmann::json poses;
   try {

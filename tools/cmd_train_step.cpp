@@ -26,11 +26,7 @@ struct TrainStepArgs {
 
 std::vector<float> read_member(const io::NpzReader& npz, const std::string& key,
                                const std::vector<size_t>& shape) {
-  io::Array a = npz.read(key);
-  io::require_shape(a, shape, npz.where(key));
-  std::vector<float> values = io::to_float(a, npz.where(key));
-  io::require_finite(values, npz.where(key));
-  return values;
+  return io::finite_floats(npz.read(key), shape, npz.where(key));
 }
 
 void run(const TrainStepArgs& args) {
