@@ -46,6 +46,8 @@ class Generator {
   // features: frames x features, normalised; initial_pose: pose(), normalised.
   Generated run(std::span<const float> features, uint32_t frames,
                 std::span<const float> initial_pose);
+  // Eq. 2 on or off for later runs (the recordings do not depend on it).
+  void set_smoothing(bool on) { options_.smooth = on; }
 
  private:
   struct Encoder;

@@ -1,0 +1,87 @@
+#include "nn/gesture_model.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "io/error.h"
+#include "io/npy.h"
+#include "io/safetensors.h"
+#include "nn/checkpoint.h"
+#include "nn/weights.h"
+#include "speaker/parameters.h"
+
+namespace vkg::nn {
+namespace {
+
+std::vector<std::vector<float>> read_initial_poses(const io::SafeTensors& file, uint32_t size,
+                                                   const std::string& where) {
+  const std::string key = "vkgesture.initial_poses";
+  nlohmann::json poses;
+  try {
+    poses = nlohmann::json::parse(metadata(file, key, where));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + ": __metadata__ '" + key + "' is not JSON: " + e.what());
+  }
+  if (!poses.is_array() || poses.empty())
+    throw InputError(where + ": __metadata__ '" + key + "' holds no pose");
+  std::vector<std::vector<float>> out;
+  for (const nlohmann::json& pose : poses) {
+    if (!pose.is_array() || pose.size() != size)
+      throw InputError(where + ": an initial pose of '" + key + "' is not " + std::to_string(size) +
+                       " numbers");
+    std::vector<float> values;
+    for (const nlohmann::json& v : pose) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        throw InputError(where + ": an initial pose of '" + key + "' holds a non-number");
+      values.push_back(v.get<float>());
+    }
+    out.push_back(std::move(values));
+  }
+  return out;
+}
+
+}  // namespace
+
+GestureModel::GestureModel(Device& device, const std::filesystem::path& weights)
+    : where_(weights.string()) {
+  io::SafeTensors file = io::read_safetensors(weights);
+  config_ = weights_config(file, where_);
+  speaker_ = speaker::SpeakerModel::from_json(metadata(file, "vkgesture.speaker", where_), where_);
+  if (speaker_.layout.size() != int(config_.outputs()))
+    throw InputError(where_ + ": the speaker model's " + std::to_string(speaker_.layout.size()) +
+                     " parameters do not match the network's " + std::to_string(config_.outputs()));
+  initial_poses_ = read_initial_poses(file, config_.pose(), where_);
+  net_ = std::make_unique<Audio2Gestures>(store_, config_);
+  store_.allocate(device, 0);
+  load_generator_weights(file, store_, where_);
+  generator_ = std::make_unique<Generator>(device, *net_, store_);
+}
+
+GestureModel::~GestureModel() = default;
+
+std::vector<float> GestureModel::initial_pose(uint64_t seed) const {
+  return initial_poses_[seed % initial_poses_.size()];
+}
+
+Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
+                                            std::span<const float> pose, bool smooth) {
+  const uint32_t frames = uint32_t(track.frames());
+  if (frames == 0) throw InputError("the speech is shorter than half a video frame");
+  if (pose.size() != config_.pose())
+    throw InputError("an initial pose of " + std::to_string(pose.size()) +
+                     " values for a network that takes " + std::to_string(config_.pose()));
+  std::vector<double> raw(track.values.begin(), track.values.end());
+  std::vector<float> features(raw.size());
+  speaker_.features.normalize(raw, features);
+  generator_->set_smoothing(smooth);
+  Generated g = generator_->run(features, frames, pose);
+  io::require_finite(g.values, where_ + ": generated parameters (the weights overflow)");
+  return g;
+}
+
+body::Motion GestureModel::generate(const audio::FeatureTrack& track, std::span<const float> pose,
+                                    bool smooth) {
+  return speaker::decode_normalised(speaker_, generate_normalised(track, pose, smooth).values);
+}
+
+}  // namespace vkg::nn

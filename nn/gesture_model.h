@@ -1,0 +1,54 @@
+#pragma once
+// A trained checkpoint ready to turn speech into motion: the generator and its weights on
+// the device, the speaker model it was trained with (feature statistics, bases, constants)
+// and the training frames generation may start from. `generate`, `evaluate --weights` and
+// `speak` all go through it, so they agree on every step between a WAV and a motion.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "audio/feature_track.h"
+#include "body/motion.h"
+#include "nn/generate.h"
+#include "nn/parameter_store.h"
+#include "speaker/speaker_model.h"
+
+namespace vkg::nn {
+
+class GestureModel {
+ public:
+  // Reads and validates `weights` (a checkpoint from train); errors are vkg::InputError
+  // naming the file and the tensor or metadata key.
+  GestureModel(Device& device, const std::filesystem::path& weights);
+  ~GestureModel();
+  GestureModel(const GestureModel&) = delete;
+  GestureModel& operator=(const GestureModel&) = delete;
+
+  const Audio2GesturesConfig& config() const { return config_; }
+  const speaker::SpeakerModel& speaker() const { return speaker_; }
+
+  // The training frame a seed starts generation from (normalised, config().pose() values).
+  std::vector<float> initial_pose(uint64_t seed) const;
+
+  // Speech features at 30 fps (raw, as audio::speech_features gives them) to normalised
+  // outputs, one frame per feature frame; `pose` as initial_pose() gives it.
+  Generated generate_normalised(const audio::FeatureTrack& track, std::span<const float> pose,
+                                bool smooth = true);
+  // The same, decoded to SMPL-X parameters (AMASS/BEAT2 layout, 30 fps).
+  body::Motion generate(const audio::FeatureTrack& track, std::span<const float> pose,
+                        bool smooth = true);
+
+ private:
+  std::string where_;
+  Audio2GesturesConfig config_;
+  speaker::SpeakerModel speaker_;
+  std::vector<std::vector<float>> initial_poses_;
+  ParameterStore store_;
+  std::unique_ptr<Audio2Gestures> net_;
+  std::unique_ptr<Generator> generator_;
+};
+
+}  // namespace vkg::nn
