@@ -29,6 +29,8 @@ class GestureModel {
 
   const Audio2GesturesConfig& config() const { return config_; }
   const speaker::SpeakerModel& speaker() const { return speaker_; }
+  // The seed of the training run (its config's "seed"): it chose the validation clips.
+  uint32_t training_seed() const { return training_seed_; }
 
   // The training frame a seed starts generation from (normalised, config().pose() values).
   std::vector<float> initial_pose(uint64_t seed) const;
@@ -45,6 +47,7 @@ class GestureModel {
   std::string where_;
   Audio2GesturesConfig config_;
   speaker::SpeakerModel speaker_;
+  uint32_t training_seed_ = 0;
   std::vector<std::vector<float>> initial_poses_;
   ParameterStore store_;
   std::unique_ptr<Audio2Gestures> net_;

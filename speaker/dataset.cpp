@@ -19,21 +19,6 @@ namespace {
 
 constexpr size_t F = audio::kFeatureDims;
 
-// Which clips are validation: a Fisher-Yates shuffle driven by mt19937's raw output, the
-// same on every standard library (std::shuffle and the distributions are not).
-std::vector<bool> split_validation(size_t count, double fraction, uint32_t seed) {
-  std::vector<size_t> order(count);
-  for (size_t i = 0; i < count; ++i) order[i] = i;
-  std::mt19937 rng(seed);
-  for (size_t i = count; i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
-  size_t held = 0;
-  if (count >= 2 && fraction > 0)
-    held = std::clamp<size_t>(size_t(std::llround(fraction * double(count))), 1, count - 1);
-  std::vector<bool> validation(count, false);
-  for (size_t i = 0; i < held; ++i) validation[order[i]] = true;
-  return validation;
-}
-
 // Rotation average: the normalised sum of unit quaternions, each flipped into the first's
 // hemisphere (the chordal mean, close to the geodesic one for a speaker's small spread).
 class RotationMean {
@@ -107,6 +92,21 @@ SpeakerConstants speaker_constants(const std::vector<NamedMotion>& training) {
 }
 
 }  // namespace
+
+// A Fisher-Yates shuffle driven by mt19937's raw output, the same on every standard library
+// (std::shuffle and the distributions are not).
+std::vector<bool> split_validation(size_t count, double fraction, uint32_t seed) {
+  std::vector<size_t> order(count);
+  for (size_t i = 0; i < count; ++i) order[i] = i;
+  std::mt19937 rng(seed);
+  for (size_t i = count; i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+  size_t held = 0;
+  if (count >= 2 && fraction > 0)
+    held = std::clamp<size_t>(size_t(std::llround(fraction * double(count))), 1, count - 1);
+  std::vector<bool> validation(count, false);
+  for (size_t i = 0; i < held; ++i) validation[order[i]] = true;
+  return validation;
+}
 
 std::vector<int> window_starts(int frames, int stride) {
   if (stride < 1) throw std::invalid_argument("window stride must be at least 1");

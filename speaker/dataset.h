@@ -62,6 +62,9 @@ struct NamedMotion {
 SpeakerModel fit_motion_model(const std::vector<NamedMotion>& motions, const body::Model& model,
                               Posture posture);
 
+// Which of `count` clips (in name order) are validation clips for a seed (step 2 above).
+std::vector<bool> split_validation(size_t count, double fraction, uint32_t seed);
+
 // Window starts of a clip of `frames` frames (none when it is shorter than kWindow).
 std::vector<int> window_starts(int frames, int stride);
 

@@ -74,8 +74,8 @@ body::Motion tiled(const body::Motion& m, int frames, int offset) {
 // Sums over clips of one column's metrics.
 struct Accumulator {
   double face = 0, body = 0, hands = 0, joint = 0, velocity = 0, jitter = 0, variance = 0;
-  double seam_sum = 0, within_sum = 0;
-  long long seams = 0, within = 0, frames = 0;
+  double seam_sum = 0, within_sum = 0, unsmoothed_seam_sum = 0;
+  long long seams = 0, within = 0, frames = 0, unsmoothed_seams = 0;
   double bc = 0;
   long long beats = 0, hits = 0;
   std::vector<double> frechet_rows, jaw, loudness;
@@ -106,43 +106,65 @@ std::vector<EvaluationClip> read_evaluation_clips(const EvaluationPaths& paths) 
 
   std::vector<EvaluationClip> clips;
   for (const std::string& name : names) {
-    EvaluationClip c;
-    c.name = name;
-    c.reference = read_at_30(member(paths.reference, name, ".npz"), name);
-    int frames = c.reference.frames;
+    body::Motion reference = read_at_30(member(paths.reference, name, ".npz"), name);
+    std::vector<body::Motion> generated;
     for (const fs::path& set : paths.motions) {
       const fs::path file = member(set, name, ".npz");
       if (!fs::exists(file))
         throw InputError("clip '" + name + "': " + file.string() + ": no such file");
-      c.generated.push_back(read_at_30(file, name));
-      require_length(name, file.string(), c.generated.back().frames, c.reference.frames);
-      frames = std::min(frames, c.generated.back().frames);
+      generated.push_back(read_at_30(file, name));
+      require_length(name, file.string(), generated.back().frames, reference.frames);
     }
-    if (!paths.audio.empty()) {
-      const fs::path wav = member(paths.audio, name, ".wav");
-      try {
-        const audio::Audio a = audio::decode(wav);
-        const audio::Prosody p =
-            audio::analyze_prosody(audio::resample(a.samples, a.sample_rate, audio::kSpeechRate));
-        const audio::Clock clock(kFrameRate, a.sample_rate, int64_t(a.samples.size()));
-        require_length(name, wav.string(), int(clock.frames()), c.reference.frames);
-        c.beats = audio::event_times(p.stressed);
-        const std::vector<float> l = audio::on_clock(p.loudness, p.rate, clock);
-        c.loudness.assign(l.begin(), l.end());
-        frames = std::min(frames, int(l.size()));
-      } catch (const InputError&) {
-        throw;
-      } catch (const std::runtime_error& e) {
-        throw InputError("clip '" + name + "': " + e.what());
-      }
-      c.has_audio = true;
-      c.loudness.resize(size_t(frames));
-    }
-    trim(c.reference, frames);
-    for (body::Motion& g : c.generated) trim(g, frames);
-    clips.push_back(std::move(c));
+    const fs::path wav = paths.audio.empty() ? fs::path() : member(paths.audio, name, ".wav");
+    clips.push_back(make_evaluation_clip(name, std::move(reference), std::move(generated), wav));
   }
   return clips;
+}
+
+EvaluationClip make_evaluation_clip(std::string name, body::Motion reference,
+                                    std::vector<body::Motion> generated,
+                                    const std::filesystem::path& audio,
+                                    std::optional<body::Motion> unsmoothed) {
+  EvaluationClip c;
+  c.name = std::move(name);
+  c.reference = reference.frame_rate == kFrameRate ? std::move(reference)
+                                                   : resample_motion(reference, kFrameRate);
+  int frames = c.reference.frames;
+  for (body::Motion& g : generated) {
+    c.generated.push_back(g.frame_rate == kFrameRate ? std::move(g)
+                                                     : resample_motion(g, kFrameRate));
+    require_length(c.name, "a generated motion", c.generated.back().frames, c.reference.frames);
+    frames = std::min(frames, c.generated.back().frames);
+  }
+  if (unsmoothed) {
+    c.unsmoothed = unsmoothed->frame_rate == kFrameRate ? std::move(*unsmoothed)
+                                                        : resample_motion(*unsmoothed, kFrameRate);
+    require_length(c.name, "the unsmoothed motion", c.unsmoothed->frames, c.reference.frames);
+    frames = std::min(frames, c.unsmoothed->frames);
+  }
+  if (!audio.empty()) {
+    try {
+      const audio::Audio a = audio::decode(audio);
+      const audio::Prosody p =
+          audio::analyze_prosody(audio::resample(a.samples, a.sample_rate, audio::kSpeechRate));
+      const audio::Clock clock(kFrameRate, a.sample_rate, int64_t(a.samples.size()));
+      require_length(c.name, audio.string(), int(clock.frames()), c.reference.frames);
+      c.beats = audio::event_times(p.stressed);
+      const std::vector<float> l = audio::on_clock(p.loudness, p.rate, clock);
+      c.loudness.assign(l.begin(), l.end());
+      frames = std::min(frames, int(l.size()));
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw InputError("clip '" + c.name + "': " + e.what());
+    }
+    c.has_audio = true;
+    c.loudness.resize(size_t(frames));
+  }
+  trim(c.reference, frames);
+  for (body::Motion& g : c.generated) trim(g, frames);
+  if (c.unsmoothed) trim(*c.unsmoothed, frames);
+  return c;
 }
 
 EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model) {
@@ -205,6 +227,12 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       a.seams += jump.seams;
       a.within_sum += jump.within * (T - 1 - jump.seams);
       a.within += T - 1 - jump.seams;
+      if (k == 0 && c.unsmoothed) {
+        const BoundaryJump raw =
+            boundary_jump(normalise_parameters(s, encode_motion(s, *c.unsmoothed)), D, seams);
+        a.unsmoothed_seam_sum += raw.at_seams * raw.seams;
+        a.unsmoothed_seams += raw.seams;
+      }
       if (audio) {
         const std::vector<double> beats = motion_beats(track);
         a.bc += beat_consistency_sum(c.beats, beats);
@@ -259,6 +287,10 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   row("jitter_m_s2", "jitter (m/s^2)", [](const Accumulator& a) { return a.jitter / a.frames; });
   row("seam_jump", "boundary jump at seams",
       [](const Accumulator& a) { return a.seams ? a.seam_sum / double(a.seams) : kNone; });
+  if (acc[0].unsmoothed_seams > 0)
+    row("seam_jump_unsmoothed", "boundary jump at seams without Eq. 2", [](const Accumulator& a) {
+      return a.unsmoothed_seams ? a.unsmoothed_seam_sum / double(a.unsmoothed_seams) : kNone;
+    });
   row("within_jump", "frame-to-frame change within windows",
       [](const Accumulator& a) { return a.within ? a.within_sum / double(a.within) : kNone; });
   if (audio) {

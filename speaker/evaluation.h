@@ -14,6 +14,7 @@
 // Beats: the audio's stressed syllable onsets (audio/prosody.h) against motion beats of the
 // upper-body joints; the jaw correlates with the prosody loudness envelope on the video clock.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct EvaluationClip {
   std::string name;
   body::Motion reference;               // 30 fps
   std::vector<body::Motion> generated;  // one per motion set, trimmed to the reference
+  // The first generated motion without seed Eq. 2's smoothing, when the caller has it: the
+  // table then has the seam jump both ways.
+  std::optional<body::Motion> unsmoothed;
   bool has_audio = false;
   std::vector<double> beats;     // seconds
   std::vector<double> loudness;  // per frame, [0, 1]
@@ -40,6 +44,14 @@ struct EvaluationClip {
 // Reads and validates every clip (frame rates other than 30 resampled; lengths must agree
 // within 2 frames and are trimmed to the shortest); errors are vkg::InputError naming the clip.
 std::vector<EvaluationClip> read_evaluation_clips(const EvaluationPaths& paths);
+
+// One clip from motions in memory (any frame rate: resampled to 30 fps) and, when `audio` is
+// not empty, its speech for the beat and jaw rows; lengths checked and trimmed as
+// read_evaluation_clips does.
+EvaluationClip make_evaluation_clip(std::string name, body::Motion reference,
+                                    std::vector<body::Motion> generated,
+                                    const std::filesystem::path& audio,
+                                    std::optional<body::Motion> unsmoothed = std::nullopt);
 
 struct EvaluationTable {
   struct Row {

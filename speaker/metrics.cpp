@@ -238,13 +238,12 @@ BoundaryJump boundary_jump(std::span<const float> params, int channels,
 }
 
 std::vector<int> inference_seams(int frames, int window, int stride) {
-  std::vector<int> starts;
-  for (int s = 0; s + window <= frames; s += stride) starts.push_back(s);
-  if (starts.empty()) return {};
-  if (starts.back() + window < frames) starts.push_back(frames - window);
-  std::vector<int> seams;
-  for (size_t k = 0; k + 1 < starts.size(); ++k) seams.push_back(starts[k] + window);
-  return seams;
+  if (frames <= window) return {};
+  std::vector<int> starts{0};
+  while (starts.back() + window < frames) starts.push_back(starts.back() + stride);
+  starts.back() = frames - window;
+  if (starts[starts.size() - 2] == starts.back()) starts.pop_back();
+  return std::vector<int>(starts.begin() + 1, starts.end());
 }
 
 double pearson(std::span<const double> a, std::span<const double> b) {

@@ -76,7 +76,8 @@ struct BoundaryJump {
 // `seams` are frames s (1 <= s < frames) where a new window's output begins.
 BoundaryJump boundary_jump(std::span<const float> params, int channels, std::span<const int> seams);
 // The seams of recurrent inference (DESIGN.md "Inference"): windows of `window` frames
-// every `stride`, the last aligned to the end; the output switches at each window's end.
+// every `stride`, the last aligned to the end; the output switches to a window at its first
+// frame (the frame it shares with the previous one), as nn::Generator assembles it.
 std::vector<int> inference_seams(int frames, int window = kWindow, int stride = kWindow - 1);
 
 double pearson(std::span<const double> a, std::span<const double> b);

@@ -1,5 +1,7 @@
 // vkgesture evaluate: generated motion against reference motion (speaker/evaluation.h), one
-// table with the mean-pose and other-clip baselines beside it, or JSON for scripts.
+// table with the mean-pose and other-clip baselines beside it, or JSON for scripts. With
+// --weights and --data, the checkpoint generates the motion itself for the validation clips
+// of its training folder (nn/evaluate_model.h).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -7,6 +9,10 @@
 
 #include "body/model.h"
 #include "body/procedural.h"
+#include "io/error.h"
+#include "nn/evaluate_model.h"
+#include "nn/gesture_model.h"
+#include "runtime/device.h"
 #include "speaker/evaluation.h"
 #include "tools/commands.h"
 
@@ -16,27 +22,52 @@ void add_evaluate(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "evaluate", "Metrics of generated motion against reference motion, with baselines");
   struct Options {
-    std::string reference, audio, model;
+    std::string reference, audio, model, weights, data;
     std::vector<std::string> motions;
+    uint32_t sets = 1;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--reference", o->reference, "Reference motion .npz, or a folder of NAME.npz")
-      ->required();
-  cmd->add_option("--motion", o->motions,
-                  "Generated motion (.npz or folder with the reference's names); repeat for "
-                  "several seeds of the same audio (pairwise diversity)")
-      ->required();
-  cmd->add_option("--audio", o->audio, "Speech .wav, or a folder of NAME.wav: beat and jaw rows");
+  auto* reference = cmd->add_option("--reference", o->reference,
+                                    "Reference motion .npz, or a folder of NAME.npz");
+  auto* motion = cmd->add_option(
+      "--motion", o->motions,
+      "Generated motion (.npz or folder with the reference's names); repeat for several seeds "
+      "of the same audio (pairwise diversity)");
+  auto* audio = cmd->add_option("--audio", o->audio,
+                                "Speech .wav, or a folder of NAME.wav: beat and jaw rows");
+  auto* weights = cmd->add_option(
+      "--weights", o->weights,
+      "Checkpoint from train: generate for the validation clips of --data and score them");
+  auto* data = cmd->add_option("--data", o->data, "The speaker folder the checkpoint trained on");
+  auto* sets = cmd->add_option("--sets", o->sets,
+                               "With --weights: generated sets (set k > 0 starts from training "
+                               "frame k - 1: the pairwise-diversity row)")
+                   ->check(CLI::Range(1, 64))
+                   ->capture_default_str();
   cmd->add_option("--model", o->model, "Body model .npz (default: the procedural model)");
   cmd->add_flag("--json", o->json, "Print JSON instead of the table");
+  weights->needs(data)->excludes(reference)->excludes(motion)->excludes(audio);
+  data->needs(weights);
+  sets->needs(weights);
+  reference->needs(motion);
+  motion->needs(reference);
   cmd->callback([o] {
-    speaker::EvaluationPaths paths{o->reference, {}, o->audio};
-    for (const std::string& m : o->motions) paths.motions.emplace_back(m);
+    if (o->weights.empty() && o->reference.empty())
+      throw InputError("evaluate needs --reference and --motion, or --weights and --data");
     const body::Model model =
         o->model.empty() ? body::load_procedural_model() : body::load_model(o->model);
-    const speaker::EvaluationTable table =
-        speaker::evaluate(speaker::read_evaluation_clips(paths), model);
+    std::vector<speaker::EvaluationClip> clips;
+    if (!o->weights.empty()) {
+      Device device;
+      nn::GestureModel gestures(device, o->weights);
+      clips = nn::generate_validation_clips(gestures, o->data, o->sets);
+    } else {
+      speaker::EvaluationPaths paths{o->reference, {}, o->audio};
+      for (const std::string& m : o->motions) paths.motions.emplace_back(m);
+      clips = speaker::read_evaluation_clips(paths);
+    }
+    const speaker::EvaluationTable table = speaker::evaluate(clips, model);
     std::fputs((o->json ? table.json() + "\n" : table.text()).c_str(), stdout);
   });
 }

@@ -21,7 +21,8 @@ target_compile_definitions(interchange_command_test PRIVATE VKGESTURE_BINARY="$<
 add_dependencies(interchange_command_test vkgesture)
 
 # make-speaker -> train -> generate, resume and signals, through the command line.
-vkg_add_test(training_command_test SOURCES training_command_test.cpp LIBS vkg_io vkg_audio)
+vkg_add_test(training_command_test SOURCES training_command_test.cpp
+  LIBS vkg_io vkg_audio nlohmann_json::nlohmann_json)
 target_compile_definitions(training_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(training_command_test vkgesture)
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "speaker/metrics.h"
 #include "tests/common/test_device.h"
 #include "tests/conformance/conformance.h"
 
@@ -23,6 +24,12 @@ TEST(GenerationWindows, StrideOneFrameOverlapLastAlignedToTheEnd) {
   EXPECT_EQ(generation_windows(255, 128, 127), (V{0, 127}));
   EXPECT_EQ(generation_windows(256, 128, 127), (V{0, 127, 128}));
   EXPECT_EQ(generation_windows(1000, 128, 127), (V{0, 127, 254, 381, 508, 635, 762, 872}));
+  // The evaluation's seam rows look where generation switches windows.
+  for (uint32_t frames : {1u, 127u, 128u, 129u, 254u, 255u, 256u, 300u, 1000u}) {
+    const V starts = generation_windows(frames, 128, 127);
+    const std::vector<int> seams = speaker::inference_seams(int(frames), 128, 127);
+    EXPECT_EQ(V(seams.begin(), seams.end()), V(starts.begin() + 1, starts.end())) << frames;
+  }
 }
 
 struct Net {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "audio/clock.h"
 #include "audio/decode.h"
@@ -38,10 +39,10 @@ struct Result {
   std::string err;
 };
 
-Result run(const std::string& args) {
+Result run(const std::string& args, const std::string& out = "/dev/null") {
   auto err = dir() / "stderr.txt";
-  std::string command = "cd " + dir().string() + " && " + VKGESTURE_BINARY + " " + args +
-                        " > /dev/null 2> " + err.string();
+  std::string command = "cd " + dir().string() + " && " + VKGESTURE_BINARY + " " + args + " > " +
+                        out + " 2> " + err.string();
   int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, io::read_file(err)};
 }
@@ -102,6 +103,30 @@ TEST_F(TrainingCommand, GenerationHasTheAudiosFramesAndRepeats) {
   EXPECT_EQ(motion.read("poses").shape, (std::vector<size_t>{size_t(frames), 165}));
   EXPECT_EQ(motion.read("expressions").shape[0], size_t(frames));
   EXPECT_TRUE(motion.contains("gender"));
+}
+
+TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
+  ASSERT_EQ(run(kTrain + "--steps 2 --out e.safetensors").status, 0);
+  Result r = run("evaluate --weights e.safetensors --data speaker --sets 2 --json", "eval.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json table = nlohmann::json::parse(io::read_file(dir() / "eval.json"));
+  EXPECT_GE(table.at("clips").get<int>(), 1);
+  const nlohmann::json& metrics = table.at("metrics");
+  for (const char* key : {"l1_body", "beat_consistency", "jaw_loudness", "seam_jump",
+                          "seam_jump_unsmoothed", "pairwise_l1"}) {
+    ASSERT_TRUE(metrics.contains(key)) << key;
+    EXPECT_TRUE(metrics.at(key).at("generated").is_number()) << key;
+  }
+  EXPECT_TRUE(metrics.at("l1_body").at("mean pose").is_number());
+  // Eq. 2 moves each window onto the previous one, so smoothing can only shrink the seams.
+  EXPECT_LT(metrics.at("seam_jump").at("generated").get<double>(),
+            metrics.at("seam_jump_unsmoothed").at("generated").get<double>());
+
+  r = run("evaluate --weights e.safetensors");
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.err, HasSubstr("--data"));
+  r = run("evaluate --weights e.safetensors --data speaker --reference speaker");
+  EXPECT_NE(r.status, 0);
 }
 
 TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {

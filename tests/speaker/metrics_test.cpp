@@ -131,14 +131,15 @@ TEST(Metrics, JitterIsTheAcceleration) {
 }
 
 TEST(Metrics, BoundaryJumpSeesSeams) {
-  EXPECT_EQ(inference_seams(300), std::vector<int>({128, 255}));
+  EXPECT_EQ(inference_seams(300), std::vector<int>({127, 172}));
   EXPECT_EQ(inference_seams(128), std::vector<int>());
-  EXPECT_EQ(inference_seams(254), std::vector<int>({128}));
+  EXPECT_EQ(inference_seams(254), std::vector<int>({126}));
+  EXPECT_EQ(inference_seams(255), std::vector<int>({127}));
   // A ramp of 0.01 per frame with a jump of 0.5 at each seam.
   std::vector<float> p(300);
   double x = 0;
   for (int t = 0; t < 300; ++t) {
-    x += 0.01 + ((t == 128 || t == 255) ? 0.5 : 0.0);
+    x += 0.01 + ((t == 127 || t == 172) ? 0.5 : 0.0);
     p[t] = float(x);
   }
   const std::vector<int> seams = inference_seams(300);
