@@ -167,12 +167,13 @@ EvaluationClip make_evaluation_clip(std::string name, body::Motion reference,
   return c;
 }
 
-EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model) {
+EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model,
+                         const SpeakerModel* space) {
   if (clips.empty()) throw InputError("evaluate: no clips");
   std::vector<NamedMotion> references;
   references.reserve(clips.size());
   for (const EvaluationClip& c : clips) references.push_back({c.name, &c.reference});
-  const SpeakerModel s = fit_motion_model(references, model, Posture::Auto);
+  const SpeakerModel s = space ? *space : fit_motion_model(references, model, Posture::Auto);
   const body::JointSubset subset = body::joint_subset(model);
   const int D = s.layout.size();
   const bool audio = clips.front().has_audio;
@@ -302,10 +303,10 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       return a.jaw.size() >= 2 ? pearson(a.jaw, a.loudness) : kNone;
     });
   }
-  char kept[160];
-  std::snprintf(kept, sizeof kept,
-                "parameter space: a speaker model fitted on the reference clips (body PCA keeps "
-                "%.4f%% of the variance)",
+  char kept[200];
+  std::snprintf(kept, sizeof kept, "parameter space: %s (body PCA keeps %.4f%% of the variance)",
+                space ? "the checkpoint's speaker model, fitted on its training clips"
+                      : "a speaker model fitted on the reference clips",
                 100 * table.variance_kept);
   table.notes = {
       "* Frechet distance between Gaussians of upper-body joint positions and velocities over "

@@ -10,7 +10,8 @@
 // A generated motion is only good when it beats both baselines on the synchrony rows.
 //
 // The parameter space (for L1, diversity and seams) is a speaker model fitted on the reference
-// clips (dataset.h fit_motion_model), so values are in normalised units of the reference.
+// clips (dataset.h fit_motion_model), so values are in normalised units of the reference, or
+// the one a checkpoint was trained in (evaluate --weights), so L1 is the trainer's.
 // Beats: the audio's stressed syllable onsets (audio/prosody.h) against motion beats of the
 // upper-body joints; the jaw correlates with the prosody loudness envelope on the video clock.
 #include <filesystem>
@@ -20,6 +21,7 @@
 
 #include "body/model.h"
 #include "body/motion.h"
+#include "speaker/speaker_model.h"
 
 namespace vkg::speaker {
 
@@ -70,6 +72,9 @@ struct EvaluationTable {
   std::string json() const;
 };
 
-EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model);
+// `space`: the speaker model whose normalised parameters the L1, diversity and seam rows are
+// in; by default one fitted on the clips' reference motion.
+EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::Model& model,
+                         const SpeakerModel* space = nullptr);
 
 }  // namespace vkg::speaker

@@ -57,17 +57,17 @@ void add_evaluate(CLI::App& app) {
       throw InputError("evaluate needs --reference and --motion, or --weights and --data");
     const body::Model model =
         o->model.empty() ? body::load_procedural_model() : body::load_model(o->model);
-    std::vector<speaker::EvaluationClip> clips;
+    speaker::EvaluationTable table;
     if (!o->weights.empty()) {
       Device device;
       nn::GestureModel gestures(device, o->weights);
-      clips = nn::generate_validation_clips(gestures, o->data, o->sets);
+      table = speaker::evaluate(nn::generate_validation_clips(gestures, o->data, o->sets), model,
+                                &gestures.speaker());
     } else {
       speaker::EvaluationPaths paths{o->reference, {}, o->audio};
       for (const std::string& m : o->motions) paths.motions.emplace_back(m);
-      clips = speaker::read_evaluation_clips(paths);
+      table = speaker::evaluate(speaker::read_evaluation_clips(paths), model);
     }
-    const speaker::EvaluationTable table = speaker::evaluate(clips, model);
     std::fputs((o->json ? table.json() + "\n" : table.text()).c_str(), stdout);
   });
 }

@@ -3,8 +3,10 @@
 // at the end and on SIGINT/SIGTERM; --resume continues the run in --out exactly.
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +21,7 @@
 #include "io/error.h"
 #include "io/outputs.h"
 #include "nn/trainer.h"
+#include "render/chart.h"
 #include "runtime/device.h"
 #include "speaker/dataset.h"
 #include "tools/commands.h"
@@ -33,7 +36,7 @@ extern "C" void request_stop(int signal) {
 }
 
 struct TrainArgs {
-  std::filesystem::path data, out, model, log;
+  std::filesystem::path data, out, model, log, plot;
   int64_t steps = 2000;
   double minutes = 0;  // 0: no time budget
   int64_t checkpoint_every = 500;
@@ -84,10 +87,57 @@ void write_log(const std::filesystem::path& log, const std::vector<std::string>&
   });
 }
 
+// The loss curve as a picture: the training L1 (averaged over the three parts, with a moving
+// average over 20 steps), the validation L1 per part and the mean-pose baseline of each.
+void write_plot(const std::filesystem::path& path, const std::vector<std::string>& rows,
+                const nn::ValidationL1& baseline) {
+  render::Chart chart;
+  chart.title = "training: L1 in normalised units (validation: dots; mean pose: dashed)";
+  chart.x_label = "step";
+  chart.y_label = "L1";
+  render::ChartSeries train{"training L1 (mean of parts)", {150, 150, 150}, {}, {}, false, 1};
+  render::ChartSeries average{"training L1, 20-step average", {30, 30, 30}, {}, {}, false, 2};
+  const std::array<std::array<uint8_t, 3>, 3> colours{
+      {{214, 96, 40}, {40, 110, 200}, {40, 160, 80}}};
+  const char* parts[] = {"face", "body", "hands"};
+  std::vector<render::ChartSeries> validation;
+  for (int p = 0; p < 3; ++p)
+    validation.push_back({std::string("validation ") + parts[p], colours[p], {}, {}, true, 2});
+  for (const std::string& row : rows) {
+    std::vector<double> v;
+    std::stringstream fields(row);
+    for (std::string f; std::getline(fields, f, ',');)
+      v.push_back(f.empty() ? std::nan("") : std::strtod(f.c_str(), nullptr));
+    if (v.size() < 12) continue;
+    train.x.push_back(v[0]);
+    train.y.push_back((v[1] + v[2] + v[3]) / 3);
+    for (int p = 0; p < 3; ++p)
+      if (std::isfinite(v[9 + p])) {
+        validation[p].x.push_back(v[0]);
+        validation[p].y.push_back(v[9 + p]);
+      }
+  }
+  if (train.x.empty()) return;
+  double sum = 0;
+  for (size_t i = 0; i < train.y.size(); ++i) {
+    sum += train.y[i] - (i >= 20 ? train.y[i - 20] : 0);
+    average.x.push_back(train.x[i]);
+    average.y.push_back(sum / double(std::min<size_t>(i + 1, 20)));
+  }
+  chart.series = {train, average};
+  for (auto& v : validation) chart.series.push_back(std::move(v));
+  const double base[] = {baseline.face, baseline.body, baseline.hands};
+  for (int p = 0; p < 3; ++p)
+    chart.lines.push_back({std::string("mean pose ") + parts[p], colours[p], base[p]});
+  render::write_chart(path, chart);
+}
+
 void run(TrainArgs& args) {
   io::check_output_path(args.out, "--out");
   if (args.log.empty()) args.log = std::filesystem::path(args.out).replace_extension(".loss.csv");
   io::check_output_path(args.log, "--log");
+  if (args.plot.empty()) args.plot = std::filesystem::path(args.log).replace_extension(".png");
+  io::check_output_path(args.plot, "--plot");
   if (args.resume && !std::filesystem::exists(args.out))
     throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
   args.options.gan = !args.no_gan;
@@ -158,12 +208,13 @@ void run(TrainArgs& args) {
   }
   trainer.save(args.out);
   write_log(args.log, rows);
+  write_plot(args.plot, rows, baseline);
   double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
-  std::printf("%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s; device memory %.1f MB\n",
-              terminal ? "\n" : "", args.out.string().c_str(),
-              static_cast<long long>(trainer.steps_done()), args.options.batch, seconds,
-              g_stop_signal ? " (interrupted: checkpoint written)" : "", args.log.string().c_str(),
-              double(trainer.device_bytes()) / 1e6);
+  std::printf(
+      "%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s and %s; device memory %.1f MB\n",
+      terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
+      args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
+      args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
 }
 
 }  // namespace
@@ -202,6 +253,7 @@ void add_train(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--log", args->log, "Loss curve CSV (default: OUT with .loss.csv)");
+  cmd->add_option("--plot", args->plot, "Loss curve PNG (default: the CSV with .png)");
   cmd->callback([args] { run(*args); });
 }
 

@@ -86,6 +86,9 @@ TEST_F(TrainingCommand, ResumingEqualsAnUninterruptedRun) {
   // The loss curve has a row per step.
   std::string csv = io::read_file(dir() / "straight.loss.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+  const std::string png = io::read_file(dir() / "straight.loss.png");
+  EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_GT(png.size(), 10000u);  // axes, a legend and curves, not an empty canvas
 }
 
 TEST_F(TrainingCommand, GenerationHasTheAudiosFramesAndRepeats) {
