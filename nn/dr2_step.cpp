@@ -109,6 +109,11 @@ Dr2Step::Dr2Step(Device& device, const Audio2Gestures& generator, ParameterStore
 Dr2Step::~Dr2Step() = default;
 
 Dr2Losses Dr2Step::run(const Dr2Batch& b) {
+  const Ticket ticket = start(b);
+  return finish(ticket);
+}
+
+Ticket Dr2Step::start(const Dr2Batch& b) {
   Graph& g = *graph_;
   Inputs& in = *in_;
   const uint32_t face = in.face.dim(1), body = in.body.dim(1), hands = in.hands.dim(1);
@@ -135,7 +140,13 @@ Dr2Losses Dr2Step::run(const Dr2Batch& b) {
   if (options_.gan) g.upload(in.real.tensor, b.real);
   g_adam_->advance();
   if (d_adam_) d_adam_->advance();
-  rec_->submit();
+  return rec_->start();
+}
+
+Dr2Losses Dr2Step::finish(const Ticket& ticket) {
+  ticket.wait();
+  Graph& g = *graph_;
+  Inputs& in = *in_;
   auto value = [&](const Tensor& t) { return double(g.download(t)[0]); };
   Dr2Losses l;
   l.face = value(in.loss_face);

@@ -52,6 +52,11 @@ class Dr2Step {
 
   // Writes the batch, runs the step, returns its losses (unweighted, before the updates).
   Dr2Losses run(const Dr2Batch& batch);
+  // run() in two halves: start() copies the batch into the step's inputs and submits, so the
+  // caller may prepare the next batch while the device works; finish() waits and reads the
+  // losses back. One step at a time: finish() a ticket before the next start().
+  [[nodiscard]] Ticket start(const Dr2Batch& batch);
+  Dr2Losses finish(const Ticket& ticket);
   uint32_t batch() const { return batch_; }
   Adam* discriminator_optimizer() { return d_adam_.get(); }
   // The optimizers' moments and step counts, for checkpoints and resuming.

@@ -111,7 +111,7 @@ Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOption
 
 Trainer::~Trainer() = default;
 
-void Trainer::draw_batch(int64_t step) {
+void Trainer::draw_batch(int64_t step, HostBatch& batch) const {
   const uint32_t n = options_.batch, frames = config_.frames, face = config_.face();
   const uint32_t outputs = config_.outputs(), pose = config_.pose();
   const auto& windows = data_.training_windows();
@@ -122,32 +122,38 @@ void Trainer::draw_batch(int64_t step) {
     x[i] = windows[pick(rng)];
     y[i] = windows[pick(rng)];
   }
-  features_.resize(size_t(n) * frames * config_.features);
-  params_x_.resize(size_t(n) * outputs * frames);
-  params_y_.resize(params_x_.size());
-  std::vector<float> unused(features_.size());
-  data_.fill_batch(x, features_, params_x_);
-  data_.fill_batch(y, unused, params_y_);
+  batch.features.resize(size_t(n) * frames * config_.features);
+  batch.params_x.resize(size_t(n) * outputs * frames);
+  batch.params_y.resize(batch.params_x.size());
+  std::vector<float> unused(batch.features.size());
+  data_.fill_batch(x, batch.features, batch.params_x);
+  data_.fill_batch(y, unused, batch.params_y);
 
   std::normal_distribution<double> standard(0.0, 1.0);
-  target_ = params_x_;
-  pose_x_.resize(size_t(n) * pose);
-  pose_y_.resize(size_t(n) * pose);
+  batch.target = batch.params_x;
+  batch.pose_x.resize(size_t(n) * pose);
+  batch.pose_y.resize(size_t(n) * pose);
   for (uint32_t i = 0; i < n; ++i)
     for (uint32_t c = 0; c < pose; ++c) {
       size_t row = (size_t(i) * outputs + face + c) * frames;
       double xi_x = options_.sigma * standard(rng);
       double xi_y = options_.sigma * standard(rng);
-      pose_x_[size_t(i) * pose + c] = float(params_x_[row] + xi_x);
-      pose_y_[size_t(i) * pose + c] = float(params_y_[row] + xi_y);
+      batch.pose_x[size_t(i) * pose + c] = float(batch.params_x[row] + xi_x);
+      batch.pose_y[size_t(i) * pose + c] = float(batch.params_y[row] + xi_y);
       for (uint32_t t = 0; t < std::min(options_.noise_frames, frames); ++t)
-        target_[row + t] += float((1.0 - double(t) / options_.noise_frames) * xi_x);
+        batch.target[row + t] += float((1.0 - double(t) / options_.noise_frames) * xi_x);
     }
 }
 
 Dr2Losses Trainer::step() {
-  draw_batch(steps_);
-  Dr2Losses losses = step_->run({features_, pose_x_, target_, pose_y_, params_x_});
+  HostBatch& now = batches_[steps_ % 2];
+  if (prepared_ != steps_) draw_batch(steps_, now);
+  const Ticket ticket =
+      step_->start({now.features, now.pose_x, now.target, now.pose_y, now.params_x});
+  // The next batch is drawn while the device runs this step.
+  draw_batch(steps_ + 1, batches_[(steps_ + 1) % 2]);
+  prepared_ = steps_ + 1;
+  Dr2Losses losses = step_->finish(ticket);
   ++steps_;
   return losses;
 }
@@ -246,6 +252,7 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
   const std::string& step = metadata(file, "vkgesture.step", where);
   try {
     steps_ = std::stoll(step);
+    prepared_ = -1;
   } catch (const std::exception&) {
     throw InputError(where + ": __metadata__ 'vkgesture.step' is not a number: " + step);
   }

@@ -56,7 +56,11 @@ class Trainer {
 
  private:
   struct Validation;
-  void draw_batch(int64_t step);
+  // One step's windows and noise, on the host, in the Dr2Batch layout.
+  struct HostBatch {
+    std::vector<float> features, params_x, params_y, pose_x, pose_y, target;
+  };
+  void draw_batch(int64_t step, HostBatch& batch) const;
 
   Device& device_;
   const speaker::Dataset& data_;
@@ -68,8 +72,9 @@ class Trainer {
   std::unique_ptr<Dr2Step> step_;
   std::unique_ptr<Validation> validation_;
   int64_t steps_ = 0;
-  // The batch being prepared.
-  std::vector<float> features_, params_x_, params_y_, pose_x_, pose_y_, target_;
+  // Two host batches: the step being run and the next one, drawn meanwhile.
+  HostBatch batches_[2];
+  int64_t prepared_ = -1;  // the step whose batch batches_[step % 2] holds, if any
 };
 
 }  // namespace vkg::nn

@@ -141,6 +141,9 @@ void run(TrainArgs& args) {
   if (args.resume && !std::filesystem::exists(args.out))
     throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
   args.options.gan = !args.no_gan;
+  // From the start: a signal while the data loads still ends with a checkpoint.
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
 
   body::Model model =
       args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
@@ -161,9 +164,8 @@ void run(TrainArgs& args) {
   nn::ValidationL1 baseline = trainer.mean_pose_baseline();
   std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu windows)\n",
               baseline.face, baseline.body, baseline.hands, baseline.windows);
+  std::fflush(stdout);
 
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
   const bool terminal = ::isatty(STDOUT_FILENO);
   using Clock = std::chrono::steady_clock;
   const auto begin = Clock::now();

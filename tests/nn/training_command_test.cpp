@@ -133,9 +133,11 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
 }
 
 TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {
-  std::string command = "cd " + dir().string() + " && (" + VKGESTURE_BINARY + " " + kTrain +
-                        "--steps 100000 --out stopped.safetensors > stopped.log 2>&1 & pid=$!; "
-                        "sleep 4; kill -TERM $pid; wait $pid)";
+  std::string command =
+      "cd " + dir().string() + " && (" + VKGESTURE_BINARY + " " + kTrain +
+      "--steps 100000 --out stopped.safetensors > stopped.log 2>&1 & pid=$!; "
+      "for i in $(seq 600); do grep -q '^step ' stopped.log && break; sleep 0.2; done; "
+      "kill -TERM $pid; wait $pid)";
   int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << "train died of the signal instead of handling it";
   EXPECT_EQ(WEXITSTATUS(status), 0) << io::read_file(dir() / "stopped.log");
