@@ -43,6 +43,7 @@ struct TrainArgs {
   int64_t validate_every = 100;
   bool resume = false;
   bool no_gan = false;
+  bool translation = false, no_translation = false;
   nn::TrainOptions options;
 };
 
@@ -149,6 +150,8 @@ void run(TrainArgs& args) {
       args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
   speaker::DatasetOptions data_options;
   data_options.seed = uint32_t(args.options.seed);
+  if (args.translation) data_options.posture = speaker::Posture::Standing;
+  if (args.no_translation) data_options.posture = speaker::Posture::Seated;
   speaker::Dataset data = speaker::Dataset::load(args.data, model, data_options);
   std::printf("dataset: %s\n", data.summary().c_str());
   std::fflush(stdout);
@@ -245,6 +248,13 @@ void add_train(CLI::App& app) {
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
   cmd->add_flag("--no-gan", args->no_gan, "Reconstruction only: no discriminator");
+  auto* translation = cmd->add_flag(
+      "--translation", args->translation,
+      "A standing speaker: the body decoder also predicts the translation (38 outputs); by "
+      "default chosen from how far the training clips' pelvis moves");
+  cmd->add_flag("--no-translation", args->no_translation,
+                "A seated speaker: translation held at the speaker's mean")
+      ->excludes(translation);
   cmd->add_option("--seed", args->options.seed, "Seed of initialisation, split and batches")
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume, "Continue the run whose checkpoint is --out");

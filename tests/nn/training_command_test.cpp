@@ -15,6 +15,7 @@
 #include "audio/clock.h"
 #include "audio/decode.h"
 #include "io/atomic_file.h"
+#include "io/npy.h"
 #include "io/npz.h"
 #include "io/safetensors.h"
 
@@ -129,6 +130,37 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
   EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.err, HasSubstr("--data"));
   r = run("evaluate --weights e.safetensors --data speaker --reference speaker");
+  EXPECT_NE(r.status, 0);
+}
+
+TEST_F(TrainingCommand, AStandingSpeakerGetsTranslation) {
+  ASSERT_EQ(run("make-speaker --out standing --minutes 0.4 --seed 6 --standing").status, 0);
+  const std::string train = "train --data standing --batch 2 --width 16 --steps 2 ";
+  ASSERT_EQ(run(train + "--out standing.safetensors").status, 0);
+  ASSERT_EQ(run(train + "--no-translation --out forced_seated.safetensors").status, 0);
+  ASSERT_EQ(run("train --data speaker --batch 2 --width 16 --steps 2 --translation "
+                "--out forced_standing.safetensors")
+                .status,
+            0);
+  auto outputs = [](const char* file) {
+    return io::read_safetensors(dir() / file).at("body.c3.weight", file).shape[0];
+  };
+  EXPECT_EQ(outputs("standing.safetensors"), 38u);  // found from the pelvis's motion
+  EXPECT_EQ(outputs("forced_seated.safetensors"), 35u);
+  EXPECT_EQ(outputs("forced_standing.safetensors"), 38u);
+
+  Result r =
+      run("generate --weights standing.safetensors --audio standing/clip_000.wav --out "
+          "standing_motion.npz");
+  ASSERT_EQ(r.status, 0) << r.err;
+  io::NpzReader motion(dir() / "standing_motion.npz");
+  const std::vector<float> trans = io::to_float(motion.read("trans"), "trans");
+  ASSERT_GE(trans.size(), 6u);
+  float range = 0;
+  for (size_t i = 3; i < trans.size(); ++i)
+    range = std::max(range, std::abs(trans[i] - trans[i % 3]));
+  EXPECT_GT(range, 0.0f) << "the generated translation does not move";
+  r = run(train + "--translation --no-translation --out both.safetensors");
   EXPECT_NE(r.status, 0);
 }
 
