@@ -17,9 +17,8 @@ std::vector<speaker::EvaluationClip> generate_validation_clips(GestureModel& mod
   std::sort(
       files.begin(), files.end(),
       [](const speaker::ClipFiles& a, const speaker::ClipFiles& b) { return a.name < b.name; });
-  const speaker::DatasetOptions split;
   const std::vector<bool> validation =
-      speaker::split_validation(files.size(), split.validation_fraction, model.training_seed());
+      speaker::split_validation(files.size(), model.validation_fraction(), model.training_seed());
   const speaker::SpeakerModel& speaker = model.speaker();
   const uint32_t face = model.config().face(), pose_size = model.config().pose();
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "io/error.h"
 #include "io/npy.h"
@@ -40,15 +41,19 @@ std::vector<std::vector<float>> read_initial_poses(const io::SafeTensors& file, 
   return out;
 }
 
-uint32_t read_training_seed(const io::SafeTensors& file, const std::string& where) {
+// The training run's seed and validation share, which chose its validation clips.
+std::pair<uint32_t, double> read_split(const io::SafeTensors& file, const std::string& where) {
   const std::string key = "vkgesture.config";
   try {
     const nlohmann::json config = nlohmann::json::parse(metadata(file, key, where));
     const nlohmann::json& seed = config.at("seed");
+    const nlohmann::json& fraction = config.at("validation_fraction");
     if (!seed.is_number_unsigned()) throw InputError(where + ": '" + key + "' seed is not a count");
-    return uint32_t(seed.get<uint64_t>());
+    if (!fraction.is_number() || !(fraction.get<double>() >= 0 && fraction.get<double>() < 1))
+      throw InputError(where + ": '" + key + "' validation_fraction is not in [0, 1)");
+    return {uint32_t(seed.get<uint64_t>()), fraction.get<double>()};
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(where + ": __metadata__ '" + key + "' has no seed: " + e.what());
+    throw InputError(where + ": __metadata__ '" + key + "' lacks the split: " + e.what());
   }
 }
 
@@ -63,7 +68,7 @@ GestureModel::GestureModel(Device& device, const std::filesystem::path& weights)
     throw InputError(where_ + ": the speaker model's " + std::to_string(speaker_.layout.size()) +
                      " parameters do not match the network's " + std::to_string(config_.outputs()));
   initial_poses_ = read_initial_poses(file, config_.pose(), where_);
-  training_seed_ = read_training_seed(file, where_);
+  std::tie(training_seed_, validation_fraction_) = read_split(file, where_);
   net_ = std::make_unique<Audio2Gestures>(store_, config_);
   store_.allocate(device, 0);
   load_generator_weights(file, store_, where_);

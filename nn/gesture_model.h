@@ -29,8 +29,10 @@ class GestureModel {
 
   const Audio2GesturesConfig& config() const { return config_; }
   const speaker::SpeakerModel& speaker() const { return speaker_; }
-  // The seed of the training run (its config's "seed"): it chose the validation clips.
+  // The training run's seed and validation share (its config's): they chose its validation
+  // clips (speaker::split_validation).
   uint32_t training_seed() const { return training_seed_; }
+  double validation_fraction() const { return validation_fraction_; }
 
   // The training frame a seed starts generation from (normalised, config().pose() values).
   std::vector<float> initial_pose(uint64_t seed) const;
@@ -48,6 +50,7 @@ class GestureModel {
   Audio2GesturesConfig config_;
   speaker::SpeakerModel speaker_;
   uint32_t training_seed_ = 0;
+  double validation_fraction_ = 0;
   std::vector<std::vector<float>> initial_poses_;
   ParameterStore store_;
   std::unique_ptr<Audio2Gestures> net_;

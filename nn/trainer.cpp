@@ -63,6 +63,7 @@ std::string TrainOptions::to_json() const {
                       {"lr", lr},
                       {"seed", seed},
                       {"width", width},
+                      {"validation_fraction", validation_fraction},
                       {"w_l1", losses.w_l1},
                       {"w_velocity", losses.w_velocity},
                       {"w_first", losses.w_first},

@@ -26,6 +26,8 @@ struct TrainOptions {
   double lr = 1e-4;
   uint64_t seed = 0;
   uint32_t width = 256;
+  // The dataset's validation split (recorded in checkpoints so evaluate finds the same clips).
+  double validation_fraction = speaker::DatasetOptions{}.validation_fraction;
   Dr2Options losses;  // weights; the optimizers' settings are filled from lr and gan
   std::string to_json() const;
 };

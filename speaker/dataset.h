@@ -5,8 +5,9 @@
 // Loading (deterministic for a seed):
 //   1. every clip of the folder is read and validated (clip_reader.h);
 //   2. the clips are split by clip, never by window: a seeded shuffle of the names puts
-//      round(validation_fraction * clips) of them (at least 1 and at most clips - 1 when there
-//      are two or more) into validation, so no validation frame is ever in a training window;
+//      round(validation_fraction * clips) of them (default 0.2; at least 1 and at most
+//      clips - 1 when there are two or more) into validation, so no validation frame is ever
+//      in a training window;
 //   3. on the training clips only: the body latent basis (PCA, 32 of 63), the speaker
 //      constants (mean betas, mean global orientation and eye rotations, mean translation), the
 //      standing/seated choice (standing when the translation of a training clip ranges over
@@ -34,7 +35,7 @@ enum class Posture { Auto, Seated, Standing };
 
 struct DatasetOptions {
   int stride = 32;
-  double validation_fraction = 0.1;
+  double validation_fraction = 0.2;
   uint32_t seed = 0;
   Posture posture = Posture::Auto;
 };

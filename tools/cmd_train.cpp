@@ -150,6 +150,7 @@ void run(TrainArgs& args) {
       args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
   speaker::DatasetOptions data_options;
   data_options.seed = uint32_t(args.options.seed);
+  data_options.validation_fraction = args.options.validation_fraction;
   if (args.translation) data_options.posture = speaker::Posture::Standing;
   if (args.no_translation) data_options.posture = speaker::Posture::Seated;
   speaker::Dataset data = speaker::Dataset::load(args.data, model, data_options);
@@ -255,6 +256,10 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--no-translation", args->no_translation,
                 "A seated speaker: translation held at the speaker's mean")
       ->excludes(translation);
+  cmd->add_option("--validation-fraction", args->options.validation_fraction,
+                  "Share of the clips held out for validation (split by clip)")
+      ->check(CLI::Range(0.0, 0.9))
+      ->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Seed of initialisation, split and batches")
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume, "Continue the run whose checkpoint is --out");
