@@ -34,3 +34,36 @@ if(NOT VKG_SANITIZE)
   set_property(TEST network_test interchange_command_test training_command_test APPEND
     PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
 endif()
+
+# Parity with PyTorch (tools/bench/crosscheck.py: a training checkpoint loaded strictly,
+# forward, SGD and Adam train-steps, state dicts both ways). Optional: torch is no dependency,
+# so the test runs under the first of python3 and Debian's /usr/bin/python3 that imports it
+# (or VKG_TORCH_PYTHON) and is skipped (exit 77) where none does.
+set(VKG_TORCH_PYTHON "" CACHE FILEPATH "Python interpreter with torch for pytorch_crosscheck_test")
+set(torch_python ${VKG_TORCH_PYTHON})
+if(NOT torch_python)
+  find_program(path_python3 NAMES python3 NO_CACHE)
+  foreach(candidate ${path_python3} /usr/bin/python3)
+    if(NOT torch_python AND EXISTS ${candidate})
+      execute_process(COMMAND ${candidate} -c "import torch" RESULT_VARIABLE torch_rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(torch_rc EQUAL 0)
+        set(torch_python ${candidate})
+      endif()
+    endif()
+  endforeach()
+endif()
+if(NOT torch_python)
+  set(torch_python ${path_python3})
+endif()
+if(torch_python)
+  add_test(NAME pytorch_crosscheck_test
+           COMMAND ${torch_python} ${PROJECT_SOURCE_DIR}/tools/bench/crosscheck.py
+                   --vkgesture $<TARGET_FILE:vkgesture>)
+else()
+  add_test(NAME pytorch_crosscheck_test COMMAND sh -c "echo 'skipped: no python3'; exit 77")
+endif()
+set_tests_properties(pytorch_crosscheck_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+if(NOT VKG_SANITIZE)
+  set_property(TEST pytorch_crosscheck_test APPEND PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
+endif()

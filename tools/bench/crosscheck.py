@@ -23,7 +23,13 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
+try:
+    import numpy as np
+    import torch
+except ImportError as missing:
+    TORCH_MISSING = missing
+else:
+    TORCH_MISSING = None
 
 SKIP = 77
 
@@ -303,10 +309,8 @@ def main():
     parser.add_argument("--seed", type=int, default=11)
     parser.add_argument("--json", help="write the measured errors here")
     args = parser.parse_args()
-    try:
-        import torch
-    except ImportError as e:
-        print(f"skipped: PyTorch does not import in {sys.executable} ({e})")
+    if TORCH_MISSING:
+        print(f"skipped: PyTorch does not import in {sys.executable} ({TORCH_MISSING})")
         return SKIP
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import audio2gestures as a2g
