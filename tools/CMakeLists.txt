@@ -8,7 +8,10 @@ set_source_files_properties(bench/eigen_baseline.cpp PROPERTIES
   COMPILE_OPTIONS "-march=native;-fopenmp;-Wno-maybe-uninitialized")
 target_link_libraries(vkgesture PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 vkg_target_defaults(vkgesture)
-target_link_libraries(vkgesture PRIVATE CLI11::CLI11 benchmark::benchmark)
+target_link_libraries(vkgesture PRIVATE CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json)
+# The PyTorch baseline script the model rows run (VKG_PYTORCH_BASELINE overrides it).
+set_source_files_properties(bench/pytorch_baseline.cpp PROPERTIES COMPILE_DEFINITIONS
+  "VKG_PYTORCH_BASELINE_SCRIPT=\"${PROJECT_SOURCE_DIR}/tools/bench/pytorch_baseline.py\"")
 foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render)
   if(TARGET ${lib})
     target_link_libraries(vkgesture PRIVATE ${lib})

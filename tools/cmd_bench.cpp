@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "tools/bench/bench.h"
 #include "tools/commands.h"
@@ -20,6 +21,11 @@ std::unique_ptr<Device>& device_slot() {
 std::vector<Comparison>& comparison_list() {
   static std::vector<Comparison> list;
   return list;
+}
+
+std::map<std::string, std::string>& note_map() {
+  static std::map<std::string, std::string> notes;
+  return notes;
 }
 
 class CollectingReporter : public benchmark::ConsoleReporter {
@@ -48,6 +54,14 @@ void add_comparison(Comparison comparison) {
 }
 const std::vector<Comparison>& comparisons() {
   return comparison_list();
+}
+
+void set_baseline_note(const std::string& baseline, std::string note) {
+  note_map()[baseline] = std::move(note);
+}
+const std::string* baseline_note(const std::string& baseline) {
+  auto it = note_map().find(baseline);
+  return it == note_map().end() ? nullptr : &it->second;
 }
 
 }  // namespace vkg::bench
@@ -84,9 +98,11 @@ void add_bench(CLI::App& app) {
     benchmark::RunSpecifiedBenchmarks(&reporter);
 
     std::printf("\n%-36s %14s %14s %8s\n", "row", "vkgesture", "baseline", "ratio");
+    std::set<std::string> noted;
     for (const bench::Comparison& c : bench::comparisons()) {
       auto ours = reporter.rates.find(c.ours);
       if (ours == reporter.rates.end()) continue;
+      if (bench::baseline_note(c.baseline)) noted.insert(c.baseline);
       double value = ours->second[c.counter];
       auto base = reporter.rates.find(c.baseline);
       if (base == reporter.rates.end()) {
@@ -98,6 +114,8 @@ void add_bench(CLI::App& app) {
       std::printf("%-36s %9.1f %-4s %9.1f %-4s %7.2fx\n", c.row.c_str(), value, c.counter.c_str(),
                   baseline, c.counter.c_str(), baseline > 0 ? value / baseline : 0.0);
     }
+    for (const std::string& baseline : noted)
+      std::printf("baseline %s: %s\n", baseline.c_str(), bench::baseline_note(baseline)->c_str());
     benchmark::Shutdown();
   });
 }

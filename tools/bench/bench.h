@@ -21,6 +21,10 @@ struct Comparison {
 Device& device();
 void add_comparison(Comparison comparison);
 const std::vector<Comparison>& comparisons();
+// What a baseline ran on, or why it measured nothing this run (an optional dependency is
+// missing); the table prints it below the rows that compare with `baseline`.
+void set_baseline_note(const std::string& baseline, std::string note);
+const std::string* baseline_note(const std::string& baseline);
 
 // Rate counter helper: value per second of measured time.
 inline benchmark::Counter rate(double per_iteration) {
