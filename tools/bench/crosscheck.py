@@ -8,8 +8,8 @@
    (training-mode BatchNorm, loss = mean |y - target|, torch.optim.SGD / Adam with betas
    0.9, 0.999 and eps 1e-8): updated weights, running statistics and num_batches_tracked;
    the file it writes (vkgesture's bare state dict writer) loads strictly;
-4. a state dict saved from PyTorch (with and without num_batches_tracked) drives
-   `vkgesture forward` to the module's output.
+4. a state dict saved from PyTorch (with and without num_batches_tracked, and for a
+   standing speaker's network) drives `vkgesture forward` to the module's output.
 
 References are computed by the module in float64; PyTorch's own float32 result is shown
 beside ours for scale. Exits 0 when every check holds, 1 on a mismatch (the report names
@@ -34,7 +34,7 @@ else:
 SKIP = 77
 
 # Tolerances, relative to the scale of the compared quantity (its largest magnitude).
-FORWARD_TOL = 1e-4  # eval-mode output
+FORWARD_TOL = 1e-5  # eval-mode output (measured: <= 2e-6)
 GRAD_TOL = 1e-4  # a gradient through the whole network, per tensor
 STAT_TOL = 1e-5  # running mean / variance, per tensor
 KINK_MARGIN = 1e-4  # see clear_kinks
@@ -104,7 +104,9 @@ def relative_max(ours, reference):
     return error / scale if scale > 0 else error, error, scale
 
 
-def forward_check(torch, vkgesture, module, work, rng, report, label, weights):
+def forward_check(torch, vkgesture, module, work, rng, report, label, weights, control=False):
+    """Our forward of `weights` against the module's; a control (weights that differ from the
+    module's by one element) must be caught instead."""
     width = module.audio.c3.conv.out_channels
     features = rng.standard_normal((module.frames, 29)).astype(np.float32)
     pose = rng.standard_normal(module.body_outputs + 24).astype(np.float32)
@@ -126,6 +128,13 @@ def forward_check(torch, vkgesture, module, work, rng, report, label, weights):
     torch_rel = relative_max(f32, f64)[0]
     report.figures[f"forward ({label})"] = {"max_abs": err, "relative": rel, "scale": scale,
                                             "pytorch_f32_relative": torch_rel}
+    if control:
+        caught = rel > FORWARD_TOL
+        print(f"  {'ok  ' if caught else 'FAIL'} control, {label}: {rel:.3g} "
+              f"({'caught' if caught else 'missed'}: tolerance {FORWARD_TOL:g})")
+        if not caught:
+            report.failures.append(f"control {label}: the forward check missed it")
+        return
     report.check(f"forward, {label}, width {width}: max |ours - f64| / max |y|", rel,
                  FORWARD_TOL, f"; max abs {err:.3g} at |y| <= {scale:.3g}; "
                  f"PyTorch f32 {torch_rel:.3g}")
@@ -248,9 +257,13 @@ def step_check(torch, a2g, st, vkgesture, module, work, rng, report, optimizer, 
     before = {k: v.numpy().copy() for k, v in module.state_dict().items()}
     st.save(weights, before)
     out = os.path.join(work, f"step_{optimizer}.safetensors")
-    run(vkgesture, "train-step", "--weights", weights, "--batch", batch_path, "--optimizer",
-        optimizer, "--lr", repr(lr), "--out", out)
-    ours, _ = st.load(out)
+
+    def ours_step(step_lr):
+        run(vkgesture, "train-step", "--weights", weights, "--batch", batch_path, "--optimizer",
+            optimizer, "--lr", repr(step_lr), "--out", out)
+        return st.load(out)[0]
+
+    ours = ours_step(lr)
     # The file train-step writes is vkgesture's bare state dict: PyTorch must take it.
     load_strict(torch, a2g, ours)
     f64, grads, loss = torch_step(torch, module, batch, optimizer, lr, torch.float64)
@@ -258,34 +271,47 @@ def step_check(torch, a2g, st, vkgesture, module, work, rng, report, optimizer, 
 
     print(f"  {optimizer} step, width {width}, batch {n}, lr {lr:g}, loss {loss:.6f} "
           f"(biases moved off the kinks by <= {shift:.2g} of their layer's scale):")
-    classes = {}
-    for name, reference in f64.items():
-        if name.endswith("num_batches_tracked"):
-            counted = int(ours[name]) == int(reference)
-            if not counted:
-                report.failures.append(f"{name}: ours {int(ours[name])}, "
-                                       f"PyTorch {int(reference)}")
-            classes.setdefault("batchnorm num_batches_tracked", []).append(
-                (0.0 if counted else np.inf, 0.0, name, 0.0))
-            continue
-        kind = "running_stat" if "running_" in name else optimizer
-        old = before[name].astype(np.float64)
-        ratio, error = update_error(ours[name], reference, old, grads.get(name), kind, lr)
-        _, torch_error = update_error(f32[name], reference, old, grads.get(name), kind, lr)
-        classes.setdefault(tensor_class(name), []).append((ratio, error, name, torch_error))
+    classes = compare_step(ours, f64, f32, before, grads, optimizer, lr)
     figures = {}
     unit = "lr" if optimizer == "adam" else "of the largest update"
     for cls, rows in sorted(classes.items()):
         worst = max(rows, key=lambda r: r[1])
         ratio = max(r[0] for r in rows)
         torch_worst = max(r[3] for r in rows)
-        what = "of the largest value" if "running" in cls else unit
+        what = "of the largest value" if "running" in cls or "tracked" in cls else unit
         figures[cls] = {"error": worst[1], "tensor": worst[2], "pytorch_f32": torch_worst,
                         "tensors": len(rows), "of_allowance": ratio}
         report.check(f"{optimizer} {cls} ({len(rows)} tensors)", ratio, 1.0,
                      f" of the allowance; max error {worst[1]:.3g} {what} at {worst[2]}; "
                      f"PyTorch f32 {torch_worst:.3g}")
     report.figures[f"{optimizer} step"] = figures
+
+    # The check must see a learning rate 0.1 % off.
+    control = compare_step(ours_step(lr * 1.001), f64, f32, before, grads, optimizer, lr)
+    missed = [cls for cls, rows in control.items()
+              if "running" not in cls and "tracked" not in cls and max(r[0] for r in rows) <= 1]
+    print(f"  {'FAIL' if missed else 'ok  '} control, {optimizer} with lr x 1.001: "
+          + (f"missed in {', '.join(missed)}" if missed else "caught in every weight class"))
+    if missed:
+        report.failures.append(f"control {optimizer} lr x 1.001 missed in {missed}")
+
+
+def compare_step(ours, f64, f32, before, grads, optimizer, lr):
+    """Per tensor class: (share of the allowance, error, tensor, PyTorch float32's error)
+    rows, one per tensor."""
+    classes = {}
+    for name, reference in f64.items():
+        if name.endswith("num_batches_tracked"):
+            counted = int(ours[name]) == int(reference)
+            classes.setdefault("batchnorm num_batches_tracked", []).append(
+                (0.0 if counted else np.inf, abs(int(ours[name]) - int(reference)), name, 0.0))
+            continue
+        kind = "running_stat" if "running_" in name else optimizer
+        old = before[name].astype(np.float64)
+        ratio, error = update_error(ours[name], reference, old, grads.get(name), kind, lr)
+        _, torch_error = update_error(f32[name], reference, old, grads.get(name), kind, lr)
+        classes.setdefault(tensor_class(name), []).append((ratio, error, name, torch_error))
+    return classes
 
 
 def random_running_stats(torch, module, rng):
@@ -342,6 +368,21 @@ def main():
                            if counters or not k.endswith("num_batches_tracked")})
             label = "PyTorch state dict" + ("" if counters else " without num_batches_tracked")
             forward_check(torch, args.vkgesture, fresh, work, rng, report, label, path)
+        # The check must see one changed weight.
+        changed = dict(state)
+        changed["audio.unet.down.0.conv.weight"] = state["audio.unet.down.0.conv.weight"].copy()
+        changed["audio.unet.down.0.conv.weight"][0, 0, 0] += 1e-2
+        path = os.path.join(work, "changed_state_dict.safetensors")
+        st.save(path, changed)
+        forward_check(torch, args.vkgesture, fresh, work, rng, report,
+                      "audio.unet.down.0.conv.weight[0,0,0] + 1e-2", path, control=True)
+        # A standing speaker's network: body 38 outputs, pose 62.
+        standing = a2g.Audio2Gestures(module.audio.c3.conv.out_channels, translation=True)
+        random_running_stats(torch, standing, rng)
+        path = os.path.join(work, "standing_state_dict.safetensors")
+        st.save(path, {k: v.numpy() for k, v in standing.state_dict().items()})
+        forward_check(torch, args.vkgesture, standing, work, rng, report,
+                      "PyTorch state dict, standing (translation)", path)
 
     if args.json:
         with open(args.json, "w") as f:
