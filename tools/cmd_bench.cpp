@@ -97,7 +97,7 @@ void add_bench(CLI::App& app) {
     bench::CollectingReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
 
-    std::printf("\n%-36s %14s %14s %8s\n", "row", "vkgesture", "baseline", "ratio");
+    std::printf("\n%-42s %20s %20s %8s\n", "row", "vkgesture", "baseline", "ratio");
     std::set<std::string> noted;
     for (const bench::Comparison& c : bench::comparisons()) {
       auto ours = reporter.rates.find(c.ours);
@@ -106,12 +106,12 @@ void add_bench(CLI::App& app) {
       double value = ours->second[c.counter];
       auto base = reporter.rates.find(c.baseline);
       if (base == reporter.rates.end()) {
-        std::printf("%-36s %9.1f %-4s %14s %8s\n", c.row.c_str(), value, c.counter.c_str(), "-",
+        std::printf("%-42s %10.1f %-9s %20s %8s\n", c.row.c_str(), value, c.counter.c_str(), "-",
                     "-");
         continue;
       }
       double baseline = base->second[c.counter];
-      std::printf("%-36s %9.1f %-4s %9.1f %-4s %7.2fx\n", c.row.c_str(), value, c.counter.c_str(),
+      std::printf("%-42s %10.1f %-9s %10.1f %-9s %7.2fx\n", c.row.c_str(), value, c.counter.c_str(),
                   baseline, c.counter.c_str(), baseline > 0 ? value / baseline : 0.0);
     }
     for (const std::string& baseline : noted)

@@ -26,6 +26,9 @@ import tempfile
 try:
     import numpy as np
     import torch
+
+    import audio2gestures as a2g
+    import safetensors_numpy as st
 except ImportError as missing:
     TORCH_MISSING = missing
 else:
@@ -91,7 +94,7 @@ def make_checkpoint(vkgesture, work, width):
     return checkpoint
 
 
-def load_strict(torch, a2g, tensors):
+def load_strict(tensors):
     width, translation = a2g.config_of(tensors)
     module = a2g.Audio2Gestures(width, translation)
     module.load_state_dict(a2g.generator_state(tensors), strict=True)
@@ -104,7 +107,7 @@ def relative_max(ours, reference):
     return error / scale if scale > 0 else error, error, scale
 
 
-def forward_check(torch, vkgesture, module, work, rng, report, label, weights, control=False):
+def forward_check(vkgesture, module, work, rng, report, label, weights, control=False):
     """Our forward of `weights` against the module's; a control (weights that differ from the
     module's by one element) must be caught instead."""
     width = module.audio.c3.conv.out_channels
@@ -140,7 +143,7 @@ def forward_check(torch, vkgesture, module, work, rng, report, label, weights, c
                  f"PyTorch f32 {torch_rel:.3g}")
 
 
-def torch_step(torch, module, batch, optimizer, lr, dtype):
+def torch_step(module, batch, optimizer, lr, dtype):
     """PyTorch's reconstruction step on a copy of module in `dtype`; returns its state dict
     (numpy) after the step, the gradients and the loss before it."""
     model = copy.deepcopy(module).to(dtype).train()
@@ -158,7 +161,7 @@ def torch_step(torch, module, batch, optimizer, lr, dtype):
     return {k: v.detach().numpy() for k, v in model.state_dict().items()}, grads, float(loss)
 
 
-def clear_kinks(torch, module, batch):
+def clear_kinks(module, batch):
     """L1 and (Leaky)ReLU have kinks: where a pre-activation lies within float32 error of 0,
     or an output within it of its target, the subgradient float32 takes is a coin toss, and
     one toss moves a whole row of a weight's gradient (seen: hand.c1 channel 143 at a
@@ -180,14 +183,14 @@ def clear_kinks(torch, module, batch):
         return hook
 
     probe = copy.deepcopy(module).double().train()
-    hooks = [layer.register_forward_hook(nudge(name)) for name, layer in activated(torch, probe)]
+    hooks = [layer.register_forward_hook(nudge(name)) for name, layer in activated(probe)]
     with torch.no_grad():
         y = probe(torch.from_numpy(batch["features"]).double(),
                   torch.from_numpy(batch["initial_pose"]).double()).numpy()
     for h in hooks:
         h.remove()
     with torch.no_grad():
-        for name, layer in activated(torch, module):
+        for name, layer in activated(module):
             layer.bias.add_(torch.from_numpy(shifts[name][0]).to(layer.bias.dtype))
     gap = batch["target"] - y
     margin = KINK_MARGIN * float(np.max(np.abs(y)))
@@ -196,7 +199,7 @@ def clear_kinks(torch, module, batch):
     return max(float(np.max(np.abs(s))) / scale for s, scale in shifts.values())
 
 
-def activated(torch, module):
+def activated(module):
     """The layers whose output goes through a (Leaky)ReLU: all but the pose encoder's last
     and the decoders' last."""
     kinds = (torch.nn.Conv1d, torch.nn.Conv2d, torch.nn.ConvTranspose1d, torch.nn.Linear)
@@ -241,7 +244,7 @@ def update_error(ours, reference, before, grad, optimizer, lr):
     return ratio, float(np.max(error)) / scale if scale > 0 else float(np.max(error))
 
 
-def step_check(torch, a2g, st, vkgesture, module, work, rng, report, optimizer, lr, n):
+def step_check(vkgesture, module, work, rng, report, optimizer, lr, n):
     width = module.audio.c3.conv.out_channels
     outputs = module.body_outputs + 34
     batch = {
@@ -250,7 +253,7 @@ def step_check(torch, a2g, st, vkgesture, module, work, rng, report, optimizer, 
         "target": rng.standard_normal((n, outputs, module.frames)).astype(np.float32),
     }
     module = copy.deepcopy(module)
-    shift = clear_kinks(torch, module, batch)
+    shift = clear_kinks(module, batch)
     batch_path = os.path.join(work, "batch.npz")
     np.savez(batch_path, **batch)
     weights = os.path.join(work, "step_in.safetensors")
@@ -265,9 +268,9 @@ def step_check(torch, a2g, st, vkgesture, module, work, rng, report, optimizer, 
 
     ours = ours_step(lr)
     # The file train-step writes is vkgesture's bare state dict: PyTorch must take it.
-    load_strict(torch, a2g, ours)
-    f64, grads, loss = torch_step(torch, module, batch, optimizer, lr, torch.float64)
-    f32, _, _ = torch_step(torch, module, batch, optimizer, lr, torch.float32)
+    load_strict(ours)
+    f64, grads, loss = torch_step(module, batch, optimizer, lr, torch.float64)
+    f32, _, _ = torch_step(module, batch, optimizer, lr, torch.float32)
 
     print(f"  {optimizer} step, width {width}, batch {n}, lr {lr:g}, loss {loss:.6f} "
           f"(biases moved off the kinks by <= {shift:.2g} of their layer's scale):")
@@ -314,7 +317,7 @@ def compare_step(ours, f64, f32, before, grads, optimizer, lr):
     return classes
 
 
-def random_running_stats(torch, module, rng):
+def random_running_stats(module, rng):
     """Eval mode reads the running statistics: make them unlike the defaults (0 and 1)."""
     with torch.no_grad():
         for layer in module.modules():
@@ -338,50 +341,46 @@ def main():
     if TORCH_MISSING:
         print(f"skipped: PyTorch does not import in {sys.executable} ({TORCH_MISSING})")
         return SKIP
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import audio2gestures as a2g
-    import safetensors_numpy as st
-
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
     report = Report()
     with tempfile.TemporaryDirectory(prefix="vkg_crosscheck_") as work:
         checkpoint = args.checkpoint or make_checkpoint(args.vkgesture, work, str(args.width))
         tensors, _ = st.load(checkpoint)
-        module = load_strict(torch, a2g, tensors)
+        module = load_strict(tensors)
         print(f"{checkpoint}: {len(a2g.generator_state(tensors))} generator tensors, "
               f"{sum(p.numel() for p in module.parameters())} parameters, "
               "load_state_dict(strict=True) ok")
-        forward_check(torch, args.vkgesture, module, work, rng, report, "trained checkpoint",
+        forward_check(args.vkgesture, module, work, rng, report, "trained checkpoint",
                       checkpoint)
         for optimizer, lr in (("sgd", SGD_LR), ("adam", ADAM_LR)):
-            step_check(torch, a2g, st, args.vkgesture, module, work, rng, report, optimizer, lr,
+            step_check(args.vkgesture, module, work, rng, report, optimizer, lr,
                        args.batch)
 
         fresh = a2g.Audio2Gestures(module.audio.c3.conv.out_channels,
                                    module.body_outputs == 38)
-        random_running_stats(torch, fresh, rng)
+        random_running_stats(fresh, rng)
         state = {k: v.numpy() for k, v in fresh.state_dict().items()}
         for counters in (True, False):
             path = os.path.join(work, "pytorch_state_dict.safetensors")
             st.save(path, {k: v for k, v in state.items()
                            if counters or not k.endswith("num_batches_tracked")})
             label = "PyTorch state dict" + ("" if counters else " without num_batches_tracked")
-            forward_check(torch, args.vkgesture, fresh, work, rng, report, label, path)
+            forward_check(args.vkgesture, fresh, work, rng, report, label, path)
         # The check must see one changed weight.
         changed = dict(state)
         changed["audio.unet.down.0.conv.weight"] = state["audio.unet.down.0.conv.weight"].copy()
         changed["audio.unet.down.0.conv.weight"][0, 0, 0] += 1e-2
         path = os.path.join(work, "changed_state_dict.safetensors")
         st.save(path, changed)
-        forward_check(torch, args.vkgesture, fresh, work, rng, report,
+        forward_check(args.vkgesture, fresh, work, rng, report,
                       "audio.unet.down.0.conv.weight[0,0,0] + 1e-2", path, control=True)
         # A standing speaker's network: body 38 outputs, pose 62.
         standing = a2g.Audio2Gestures(module.audio.c3.conv.out_channels, translation=True)
-        random_running_stats(torch, standing, rng)
+        random_running_stats(standing, rng)
         path = os.path.join(work, "standing_state_dict.safetensors")
         st.save(path, {k: v.numpy() for k, v in standing.state_dict().items()})
-        forward_check(torch, args.vkgesture, standing, work, rng, report,
+        forward_check(args.vkgesture, standing, work, rng, report,
                       "PyTorch state dict, standing (translation)", path)
 
     if args.json:

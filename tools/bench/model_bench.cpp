@@ -129,7 +129,7 @@ void register_model_benchmarks() {
         ->Iterations(1);
   add_comparison({"training, reconstruction step (batch 16)", "model/reconstruction_step/batch 16",
                   kPytorchTraining, "windows/s"});
-  add_comparison({"training step GFLOP/s (3 x 0.68 / window)", "model/reconstruction_step/batch 16",
+  add_comparison({"training step GFLOP/s (3 x 0.68/window)", "model/reconstruction_step/batch 16",
                   kPytorchTraining, "GFLOP/s"});
   add_comparison(
       {"training, full DR² step (batch 16)", "model/dr2_step/batch 16", "", "windows/s"});

@@ -55,6 +55,17 @@ Run run_script(const std::string& python, const std::string& script, unsigned th
   return run;
 }
 
+std::string load_text(const nlohmann::json& j) {
+  if (!j.contains("load_average") || !j["load_average"].is_array()) return "?";
+  std::string out;
+  for (const auto& v : j["load_average"]) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", v.get<double>());
+    out += (out.empty() ? "" : " / ") + std::string(text);
+  }
+  return out;
+}
+
 PytorchFigures measure() {
   PytorchFigures f;
   const char* script_env = std::getenv("VKG_PYTORCH_BASELINE");
@@ -91,7 +102,8 @@ PytorchFigures measure() {
     f.inference_window_seconds = j["inference_ms_per_window"].get<double>() * 1e-3;
     f.inference_windows_per_s = j["inference_windows_per_s"].get<double>();
     f.note = "PyTorch " + j.value("torch", std::string("?")) + " (" + python + "), " +
-             std::to_string(j.value("threads", 0)) + " threads";
+             std::to_string(j.value("threads", 0)) + " threads, load average " + load_text(j) +
+             " (before, after)";
     return f;
   }
   return f;

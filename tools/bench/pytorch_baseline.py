@@ -47,9 +47,9 @@ def main():
     except ImportError as e:
         print(json.dumps({"skipped": f"torch does not import in {sys.executable}: {e}"}))
         return SKIP
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    from audio2gestures import Audio2Gestures
+    from audio2gestures import Audio2Gestures  # beside this script, on sys.path
 
+    load_before = os.getloadavg()[0]
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     model = Audio2Gestures(args.width)
@@ -87,6 +87,8 @@ def main():
         "train_gflop_per_s": n * 3 * FORWARD_GFLOP / step_seconds,
         "inference_ms_per_window": window_seconds * 1e3,
         "inference_windows_per_s": 1.0 / window_seconds,
+        # PyTorch's OpenMP threads spin-wait: other work on the cores slows it badly.
+        "load_average": [load_before, os.getloadavg()[0]],
     }))
     return 0
 
