@@ -289,14 +289,15 @@ def step_check(vkgesture, module, work, rng, report, optimizer, lr, n):
                      f"PyTorch f32 {torch_worst:.3g}")
     report.figures[f"{optimizer} step"] = figures
 
-    # The check must see a learning rate 0.1 % off.
-    control = compare_step(ours_step(lr * 1.001), f64, f32, before, grads, optimizer, lr)
+    # The check must see a learning rate 1 % off (0.1 % of Adam's 1e-4 on a BatchNorm weight near
+    # 1 is below float32 resolution).
+    control = compare_step(ours_step(lr * 1.01), f64, f32, before, grads, optimizer, lr)
     missed = [cls for cls, rows in control.items()
               if "running" not in cls and "tracked" not in cls and max(r[0] for r in rows) <= 1]
-    print(f"  {'FAIL' if missed else 'ok  '} control, {optimizer} with lr x 1.001: "
+    print(f"  {'FAIL' if missed else 'ok  '} control, {optimizer} with lr x 1.01: "
           + (f"missed in {', '.join(missed)}" if missed else "caught in every weight class"))
     if missed:
-        report.failures.append(f"control {optimizer} lr x 1.001 missed in {missed}")
+        report.failures.append(f"control {optimizer} lr x 1.01 missed in {missed}")
 
 
 def compare_step(ours, f64, f32, before, grads, optimizer, lr):
