@@ -23,6 +23,8 @@ import subprocess
 import sys
 import tempfile
 
+sys.dont_write_bytecode = True  # the modules beside this script: no __pycache__ in the tree
+
 try:
     import numpy as np
     import torch

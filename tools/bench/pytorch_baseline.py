@@ -47,6 +47,7 @@ def main():
     except ImportError as e:
         print(json.dumps({"skipped": f"torch does not import in {sys.executable}: {e}"}))
         return SKIP
+    sys.dont_write_bytecode = True  # no __pycache__ in the source tree
     from audio2gestures import Audio2Gestures  # beside this script, on sys.path
 
     load_before = os.getloadavg()[0]
