@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,9 +35,11 @@ struct Run {
   std::string last_line;
 };
 
-Run run_script(const std::string& python, const std::string& script, unsigned threads) {
-  std::string command =
-      quoted(python) + " " + quoted(script) + " --threads " + std::to_string(threads) + " 2>&1";
+// `environment`: "NAME=value " assignments for the script's shell command, or empty.
+Run run_script(const std::string& environment, const std::string& python, const std::string& script,
+               unsigned threads) {
+  std::string command = environment + quoted(python) + " " + quoted(script) + " --threads " +
+                        std::to_string(threads) + " 2>&1";
   Run run;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return run;
@@ -66,6 +69,24 @@ std::string load_text(const nlohmann::json& j) {
   return out;
 }
 
+// The script's JSON, or nullopt with `note` saying what went wrong.
+std::optional<nlohmann::json> figures_of(const Run& run, const std::string& python,
+                                         std::string& note) {
+  if (run.status != 0) {
+    note = "PyTorch baseline failed (" + python + ", exit " + std::to_string(run.status) +
+           "): " + run.last_line;
+    return std::nullopt;
+  }
+  nlohmann::json j = nlohmann::json::parse(run.last_line, nullptr, false);
+  for (const char* key : {"train_step_ms", "train_windows_per_s", "inference_ms_per_window",
+                          "inference_windows_per_s"})
+    if (j.is_discarded() || !j.contains(key) || !j[key].is_number()) {
+      note = "PyTorch baseline printed no figures (" + python + "): " + run.last_line;
+      return std::nullopt;
+    }
+  return j;
+}
+
 PytorchFigures measure() {
   PytorchFigures f;
   const char* script_env = std::getenv("VKG_PYTORCH_BASELINE");
@@ -83,27 +104,39 @@ PytorchFigures measure() {
   unsigned threads = bench_threads();
   f.note = "no PyTorch: python3-torch is not installed (" + script + " needs it)";
   for (const std::string& python : interpreters) {
-    Run run = run_script(python, script, threads);
+    Run run = run_script("", python, script, threads);
     if (run.status == kNoTorch || run.status == 127) continue;
-    if (run.status != 0) {
-      f.note = "PyTorch baseline failed (" + python + ", exit " + std::to_string(run.status) +
-               "): " + run.last_line;
-      return f;
+    std::optional<nlohmann::json> spinning = figures_of(run, python, f.note);
+    if (!spinning) return f;
+    // libgomp's threads spin while they wait; where other work shares the cores that costs
+    // PyTorch several times its speed (seen: 2 threads at load 10, 706 ms against 50 ms a
+    // window). Unless the caller chose a policy, it also runs with passive waiting, and
+    // each figure is the better of the two.
+    std::optional<nlohmann::json> passive;
+    if (!std::getenv("OMP_WAIT_POLICY")) {
+      std::string ignored;
+      passive = figures_of(run_script("OMP_WAIT_POLICY=PASSIVE ", python, script, threads), python,
+                           ignored);
     }
-    nlohmann::json j = nlohmann::json::parse(run.last_line, nullptr, false);
-    if (j.is_discarded() || !j.contains("train_step_ms") ||
-        !j.contains("inference_ms_per_window")) {
-      f.note = "PyTorch baseline printed no figures (" + python + "): " + run.last_line;
-      return f;
-    }
+    auto best = [&](const char* rate) -> const nlohmann::json& {
+      return passive && (*passive)[rate].get<double>() > (*spinning)[rate].get<double>()
+                 ? *passive
+                 : *spinning;
+    };
+    const nlohmann::json& train = best("train_windows_per_s");
+    const nlohmann::json& infer = best("inference_windows_per_s");
     f.measured = true;
-    f.train_step_seconds = j["train_step_ms"].get<double>() * 1e-3;
-    f.train_windows_per_s = j["train_windows_per_s"].get<double>();
-    f.inference_window_seconds = j["inference_ms_per_window"].get<double>() * 1e-3;
-    f.inference_windows_per_s = j["inference_windows_per_s"].get<double>();
-    f.note = "PyTorch " + j.value("torch", std::string("?")) + " (" + python + "), " +
-             std::to_string(j.value("threads", 0)) + " threads, load average " + load_text(j) +
-             " (before, after)";
+    f.train_step_seconds = train["train_step_ms"].get<double>() * 1e-3;
+    f.train_windows_per_s = train["train_windows_per_s"].get<double>();
+    f.inference_window_seconds = infer["inference_ms_per_window"].get<double>() * 1e-3;
+    f.inference_windows_per_s = infer["inference_windows_per_s"].get<double>();
+    auto policy = [&](const nlohmann::json& j) {
+      return passive && &j == &*passive ? "passive" : "default";
+    };
+    f.note = "PyTorch " + spinning->value("torch", std::string("?")) + " (" + python + "), " +
+             std::to_string(spinning->value("threads", 0)) + " threads, OpenMP waiting " +
+             policy(train) + " (training) / " + policy(infer) + " (inference), load average " +
+             load_text(*spinning) + " (before, after)";
     return f;
   }
   return f;
