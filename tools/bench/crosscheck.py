@@ -9,8 +9,11 @@
    0.9, 0.999 and eps 1e-8): updated weights, running statistics and num_batches_tracked;
    the file it writes (vkgesture's bare state dict writer) loads strictly;
 4. a state dict saved from PyTorch (with and without num_batches_tracked, and for a
-   standing speaker's network) drives `vkgesture forward` to the module's output.
+   standing speaker's network) drives `vkgesture forward` to the module's output;
+5. controls, which must fail: a state dict one weight off, steps with the learning rate 1 %
+   off.
 
+The steps' inputs are first moved off the kinks of L1 and (Leaky)ReLU (clear_kinks).
 References are computed by the module in float64; PyTorch's own float32 result is shown
 beside ours for scale. Exits 0 when every check holds, 1 on a mismatch (the report names
 the tensor), 77 (CTest's skip code) when torch does not import."""
@@ -357,8 +360,7 @@ def main():
         forward_check(args.vkgesture, module, work, rng, report, "trained checkpoint",
                       checkpoint)
         for optimizer, lr in (("sgd", SGD_LR), ("adam", ADAM_LR)):
-            step_check(args.vkgesture, module, work, rng, report, optimizer, lr,
-                       args.batch)
+            step_check(args.vkgesture, module, work, rng, report, optimizer, lr, args.batch)
 
         fresh = a2g.Audio2Gestures(module.audio.c3.conv.out_channels,
                                    module.body_outputs == 38)
@@ -371,13 +373,13 @@ def main():
             label = "PyTorch state dict" + ("" if counters else " without num_batches_tracked")
             forward_check(args.vkgesture, fresh, work, rng, report, label, path)
         # The check must see one changed weight.
-        changed = dict(state)
-        changed["audio.unet.down.0.conv.weight"] = state["audio.unet.down.0.conv.weight"].copy()
-        changed["audio.unet.down.0.conv.weight"][0, 0, 0] += 1e-2
+        changed, name = dict(state), "audio.unet.down.0.conv.weight"
+        changed[name] = state[name].copy()
+        changed[name][0, 0, 0] += 1e-2
         path = os.path.join(work, "changed_state_dict.safetensors")
         st.save(path, changed)
-        forward_check(args.vkgesture, fresh, work, rng, report,
-                      "audio.unet.down.0.conv.weight[0,0,0] + 1e-2", path, control=True)
+        forward_check(args.vkgesture, fresh, work, rng, report, f"{name}[0,0,0] + 1e-2", path,
+                      control=True)
         # A standing speaker's network: body 38 outputs, pose 62.
         standing = a2g.Audio2Gestures(module.audio.c3.conv.out_channels, translation=True)
         random_running_stats(standing, rng)
