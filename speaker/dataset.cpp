@@ -18,6 +18,8 @@ namespace vkg::speaker {
 namespace {
 
 constexpr size_t F = audio::kFeatureDims;
+// The least scale of a body or hand PCA channel, as a share of its part's largest.
+constexpr double kScaleFloor = 0.02;
 
 // Rotation average: the normalised sum of unit quaternions, each flipped into the first's
 // hemisphere (the chordal mean, close to the geodesic one for a speaker's small spread).
@@ -136,6 +138,9 @@ SpeakerModel fit_motion_model(const std::vector<NamedMotion>& motions, const bod
   ChannelStatsBuilder param_stats(s.layout.size());
   for (const NamedMotion& m : motions) param_stats.add(encode_motion(s, *m.motion));
   s.params = param_stats.finish();
+  floor_scales(s.params, s.layout.body(), s.layout.body() + kBodyLatent, kScaleFloor);
+  floor_scales(s.params, s.layout.left_hand(), s.layout.left_hand() + kHandPca, kScaleFloor);
+  floor_scales(s.params, s.layout.right_hand(), s.layout.right_hand() + kHandPca, kScaleFloor);
   return s;
 }
 

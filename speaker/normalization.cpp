@@ -59,4 +59,13 @@ ChannelStats ChannelStatsBuilder::finish() const {
   return stats;
 }
 
+void floor_scales(ChannelStats& stats, int begin, int end, double fraction) {
+  if (begin < 0 || end > stats.channels() || begin > end)
+    throw std::invalid_argument("floor_scales: channel range outside the statistics");
+  double largest = 0;
+  for (int c = begin; c < end; ++c) largest = std::max(largest, stats.scale[size_t(c)]);
+  for (int c = begin; c < end; ++c)
+    stats.scale[size_t(c)] = std::max(stats.scale[size_t(c)], fraction * largest);
+}
+
 }  // namespace vkg::speaker

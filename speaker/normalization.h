@@ -21,6 +21,12 @@ struct ChannelStats {
   void denormalize(std::span<const float> normalised, std::span<double> out) const;
 };
 
+// Raises every scale in [begin, end) to at least `fraction` of the largest there. A channel
+// that barely varies on the training split — a body PCA component beyond the motion's real
+// degrees of freedom (a seated speaker's legs) — would otherwise turn the small differences of
+// new data into normalised values in the hundreds, and dominate every L1 over its part.
+void floor_scales(ChannelStats& stats, int begin, int end, double fraction);
+
 // Accumulates the statistics over several row-major [frames, channels] arrays.
 class ChannelStatsBuilder {
  public:

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -36,7 +37,7 @@ extern "C" void request_stop(int signal) {
 }
 
 struct TrainArgs {
-  std::filesystem::path data, out, model, log, plot;
+  std::filesystem::path data, out, model, log, plot, best;
   int64_t steps = 2000;
   double minutes = 0;  // 0: no time budget
   int64_t checkpoint_every = 500;
@@ -139,6 +140,7 @@ void run(TrainArgs& args) {
   io::check_output_path(args.log, "--log");
   if (args.plot.empty()) args.plot = std::filesystem::path(args.log).replace_extension(".png");
   io::check_output_path(args.plot, "--plot");
+  if (!args.best.empty()) io::check_output_path(args.best, "--best");
   if (args.resume && !std::filesystem::exists(args.out))
     throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
   args.options.gan = !args.no_gan;
@@ -176,6 +178,9 @@ void run(TrainArgs& args) {
   auto last = begin;
   int64_t last_step = trainer.steps_done();
   nn::Dr2Losses losses;
+  // The best of this invocation: a resumed run starts its search afresh.
+  double best_l1 = std::numeric_limits<double>::infinity();
+  int64_t best_step = -1;
   while (trainer.steps_done() < args.steps && !g_stop_signal) {
     double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
     if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
@@ -189,6 +194,12 @@ void run(TrainArgs& args) {
     }
     if (validate) {
       nn::ValidationL1 v = trainer.validate();
+      const double mean = (v.face + v.body + v.hands) / 3;
+      if (!args.best.empty() && v.windows > 0 && mean < best_l1) {
+        best_l1 = mean;
+        best_step = trainer.steps_done();
+        trainer.save(args.best);
+      }
       rows.push_back(csv_row(s, losses, &v, rate));
       std::printf(
           "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
@@ -221,6 +232,9 @@ void run(TrainArgs& args) {
       terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
       args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
       args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
+  if (best_step >= 0)
+    std::printf("lowest validation L1 %.4f (mean of parts) at step %lld: %s\n", best_l1,
+                static_cast<long long>(best_step), args.best.string().c_str());
 }
 
 }  // namespace
@@ -271,6 +285,9 @@ void add_train(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--log", args->log, "Loss curve CSV (default: OUT with .loss.csv)");
   cmd->add_option("--plot", args->plot, "Loss curve PNG (default: the CSV with .png)");
+  cmd->add_option("--best", args->best,
+                  "Also keep the checkpoint of the lowest validation L1 here (early stopping for "
+                  "small speakers)");
   cmd->callback([args] { run(*args); });
 }
 

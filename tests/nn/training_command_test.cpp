@@ -133,6 +133,27 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
   EXPECT_NE(r.status, 0);
 }
 
+TEST_F(TrainingCommand, KeepsTheCheckpointOfTheLowestValidationL1) {
+  Result r = run(kTrain + "--steps 6 --out last.safetensors --best best.safetensors", "best.log");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string log = io::read_file(dir() / "best.log");
+  // Validation after steps 3 and 6; the best is whichever had the lower mean L1.
+  std::vector<double> means;
+  for (size_t at = log.find(", validation L1"); at != std::string::npos;
+       at = log.find(", validation L1", at + 1)) {
+    double face = 0, body = 0, hands = 0;
+    ASSERT_EQ(std::sscanf(log.c_str() + at, ", validation L1 face %lf body %lf hands %lf", &face,
+                          &body, &hands),
+              3);
+    means.push_back((face + body + hands) / 3);
+  }
+  ASSERT_EQ(means.size(), 2u) << log;
+  const std::string best_step = means[0] <= means[1] ? "3" : "6";
+  const io::SafeTensors best = io::read_safetensors(dir() / "best.safetensors");
+  EXPECT_EQ(best.metadata.at("vkgesture.step"), best_step);
+  EXPECT_THAT(log, HasSubstr("at step " + best_step + ": best.safetensors"));
+}
+
 TEST_F(TrainingCommand, AStandingSpeakerGetsTranslation) {
   ASSERT_EQ(run("make-speaker --out standing --minutes 0.4 --seed 6 --standing").status, 0);
   const std::string train = "train --data standing --batch 2 --width 16 --steps 2 ";
