@@ -41,6 +41,42 @@ std::array<double, 2> Camera::project(const Vec3& p) const {
   return {fx * q[0] / q[2] + cx, fy * q[1] / q[2] + cy};
 }
 
+PixelRect unite(const PixelRect& a, const PixelRect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  uint32_t x = std::min(a.x, b.x), y = std::min(a.y, b.y);
+  uint32_t right = std::max(a.x + a.width, b.x + b.width);
+  uint32_t bottom = std::max(a.y + a.height, b.y + b.height);
+  return {x, y, right - x, bottom - y};
+}
+
+PixelRect covered_pixels(const Camera& camera, std::span<const float> points, size_t stride) {
+  if (stride < 3) throw std::invalid_argument("covered_pixels: a stride under 3 floats");
+  const PixelRect whole{0, 0, camera.width, camera.height};
+  double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  double hi[2] = {-lo[0], -lo[1]};
+  for (size_t i = 0; i + 3 <= points.size(); i += stride) {
+    Vec3 q = camera.to_camera({points[i], points[i + 1], points[i + 2]});
+    if (!(q[2] > 1e-6)) return whole;
+    double uv[2] = {camera.fx * q[0] / q[2] + camera.cx, camera.fy * q[1] / q[2] + camera.cy};
+    for (int k = 0; k < 2; ++k) {
+      if (!std::isfinite(uv[k])) return whole;
+      lo[k] = std::min(lo[k], uv[k]);
+      hi[k] = std::max(hi[k], uv[k]);
+    }
+  }
+  // Pixel i spans u in [i - 0.5, i + 0.5] (its centre at u = i).
+  const double size[2] = {double(camera.width), double(camera.height)};
+  uint32_t first[2], end[2];
+  for (int k = 0; k < 2; ++k) {
+    double a = std::floor(lo[k] + 0.5) - 2, b = std::floor(hi[k] + 0.5) + 3;
+    if (!(a < size[k]) || !(b > 0)) return {};  // nothing in the image (or no points)
+    first[k] = uint32_t(std::max(a, 0.0));
+    end[k] = uint32_t(std::min(b, size[k]));
+  }
+  return {first[0], first[1], end[0] - first[0], end[1] - first[1]};
+}
+
 Camera fitting_camera(uint32_t width, uint32_t height) {
   Camera c;
   c.width = width;

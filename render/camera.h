@@ -10,6 +10,7 @@
 // frame the motion is expressed in; the orbit camera is the framing camera turned about the
 // body's up axis.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -29,6 +30,24 @@ struct Camera {
 };
 
 Camera fitting_camera(uint32_t width, uint32_t height);
+
+// Whole pixels: columns [x, x + width), rows [y, y + height); empty when either size is 0.
+struct PixelRect {
+  uint32_t x = 0, y = 0, width = 0, height = 0;
+  bool empty() const { return width == 0 || height == 0; }
+  bool operator==(const PixelRect&) const = default;
+};
+
+// The smallest rectangle holding both.
+PixelRect unite(const PixelRect& a, const PixelRect& b);
+
+// The pixels that triangles with corners among `points` (xyz, each `stride` floats after the
+// previous one) can touch in `camera`'s image: the bounding box of their projections grown
+// by 2 pixels (multisample positions and float rounding) and clipped to the image. A
+// triangle whose corners are all in front of the camera projects inside its corners'
+// projections, whatever the near and far planes clip; when a point is not in front of the
+// camera (or not finite) the answer is the whole image.
+PixelRect covered_pixels(const Camera& camera, std::span<const float> points, size_t stride = 3);
 
 // What a framing camera needs to know about a motion: sample points of the posed surface
 // over the clip (world coordinates) and the body's up and forward directions.

@@ -1,5 +1,7 @@
 #include "render/raster.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -88,7 +90,11 @@ std::vector<uint32_t> part_labels(const body::Model& model) {
 
 Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& vertices,
                        RasterOptions options, const Buffer* joints)
-    : device_(device), options_(options), vertex_count_(uint32_t(model.num_vertices)) {
+    : device_(device),
+      options_(options),
+      vertex_count_(uint32_t(model.num_vertices)),
+      vertices_(vertices),
+      joints_(joints) {
   if (options_.width == 0 || options_.height == 0 || options_.ring == 0)
     throw std::invalid_argument("Rasterizer: empty size or ring");
   frames_ = uint32_t(vertices.size() / (VkDeviceSize(vertex_count_) * kSkinnedVertexFloats * 4));
@@ -105,9 +111,9 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
   if (options_.floor)
     for (uint32_t c : {0u, 1u, 2u, 0u, 2u, 3u}) corners.push_back(vertex_count_ + c);
   corners_ = Buffer::of(device, std::span<const uint32_t>(corners));
-  if (!joints) {
+  if (!joints_) {
     no_joints_ = Buffer(device, 16);
-    joints = &no_joints_;
+    joints_ = &no_joints_;
   }
   std::vector<uint32_t> labels = part_labels(model);
   parts_ = Buffer::of(device, std::span<const uint32_t>(labels));
@@ -125,21 +131,52 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
                            {uint32_t(options_.pass)},
                            true});
 
-  std::array<float, 4> clear{0, 0, 0, 0};
-  if (shaded) clear = {options_.background[0], options_.background[1], options_.background[2], 0};
+  if (shaded) clear_ = {options_.background[0], options_.background[1], options_.background[2], 0};
+  area_ = {{0, 0}, {w, h}};
   VkDeviceSize image_bytes = VkDeviceSize(w) * h * bytes_per_pixel();
   slots_.resize(options_.ring);
   for (Slot& s : slots_) {
     s.frame = Buffer(device, sizeof(MeshFrame), MemoryUse::Host);
     s.readback = Buffer(device, image_bytes, MemoryUse::Host);
-    s.recording = std::make_unique<Recording>(device);
-    s.recording->draw(*target_, *pipeline_, {{vertices, parts_, s.frame, *joints}}, corners_, clear,
-                      "raster");
-    s.recording->copy(target_->output(), s.readback);
   }
 }
 
 Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::restrict_to(PixelRect area) {
+  uint32_t w = options_.width, h = options_.height;
+  area.width = std::min(area.width, w - std::min(area.x, w));
+  area.height = std::min(area.height, h - std::min(area.y, h));
+  // A render pass needs a non-empty area: a background-only frame renders one corner cell.
+  if (area.empty()) area = {0, 0, 1, 1};
+  VkExtent2D g = target_->granularity();
+  uint32_t x0 = area.x / g.width * g.width, y0 = area.y / g.height * g.height;
+  uint32_t x1 = std::min(w, (area.x + area.width + g.width - 1) / g.width * g.width);
+  uint32_t y1 = std::min(h, (area.y + area.height + g.height - 1) / g.height * g.height);
+  area_ = {{int32_t(x0), int32_t(y0)}, {x1 - x0, y1 - y0}};
+}
+
+void Rasterizer::record(Slot& s) {
+  s.recording.reset();
+  s.recording = std::make_unique<Recording>(device_);
+  s.recording->draw(*target_, *pipeline_, {{vertices_, parts_, s.frame, *joints_}}, corners_,
+                    clear_, "raster", area_);
+  s.recording->copy(target_->output(), area_, s.readback);
+  s.area = area_;
+  // The background as the clear writes it: RGBA8 UNORM rounds to nearest; float passes clear
+  // to zero.
+  auto* bytes = static_cast<std::byte*>(s.readback.data());
+  if (options_.pass == Pass::Shaded) {
+    uint8_t texel[4];
+    for (int k = 0; k < 4; ++k)
+      texel[k] = uint8_t(std::lround(std::clamp(clear_[size_t(k)], 0.0f, 1.0f) * 255.0f));
+    uint32_t word;
+    std::memcpy(&word, texel, 4);
+    std::fill_n(reinterpret_cast<uint32_t*>(bytes), s.readback.size() / 4, word);
+  } else {
+    std::memset(bytes, 0, size_t(s.readback.size()));
+  }
+}
 
 void Rasterizer::render(uint32_t slot, uint32_t frame, const Camera& camera) {
   if (slot >= slots_.size()) throw std::out_of_range("Rasterizer: no such ring slot");
@@ -150,6 +187,7 @@ void Rasterizer::render(uint32_t slot, uint32_t frame, const Camera& camera) {
                             " is past the skinned batch of " + std::to_string(frames_));
   MeshFrame block = frame_block(camera, frame, vertex_count_, options_);
   Slot& s = slots_[slot];
+  if (!s.recording || std::memcmp(&s.area, &area_, sizeof(area_)) != 0) record(s);
   s.frame.upload(&block, sizeof(block));
   s.recording->submit();
 }

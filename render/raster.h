@@ -63,6 +63,13 @@ class Rasterizer {
   Rasterizer(const Rasterizer&) = delete;
   Rasterizer& operator=(const Rasterizer&) = delete;
 
+  // Limits the frames rendered from now on to `area` (what their triangles can touch, e.g.
+  // covered_pixels() of their vertices and the floor's corners), grown to the render pass's
+  // granularity; an empty area means a frame of background only. Pixels outside it read
+  // as the background, exactly as a whole-image render gives them, and clears, the MSAA
+  // resolve and the copy-out cost in proportion to the area. The whole image by default.
+  // A slot's recording is re-encoded when it next renders with a different area.
+  void restrict_to(PixelRect area);
   // Renders frame `frame` of the skinned batch seen by `camera` into ring slot `slot` and
   // waits for it.
   void render(uint32_t slot, uint32_t frame, const Camera& camera);
@@ -77,9 +84,12 @@ class Rasterizer {
  private:
   struct Slot {
     Buffer frame;     // the MeshFrame block, host-written before each submit
-    Buffer readback;  // the copied-out image
+    Buffer readback;  // the copied-out image (the background outside `area`)
     std::unique_ptr<Recording> recording;
+    VkRect2D area{};  // what the recording renders and copies
   };
+  // Encodes the slot's recording for area_ and fills its readback with the background.
+  void record(Slot& slot);
 
   Device& device_;
   RasterOptions options_;
@@ -88,6 +98,10 @@ class Rasterizer {
   VkSampleCountFlagBits samples_;
   Buffer corners_, parts_;  // the face list (index buffer; + the floor), per-vertex labels
   Buffer no_joints_;        // bound in place of the joints when there is no floor
+  const Buffer& vertices_;
+  const Buffer* joints_;
+  std::array<float, 4> clear_{};  // the clear colour
+  VkRect2D area_{};               // what frames render from now on
   std::unique_ptr<Image> colour_, resolve_, depth_;
   std::unique_ptr<RenderTarget> target_;
   std::unique_ptr<GraphicsPipeline> pipeline_;

@@ -138,6 +138,10 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   GpuSkinning skinning(device, model, batch);
   Rasterizer raster(device, model, skinning.vertices(), options, &skinning.joints());
   uint32_t ring = raster.ring_size();
+  std::vector<float> floor_corners;
+  if (options.floor)
+    for (const Vec3& c : options.floor->corners())
+      floor_corners.insert(floor_corners.end(), {float(c[0]), float(c[1]), float(c[2])});
 
   // Slots handed to the worker in order; a slot is free again once consumed.
   std::mutex mutex;
@@ -192,6 +196,17 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
       // Skinning overwrites the vertices: every slot's rendering is done (render() waits),
       // and the worker only reads readback buffers.
       skinning.skin(frames);
+      // Only the pixels the batch's meshes (and the floor) can touch are rendered.
+      std::vector<float> positions = skinning.download_positions(count);
+      size_t floats = size_t(skinning.vertex_count()) * 3;
+      PixelRect area;
+      for (uint32_t i = 0; i < count; ++i) {
+        Camera camera = turning ? camera_at(first + i) : fixed;
+        area =
+            unite(area, covered_pixels(camera, std::span(positions).subspan(i * floats, floats)));
+        if (options.floor) area = unite(area, covered_pixels(camera, floor_corners));
+      }
+      raster.restrict_to(area);
       for (uint32_t i = 0; i < count; ++i) {
         int64_t t = first + i;
         uint32_t slot = uint32_t(t % ring);

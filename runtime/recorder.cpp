@@ -14,6 +14,14 @@ namespace vkg {
 namespace {
 
 constexpr uint32_t kSetsPerPool = 256;
+
+// Whether `r` is non-empty and lies within `bounds`.
+bool inside(const VkRect2D& r, const VkRect2D& bounds) {
+  return r.extent.width > 0 && r.extent.height > 0 && r.offset.x >= bounds.offset.x &&
+         r.offset.y >= bounds.offset.y &&
+         int64_t(r.offset.x) + r.extent.width <= int64_t(bounds.offset.x) + bounds.extent.width &&
+         int64_t(r.offset.y) + r.extent.height <= int64_t(bounds.offset.y) + bounds.extent.height;
+}
 constexpr VkPipelineStageFlags kShaderStages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT |
                                                VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
                                                VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
@@ -315,8 +323,13 @@ void Recording::fill(const Buffer& dst, uint32_t word, VkDeviceSize offset, VkDe
 
 void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
                      std::span<const BufferRange> buffers, const Buffer& indices,
-                     std::array<float, 4> clear_colour, std::string label) {
+                     std::array<float, 4> clear_colour, std::string label,
+                     std::optional<VkRect2D> area) {
   const GraphicsPipelineDesc& desc = pipeline.desc();
+  VkRect2D whole{{0, 0}, {target.width(), target.height()}};
+  if (area && !inside(*area, whole))
+    throw std::invalid_argument(desc.vertex_shader +
+                                ": the render area is empty or leaves the target");
   if (buffers.size() != desc.bindings.size())
     throw std::invalid_argument(desc.vertex_shader + ": " + std::to_string(buffers.size()) +
                                 " buffers given for " + std::to_string(desc.bindings.size()) +
@@ -330,6 +343,7 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
   op.indices = indices.handle();
   op.index_count = uint32_t(indices.size() / 4);
   op.clear = clear_colour;
+  op.area = area.value_or(whole);
   op.label = label.empty() ? desc.vertex_shader : std::move(label);
   op.set = allocate_set(pipeline.set_layout());
   std::vector<Access> accesses;
@@ -363,18 +377,32 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
 }
 
 void Recording::copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset) {
+  copy(src, {{0, 0}, {src.width(), src.height()}}, dst, dst_offset);
+}
+
+void Recording::copy(const Image& src, VkRect2D region, const Buffer& dst,
+                     VkDeviceSize dst_offset) {
   if (src.samples() != VK_SAMPLE_COUNT_1_BIT || src.is_depth())
     throw std::invalid_argument("Recording::copy: only single-sampled colour images copy out");
+  if (!inside(region, {{0, 0}, {src.width(), src.height()}}))
+    throw std::invalid_argument("Recording::copy: the region is empty or leaves the image");
   VkDeviceSize bytes = VkDeviceSize(src.width()) * src.height() * src.texel_bytes();
   if (dst_offset + bytes > dst.size())
     throw std::out_of_range("Recording::copy: the image overruns the buffer");
+  // The bytes written: from the region's first texel to its last.
+  VkDeviceSize row = VkDeviceSize(src.width()) * src.texel_bytes();
+  VkDeviceSize first = dst_offset + VkDeviceSize(region.offset.y) * row +
+                       VkDeviceSize(region.offset.x) * src.texel_bytes();
+  VkDeviceSize last = first + VkDeviceSize(region.extent.height - 1) * row +
+                      VkDeviceSize(region.extent.width) * src.texel_bytes();
   Op op{Kind::CopyImage};
   op.label = "copy image";
   op.src_image = &src;
+  op.area = region;
   op.dst = dst.handle();
   op.dst_offset = dst_offset;
   op.bytes = bytes;
-  track(op, {{dst.handle(), dst_offset, dst_offset + bytes, true, Stage::Transfer}},
+  track(op, {{dst.handle(), first, last, true, Stage::Transfer}},
         {{&src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, false, Stage::Transfer}});
   ops_.push_back(std::move(op));
 }
@@ -387,7 +415,7 @@ void Recording::encode_draw(const Op& op) {
   VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
   begin.renderPass = target.render_pass();
   begin.framebuffer = target.framebuffer();
-  begin.renderArea = {{0, 0}, {target.width(), target.height()}};
+  begin.renderArea = op.area;
   begin.clearValueCount = target.resolve() ? 3 : 2;
   begin.pClearValues = clears;
   vkCmdBeginRenderPass(cmd_, &begin, VK_SUBPASS_CONTENTS_INLINE);
@@ -395,9 +423,8 @@ void Recording::encode_draw(const Op& op) {
   vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, op.graphics->layout(), 0, 1,
                           &op.set, 0, nullptr);
   VkViewport viewport{0, 0, float(target.width()), float(target.height()), 0, 1};
-  VkRect2D scissor{{0, 0}, {target.width(), target.height()}};
   vkCmdSetViewport(cmd_, 0, 1, &viewport);
-  vkCmdSetScissor(cmd_, 0, 1, &scissor);
+  vkCmdSetScissor(cmd_, 0, 1, &op.area);
   vkCmdBindIndexBuffer(cmd_, op.indices, 0, VK_INDEX_TYPE_UINT32);
   vkCmdDrawIndexed(cmd_, op.index_count, 1, 0, 0, 0);
   vkCmdEndRenderPass(cmd_);
@@ -458,10 +485,15 @@ void Recording::encode() {
         encode_draw(op);
         break;
       case Kind::CopyImage: {
+        const VkRect2D& a = op.area;
         VkBufferImageCopy region{};
-        region.bufferOffset = op.dst_offset;
+        region.bufferOffset = op.dst_offset + (VkDeviceSize(a.offset.y) * op.src_image->width() +
+                                               VkDeviceSize(a.offset.x)) *
+                                                  op.src_image->texel_bytes();
+        region.bufferRowLength = op.src_image->width();
         region.imageSubresource = {op.src_image->aspect(), 0, 0, 1};
-        region.imageExtent = {op.src_image->width(), op.src_image->height(), 1};
+        region.imageOffset = {a.offset.x, a.offset.y, 0};
+        region.imageExtent = {a.extent.width, a.extent.height, 1};
         vkCmdCopyImageToBuffer(cmd_, op.src_image->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                op.dst, 1, &region);
         break;

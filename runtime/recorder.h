@@ -12,6 +12,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -85,12 +86,19 @@ class Recording {
 
   // One render pass over `target`: clears colour to `clear_colour` and depth to 1, then draws
   // the triangles listed in `indices` (uint32, three per triangle). There are no vertex
-  // buffers: the vertex shader pulls its data from `buffers` at gl_VertexIndex.
+  // buffers: the vertex shader pulls its data from `buffers` at gl_VertexIndex. `area`
+  // (default: the whole target) is the render area and the scissor: clears, drawing and the
+  // MSAA resolve touch only it, and what lies outside it in every attachment is undefined.
   void draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
             std::span<const BufferRange> buffers, const Buffer& indices,
-            std::array<float, 4> clear_colour, std::string label = {});
+            std::array<float, 4> clear_colour, std::string label = {},
+            std::optional<VkRect2D> area = {});
   // Copies a single-sampled colour image into `dst` at `dst_offset`, rows tightly packed.
   void copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset = 0);
+  // Copies the `region` of a single-sampled colour image into `dst` laid out as the whole
+  // image (texel (x, y) at dst_offset + (y * width + x) * texel bytes); the rest of `dst`
+  // is left as it is.
+  void copy(const Image& src, VkRect2D region, const Buffer& dst, VkDeviceSize dst_offset = 0);
   // Transfers recorded into the recording, so a step needs no blocking staging submit per
   // buffer on a discrete GPU. upload() gives host memory that every replay copies into
   // `dst` at this point: write it before start(). download() gives a host buffer that holds
@@ -167,6 +175,8 @@ class Recording {
     VkBuffer indices = VK_NULL_HANDLE;
     uint32_t index_count = 0;
     std::array<float, 4> clear{};
+    // draw: the render area; image copy: the region copied
+    VkRect2D area{};
     // image copy (into dst at dst_offset)
     const Image* src_image = nullptr;
     // layout transitions done by the barrier before this command

@@ -1,5 +1,6 @@
 #include "runtime/render_pass.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -61,6 +62,9 @@ RenderTarget::RenderTarget(Device& device, const Image& colour, const Image* res
   info.subpassCount = 1;
   info.pSubpasses = &subpass;
   VKG_VK(vkCreateRenderPass, device.handle(), &info, nullptr, &render_pass_);
+  vkGetRenderAreaGranularity(device.handle(), render_pass_, &granularity_);
+  granularity_.width = std::max(granularity_.width, 1u);
+  granularity_.height = std::max(granularity_.height, 1u);
 
   std::vector<VkImageView> views = {colour.view(), depth.view()};
   if (resolve) views.push_back(resolve->view());

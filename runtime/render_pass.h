@@ -31,6 +31,8 @@ class RenderTarget {
   const Image& output() const { return resolve_ ? *resolve_ : colour_; }
   uint32_t width() const { return colour_.width(); }
   uint32_t height() const { return colour_.height(); }
+  // The render-area granularity: an area aligned to it renders at full speed.
+  VkExtent2D granularity() const { return granularity_; }
 
  private:
   Device& device_;
@@ -39,6 +41,7 @@ class RenderTarget {
   const Image& depth_;
   VkRenderPass render_pass_ = VK_NULL_HANDLE;
   VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
+  VkExtent2D granularity_{1, 1};
 };
 
 }  // namespace vkg

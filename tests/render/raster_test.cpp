@@ -258,6 +258,78 @@ TEST(Rasterizer, RingSlotsKeepTheirFrames) {
   EXPECT_THROW(raster.render(0, 2, camera), std::out_of_range);
 }
 
+// covered_pixels holds every pixel the CPU rasterizer covers, with little to spare; a point
+// behind the camera gives the whole image, points off the image nothing.
+TEST(Rasterizer, CoveredPixelsHoldTheSilhouette) {
+  const body::Model& model = procedural_model();
+  auto frame = facing_camera(model);
+  frame.translation[2] = 25;  // about half the image wide
+  body::Posed<double> posed = body::lbs(model, frame);
+  Camera camera = camera_for(posed);
+  std::vector<float> points(posed.vertices.begin(), posed.vertices.end());
+  PixelRect r = covered_pixels(camera, points);
+  auto b = reference::rasterize(camera, posed.vertices, model.faces).bounds();
+  ASSERT_GE(b[2], b[0]);
+  EXPECT_LE(int(r.x), b[0]);
+  EXPECT_LE(int(r.y), b[1]);
+  EXPECT_GE(int(r.x + r.width) - 1, b[2]);
+  EXPECT_GE(int(r.y + r.height) - 1, b[3]);
+  EXPECT_LE(b[0] - int(r.x), 6);  // 2 pixels of slack + corners short of pixel centres
+  EXPECT_LE(int(r.x + r.width) - 1 - b[2], 6);
+  EXPECT_LT(r.width, kSize * 3 / 4);
+
+  std::vector<float> behind = points;
+  behind[2] = -1;
+  EXPECT_EQ(covered_pixels(camera, behind), (PixelRect{0, 0, kSize, kSize}));
+  std::vector<float> nan = points;
+  nan[0] = std::nanf("");
+  EXPECT_EQ(covered_pixels(camera, nan), (PixelRect{0, 0, kSize, kSize}));
+  std::vector<float> aside = {100, 0, 10, 120, 1, 10};  // far right of the image
+  EXPECT_TRUE(covered_pixels(camera, aside).empty());
+  EXPECT_EQ(unite(PixelRect{2, 3, 4, 5}, PixelRect{10, 1, 2, 2}), (PixelRect{2, 1, 10, 7}));
+}
+
+// Rendering only the covered area gives the whole-image render byte for byte, also in a slot
+// whose previous frame lay elsewhere; an empty area is a frame of background.
+TEST(Rasterizer, RestrictedAreaRendersTheSameFrame) {
+  const body::Model& model = procedural_model();
+  std::vector<body::FrameParams<double>> frames = {facing_camera(model), facing_camera(model)};
+  for (auto& f : frames) f.translation[2] = 25;  // about half the image wide
+  frames[1].translation[0] += 1.0;               // about 50 pixels to the right
+  GpuSkinning skinning(device(), model, 2);
+  skinning.skin(frames);
+  std::vector<float> positions = skinning.download_positions(2);
+  size_t floats = size_t(model.num_vertices) * 3;
+  Camera camera = camera_for(body::lbs(model, frames[0]));
+  for (auto [pass, msaa] : {std::pair{Pass::Shaded, 4u}, std::pair{Pass::Normal, 1u}}) {
+    RasterOptions options;
+    options.width = options.height = kSize;
+    options.pass = pass;
+    options.msaa = msaa;
+    options.ring = 1;
+    Rasterizer whole(device(), model, skinning.vertices(), options);
+    Rasterizer part(device(), model, skinning.vertices(), options);
+    for (uint32_t f = 0; f < 2; ++f) {
+      SCOPED_TRACE("pass " + std::to_string(int(pass)) + ", frame " + std::to_string(f));
+      whole.render(0, f, camera);
+      PixelRect area = covered_pixels(camera, std::span(positions).subspan(f * floats, floats));
+      ASSERT_LT(area.width, kSize * 3 / 4);
+      part.restrict_to(area);
+      part.render(0, f, camera);
+      auto a = whole.pixels(0), b = part.pixels(0);
+      ASSERT_EQ(a.size(), b.size());
+      EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));
+    }
+    part.restrict_to({});
+    part.render(0, 0, camera);
+    Camera away = camera;  // the body far left of the image
+    away.cx = -1e4;
+    whole.render(0, 0, away);
+    auto a = whole.pixels(0), b = part.pixels(0);
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));
+  }
+}
+
 // The floor: present in the shaded pass beside the body, darker near the feet (the contact
 // shadow) than far from them, and absent from the conditioning maps.
 TEST(Rasterizer, FloorWithAContactShadowInTheShadedPassOnly) {

@@ -1,6 +1,7 @@
-// Rendered frames per second: skinning + rasterization (4x MSAA) + readback at 512x512 and
-// 1080x1080, and `render` end to end (those plus the mark and libx264 veryfast through the
-// ffmpeg pipe) beside libx264 alone encoding the same frames, at 1080x1080.
+// Rendered frames per second: skinning + rasterization (4x MSAA, of the pixels the meshes
+// can touch) + readback at 512x512 and 1080x1080, and `render` end to end (those plus the mark and
+// libx264 veryfast through the ffmpeg pipe) beside libx264 alone encoding the same frames, at
+// 1080x1080.
 #include <unistd.h>
 #include <filesystem>
 #include <string>
@@ -68,6 +69,9 @@ void run_raster(benchmark::State& state, uint32_t size) {
   std::vector<std::byte> out(size_t(size) * size * 4);
   for (auto _ : state) {
     skinning.skin(frames);
+    // As render_motion does: only the pixels the batch's meshes can touch.
+    std::vector<float> positions = skinning.download_positions(kBatch);
+    raster.restrict_to(render::covered_pixels(camera, positions));
     for (uint32_t i = 0; i < kBatch; ++i) {
       raster.render(i % raster.ring_size(), i, camera);
       auto px = raster.pixels(i % raster.ring_size());
