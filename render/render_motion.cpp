@@ -188,6 +188,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   };
   try {
     std::vector<body::FrameParams<double>> frames;
+    std::vector<float> skinned;  // the batch's vertices, read back for the covered area
     for (int64_t first = 0; first < total && !failed(); first += batch) {
       uint32_t count = uint32_t(std::min<int64_t>(batch, total - first));
       frames.clear();
@@ -197,13 +198,14 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
       // and the worker only reads readback buffers.
       skinning.skin(frames);
       // Only the pixels the batch's meshes (and the floor) can touch are rendered.
-      std::vector<float> positions = skinning.download_positions(count);
-      size_t floats = size_t(skinning.vertex_count()) * 3;
+      size_t floats = size_t(skinning.vertex_count()) * kSkinnedVertexFloats;
+      skinned.resize(count * floats);  // kept across batches: no page faults per batch
+      skinning.vertices().download(skinned.data(), skinned.size() * 4);
       PixelRect area;
       for (uint32_t i = 0; i < count; ++i) {
         Camera camera = turning ? camera_at(first + i) : fixed;
-        area =
-            unite(area, covered_pixels(camera, std::span(positions).subspan(i * floats, floats)));
+        std::span<const float> frame_vertices(skinned.data() + i * floats, floats);
+        area = unite(area, covered_pixels(camera, frame_vertices, kSkinnedVertexFloats));
         if (options.floor) area = unite(area, covered_pixels(camera, floor_corners));
       }
       raster.restrict_to(area);

@@ -67,11 +67,12 @@ void run_raster(benchmark::State& state, uint32_t size) {
   camera.near = 20;
   camera.far = 30;
   std::vector<std::byte> out(size_t(size) * size * 4);
+  std::vector<float> skinned(size_t(kBatch) * model().num_vertices * render::kSkinnedVertexFloats);
   for (auto _ : state) {
     skinning.skin(frames);
     // As render_motion does: only the pixels the batch's meshes can touch.
-    std::vector<float> positions = skinning.download_positions(kBatch);
-    raster.restrict_to(render::covered_pixels(camera, positions));
+    skinning.vertices().download(skinned.data(), skinned.size() * 4);
+    raster.restrict_to(render::covered_pixels(camera, skinned, render::kSkinnedVertexFloats));
     for (uint32_t i = 0; i < kBatch; ++i) {
       raster.render(i % raster.ring_size(), i, camera);
       auto px = raster.pixels(i % raster.ring_size());
