@@ -3,4 +3,5 @@ add_library(vkg_render camera.cpp keypoints.cpp pictures.cpp raster.cpp render_m
   video.cpp video_reader.cpp reference/raster.cpp)
 vkg_target_defaults(vkg_render)
 target_include_directories(vkg_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+# keypoints.h draws fitting/openpose.h's PersonKeypoints (a plain struct): no link to vkg_fitting.
+target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body PRIVATE ${OpenCV_LIBS})

@@ -18,6 +18,7 @@
 #include "audio/decode.h"
 #include "body/model.h"
 #include "body/motion.h"
+#include "fitting/openpose.h"
 #include "io/error.h"
 #include "render/keypoints.h"
 #include "render/pictures.h"
@@ -134,8 +135,8 @@ void run(const Options& o) {
     else
       footage = std::make_unique<render::VideoReader>(o.background, width, height, o.fps);
   }
-  std::vector<render::OverlayPoints> keypoints;
-  if (!o.overlay.empty()) keypoints = render::read_overlay_folder(o.overlay);
+  std::vector<fitting::PersonKeypoints> keypoints;  // the person `fit` would follow
+  if (!o.overlay.empty()) keypoints = fitting::read_keypoints(o.overlay);
 
   Device device;
   std::unique_ptr<render::VideoWriter> video;
