@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,15 +14,10 @@
 #include <stdexcept>
 #include <vector>
 
-extern char** environ;
+#include "render/ffmpeg_process.h"
 
 namespace vkg::render {
 namespace {
-
-std::string ffmpeg_program() {
-  const char* env = std::getenv("VKG_FFMPEG");
-  return env && *env ? env : "ffmpeg";
-}
 
 std::string unique_suffix() {
   std::random_device rd;
@@ -94,26 +88,16 @@ VideoWriter::VideoWriter(std::filesystem::path destination, VideoSettings settin
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
     throw std::runtime_error(std::string("socketpair for ffmpeg: ") + std::strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  int status = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (status != 0) {
+  try {
+    pid_ = spawn_ffmpeg(args, {Redirect{fds[1]}, Redirect{-1, "/dev/null", O_WRONLY},
+                               Redirect{-1, log_.string(), O_WRONLY | O_CREAT | O_TRUNC}});
+  } catch (...) {
     close(fds[0]);
-    pid_ = -1;
+    close(fds[1]);
     std::filesystem::remove(log_);
-    if (status == ENOENT)
-      throw std::runtime_error("cannot run '" + args[0] +
-                               "': not found; install the Debian package ffmpeg");
-    throw std::runtime_error("cannot run '" + args[0] + "': " + std::strerror(status));
+    throw;
   }
+  close(fds[1]);
   socket_ = fds[0];
 }
 

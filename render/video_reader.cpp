@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,8 +14,7 @@
 #include <vector>
 
 #include "io/error.h"
-
-extern char** environ;
+#include "render/ffmpeg_process.h"
 
 namespace vkg::render {
 
@@ -25,11 +23,10 @@ VideoReader::VideoReader(const std::filesystem::path& video, uint32_t width, uin
     : path_(video), frame_{width, height, std::vector<std::byte>(size_t(width) * height * 4)} {
   if (!std::filesystem::is_regular_file(video))
     throw InputError(video.string() + ": no such video file");
-  const char* env = std::getenv("VKG_FFMPEG");
   char rate[32];
   std::snprintf(rate, sizeof(rate), "%.6g", fps);
   std::vector<std::string> args = {
-      env && *env ? env : "ffmpeg",
+      ffmpeg_program(),
       "-hide_banner",
       "-loglevel",
       "error",
@@ -46,24 +43,15 @@ VideoReader::VideoReader(const std::filesystem::path& video, uint32_t width, uin
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("pipe for ffmpeg: ") + std::strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  int status = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (status != 0) {
+  try {
+    pid_ = spawn_ffmpeg(args, {Redirect{-1, "/dev/null", O_RDONLY}, Redirect{fds[1]},
+                               Redirect{-1, "/dev/null", O_WRONLY}});
+  } catch (...) {
     close(fds[0]);
-    pid_ = -1;
-    throw std::runtime_error("cannot run '" + args[0] + "'" +
-                             (status == ENOENT ? ": not found; install the Debian package ffmpeg"
-                                               : std::string(": ") + std::strerror(status)));
+    close(fds[1]);
+    throw;
   }
+  close(fds[1]);
   pipe_ = fds[0];
 }
 
@@ -78,7 +66,8 @@ VideoReader::~VideoReader() {
 
 const Picture& VideoReader::next() {
   if (ended_) return frame_;
-  std::vector<std::byte> buffer(frame_.rgba.size());
+  std::vector<std::byte>& buffer = incoming_;
+  buffer.resize(frame_.rgba.size());
   size_t got = 0;
   while (got < buffer.size()) {
     ssize_t n = read(pipe_, buffer.data() + got, buffer.size() - got);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "render/pictures.h"
 
@@ -24,6 +25,7 @@ class VideoReader {
  private:
   std::filesystem::path path_;
   Picture frame_;
+  std::vector<std::byte> incoming_;  // the frame being read, swapped with frame_ once whole
   pid_t pid_ = -1;
   int pipe_ = -1;
   int64_t frames_ = 0;
