@@ -59,17 +59,46 @@ Picture read_picture(const std::filesystem::path& path, uint32_t width, uint32_t
   return p;
 }
 
-void draw_mark(Picture& frame) {
-  cv::Mat image = wrap(frame);
+namespace {
+
+// The mark's text and where it sits in a frame of width x height, sized for `sized_for`.
+struct MarkLayout {
   const std::string text = "generated";
-  double scale = std::max(0.35, frame.height / 1080.0 * 1.1);
-  int thickness = std::max(1, int(std::lround(scale * 2)));
-  int baseline = 0;
-  cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
-  int pad = std::max(3, int(size.height / 2));
-  cv::Point origin(int(frame.width) - size.width - 2 * pad, int(frame.height) - baseline - 2 * pad);
-  cv::Rect box(origin.x - pad, origin.y - size.height - pad, size.width + 2 * pad,
-               size.height + baseline + 2 * pad);
+  double scale;
+  int thickness, pad, baseline = 0;
+  cv::Size size;
+  explicit MarkLayout(uint32_t sized_for)
+      : scale(std::max(0.35, sized_for / 1080.0 * 1.1)),
+        thickness(std::max(1, int(std::lround(scale * 2)))) {
+    size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
+    pad = std::max(3, int(size.height / 2));
+  }
+  cv::Point origin(uint32_t width, uint32_t height) const {
+    return {int(width) - size.width - 2 * pad, int(height) - baseline - 2 * pad};
+  }
+  // The box, from its top left corner down to `pad` above the frame's bottom.
+  cv::Rect box(uint32_t width, uint32_t height) const {
+    cv::Point o = origin(width, height);
+    return {o.x - pad, o.y - size.height - pad, size.width + 2 * pad,
+            size.height + baseline + 2 * pad};
+  }
+};
+
+}  // namespace
+
+uint32_t mark_height(uint32_t sized_for) {
+  MarkLayout m(sized_for);
+  return uint32_t(m.size.height + m.baseline + 3 * m.pad);  // the box and the gap below it
+}
+
+void draw_mark(Picture& frame, uint32_t sized_for) {
+  cv::Mat image = wrap(frame);
+  MarkLayout m(sized_for ? sized_for : frame.height);
+  const std::string& text = m.text;
+  double scale = m.scale;
+  int thickness = m.thickness;
+  cv::Point origin = m.origin(frame.width, frame.height);
+  cv::Rect box = m.box(frame.width, frame.height);
   box &= cv::Rect(0, 0, int(frame.width), int(frame.height));
   cv::Mat region = image(box);
   region = region * 0.35 + cv::Scalar(0, 0, 0, 255 * 0.65);  // darkened box, opaque

@@ -25,8 +25,11 @@ void write_png16(const std::filesystem::path& path, uint32_t width, uint32_t hei
 Picture read_picture(const std::filesystem::path& path, uint32_t width, uint32_t height);
 
 // Draws "generated" in the bottom-right corner: white letters on a dark box, sized with
-// the frame, so that every rendered video shows it is synthetic.
-void draw_mark(Picture& frame);
+// the frame (or as for a frame `sized_for` pixels high, when not 0), so that every
+// rendered video shows it is synthetic.
+void draw_mark(Picture& frame, uint32_t sized_for = 0);
+// The height of the mark's box as draw_mark sizes it for a frame `sized_for` pixels high.
+uint32_t mark_height(uint32_t sized_for);
 
 // `frame` was rendered over the clear colour `clear` (its alpha is the body's coverage);
 // replaces that clear colour by `background`, keeping antialiased edges.

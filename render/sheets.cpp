@@ -68,9 +68,10 @@ Picture contact_sheet(Device& device, const body::Model& model, const body::Moti
   std::vector<int> frames = sheet_frames(motion.frames, o.count);
   uint32_t columns = std::min<uint32_t>(o.columns, uint32_t(frames.size()));
   uint32_t rows = (uint32_t(frames.size()) + columns - 1) / columns;
-  Picture sheet{
-      columns * o.cell, rows * o.cell,
-      std::vector<std::byte>(size_t(columns) * o.cell * rows * o.cell * 4, std::byte{255})};
+  // The mark gets a band of its own under the grid, so that it hides no frame.
+  uint32_t grid = rows * o.cell, height = grid + mark_height(grid);
+  Picture sheet{columns * o.cell, height,
+                std::vector<std::byte>(size_t(columns) * o.cell * height * 4, std::byte{255})};
   MeasuredMotion measured = measure_motion(device, model, motion);
   Camera camera = camera_for_frame(o.camera, measured, o.cell, o.cell, 0, 1);
   cv::Mat image = wrap(sheet);
@@ -88,12 +89,12 @@ Picture contact_sheet(Device& device, const body::Model& model, const body::Moti
                     std::max(1, int(scale * 2)), cv::LINE_AA);
       });
   for (uint32_t c = 1; c < columns; ++c)
-    cv::line(image, cv::Point(int(c * o.cell), 0), cv::Point(int(c * o.cell), int(sheet.height)),
+    cv::line(image, cv::Point(int(c * o.cell), 0), cv::Point(int(c * o.cell), int(grid)),
              cv::Scalar(200, 200, 200, 255));
-  for (uint32_t r = 1; r < rows; ++r)
+  for (uint32_t r = 1; r <= rows; ++r)
     cv::line(image, cv::Point(0, int(r * o.cell)), cv::Point(int(sheet.width), int(r * o.cell)),
              cv::Scalar(200, 200, 200, 255));
-  draw_mark(sheet);
+  draw_mark(sheet, grid);
   return sheet;
 }
 

@@ -56,7 +56,9 @@ TEST(ContactSheet, GridOfFramesWithTimestamps) {
   o.count = 5;
   Picture sheet = contact_sheet(device(), procedural_model(), waving(), o);
   ASSERT_EQ(sheet.width, 3u * 96);
-  ASSERT_EQ(sheet.height, 2u * 96);  // 5 frames in rows of 3
+  // 5 frames in rows of 3, and a band under them for the mark
+  ASSERT_EQ(sheet.height, 2u * 96 + mark_height(2 * 96));
+  ASSERT_GT(mark_height(2 * 96), 10u);
   for (int k = 0; k < 6; ++k) {
     int x0 = (k % 3) * 96, y0 = (k / 3) * 96;
     int body = 0, text = 0;
@@ -68,9 +70,20 @@ TEST(ContactSheet, GridOfFramesWithTimestamps) {
       EXPECT_GT(body, 100) << "cell " << k;
       EXPECT_GT(text, 5) << "cell " << k << " timestamp";
     } else {
-      EXPECT_EQ(text, 0) << "the sixth cell is empty (but for the sheet's mark at the bottom)";
+      EXPECT_EQ(text, 0) << "the sixth cell is empty";
+    }
+    int dark = 0;  // the mark's box is in no cell
+    for (int y = y0; y < y0 + 95; ++y)
+      for (int x = x0; x < x0 + 96; ++x)
+        dark += at(sheet, x, y)[0] < 100 && at(sheet, x, y)[2] < 100;
+    if (k == 5) {
+      EXPECT_EQ(dark, 0) << "cell " << k;
     }
   }
+  int mark = 0;  // but in the band under the grid, at the right
+  for (uint32_t y = 2 * 96; y < sheet.height; ++y)
+    for (uint32_t x = 2 * 96; x < sheet.width; ++x) mark += at(sheet, int(x), int(y))[0] < 100;
+  EXPECT_GT(mark, 100);
 }
 
 TEST(TraceMap, PathsPassThroughEveryFramesJoints) {
