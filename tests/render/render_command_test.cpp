@@ -250,7 +250,10 @@ TEST(SheetCommands, WritePngsOfTheRequestedSizeAndRejectBadOptions) {
   Result r = shell(binary + " contact-sheet" + common + " --count 6 --columns 3 --cell 64 --out " +
                    sheet.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(png_size(sheet), (std::pair<uint32_t, uint32_t>{192, 128}));
+  auto [width, height] = png_size(sheet);  // 2 rows of 64 and the mark's band under them
+  EXPECT_EQ(width, 192u);
+  EXPECT_GT(height, 128u + 10);
+  EXPECT_LT(height, 128u + 40);
   r = shell(binary + " trace" + common + " --size 200 --out " + trace.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(png_size(trace), (std::pair<uint32_t, uint32_t>{200, 200}));
