@@ -138,6 +138,10 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   GpuSkinning skinning(device, model, batch);
   Rasterizer raster(device, model, skinning.vertices(), options, &skinning.joints());
   uint32_t ring = raster.ring_size();
+  std::vector<float> floor_corners;
+  if (options.floor)
+    for (const Vec3& c : options.floor->corners())
+      floor_corners.insert(floor_corners.end(), {float(c[0]), float(c[1]), float(c[2])});
 
   // Slots handed to the worker in order; a slot is free again once consumed.
   std::mutex mutex;
@@ -184,6 +188,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   };
   try {
     std::vector<body::FrameParams<double>> frames;
+    std::vector<float> skinned;  // the batch's vertices, read back for the covered area
     for (int64_t first = 0; first < total && !failed(); first += batch) {
       uint32_t count = uint32_t(std::min<int64_t>(batch, total - first));
       frames.clear();
@@ -192,6 +197,18 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
       // Skinning overwrites the vertices: every slot's rendering is done (render() waits),
       // and the worker only reads readback buffers.
       skinning.skin(frames);
+      // Only the pixels the batch's meshes (and the floor) can touch are rendered.
+      size_t floats = size_t(skinning.vertex_count()) * kSkinnedVertexFloats;
+      skinned.resize(count * floats);  // kept across batches: no page faults per batch
+      skinning.vertices().download(skinned.data(), skinned.size() * 4);
+      PixelRect area;
+      for (uint32_t i = 0; i < count; ++i) {
+        Camera camera = turning ? camera_at(first + i) : fixed;
+        std::span<const float> frame_vertices(skinned.data() + i * floats, floats);
+        area = unite(area, covered_pixels(camera, frame_vertices, kSkinnedVertexFloats));
+        if (options.floor) area = unite(area, covered_pixels(camera, floor_corners));
+      }
+      raster.restrict_to(area);
       for (uint32_t i = 0; i < count; ++i) {
         int64_t t = first + i;
         uint32_t slot = uint32_t(t % ring);
