@@ -263,6 +263,19 @@ void add_train(CLI::App& app) {
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
   cmd->add_flag("--no-gan", args->no_gan, "Reconstruction only: no discriminator");
+  nn::Dr2Options& w = args->options.losses;
+  cmd->add_option("--w-l1", w.w_l1, "Weight of the paired L1 on face, body and hands")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--w-velocity", w.w_velocity, "Weight of the L1 on frame-to-frame velocity")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--w-first", w.w_first, "Weight of the first frame's L1 to the initial pose")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--w-gan", w.w_gan, "Weight of the generator's least-squares GAN loss")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   auto* translation = cmd->add_flag(
       "--translation", args->translation,
       "A standing speaker: the body decoder also predicts the translation (38 outputs); by "
