@@ -1,8 +1,8 @@
 #pragma once
 // A float32 tensor on the device: a view of `numel()` elements of a buffer, starting at an
 // element offset, with a PyTorch-order shape (N x C x H x W, N x C x T, ...), contiguous.
-// Kernels index the whole buffer with the offset; range() tells the recorder which bytes
-// the view covers.
+// range() is the bytes the view covers: a kernel binds just those (nn/ops/launch.h) and
+// reaches the elements from its binding's start.
 #include <algorithm>
 #include <cstdint>
 #include <initializer_list>

@@ -1,5 +1,6 @@
 #include "runtime/buffer.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -83,7 +84,7 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
 
 void Buffer::destroy() {
   if (!device_) return;
-  for (auto& [format, view] : views_) vkDestroyBufferView(device_->handle(), view, nullptr);
+  for (auto& [key, view] : views_) vkDestroyBufferView(device_->handle(), view, nullptr);
   views_.clear();
   if (buffer_) vkDestroyBuffer(device_->handle(), buffer_, nullptr);
   device_->allocator().release(allocation_);
@@ -132,21 +133,36 @@ void Buffer::download(void* dst, VkDeviceSize bytes, VkDeviceSize offset) const 
   std::memcpy(dst, staging.data(), bytes);
 }
 
-VkBufferView Buffer::texel_view(VkFormat format) const {
-  if (auto it = views_.find(format); it != views_.end()) return it->second;
+VkBufferView Buffer::texel_view(VkFormat format, VkDeviceSize offset, VkDeviceSize bytes) const {
+  auto key = std::make_tuple(format, offset, bytes);
+  if (auto it = views_.find(key); it != views_.end()) return it->second;
   uint32_t texel = texel_size(format);
-  VkDeviceSize texels = std::max<VkDeviceSize>(size_ / texel, 1);
+  VkDeviceSize alignment =
+      std::max<VkDeviceSize>(device_->info().min_texel_buffer_offset_alignment, 1);
+  if (offset % alignment || offset > size_)
+    throw std::invalid_argument("texel_view: offset " + std::to_string(offset) +
+                                " is not a multiple of the device's texel-buffer alignment " +
+                                std::to_string(alignment) + " inside a buffer of " +
+                                std::to_string(size_) + " bytes");
+  if (bytes == VK_WHOLE_SIZE) bytes = (size_ - offset) / texel * texel;
+  check_range(size_, bytes, offset, "texel_view");
+  VkDeviceSize texels = std::max<VkDeviceSize>(bytes / texel, 1);
+  if (bytes % texel)
+    throw std::invalid_argument("texel_view: " + std::to_string(bytes) +
+                                " bytes is not a whole number of texels");
   if (texels > device_->info().max_texel_buffer_elements)
-    throw std::runtime_error("buffer of " + std::to_string(size_) +
-                             " bytes exceeds the device's texel buffer limit");
+    throw std::runtime_error("a texel view of " + std::to_string(bytes) +
+                             " bytes exceeds the device's texel buffer limit of " +
+                             std::to_string(device_->info().max_texel_buffer_elements) +
+                             " elements");
   VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
   info.buffer = buffer_;
   info.format = format;
-  info.offset = 0;
+  info.offset = offset;
   info.range = texels * texel;
   VkBufferView view;
   VKG_VK(vkCreateBufferView, device_->handle(), &info, nullptr, &view);
-  views_[format] = view;
+  views_[key] = view;
   return view;
 }
 

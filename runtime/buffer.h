@@ -6,6 +6,7 @@
 #include <cstring>
 #include <map>
 #include <span>
+#include <tuple>
 #include <vector>
 
 #include "runtime/allocator.h"
@@ -50,8 +51,11 @@ class Buffer {
     return out;
   }
 
-  // A texel view of the whole buffer in `format`, made once and kept with the buffer.
-  VkBufferView texel_view(VkFormat format) const;
+  // A texel view in `format` of `bytes` bytes from `offset` (VK_WHOLE_SIZE: whole texels up
+  // to the end), made once per (format, offset, bytes) and kept with the buffer. The offset
+  // must meet the device's texel-buffer offset alignment.
+  VkBufferView texel_view(VkFormat format, VkDeviceSize offset = 0,
+                          VkDeviceSize bytes = VK_WHOLE_SIZE) const;
 
  private:
   void destroy();
@@ -60,7 +64,7 @@ class Buffer {
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
   Allocation allocation_;
-  mutable std::map<VkFormat, VkBufferView> views_;
+  mutable std::map<std::tuple<VkFormat, VkDeviceSize, VkDeviceSize>, VkBufferView> views_;
 };
 
 }  // namespace vkg

@@ -59,6 +59,7 @@ DeviceInfo describe(VkPhysicalDevice physical, uint32_t index) {
   info.max_push_constants = limits.maxPushConstantsSize;
   info.max_allocation_size = maintenance3.maxMemoryAllocationSize;
   info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
+  info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   info.timestamp_period_ns = limits.timestampPeriod;
   info.timestamps = limits.timestampComputeAndGraphics;
 

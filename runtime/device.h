@@ -31,6 +31,7 @@ struct DeviceInfo {
   uint32_t max_push_constants = 0;
   VkDeviceSize max_allocation_size = 0;
   VkDeviceSize min_storage_buffer_offset_alignment = 0;
+  VkDeviceSize min_texel_buffer_offset_alignment = 0;
   float timestamp_period_ns = 0;
   bool timestamps = false;
   bool unified_memory = false;  // one memory type that is device-local and host-visible

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "runtime/device.h"
+#include "shaders/common/fill_push.h"
 
 namespace vkg {
 
@@ -14,14 +15,14 @@ void record_fill(Recording& rec, const Buffer& buffer, float value, uint32_t off
                                 std::to_string(offset) + " overrun a buffer of " +
                                 std::to_string(buffer.size() / 4));
   if (count == 0) return;
-  struct {
-    uint32_t offset, count;
-    float value;
-  } push{offset, count, value};
+  // Binds just the filled floats; the shader counts from its binding's start.
+  BufferRange range(buffer, uint64_t(offset) * 4, uint64_t(count) * 4);
+  shader::FillPush push{binding_element_offset(rec.device().info(), Binding::Write, range), count,
+                        value};
   const Pipeline& pipeline =
       rec.device().pipelines().get({"fill.comp", {Binding::Write}, {}, sizeof(push)});
   uint32_t groups = std::min<uint32_t>((count + 255) / 256, 1024);
-  rec.dispatch(pipeline, {buffer}, {groups}, push, "fill");
+  rec.dispatch(pipeline, {range}, {groups}, push, "fill");
 }
 
 }  // namespace vkg

@@ -3,17 +3,10 @@
 #include <stdexcept>
 
 #include "runtime/device.h"
+#include "shaders/common/gemm_push.h"
 
 namespace vkg {
 namespace {
-
-struct Push {
-  uint32_t m, n, k;
-  uint32_t lda, ldb, ldc;
-  uint32_t offset_a, offset_b, offset_c;
-  uint32_t stride_a, stride_b, stride_c;
-  float alpha, beta;
-};
 
 GemmShape resolved(GemmShape s) {
   if (!s.lda) s.lda = s.trans_a ? s.m : s.k;
@@ -43,6 +36,30 @@ bool aligned4(uint32_t ld, uint32_t offset, uint32_t stride, uint32_t batch) {
   return ld % 4 == 0 && offset % 4 == 0 && (batch == 1 || stride % 4 == 0);
 }
 
+// The bytes of operand A, B or C that the product reads or writes: from its first element to
+// the end of its extent.
+BufferRange operand_range(const Buffer& buffer, uint32_t offset, uint64_t extent) {
+  return {buffer, uint64_t(offset) * 4, (extent - offset) * 4};
+}
+
+uint64_t extent_a(const GemmShape& s) {
+  return extent(s.offset_a, s.batch, s.stride_a, s.trans_a ? s.k : s.m, s.trans_a ? s.m : s.k,
+                s.lda);
+}
+uint64_t extent_b(const GemmShape& s) {
+  return extent(s.offset_b, s.batch, s.stride_b, s.trans_b ? s.n : s.k, s.trans_b ? s.k : s.n,
+                s.ldb);
+}
+uint64_t extent_c(const GemmShape& s) {
+  return extent(s.offset_c, s.batch, s.stride_c, s.m, s.n, s.ldc);
+}
+
+// Whether an operand's binding fits the device's texel-buffer limit.
+bool fits_texels(const DeviceInfo& info, const BufferRange& r) {
+  BindingExtent e = binding_extent(info, Binding::TexelFloat, r);
+  return (e.end - e.begin) / 4 <= info.max_texel_buffer_elements;
+}
+
 }  // namespace
 
 GemmTile plan_gemm_tile(const Device& device, uint64_t outputs) {
@@ -65,8 +82,8 @@ GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a
   GemmShape s = resolved(shape);
   const DeviceInfo& info = device.info();
   GemmPlan plan;
-  plan.texel = a.size() / 4 <= info.max_texel_buffer_elements &&
-               b.size() / 4 <= info.max_texel_buffer_elements;
+  plan.texel = fits_texels(info, operand_range(a, s.offset_a, extent_a(s))) &&
+               fits_texels(info, operand_range(b, s.offset_b, extent_b(s)));
   if (plan.texel) {
     plan.vec_a = aligned4(s.lda, s.offset_a, s.stride_a, s.batch) && (!s.trans_a || s.m % 4 == 0);
     plan.vec_b = aligned4(s.ldb, s.offset_b, s.stride_b, s.batch) && (s.trans_b || s.n % 4 == 0);
@@ -85,15 +102,9 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
   GemmShape s = resolved(shape);
   if (s.m == 0 || s.n == 0 || s.k == 0 || s.batch == 0)
     throw std::invalid_argument("gemm: M, N, K and batch must be at least 1");
-  check_operand(
-      "A",
-      extent(s.offset_a, s.batch, s.stride_a, s.trans_a ? s.k : s.m, s.trans_a ? s.m : s.k, s.lda),
-      a, s.lda, s.trans_a ? s.m : s.k);
-  check_operand(
-      "B",
-      extent(s.offset_b, s.batch, s.stride_b, s.trans_b ? s.n : s.k, s.trans_b ? s.k : s.n, s.ldb),
-      b, s.ldb, s.trans_b ? s.k : s.n);
-  check_operand("C", extent(s.offset_c, s.batch, s.stride_c, s.m, s.n, s.ldc), c, s.ldc, s.n);
+  check_operand("A", extent_a(s), a, s.lda, s.trans_a ? s.m : s.k);
+  check_operand("B", extent_b(s), b, s.ldb, s.trans_b ? s.k : s.n);
+  check_operand("C", extent_c(s), c, s.ldc, s.n);
 
   Device& device = rec.device();
   const GemmPlan natural = plan_gemm(device, s, a, b);
@@ -111,15 +122,33 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
                    plan.vec_b ? Binding::TexelFloat4 : input, Binding::ReadWrite};
   desc.constants = {plan.local_x, plan.local_y, plan.tile_m, plan.tile_n, plan.k_unroll,
                     s.trans_a,    s.trans_b,    plan.vec_a,  plan.vec_b};
-  desc.push_bytes = sizeof(Push);
+  desc.push_bytes = sizeof(shader::GemmPush);
   const Pipeline& pipeline = device.pipelines().get(desc);
 
-  Push push{s.m,        s.n,        s.k,        s.lda,      s.ldb,      s.ldc,   s.offset_a,
-            s.offset_b, s.offset_c, s.stride_a, s.stride_b, s.stride_c, s.alpha, s.beta};
+  // Each operand binds only the bytes it spans; the shader counts from its binding's start.
+  const DeviceInfo& info = device.info();
+  BufferRange ranges[] = {operand_range(a, s.offset_a, extent_a(s)),
+                          operand_range(b, s.offset_b, extent_b(s)),
+                          operand_range(c, s.offset_c, extent_c(s))};
+  shader::GemmPush push{s.m,
+                        s.n,
+                        s.k,
+                        s.lda,
+                        s.ldb,
+                        s.ldc,
+                        binding_element_offset(info, desc.bindings[0], ranges[0]),
+                        binding_element_offset(info, desc.bindings[1], ranges[1]),
+                        binding_element_offset(info, desc.bindings[2], ranges[2]),
+                        s.stride_a,
+                        s.stride_b,
+                        s.stride_c,
+                        s.alpha,
+                        s.beta};
   uint32_t block_n = plan.tile_n * plan.local_x;
   uint32_t block_m = plan.tile_m * plan.local_y;
   Groups groups{(s.n + block_n - 1) / block_n, (s.m + block_m - 1) / block_m, s.batch};
-  rec.dispatch(pipeline, {a, b, c}, groups, push, label.empty() ? "gemm" : std::move(label));
+  rec.dispatch(pipeline, ranges, groups, &push, sizeof(push),
+               label.empty() ? "gemm" : std::move(label));
 }
 
 }  // namespace vkg

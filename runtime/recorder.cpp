@@ -101,7 +101,30 @@ void command_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineSt
                        images.data());
 }
 
+bool texel_binding(Binding kind) {
+  return kind == Binding::TexelFloat || kind == Binding::TexelFloat4;
+}
+
 }  // namespace
+
+BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferRange& range) {
+  VkDeviceSize end = range.offset + range.size;
+  if (!texel_binding(kind)) {
+    VkDeviceSize alignment = std::max<VkDeviceSize>(info.min_storage_buffer_offset_alignment, 4);
+    VkDeviceSize begin = range.offset / alignment * alignment;
+    return {begin, std::max(end, begin + 4)};
+  }
+  VkDeviceSize texel = kind == Binding::TexelFloat4 ? 16 : 4;
+  VkDeviceSize alignment = std::max<VkDeviceSize>(info.min_texel_buffer_offset_alignment, 16);
+  VkDeviceSize begin = range.offset / alignment * alignment;
+  VkDeviceSize texels = std::max<VkDeviceSize>((end - begin + texel - 1) / texel, 1);
+  VkDeviceSize whole = (range.buffer->size() - begin) / texel;  // whole texels to the end
+  return {begin, begin + std::min(texels, std::max<VkDeviceSize>(whole, 1)) * texel};
+}
+
+uint32_t binding_element_offset(const DeviceInfo& info, Binding kind, const BufferRange& range) {
+  return static_cast<uint32_t>((range.offset - binding_extent(info, kind, range).begin) / 4);
+}
 
 Recording::Recording(Device& device, bool profile)
     : device_(device),
@@ -224,31 +247,32 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
     if (!r.buffer->valid())
       throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) +
                                   " is an empty buffer");
-    if (r.offset + r.size > r.buffer->size())
+    if (r.offset % 4 || r.offset + r.size > r.buffer->size())
       throw std::out_of_range(desc.shader + ": binding " + std::to_string(i) +
-                              " range overruns its buffer");
+                              " range overruns its buffer or is not 4-byte aligned");
+    BindingExtent extent = binding_extent(info, kind, r);
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = op.set;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    if (kind == Binding::TexelFloat || kind == Binding::TexelFloat4) {
-      views[i] = r.buffer->texel_view(kind == Binding::TexelFloat ? VK_FORMAT_R32_SFLOAT
-                                                                  : VK_FORMAT_R32G32B32A32_SFLOAT);
+    if (texel_binding(kind)) {
+      views[i] = r.buffer->texel_view(
+          kind == Binding::TexelFloat ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT,
+          extent.begin, extent.end - extent.begin);
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
       writes[i].pTexelBufferView = &views[i];
     } else {
-      if (r.buffer->size() > info.max_storage_buffer_range)
-        throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) +
-                                    " is a buffer of " + std::to_string(r.buffer->size()) +
-                                    " bytes, over the device's storage "
-                                    "buffer range of " +
+      if (extent.end - extent.begin > info.max_storage_buffer_range)
+        throw std::invalid_argument(desc.shader + ": binding " + std::to_string(i) + " spans " +
+                                    std::to_string(extent.end - extent.begin) +
+                                    " bytes, over the device's storage buffer range of " +
                                     std::to_string(info.max_storage_buffer_range));
-      infos[i] = {r.buffer->handle(), 0, VK_WHOLE_SIZE};
+      infos[i] = {r.buffer->handle(), extent.begin, extent.end - extent.begin};
       writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       writes[i].pBufferInfo = &infos[i];
     }
     accesses.push_back(
-        {r.buffer->handle(), r.offset, r.offset + r.size, binding_writes(kind), Stage::Compute});
+        {r.buffer->handle(), extent.begin, extent.end, binding_writes(kind), Stage::Compute});
   }
   vkUpdateDescriptorSets(device_.handle(), static_cast<uint32_t>(writes.size()), writes.data(), 0,
                          nullptr);
@@ -260,6 +284,12 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
 const Buffer& Recording::scratch(VkDeviceSize bytes) {
   scratch_.push_back(std::make_unique<Buffer>(device_, bytes));
   return *scratch_.back();
+}
+
+BufferRange Recording::unused_binding(Binding kind) {
+  if (binding_writes(kind)) return scratch(16);
+  if (!unused_read_) unused_read_ = &scratch(16);
+  return *unused_read_;
 }
 
 std::span<std::byte> Recording::upload(const Buffer& dst, VkDeviceSize offset, VkDeviceSize bytes) {

@@ -25,10 +25,13 @@
 namespace vkg {
 
 class Device;
+struct DeviceInfo;
 
-// The bytes of a buffer that one binding (or a copy/fill) touches. Shaders always see the
-// whole buffer and index it with element offsets from push constants; the range tells the
-// recorder what is read or written, so that disjoint slices of one buffer need no barrier.
+// The bytes of a buffer that one binding (or a copy/fill) touches. A dispatch binds each
+// range on its own (descriptor offset and range, or a texel view of just those bytes), from
+// the offset rounded down to the device's descriptor alignment: see binding_extent. So a
+// kernel cannot reach bytes it did not declare, and synchronization validation judges each
+// tensor of a shared buffer (an activation arena, the flat parameters) by its own bytes.
 struct BufferRange {
   BufferRange(const Buffer& b)
       : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design
@@ -38,6 +41,18 @@ struct BufferRange {
   VkDeviceSize offset;
   VkDeviceSize size;
 };
+
+// The bytes a binding of `kind` exposes for `range`: from the range's offset rounded down to
+// the device's storage- or texel-buffer offset alignment (16 bytes at least for texel
+// bindings, so a 4-float view keeps the elements' 4-alignment) to the range's end, in whole
+// texels for texel bindings (the last texel never past the buffer). Shaders index the
+// binding from `begin`; the recorder orders commands by these bytes.
+struct BindingExtent {
+  VkDeviceSize begin, end;
+};
+BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferRange& range);
+// Where `range` starts inside its binding, in floats: the element offset a shader adds.
+uint32_t binding_element_offset(const DeviceInfo& info, Binding kind, const BufferRange& range);
 
 struct Groups {
   uint32_t x = 1, y = 1, z = 1;
@@ -104,6 +119,10 @@ class Recording {
   // A device buffer of `bytes` that lives as long as this recording: room for what an op
   // passes between its own dispatches (tracked like any other buffer, so reuse is safe).
   const Buffer& scratch(VkDeviceSize bytes);
+  // Something to bind where a shader declares a binding that this configuration of it never
+  // touches (a bias-free convolution's bias): one shared buffer for read kinds, a fresh
+  // one for written kinds (so no two dispatches appear to write the same bytes).
+  BufferRange unused_binding(Binding kind);
 
   // Encodes on first use and submits without waiting: the host can prepare the next step
   // (e.g. write the next batch into another input buffer) while this one runs. Every call
@@ -190,6 +209,7 @@ class Recording {
   std::map<VkImage, VkImageLayout> layouts_;  // each image's layout at the end so far
   std::vector<VkDescriptorPool> pools_;
   std::vector<std::unique_ptr<Buffer>> scratch_;
+  const Buffer* unused_read_ = nullptr;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // One Adam step over a flat parameter buffer, as torch.optim.Adam (no amsgrad):
 //   g = grad + weight_decay * param
 //   m = beta1 * m + (1 - beta1) * g;  v = beta2 * v + (1 - beta2) * g^2
@@ -15,12 +16,7 @@ layout(binding = 4) readonly buffer Step {
   float step_size;
   float bias_correction2_sqrt;
 } step;
-layout(push_constant) uniform Params {
-  uint count;
-  uint offset_param, offset_grad, offset_m, offset_v;
-  float beta1, one_minus_beta1, beta2, one_minus_beta2;  // 1 - beta formed in double
-  float eps, weight_decay;
-} p;
+#include "adam_push.h"
 
 void main() {
   if (step.t == 0) return;

@@ -16,11 +16,7 @@ layout(binding = 3) readonly buffer Beta { float beta[]; };
 layout(binding = 4) buffer RunningMean { float running_mean[]; };
 layout(binding = 5) buffer RunningVar { float running_var[]; };
 layout(binding = 6) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
-layout(push_constant) uniform Params {
-  uint batch, channels, spatial;
-  uint offset_x, offset_y, offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;
-  float eps, momentum;
-} p;
+#include "batchnorm_push.h"
 
 // Element m (of N*S) of channel c, relative to the tensor's start.
 uint at(uint c, uint m) {

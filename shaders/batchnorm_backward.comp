@@ -17,10 +17,7 @@ layout(binding = 3) readonly buffer Saved { float saved[]; };  // mean[C] then i
 layout(binding = 4) buffer DX { float dx[]; };
 layout(binding = 5) buffer DGamma { float dgamma[]; };
 layout(binding = 6) buffer DBeta { float dbeta[]; };
-layout(push_constant) uniform Params {
-  uint batch, channels, spatial;
-  uint offset_x, offset_dy, offset_gamma, offset_saved, offset_dx, offset_dgamma, offset_dbeta;
-} p;
+#include "batchnorm_backward_push.h"
 
 uint at(uint c, uint m) {
   uint n = m / p.spatial;

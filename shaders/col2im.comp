@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // The second half of a transposed convolution done as a GEMM (nn/ops/conv.cpp, for inputs
 // narrower than the kernel): the GEMM has formed every product of the input and the weight,
 //   cols[n][iy][ix][o][kh][kw] = sum_c x[n][c][iy][ix] * w[c][o][kh][kw],
@@ -25,11 +26,7 @@ layout(binding = 0) uniform samplerBuffer Cols;
 layout(binding = 1) uniform samplerBuffer Bias;
 layout(binding = 2) buffer Out { float Y[]; };
 
-layout(push_constant) uniform Shape {
-  uint H, O, OH;  // input height, output channels and height (z and y of the grid are n, oy)
-  uint pad_top;
-  uint offset_b, offset_y;  // elements (cols starts at 0)
-} p;
+#include "col2im_push.h"
 
 const uint KK = KH * KW;
 

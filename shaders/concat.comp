@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Strided row copy: row r of `row_length` floats goes from src[src_offset + r * src_stride]
 // to dst[dst_offset + r * dst_stride] (added when ACCUMULATE). Concatenation along channels
 // copies each input's N rows of C_i * T into its slice of the output rows of C * T; a split
@@ -7,10 +8,7 @@ layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer Src { float src[]; };
 layout(binding = 1) buffer Dst { float dst[]; };
-layout(push_constant) uniform Params {
-  uint rows, row_length;
-  uint src_offset, src_stride, dst_offset, dst_stride;
-} p;
+#include "concat_push.h"
 
 void main() {
   uint count = p.rows * p.row_length;

@@ -26,13 +26,7 @@ layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else 
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
-layout(push_constant) uniform Shape {
-  uint N, C, H, W;  // input
-  uint O, OH, OW;   // output
-  uint stride_h, stride_w;
-  int pad_top, pad_left;
-  uint offset_x, offset_w, offset_b, offset_y;  // elements
-} p;
+#include "conv_push.h"
 
 const uint KK = KH * KW;
 

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Bias gradient of a convolution or linear layer: db[o] += sum_{n,t} dy[n][o][t]. One
 // invocation per (channel, split) sums its fixed stretch of the N * T terms in order
 // (deterministic, no atomics; serial sums beat a tree of barriers on CPU drivers). Unsplit,
@@ -8,11 +9,7 @@ layout(local_size_x = 64) in;
 layout(constant_id = 0) const bool SPLIT = false;
 layout(binding = 0) readonly buffer Grad { float dy[]; };
 layout(binding = 1) buffer BiasGrad { float db[]; };
-layout(push_constant) uniform Shape {
-  uint N, O, T;  // dy is N x O x T
-  uint offset_dy, offset_db;
-  uint chunk;  // terms per split
-} p;
+#include "conv_bias_grad_push.h"
 
 void main() {
   uint o = gl_GlobalInvocationID.x, split = gl_WorkGroupID.y;

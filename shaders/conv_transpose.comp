@@ -37,12 +37,7 @@ layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS or 
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
-layout(push_constant) uniform Shape {
-  uint N, C, H, W;  // input
-  uint O, OH, OW;   // output
-  uint pad_top, pad_left;
-  uint offset_x, offset_w, offset_b, offset_y;  // elements
-} p;
+#include "conv_transpose_push.h"
 
 const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
 const uint AW = (KW + SW - 1) / SW;

@@ -23,16 +23,7 @@ layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer DY;  // RGBA32F view when VEC_DY, else R32F
 layout(binding = 2) buffer Grad { float DW[]; };
 
-layout(push_constant) uniform Shape {
-  uint N, C, H, W;  // input
-  uint O, OH, OW;   // output
-  uint stride_h, stride_w;
-  int pad_top, pad_left;
-  uint offset_x, offset_dy, offset_dw;  // elements
-  uint mul_p, shifts_p;                 // fast division by OH * OW
-  uint mul_ow, shifts_ow;               // fast division by OW
-  uint k_chunk;                         // k per split (a multiple of KU), N * OH * OW unsplit
-} p;
+#include "conv_weight_grad_push.h"
 
 const uint KK = KH * KW;
 

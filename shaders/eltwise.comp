@@ -1,13 +1,10 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // y = leaky_relu(x) = x > 0 ? x : slope * x (slope 0 gives ReLU).
 layout(local_size_x = 256) in;
 layout(binding = 0) readonly buffer In { float x[]; };
 layout(binding = 1) writeonly buffer Out { float y[]; };
-layout(push_constant) uniform Params {
-  uint count;
-  float slope;
-  uint offset_x, offset_y;  // elements
-} p;
+#include "eltwise_push.h"
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // dx = dy * (x > 0 ? 1 : slope), written or added to dx (ACCUMULATE) so that gradients
 // from several consumers sum without a separate pass.
 layout(local_size_x = 256) in;
@@ -6,11 +7,7 @@ layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer In { float x[]; };
 layout(binding = 1) readonly buffer Grad { float dy[]; };
 layout(binding = 2) buffer GradIn { float dx[]; };
-layout(push_constant) uniform Params {
-  uint count;
-  float slope;
-  uint offset_x, offset_dy, offset_dx;  // elements
-} p;
+#include "eltwise_backward_push.h"
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;

@@ -6,10 +6,7 @@
 layout(local_size_x = 256) in;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) writeonly buffer Y { float y[]; };
-layout(push_constant) uniform Params {
-  uint rows, n_in, n_out;
-  uint offset_x, offset_y;
-} p;
+#include "interp_push.h"
 
 void main() {
   uint count = p.rows * p.n_out;
@@ -20,7 +17,7 @@ void main() {
     uint i0, i1;
     float lambda;
     linear_source(t, p.n_in, p.n_out, i0, i1, lambda);
-    uint base = p.offset_x + row * p.n_in;
-    y[p.offset_y + i] = (1.0 - lambda) * x[base + i0] + lambda * x[base + i1];
+    uint base = p.offset_src + row * p.n_in;
+    y[p.offset_dst + i] = (1.0 - lambda) * x[base + i0] + lambda * x[base + i1];
   }
 }

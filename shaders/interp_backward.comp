@@ -11,10 +11,7 @@ layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer DY { float dy[]; };
 layout(binding = 1) buffer DX { float dx[]; };
-layout(push_constant) uniform Params {
-  uint rows, n_in, n_out;
-  uint offset_dy, offset_dx;
-} p;
+#include "interp_push.h"
 
 // ceil(a / b) for a >= 0 given as int (negative a gives 0).
 uint ceil_div(int a, uint b) { return a <= 0 ? 0u : (uint(a) + b - 1) / b; }
@@ -30,7 +27,7 @@ void main() {
     uint first = j <= 1 ? 0u : ceil_div(int((2 * j - 1) * p.n_out) - int(p.n_in), 2 * p.n_in);
     uint end = min(ceil_div(int((2 * j + 3) * p.n_out) - int(p.n_in), 2 * p.n_in), p.n_out);
     float g = 0.0;
-    uint base = p.offset_dy + row * p.n_out;
+    uint base = p.offset_src + row * p.n_out;
     for (uint t = first; t < end; ++t) {
       uint i0, i1;
       float lambda;
@@ -39,7 +36,7 @@ void main() {
       if (i0 == j) g += (1.0 - lambda) * d;
       if (i1 == j) g += lambda * d;
     }
-    uint o = p.offset_dx + i;
+    uint o = p.offset_dst + i;
     dx[o] = ACCUMULATE ? dx[o] + g : g;
   }
 }

@@ -26,14 +26,7 @@ layout(binding = 0) readonly buffer Pred { float pred[]; };
 layout(binding = 1) readonly buffer Target { float target[]; };
 layout(binding = 2) buffer Value { float value[]; };
 layout(binding = 3) buffer Grad { float grad[]; };
-layout(push_constant) uniform Params {
-  uint count;  // elements visited: numel(pred), or rows for FIRST_FRAME_L1
-  uint time;   // last-axis length (VELOCITY_L1, FIRST_FRAME_L1)
-  uint terms;  // the mean's denominator
-  uint offset_pred, offset_target, offset_value, offset_grad;
-  float scale, weight, constant;
-  uint chunk;  // elements per workgroup
-} p;
+#include "loss_push.h"
 
 void main() {
   uint l = gl_LocalInvocationID.x;

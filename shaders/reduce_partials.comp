@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // The fixed-order final step of a split reduction: out[i] += sum over s < splits of
 // partial[s * count + i] (out[i] = that sum without ADD), s ascending, so the result is the
 // same bits on every run (no float atomics). The split kernels wrote the partial sums into
@@ -7,9 +8,7 @@ layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ADD = true;
 layout(binding = 0) readonly buffer Partials { float partial[]; };
 layout(binding = 1) buffer Out { float result[]; };
-layout(push_constant) uniform Shape {
-  uint count, splits, offset_out;
-} p;
+#include "reduce_partials_push.h"
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;

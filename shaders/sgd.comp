@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // One SGD step over a flat parameter buffer, as torch.optim.SGD (dampening 0, no
 // Nesterov): g = grad + weight_decay * param; with MOMENTUM, b = g on the first step and
 // b = momentum * b + g after it, and g = b; then param -= lr * g. The step t and lr come
@@ -13,11 +14,7 @@ layout(binding = 3) readonly buffer Step {
   uint t;
   float lr;
 } step;
-layout(push_constant) uniform Params {
-  uint count;
-  uint offset_param, offset_grad, offset_buf;
-  float momentum, weight_decay;
-} p;
+#include "sgd_push.h"
 
 void main() {
   if (step.t == 0) return;

@@ -1,20 +1,18 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Frame-to-frame velocity along time of rows (N x C) x T: v[r, t] = x[r, t] - x[r, t - 1]
 // for t >= 1 and v[r, 0] = 0, so the velocity keeps the sequence's length (the
 // discriminator reads parameters and velocities side by side).
 layout(local_size_x = 256) in;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) writeonly buffer V { float v[]; };
-layout(push_constant) uniform Params {
-  uint rows, time;
-  uint offset_x, offset_v;
-} p;
+#include "velocity_push.h"
 
 void main() {
   uint count = p.rows * p.time;
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < count; i += stride) {
     uint t = i % p.time;
-    v[p.offset_v + i] = t == 0 ? 0.0 : x[p.offset_x + i] - x[p.offset_x + i - 1];
+    v[p.offset_dst + i] = t == 0 ? 0.0 : x[p.offset_src + i] - x[p.offset_src + i - 1];
   }
 }

@@ -1,6 +1,9 @@
 #include "nn/ops/batchnorm.h"
 
+#include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/batchnorm_backward_push.h"
+#include "shaders/common/batchnorm_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -29,44 +32,32 @@ void expect_channels(const char* op, const BatchNormTensors& bn, uint32_t c) {
   expect_shape(op, "running_var", bn.running_var, {c});
 }
 
-struct ForwardPush {
-  uint32_t batch, channels, spatial;
-  uint32_t offset_x, offset_y, offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;
-  float eps, momentum;
-};
-
 // batchnorm.comp in training mode (saves the batch statistics and updates the running
 // ones) or, with no `saved`, in eval mode (reads the running statistics only).
 void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Tensor& x,
                       const Tensor& y, const BatchNormTensors& bn, const BatchNormOptions& options,
                       const Tensor* saved) {
   bool train = saved != nullptr;
-  ForwardPush push{l.batch,
-                   l.channels,
-                   l.spatial,
-                   x.offset,
-                   y.offset,
-                   bn.gamma.offset,
-                   bn.beta.offset,
-                   bn.running_mean.offset,
-                   bn.running_var.offset,
-                   train ? saved->offset : 0,
-                   options.eps,
-                   options.momentum};
+
+  shader::BatchNormPush push{};
+  push.batch = l.batch;
+  push.channels = l.channels;
+  push.spatial = l.spatial;
+  push.eps = options.eps;
+  push.momentum = options.momentum;
   using B = Binding;
   // The bindings are declared as the shader declares them, in both modes (eval only reads
-  // the running statistics, and the disjoint ranges of layers need no extra barriers). The
-  // saved-stats binding is unused in eval mode: y, written by this dispatch anyway, stands
-  // in for it.
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"batchnorm.comp",
-       {B::Read, B::Write, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::Write},
-       {train},
-       sizeof(push)});
-  rec.dispatch(pipeline,
-               {x.range(), y.range(), bn.gamma.range(), bn.beta.range(), bn.running_mean.range(),
-                bn.running_var.range(), train ? saved->range() : y.range()},
-               {l.channels}, push, op);
+  // the running statistics, and the disjoint ranges of layers need no extra barriers); the
+  // saved-stats binding is unused in eval mode.
+  launch(rec, "batchnorm.comp",
+         {{x, B::Read, &push.offset_x},
+          {y, B::Write, &push.offset_y},
+          {bn.gamma, B::Read, &push.offset_gamma},
+          {bn.beta, B::Read, &push.offset_beta},
+          {bn.running_mean, B::ReadWrite, &push.offset_mean},
+          {bn.running_var, B::ReadWrite, &push.offset_var},
+          {train ? *saved : Tensor(), B::Write, &push.offset_saved}},
+         {train}, push, {l.channels}, op);
 }
 
 }  // namespace
@@ -105,22 +96,17 @@ void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy
   expect_shape(op, "saved", saved, {2 * l.channels});
   expect_shape(op, "dgamma", dgamma, {l.channels});
   expect_shape(op, "dbeta", dbeta, {l.channels});
-  struct {
-    uint32_t batch, channels, spatial;
-    uint32_t offset_x, offset_dy, offset_gamma, offset_saved, offset_dx, offset_dgamma,
-        offset_dbeta;
-  } push{l.batch,      l.channels,   l.spatial, x.offset,      dy.offset,
-         gamma.offset, saved.offset, dx.offset, dgamma.offset, dbeta.offset};
+  shader::BatchNormBackwardPush push{l.batch, l.channels, l.spatial};
   using B = Binding;
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"batchnorm_backward.comp",
-       {B::Read, B::Read, B::Read, B::Read, B::ReadWrite, B::ReadWrite, B::ReadWrite},
-       {accumulate},
-       sizeof(push)});
-  rec.dispatch(pipeline,
-               {x.range(), dy.range(), gamma.range(), saved.range(), dx.range(), dgamma.range(),
-                dbeta.range()},
-               {l.channels}, push, "batchnorm_backward");
+  launch(rec, "batchnorm_backward.comp",
+         {{x, B::Read, &push.offset_x},
+          {dy, B::Read, &push.offset_dy},
+          {gamma, B::Read, &push.offset_gamma},
+          {saved, B::Read, &push.offset_saved},
+          {dx, B::ReadWrite, &push.offset_dx},
+          {dgamma, B::ReadWrite, &push.offset_dgamma},
+          {dbeta, B::ReadWrite, &push.offset_dbeta}},
+         {accumulate}, push, {l.channels}, "batchnorm_backward");
 }
 
 }  // namespace vkg::nn

@@ -4,22 +4,24 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/concat_push.h"
+#include "shaders/common/repeat_push.h"
 
 namespace vkg::nn {
 namespace {
 
-struct RowCopy {
-  uint32_t rows, row_length;
-  uint32_t src_offset, src_stride, dst_offset, dst_stride;
-};
+// One part's copy; src_offset and dst_offset count from the whole's and the part's first
+// elements until launch() makes them binding-relative.
+using RowCopy = shader::ConcatPush;
 
-// The bytes a row copy touches in one of its tensors: from its first row's start to its last
-// row's end. For a batch of one this is just the part's slice of y, so copies into disjoint
-// slices need no barrier between them.
-BufferRange rows_range(const Buffer& buffer, uint32_t offset, uint32_t stride, const RowCopy& c) {
-  if (c.rows == 0 || c.row_length == 0) return {buffer, uint64_t(offset) * 4, 0};
-  uint64_t first = offset, end = uint64_t(offset) + uint64_t(c.rows - 1) * stride + c.row_length;
-  return {buffer, first * 4, (end - first) * 4};
+// The bytes a row copy touches in the whole (y): from its first row's start to its last row's
+// end. For a batch of one this is just the part's slice of y, so copies into disjoint slices
+// need no barrier between them.
+BufferRange rows_range(const Tensor& whole, uint32_t offset, uint32_t stride, const RowCopy& c) {
+  uint64_t first = uint64_t(whole.offset) + offset;
+  if (c.rows == 0 || c.row_length == 0) return {*whole.buffer, first * 4, 0};
+  uint64_t end = first + uint64_t(c.rows - 1) * stride + c.row_length;
+  return {*whole.buffer, first * 4, (end - first) * 4};
 }
 
 // Checks that the parts stack along dim 1 into `whole` and returns, per part, the copy
@@ -51,11 +53,11 @@ std::vector<RowCopy> plan(const char* op, const std::vector<Tensor>& parts, cons
   uint32_t whole_row = whole.dim(1) * inner;
   for (const Tensor& part : parts) {
     uint32_t row = part.dim(1) * inner;
-    uint32_t slice = whole.offset + first * inner;
+    uint32_t slice = first * inner;
     if (to_whole)
-      copies.push_back({whole.dim(0), row, part.offset, row, slice, whole_row});
+      copies.push_back({whole.dim(0), row, 0, row, slice, whole_row});
     else
-      copies.push_back({whole.dim(0), row, slice, whole_row, part.offset, row});
+      copies.push_back({whole.dim(0), row, slice, whole_row, 0, row});
     first += part.dim(1);
   }
   return copies;
@@ -65,24 +67,24 @@ std::vector<RowCopy> plan(const char* op, const std::vector<Tensor>& parts, cons
 
 void record_concat(Recording& rec, const std::vector<Tensor>& parts, const Tensor& y) {
   std::vector<RowCopy> copies = plan("concat", parts, y, true);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"concat.comp", {Binding::Read, Binding::ReadWrite}, {false}, sizeof(RowCopy)});
   for (size_t i = 0; i < parts.size(); ++i) {
-    const RowCopy& c = copies[i];
-    rec.dispatch(pipeline, {parts[i].range(), rows_range(*y.buffer, c.dst_offset, c.dst_stride, c)},
-                 grid_stride_groups(uint64_t(parts[i].numel())), c, "concat");
+    RowCopy& c = copies[i];
+    launch(rec, "concat.comp",
+           {{parts[i], Binding::Read, &c.src_offset},
+            {rows_range(y, c.dst_offset, c.dst_stride, c), Binding::ReadWrite, &c.dst_offset}},
+           {false}, c, grid_stride_groups(uint64_t(parts[i].numel())), "concat");
   }
 }
 
 void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& parts,
                   bool accumulate) {
   std::vector<RowCopy> copies = plan("split", parts, y, false);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"concat.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(RowCopy)});
   for (size_t i = 0; i < parts.size(); ++i) {
-    const RowCopy& c = copies[i];
-    rec.dispatch(pipeline, {rows_range(*y.buffer, c.src_offset, c.src_stride, c), parts[i].range()},
-                 grid_stride_groups(uint64_t(parts[i].numel())), c, "split");
+    RowCopy& c = copies[i];
+    launch(rec, "concat.comp",
+           {{rows_range(y, c.src_offset, c.src_stride, c), Binding::Read, &c.src_offset},
+            {parts[i], Binding::ReadWrite, &c.dst_offset}},
+           {accumulate}, c, grid_stride_groups(uint64_t(parts[i].numel())), "split");
   }
 }
 
@@ -94,13 +96,10 @@ void record_repeat_time(Recording& rec, const Tensor& x, const Tensor& y) {
     throw std::invalid_argument("repeat_time: y has shape " + y.shape_string() + ", expected [" +
                                 std::to_string(x.dim(0)) + ", " + std::to_string(x.dim(1)) +
                                 ", T]");
-  struct {
-    uint32_t rows, time, offset_x, offset_y;
-  } push{x.numel(), y.dim(2), x.offset, y.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"repeat.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), y.range()}, grid_stride_groups(uint64_t(y.numel())), push,
-               "repeat_time");
+  shader::RepeatPush push{x.numel(), y.dim(2), 0, 0};
+  launch(rec, "repeat.comp",
+         {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
+         grid_stride_groups(uint64_t(y.numel())), "repeat_time");
 }
 
 void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
@@ -109,13 +108,10 @@ void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor&
     throw std::invalid_argument("repeat_time_backward: dy has shape " + dy.shape_string() +
                                 ", expected N x C x T");
   expect_shape("repeat_time_backward", "dx", dx, {dy.dim(0), dy.dim(1)});
-  struct {
-    uint32_t rows, time, offset_dy, offset_dx;
-  } push{dx.numel(), dy.dim(2), dy.offset, dx.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"repeat_backward.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(push)});
-  rec.dispatch(pipeline, {dy.range(), dx.range()}, grid_stride_groups(uint64_t(dx.numel())), push,
-               "repeat_time_backward");
+  shader::RepeatPush push{dx.numel(), dy.dim(2), 0, 0};
+  launch(rec, "repeat_backward.comp",
+         {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {accumulate}, push, grid_stride_groups(uint64_t(dx.numel())), "repeat_time_backward");
 }
 
 }  // namespace vkg::nn

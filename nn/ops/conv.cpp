@@ -4,10 +4,16 @@
 #include <optional>
 #include <stdexcept>
 
+#include "nn/ops/launch.h"
 #include "nn/ops/reduce.h"
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
 #include "runtime/gemm.h"
+#include "shaders/common/col2im_push.h"
+#include "shaders/common/conv_bias_grad_push.h"
+#include "shaders/common/conv_push.h"
+#include "shaders/common/conv_transpose_push.h"
+#include "shaders/common/conv_weight_grad_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -22,42 +28,24 @@ struct Geometry {
   uint32_t pad_top, pad_left;
 };
 
-// The leading push constants of conv.comp and conv_weight_grad.comp: the geometry, laid out
-// as the shaders declare it.
-struct GeometryPush {
-  uint32_t n, c, h, w, o, oh, ow, stride_h, stride_w;
-  int32_t pad_top, pad_left;
-};
-
-GeometryPush geometry_push(const Geometry& g) {
-  return {g.n,
-          g.c,
-          g.h,
-          g.w,
-          g.o,
-          g.oh,
-          g.ow,
-          g.stride_h,
-          g.stride_w,
-          int32_t(g.pad_top),
-          int32_t(g.pad_left)};
+// The geometry members that conv.comp and conv_weight_grad.comp's push blocks share.
+template <typename Push>
+void set_geometry(Push& p, const Geometry& g) {
+  p.N = g.n;
+  p.C = g.c;
+  p.H = g.h;
+  p.W = g.w;
+  p.O = g.o;
+  p.OH = g.oh;
+  p.OW = g.ow;
+  p.stride_h = g.stride_h;
+  p.stride_w = g.stride_w;
+  p.pad_top = int32_t(g.pad_top);
+  p.pad_left = int32_t(g.pad_left);
 }
 
 bool has(const Tensor& t) {
   return t.buffer != nullptr;
-}
-
-void check_texel_limit(const Device& device, const char* op, const char* name, const Buffer& b) {
-  uint64_t floats = b.size() / 4;
-  if (floats > device.info().max_texel_buffer_elements)
-    throw std::invalid_argument(std::string(op) + ": the buffer of " + name + " holds " +
-                                std::to_string(floats) +
-                                " floats, more than this device's texel-buffer limit of " +
-                                std::to_string(device.info().max_texel_buffer_elements));
-}
-
-void check_texel_limit(const Device& device, const char* op, const char* name, const Tensor& t) {
-  check_texel_limit(device, op, name, *t.buffer);
 }
 
 void check_bias(const char* op, const Tensor& bias, uint32_t channels) {
@@ -103,25 +91,21 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   check_texel_limit(device, op, "x", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
-  struct {
-    GeometryPush geometry;
-    uint32_t offset_x, offset_w, offset_b, offset_y;
-  } push{geometry_push(g), x.offset, w.offset, has(bias) ? bias.offset : 0, y.offset};
+  shader::ConvPush push{};
+  set_geometry(push, g);
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
   GemmTile tile = plan_conv_tile(device, g.o, columns);
-  const Pipeline& pipeline = device.pipelines().get(
-      {"conv.comp",
-       {Binding::TexelFloat, vec_w ? Binding::TexelFloat4 : Binding::TexelFloat,
-        Binding::TexelFloat, Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_w,
-        has(bias), accumulate, g.kh * g.kw <= 32},
-       sizeof(push)});
-  // Without a bias the weight stands in for the unused binding.
-  BufferRange bias_range = has(bias) ? bias.range() : w.range();
-  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
-               tile_groups(tile, g.o, columns), push, op);
+  using B = Binding;
+  launch(rec, "conv.comp",
+         {{x, B::TexelFloat, &push.offset_x},
+          {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+          {bias, B::TexelFloat, &push.offset_b},
+          {y, B::ReadWrite, &push.offset_y}},
+         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_w,
+          has(bias), accumulate, g.kh * g.kw <= 32},
+         push, tile_groups(tile, g.o, columns), op);
 }
 
 // conv_transpose for inputs narrower than the taps a phase has along x, where
@@ -155,19 +139,14 @@ void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tenso
   while (plan.local_y > 1 && plan.tile_m * (plan.local_y / 2) >= positions) plan.local_y /= 2;
   record_gemm(rec, shape, *x.buffer, *w.buffer, cols, op, &plan);
 
-  struct {
-    uint32_t h, o, oh, pad_top;
-    uint32_t offset_b, offset_y;
-  } push{g.h, g.o, g.oh, g.pad_top, has(bias) ? bias.offset : 0, y.offset};
+  shader::Col2imPush push{g.h, g.o, g.oh, g.pad_top, 0, 0};
   bool vec = g.kw % 4 == 0;
-  const Pipeline& pipeline = device.pipelines().get(
-      {"col2im.comp",
-       {vec ? Binding::TexelFloat4 : Binding::TexelFloat, Binding::TexelFloat, Binding::ReadWrite},
-       {g.kh, g.kw, g.stride_h, g.stride_w, g.w, g.ow, g.pad_left, vec, has(bias), accumulate},
-       sizeof(push)});
-  BufferRange bias_range = has(bias) ? bias.range() : BufferRange(cols);
-  rec.dispatch(pipeline, {cols, bias_range, y.range()}, Groups{(g.o + 63) / 64, g.oh, g.n}, push,
-               op);
+  launch(rec, "col2im.comp",
+         {{cols, vec ? Binding::TexelFloat4 : Binding::TexelFloat},
+          {bias, Binding::TexelFloat, &push.offset_b},
+          {y, Binding::ReadWrite, &push.offset_y}},
+         {g.kh, g.kw, g.stride_h, g.stride_w, g.w, g.ow, g.pad_left, vec, has(bias), accumulate},
+         push, Groups{(g.o + 63) / 64, g.oh, g.n}, op);
 }
 
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
@@ -183,12 +162,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
     dispatch_conv_transpose_columns(rec, op, x, w, bias, y, g, accumulate);
     return;
   }
-  struct {
-    uint32_t n, c, h, w, o, oh, ow, pad_top, pad_left;
-    uint32_t offset_x, offset_w, offset_b, offset_y;
-  } push{g.n,     g.c,       g.h,        g.w,      g.o,      g.oh,
-         g.ow,    g.pad_top, g.pad_left, x.offset, w.offset, has(bias) ? bias.offset : 0,
-         y.offset};
+  shader::ConvTransposePush push{g.n, g.c, g.h, g.w, g.o, g.oh, g.ow, g.pad_top, g.pad_left};
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
@@ -205,16 +179,15 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
     // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
     if (rows_unroll > 8) tile.tile_m = std::min(tile.tile_m, 16u);
   }
-  const Pipeline& pipeline = device.pipelines().get(
-      {"conv_transpose.comp",
-       {Binding::TexelFloat, vec_taps || vec_rows ? Binding::TexelFloat4 : Binding::TexelFloat,
-        Binding::TexelFloat, Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, g.stride_h,
-        g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32, vec_rows},
-       sizeof(push)});
-  BufferRange bias_range = has(bias) ? bias.range() : w.range();
-  rec.dispatch(pipeline, {x.range(), w.range(), bias_range, y.range()},
-               tile_groups(tile, g.o, columns, phases), push, op);
+  using B = Binding;
+  launch(rec, "conv_transpose.comp",
+         {{x, B::TexelFloat, &push.offset_x},
+          {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+          {bias, B::TexelFloat, &push.offset_b},
+          {y, B::ReadWrite, &push.offset_y}},
+         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw,
+          g.stride_h, g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32, vec_rows},
+         push, tile_groups(tile, g.o, columns, phases), op);
 }
 
 // conv_weight_grad.comp: dw += dL/dw of y = conv(x, w) for the gradient dy of y.
@@ -242,23 +215,21 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   groups.z = splits;
   const Buffer* partials =
       splits > 1 ? &rec.scratch(uint64_t(splits) * g.o * columns * 4) : nullptr;
-  struct {
-    GeometryPush geometry;
-    uint32_t offset_x, offset_dy, offset_dw;
-    uint32_t mul_p, shifts_p, mul_ow, shifts_ow;
-    uint32_t k_chunk;
-  } push{geometry_push(g),         x.offset,        dy.offset,
-         partials ? 0 : dw.offset, by_p.multiplier, by_p.shifts,
-         by_ow.multiplier,         by_ow.shifts,    chunk};
-  const Pipeline& pipeline = device.pipelines().get(
-      {"conv_weight_grad.comp",
-       {Binding::TexelFloat, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat,
-        Binding::ReadWrite},
-       {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy,
-        partials != nullptr},
-       sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), dy.range(), partials ? BufferRange(*partials) : dw.range()},
-               groups, push, op);
+  shader::ConvWeightGradPush push{};
+  set_geometry(push, g);
+  push.mul_p = by_p.multiplier;
+  push.shifts_p = by_p.shifts;
+  push.mul_ow = by_ow.multiplier;
+  push.shifts_ow = by_ow.shifts;
+  push.k_chunk = chunk;
+  launch(rec, "conv_weight_grad.comp",
+         {{x, Binding::TexelFloat, &push.offset_x},
+          {dy, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat, &push.offset_dy},
+          partials ? Arg(*partials, Binding::ReadWrite, &push.offset_dw)
+                   : Arg(dw, Binding::ReadWrite, &push.offset_dw)},
+         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy,
+          partials != nullptr},
+         push, groups, op);
   if (partials) record_reduce_partials(rec, *partials, splits, dw, op);
 }
 
@@ -471,15 +442,12 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
   uint32_t splits = reduction_splits(rec.device(), (o + 63) / 64, terms, 256);
   uint32_t chunk = (terms + splits - 1) / splits;
   const Buffer* partials = splits > 1 ? &rec.scratch(uint64_t(splits) * o * 4) : nullptr;
-  struct {
-    uint32_t n, o, t, offset_dy, offset_db, chunk;
-  } push{n, o, t, dy.offset, partials ? 0 : db.offset, chunk};
-  const Pipeline& pipeline = rec.device().pipelines().get({"conv_bias_grad.comp",
-                                                           {Binding::Read, Binding::ReadWrite},
-                                                           {uint32_t(partials != nullptr)},
-                                                           sizeof(push)});
-  rec.dispatch(pipeline, {dy.range(), partials ? BufferRange(*partials) : db.range()},
-               Groups{(o + 63) / 64, splits}, push, op);
+  shader::ConvBiasGradPush push{n, o, t, 0, 0, chunk};
+  launch(rec, "conv_bias_grad.comp",
+         {{dy, Binding::Read, &push.offset_dy},
+          partials ? Arg(*partials, Binding::ReadWrite, &push.offset_db)
+                   : Arg(db, Binding::ReadWrite, &push.offset_db)},
+         {uint32_t(partials != nullptr)}, push, Groups{(o + 63) / 64, splits}, op);
   if (partials) record_reduce_partials(rec, *partials, splits, db, op);
 }
 

@@ -2,6 +2,8 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/eltwise_backward_push.h"
+#include "shaders/common/eltwise_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -17,32 +19,22 @@ void same_size(const char* op, const Tensor& a, const Tensor& b, const char* nam
 
 void record_leaky_relu(Recording& rec, const Tensor& x, const Tensor& y, float slope) {
   same_size("leaky_relu", x, y, "y");
-  struct {
-    uint32_t count;
-    float slope;
-    uint32_t offset_x, offset_y;
-  } push{x.numel(), slope, x.offset, y.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"eltwise.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), y.range()}, grid_stride_groups(x.numel()), push, "leaky_relu");
+  shader::EltwisePush push{x.numel(), slope, 0, 0};
+  launch(rec, "eltwise.comp",
+         {{x, Binding::Read, &push.offset_x}, {y, Binding::Write, &push.offset_y}}, {}, push,
+         grid_stride_groups(x.numel()), "leaky_relu");
 }
 
 void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& dy, const Tensor& dx,
                                 float slope, bool accumulate) {
   same_size("leaky_relu_backward", x, dy, "dy");
   same_size("leaky_relu_backward", x, dx, "dx");
-  struct {
-    uint32_t count;
-    float slope;
-    uint32_t offset_x, offset_dy, offset_dx;
-  } push{x.numel(), slope, x.offset, dy.offset, dx.offset};
-  const Pipeline& pipeline =
-      rec.device().pipelines().get({"eltwise_backward.comp",
-                                    {Binding::Read, Binding::Read, Binding::ReadWrite},
-                                    {accumulate},
-                                    sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), dy.range(), dx.range()}, grid_stride_groups(x.numel()), push,
-               "leaky_relu_backward");
+  shader::EltwiseBackwardPush push{x.numel(), slope, 0, 0, 0};
+  launch(rec, "eltwise_backward.comp",
+         {{x, Binding::Read, &push.offset_x},
+          {dy, Binding::Read, &push.offset_dy},
+          {dx, Binding::ReadWrite, &push.offset_dx}},
+         {accumulate}, push, grid_stride_groups(x.numel()), "leaky_relu_backward");
 }
 
 }  // namespace vkg::nn

@@ -2,14 +2,12 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/interp_push.h"
 
 namespace vkg::nn {
 namespace {
 
-struct Push {
-  uint32_t rows, n_in, n_out;
-  uint32_t offset_src, offset_dst;
-};
+using Push = shader::InterpPush;
 
 // `in` is the tensor read (x, or dy for the backward pass), `out` the one written.
 Push check(const char* op, const char* in_name, const Tensor& in, const char* out_name,
@@ -29,26 +27,25 @@ Push check(const char* op, const char* in_name, const Tensor& in, const char* ou
   if ((2 * longest + 3) * longest >= (1ull << 31))
     throw std::invalid_argument(std::string(op) + ": time lengths " + std::to_string(n_in) +
                                 " -> " + std::to_string(n_out) + " are too long");
-  return {in.dim(0) * in.dim(1), n_in, n_out, in.offset, out.offset};
+  return {in.dim(0) * in.dim(1), n_in, n_out, 0, 0};
 }
 
 }  // namespace
 
 void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y) {
   Push push = check("interpolate_linear", "x", x, "y", y, false);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"interp.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), y.range()}, grid_stride_groups(uint64_t(y.numel())), push,
-               "interpolate_linear");
+  launch(rec, "interp.comp",
+         {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
+         grid_stride_groups(uint64_t(y.numel())), "interpolate_linear");
 }
 
 void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
                                         bool accumulate) {
   Push push = check("interpolate_linear_backward", "dy", dy, "dx", dx, true);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"interp_backward.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(push)});
-  rec.dispatch(pipeline, {dy.range(), dx.range()}, grid_stride_groups(uint64_t(dx.numel())), push,
-               "interpolate_linear_backward");
+  launch(rec, "interp_backward.comp",
+         {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {accumulate}, push, grid_stride_groups(uint64_t(dx.numel())),
+         "interpolate_linear_backward");
 }
 
 }  // namespace vkg::nn

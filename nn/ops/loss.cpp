@@ -1,7 +1,9 @@
 #include "nn/ops/loss.h"
 
+#include "nn/ops/launch.h"
 #include "nn/ops/reduce.h"
 #include "runtime/device.h"
+#include "shaders/common/loss_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -9,12 +11,8 @@ namespace {
 // The loss.comp modes (its MODE specialization constant).
 enum class Mode : uint32_t { L1 = 0, Mse = 1, VelocityL1 = 2, FirstFrameL1 = 3, SquaredTo = 4 };
 
-struct Push {
-  uint32_t count, time, terms;
-  uint32_t offset_pred, offset_target, offset_value, offset_grad;
-  float scale, weight, constant;
-  uint32_t chunk = 0;  // set by dispatch()
-};
+// Element offsets and chunk are set by dispatch().
+using Push = shader::LossPush;
 
 void check_common(const char* op, const Tensor& pred, const Tensor& value, const Tensor& grad) {
   if (pred.numel() == 0) throw std::invalid_argument(std::string(op) + ": pred is empty");
@@ -30,15 +28,13 @@ void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const T
   uint32_t splits = reduction_splits(rec.device(), 1, push.count, 4096);
   push.chunk = (push.count + splits - 1) / splits;
   const Buffer* shares = splits > 1 ? &rec.scratch(uint64_t(splits) * 4) : nullptr;
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"loss.comp",
-       {Binding::Read, Binding::Read, Binding::ReadWrite, Binding::ReadWrite},
-       {static_cast<uint32_t>(mode), add_value, shares != nullptr},
-       sizeof(Push)});
-  rec.dispatch(
-      pipeline,
-      {pred.range(), target.range(), shares ? BufferRange(*shares) : value.range(), grad.range()},
-      {splits}, push, op);
+  launch(rec, "loss.comp",
+         {{pred, Binding::Read, &push.offset_pred},
+          {target, Binding::Read, &push.offset_target},
+          shares ? Arg(*shares, Binding::ReadWrite, &push.offset_value)
+                 : Arg(value, Binding::ReadWrite, &push.offset_value),
+          {grad, Binding::ReadWrite, &push.offset_grad}},
+         {static_cast<uint32_t>(mode), add_value, shares != nullptr}, push, {splits}, op);
   if (shares) record_reduce_partials(rec, *shares, splits, value, op, add_value);
 }
 
@@ -46,8 +42,7 @@ void elementwise(Recording& rec, const char* op, Mode mode, const Tensor& pred,
                  const Tensor& target, const Tensor& value, const Tensor& grad, float weight) {
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, pred.shape);
-  Push push{pred.numel(), 1,           pred.numel(), pred.offset, target.offset,
-            value.offset, grad.offset, 1.0f,         weight,      0.0f};
+  Push push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, mode, false, pred, target, value, grad, push);
 }
 
@@ -56,8 +51,7 @@ void squared_to(Recording& rec, const char* op, const Tensor& pred, float consta
                 const Tensor& value, const Tensor& grad, float scale, float weight,
                 bool add_value) {
   check_common(op, pred, value, grad);
-  Push push{pred.numel(), 1,           pred.numel(), pred.offset, pred.offset,
-            value.offset, grad.offset, scale,        weight,      constant};
+  Push push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, scale, weight, constant, 0};
   dispatch(rec, op, Mode::SquaredTo, add_value, pred, pred, value, grad, push);
 }
 
@@ -86,9 +80,7 @@ void record_velocity_l1_loss(Recording& rec, const Tensor& pred, const Tensor& t
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, pred.shape);
   uint32_t rows = pred.dim(0) * pred.dim(1), time = pred.dim(2);
-  Push push{pred.numel(),  time,         rows * (time - 1), pred.offset,
-            target.offset, value.offset, grad.offset,       1.0f,
-            weight,        0.0f};
+  Push push{pred.numel(), time, rows * (time - 1), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, Mode::VelocityL1, false, pred, target, value, grad, push);
 }
 
@@ -99,8 +91,7 @@ void record_first_frame_l1_loss(Recording& rec, const Tensor& pred, const Tensor
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, {pred.dim(0), pred.dim(1)});
   uint32_t rows = pred.dim(0) * pred.dim(1);
-  Push push{rows,         pred.dim(2), rows, pred.offset, target.offset,
-            value.offset, grad.offset, 1.0f, weight,      0.0f};
+  Push push{rows, pred.dim(2), rows, 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, Mode::FirstFrameL1, false, pred, target, value, grad, push);
 }
 

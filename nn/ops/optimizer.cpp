@@ -5,6 +5,8 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/adam_push.h"
+#include "shaders/common/sgd_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -45,20 +47,25 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
   expect_same("adam", params, "m", m);
   expect_same("adam", params, "v", v);
   const AdamOptions& o = options_;
-  struct {
-    uint32_t count, offset_param, offset_grad, offset_m, offset_v;
-    float beta1, one_minus_beta1, beta2, one_minus_beta2, eps, weight_decay;
-  } push{params.numel(),     params.offset,  grads.offset,         m.offset,
-         v.offset,           float(o.beta1), float(1 - o.beta1),   float(o.beta2),
-         float(1 - o.beta2), float(o.eps),   float(o.weight_decay)};
+  shader::AdamPush push{params.numel(),
+                        0,
+                        0,
+                        0,
+                        0,
+                        float(o.beta1),
+                        float(1 - o.beta1),
+                        float(o.beta2),
+                        float(1 - o.beta2),
+                        float(o.eps),
+                        float(o.weight_decay)};
   using B = Binding;
-  const Pipeline& pipeline =
-      rec.device().pipelines().get({"adam.comp",
-                                    {B::ReadWrite, B::Read, B::ReadWrite, B::ReadWrite, B::Read},
-                                    {},
-                                    sizeof(push)});
-  rec.dispatch(pipeline, {params.range(), grads.range(), m.range(), v.range(), state_},
-               grid_stride_groups(params.numel()), push, "adam");
+  launch(rec, "adam.comp",
+         {{params, B::ReadWrite, &push.offset_param},
+          {grads, B::Read, &push.offset_grad},
+          {m, B::ReadWrite, &push.offset_m},
+          {v, B::ReadWrite, &push.offset_v},
+          {state_, B::Read}},
+         {}, push, grid_stride_groups(params.numel()), "adam");
 }
 
 void Adam::advance() {
@@ -82,23 +89,16 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
   expect_same("sgd", params, "grads", grads);
   bool momentum = options_.momentum != 0.0;
   if (momentum) expect_same("sgd", params, "momentum buffer", buffer);
-  // Without momentum the buffer binding is unused; the parameters, which this dispatch
-  // reads and writes anyway, stand in for it with the access the shader declares.
-  const Tensor& b = momentum ? buffer : params;
-  struct {
-    uint32_t count, offset_param, offset_grad, offset_buf;
-    float momentum, weight_decay;
-  } push{params.numel(),
-         params.offset,
-         grads.offset,
-         b.offset,
-         float(options_.momentum),
-         float(options_.weight_decay)};
+  // Without momentum the buffer binding is unused (launch() binds a stand-in).
+  shader::SgdPush push{
+      params.numel(), 0, 0, 0, float(options_.momentum), float(options_.weight_decay)};
   using B = Binding;
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"sgd.comp", {B::ReadWrite, B::Read, B::ReadWrite, B::Read}, {momentum}, sizeof(push)});
-  rec.dispatch(pipeline, {params.range(), grads.range(), b.range(), state_},
-               grid_stride_groups(params.numel()), push, "sgd");
+  launch(rec, "sgd.comp",
+         {{params, B::ReadWrite, &push.offset_param},
+          {grads, B::Read, &push.offset_grad},
+          {momentum ? buffer : Tensor(), B::ReadWrite, &push.offset_buf},
+          {state_, B::Read}},
+         {momentum}, push, grid_stride_groups(params.numel()), "sgd");
 }
 
 void Sgd::advance() {

@@ -4,6 +4,7 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/reduce_partials_push.h"
 
 namespace vkg::nn {
 
@@ -23,14 +24,11 @@ void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t spl
     throw std::invalid_argument(std::string(label) + ": " + std::to_string(splits) +
                                 " partial sums of " + out.shape_string() +
                                 " overrun the scratch buffer");
-  struct {
-    uint32_t count, splits, offset_out;
-  } push{out.numel(), splits, out.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"reduce_partials.comp", {Binding::Read, Binding::ReadWrite}, {add}, sizeof(push)});
-  rec.dispatch(pipeline,
-               {BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), out.range()},
-               grid_stride_groups(out.numel()), push, label);
+  shader::ReducePartialsPush push{out.numel(), splits, 0};
+  launch(rec, "reduce_partials.comp",
+         {{BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), Binding::Read},
+          {out, Binding::ReadWrite, &push.offset_out}},
+         {add}, push, grid_stride_groups(out.numel()), label);
 }
 
 }  // namespace vkg::nn

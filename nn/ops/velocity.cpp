@@ -2,14 +2,12 @@
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/velocity_push.h"
 
 namespace vkg::nn {
 namespace {
 
-struct Push {
-  uint32_t rows, time;
-  uint32_t offset_in, offset_out;
-};
+using Push = shader::VelocityPush;
 
 Push geometry(const char* op, const Tensor& in, const Tensor& out) {
   if (in.rank() == 0 || in.numel() == 0)
@@ -17,24 +15,23 @@ Push geometry(const char* op, const Tensor& in, const Tensor& out) {
                                 " has no time axis");
   expect_shape(op, "output", out, in.shape);
   uint32_t time = in.dim(-1);
-  return {in.numel() / time, time, in.offset, out.offset};
+  return {in.numel() / time, time, 0, 0};
 }
 
 }  // namespace
 
 void record_velocity(Recording& rec, const Tensor& x, const Tensor& v) {
   Push push = geometry("velocity", x, v);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"velocity.comp", {Binding::Read, Binding::Write}, {}, sizeof(push)});
-  rec.dispatch(pipeline, {x.range(), v.range()}, grid_stride_groups(x.numel()), push, "velocity");
+  launch(rec, "velocity.comp",
+         {{x, Binding::Read, &push.offset_src}, {v, Binding::Write, &push.offset_dst}}, {}, push,
+         grid_stride_groups(x.numel()), "velocity");
 }
 
 void record_velocity_backward(Recording& rec, const Tensor& dv, const Tensor& dx, bool accumulate) {
   Push push = geometry("velocity_backward", dv, dx);
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"velocity_backward.comp", {Binding::Read, Binding::ReadWrite}, {accumulate}, sizeof(push)});
-  rec.dispatch(pipeline, {dv.range(), dx.range()}, grid_stride_groups(dv.numel()), push,
-               "velocity_backward");
+  launch(rec, "velocity_backward.comp",
+         {{dv, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {accumulate}, push, grid_stride_groups(dv.numel()), "velocity_backward");
 }
 
 }  // namespace vkg::nn

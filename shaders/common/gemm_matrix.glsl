@@ -15,13 +15,7 @@ layout(constant_id = 6) const bool TRANS_B = false;
 layout(constant_id = 7) const bool VEC_A = false;
 layout(constant_id = 8) const bool VEC_B = false;
 
-layout(push_constant) uniform Shape {
-  uint M, N, K;
-  uint lda, ldb, ldc;
-  uint offset_a, offset_b, offset_c;  // elements
-  uint stride_a, stride_b, stride_c;  // elements between batch entries
-  float alpha, beta;
-} p;
+#include "gemm_push.h"
 
 layout(binding = 2) buffer OutC { float C[]; };
 

@@ -1,7 +1,9 @@
 #pragma once
 // Test inputs placed inside larger device buffers at odd element offsets, so that every
 // kernel is exercised with non-zero tensor offsets and neighbours it must not touch: the
-// neighbours are guards (kGuard), checked when the Placed is released.
+// neighbours are guards (kGuard), checked when the Placed is released. The default offset,
+// 7, puts the tensor 3 floats past the 16-byte binding start at float 4: both the
+// descriptor offset and the element offset inside the binding are non-zero.
 #include <algorithm>
 #include <cstdint>
 #include <span>
@@ -26,7 +28,7 @@ inline std::string shape_name(std::span<const uint32_t> shape) {
 class Placed {
  public:
   Placed(Device& device, std::span<const float> values, std::vector<uint32_t> shape,
-         uint32_t offset = 3, uint32_t after = 5)
+         uint32_t offset = 7, uint32_t after = 5)
       : offset_(offset), count_(static_cast<uint32_t>(values.size())), shape_(std::move(shape)) {
     std::vector<float> all(offset + values.size() + after, kGuard);
     std::copy(values.begin(), values.end(), all.begin() + offset);

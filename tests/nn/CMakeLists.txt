@@ -24,13 +24,3 @@ add_dependencies(interchange_command_test vkgesture)
 vkg_add_test(training_command_test SOURCES training_command_test.cpp LIBS vkg_io vkg_audio)
 target_compile_definitions(training_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(training_command_test vkgesture)
-
-# A network keeps many tensors in one buffer (activation arenas, the flat parameter and
-# gradient buffers) and its kernels bind whole buffers, so the validation layer's
-# synchronization checks see every dispatch touch the whole buffer and report hazards
-# between disjoint tensors that the recorder rightly leaves unordered. Until bindings carry
-# their tensor's own range, these suites run under core validation only.
-if(NOT VKG_SANITIZE)
-  set_property(TEST network_test interchange_command_test training_command_test APPEND
-    PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
-endif()

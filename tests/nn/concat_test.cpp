@@ -41,11 +41,15 @@ TEST(Concat, ChannelsInterleavePerBatchEntry) {
 
 TEST(Concat, PartsOfOneBatchEntryNeedNoBarrierBetweenThem) {
   // With N = 1 each part's copy writes only its own slice of y, so the recorder sees
-  // disjoint ranges; with N = 2 the slices interleave and the copies are ordered.
+  // disjoint ranges; with N = 2 the slices interleave and the copies are ordered. y starts
+  // 16 bytes into its buffer and b's slice 16 bytes after that, on the binding alignment
+  // (an unaligned slice would bind from the aligned byte before it, overlapping a's).
+  if (device().info().min_storage_buffer_offset_alignment > 16)
+    GTEST_SKIP() << "needs a storage-buffer offset alignment of 16 bytes at most";
   for (uint32_t n : {1u, 2u}) {
     Placed a(device(), std::vector<float>(n * 4, 1.0f), {n, 2, 2}),
         b(device(), std::vector<float>(n * 6, 2.0f), {n, 3, 2}),
-        y(device(), std::vector<float>(n * 10), {n, 5, 2});
+        y(device(), std::vector<float>(n * 10), {n, 5, 2}, 4);
     Recording rec(device());
     record_concat(rec, {a.tensor(), b.tensor()}, y.tensor());
     EXPECT_EQ(rec.barrier_count(), n == 1 ? 0u : 1u) << "N = " << n;

@@ -1,0 +1,14 @@
+// The push constants of conv_transpose.comp, shared by the shader and the op that records it.
+#ifndef VKG_SHADERS_CONV_TRANSPOSE_PUSH_H
+#define VKG_SHADERS_CONV_TRANSPOSE_PUSH_H
+
+#include "push_block.h"
+
+VKG_PUSH_BEGIN(ConvTransposePush)
+  uint N, C, H, W;  // input
+  uint O, OH, OW;   // output
+  uint pad_top, pad_left;
+  uint offset_x, offset_w, offset_b, offset_y;  // elements
+VKG_PUSH_END(ConvTransposePush)
+
+#endif

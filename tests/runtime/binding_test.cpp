@@ -1,0 +1,99 @@
+// Each binding covers its own bytes (runtime/recorder.h, binding_extent): tensors that share
+// a buffer are separate bindings, so neither the recorder nor synchronization validation
+// sees two kernels on disjoint tensors of one buffer touch the same bytes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "nn/ops/eltwise.h"
+#include "runtime/fill.h"
+#include "runtime/recorder.h"
+#include "tests/common/test_device.h"
+
+namespace vkg {
+namespace {
+
+using nn::Tensor;
+using testing_support::device;
+
+VkDeviceSize storage_alignment() {
+  return std::max<VkDeviceSize>(device().info().min_storage_buffer_offset_alignment, 4);
+}
+
+VkDeviceSize texel_alignment() {
+  return std::max<VkDeviceSize>(device().info().min_texel_buffer_offset_alignment, 16);
+}
+
+TEST(BindingExtent, AnAlignedStorageRangeBindsExactlyItsBytes) {
+  Buffer b(device(), 4096);
+  VkDeviceSize at = 4 * storage_alignment();
+  BindingExtent e = binding_extent(device().info(), Binding::ReadWrite, {b, at, 40});
+  EXPECT_EQ(e.begin, at);
+  EXPECT_EQ(e.end, at + 40);
+  EXPECT_EQ(binding_element_offset(device().info(), Binding::ReadWrite, {b, at, 40}), 0u);
+}
+
+TEST(BindingExtent, AnUnalignedRangeStartsAtTheAlignedByteBeforeIt) {
+  Buffer b(device(), 4096);
+  VkDeviceSize at = 4 * storage_alignment() + 12;  // three floats past an aligned byte
+  BindingExtent e = binding_extent(device().info(), Binding::Read, {b, at, 40});
+  EXPECT_EQ(e.begin, at / storage_alignment() * storage_alignment());
+  EXPECT_LE(e.begin, at);
+  EXPECT_EQ(e.end, at + 40);
+  EXPECT_EQ(binding_element_offset(device().info(), Binding::Read, {b, at, 40}),
+            uint32_t((at - e.begin) / 4));
+}
+
+TEST(BindingExtent, TexelBindingsSpanWholeTexelsAndKeepFourFloatAlignment) {
+  Buffer b(device(), 4096);
+  VkDeviceSize at = 2 * texel_alignment() + 20;  // five floats past an aligned byte
+  BindingExtent one = binding_extent(device().info(), Binding::TexelFloat, {b, at, 36});
+  EXPECT_EQ(one.begin % texel_alignment(), 0u);
+  EXPECT_EQ(one.end, at + 36);
+  BindingExtent four = binding_extent(device().info(), Binding::TexelFloat4, {b, at, 36});
+  EXPECT_EQ(four.begin % 16, 0u);
+  EXPECT_EQ((four.end - four.begin) % 16, 0u);
+  EXPECT_GE(four.end, at + 36);
+  // The element offset keeps the tensor's position modulo 4, which 4-float fetches rely on.
+  EXPECT_EQ(binding_element_offset(device().info(), Binding::TexelFloat4, {b, at, 36}) % 4,
+            (at / 4) % 4);
+}
+
+TEST(BindingExtent, ALastPartialTexelIsLeftOutRatherThanPastTheBuffer) {
+  Buffer b(device(), 100);  // 25 floats: six whole 4-float texels
+  BindingExtent e = binding_extent(device().info(), Binding::TexelFloat4, {b, 0, 100});
+  EXPECT_EQ(e.begin, 0u);
+  EXPECT_EQ(e.end, 96u);
+}
+
+// Two kernels write the halves of one buffer with no barrier between them; a third reads one
+// half (after the one barrier) while a fill rewrites the other, again with none. With
+// VKG_VALIDATION=1 the layer, which judges by the bound bytes, reports no hazard; bound as
+// whole buffers, the same recording gave SYNC-HAZARD-WRITE-AFTER-READ (the fill of high
+// against the read of the buffer the barrier let through).
+TEST(BindingRange, DisjointTensorsOfOneBufferNeedNoBarrierAndRaiseNoHazard) {
+  Device& d = device();
+  size_t errors_before = d.validation_errors();
+  uint32_t half = uint32_t(storage_alignment() / 4) * 16;  // floats, a multiple of the alignment
+  std::vector<float> values(half, -4.0f);
+  Buffer x = Buffer::of<float>(d, values), out(d, 2 * half * 4), z(d, half * 4);
+  Recording rec(d);
+  Tensor low(out, {half}, 0), high(out, {half}, half);
+  nn::record_leaky_relu(rec, Tensor(x, {half}), low, 0.5f);
+  nn::record_leaky_relu(rec, Tensor(x, {half}), high, 0.25f);
+  EXPECT_EQ(rec.barrier_count(), 0u);
+  nn::record_leaky_relu(rec, low, Tensor(z, {half}), 1.0f);  // reads low: the barrier
+  record_fill(rec, out, 9.0f, half, half);                   // rewrites high: none
+  rec.submit();
+  EXPECT_EQ(rec.barrier_count(), 1u);
+  std::vector<float> got = out.download<float>(), copied = z.download<float>();
+  EXPECT_EQ(got[0], -2.0f);
+  EXPECT_EQ(got[half - 1], -2.0f);
+  EXPECT_EQ(got[half], 9.0f);
+  EXPECT_EQ(copied[half - 1], -2.0f);
+  EXPECT_EQ(d.validation_errors(), errors_before) << "validation reported a hazard";
+}
+
+}  // namespace
+}  // namespace vkg
