@@ -1,9 +1,11 @@
 #include "nn/ops/batchnorm.h"
 
 #include "nn/ops/launch.h"
+#include "nn/ops/reduce.h"
 #include "runtime/device.h"
 #include "shaders/common/batchnorm_backward_push.h"
 #include "shaders/common/batchnorm_push.h"
+#include "shaders/common/batchnorm_split_push.h"
 
 namespace vkg::nn {
 namespace {
@@ -32,13 +34,98 @@ void expect_channels(const char* op, const BatchNormTensors& bn, uint32_t c) {
   expect_shape(op, "running_var", bn.running_var, {c});
 }
 
+// Values of a channel each stretch of a split reduction takes at least: 4 per invocation.
+constexpr uint64_t kMinStretch = 1024;
+
+// How many stretches a channel's N*S values split into, and how long each is (the last
+// may be shorter, none empty).
+struct Split {
+  uint32_t splits, chunk;
+};
+
+Split split_of(const Device& device, const Layout& l) {
+  uint32_t count = l.batch * l.spatial;
+  uint32_t splits = reduction_splits(device, l.channels, count, kMinStretch);
+  uint32_t chunk = (count + splits - 1) / splits;
+  return {(count + chunk - 1) / chunk, chunk};
+}
+
+shader::BatchNormSplitPush split_push(const Layout& l, const Split& split) {
+  shader::BatchNormSplitPush push{};
+  push.batch = l.batch;
+  push.channels = l.channels;
+  push.spatial = l.spatial;
+  push.splits = split.splits;
+  push.chunk = split.chunk;
+  return push;
+}
+
+// Training forward with split statistics: batchnorm_stats.comp per stretch,
+// batchnorm_finalize.comp per channel, batchnorm_apply.comp per element.
+void record_split_forward(Recording& rec, const char* op, const Layout& l, const Split& split,
+                          const Tensor& x, const Tensor& y, const BatchNormTensors& bn,
+                          const Tensor& saved, const BatchNormOptions& options) {
+  const Buffer& partials = rec.scratch(uint64_t(2) * split.splits * l.channels * 4);
+  shader::BatchNormSplitPush push = split_push(l, split);
+  push.eps = options.eps;
+  push.momentum = options.momentum;
+  using B = Binding;
+  launch(rec, "batchnorm_stats.comp", {{x, B::Read, &push.offset_x}, {partials, B::Write}}, {},
+         push, {l.channels, split.splits}, op);
+  launch(rec, "batchnorm_finalize.comp",
+         {{partials, B::Read},
+          {bn.running_mean, B::ReadWrite, &push.offset_mean},
+          {bn.running_var, B::ReadWrite, &push.offset_var},
+          {saved, B::Write, &push.offset_saved}},
+         {}, push, {(l.channels + 63) / 64}, op);
+  launch(rec, "batchnorm_apply.comp",
+         {{x, B::Read, &push.offset_x},
+          {y, B::Write, &push.offset_y},
+          {bn.gamma, B::Read, &push.offset_gamma},
+          {bn.beta, B::Read, &push.offset_beta},
+          {saved, B::Read, &push.offset_saved}},
+         {}, push, grid_stride_groups(x.numel()), op);
+}
+
+// The backward with split sums: batchnorm_backward_sums.comp per stretch, their fixed-order
+// totals (reduce_partials.comp), batchnorm_backward_apply.comp per element.
+void record_split_backward(Recording& rec, const char* op, const Layout& l, const Split& split,
+                           const Tensor& x, const Tensor& dy, const Tensor& gamma,
+                           const Tensor& saved, const Tensor& dx, const Tensor& dgamma,
+                           const Tensor& dbeta, bool accumulate) {
+  const Buffer& partials = rec.scratch(uint64_t(2) * split.splits * l.channels * 4);
+  const Buffer& totals = rec.scratch(uint64_t(2) * l.channels * 4);
+  shader::BatchNormSplitPush push = split_push(l, split);
+  using B = Binding;
+  launch(rec, "batchnorm_backward_sums.comp",
+         {{x, B::Read, &push.offset_x},
+          {dy, B::Read, &push.offset_dy},
+          {saved, B::Read, &push.offset_saved},
+          {partials, B::Write}},
+         {}, push, {l.channels, split.splits}, op);
+  record_reduce_partials(rec, partials, split.splits, Tensor(totals, {2 * l.channels}), op, false);
+  launch(rec, "batchnorm_backward_apply.comp",
+         {{x, B::Read, &push.offset_x},
+          {dy, B::Read, &push.offset_dy},
+          {gamma, B::Read, &push.offset_gamma},
+          {saved, B::Read, &push.offset_saved},
+          {totals, B::Read},
+          {dx, B::ReadWrite, &push.offset_dx},
+          {dgamma, B::ReadWrite, &push.offset_dgamma},
+          {dbeta, B::ReadWrite, &push.offset_dbeta}},
+         {accumulate}, push, grid_stride_groups(x.numel()), op);
+}
+
 // batchnorm.comp in training mode (saves the batch statistics and updates the running
 // ones) or, with no `saved`, in eval mode (reads the running statistics only).
 void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Tensor& x,
                       const Tensor& y, const BatchNormTensors& bn, const BatchNormOptions& options,
                       const Tensor* saved) {
   bool train = saved != nullptr;
-
+  if (train) {
+    Split split = split_of(rec.device(), l);
+    if (split.splits > 1) return record_split_forward(rec, op, l, split, x, y, bn, *saved, options);
+  }
   shader::BatchNormPush push{};
   push.batch = l.batch;
   push.channels = l.channels;
@@ -96,6 +183,10 @@ void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy
   expect_shape(op, "saved", saved, {2 * l.channels});
   expect_shape(op, "dgamma", dgamma, {l.channels});
   expect_shape(op, "dbeta", dbeta, {l.channels});
+  Split split = split_of(rec.device(), l);
+  if (split.splits > 1)
+    return record_split_backward(rec, op, l, split, x, dy, gamma, saved, dx, dgamma, dbeta,
+                                 accumulate);
   shader::BatchNormBackwardPush push{l.batch, l.channels, l.spatial};
   using B = Binding;
   launch(rec, "batchnorm_backward.comp",

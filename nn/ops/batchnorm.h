@@ -4,8 +4,10 @@
 // mean and biased variance over N and the spatial axes, updates the running stats with
 // the unbiased variance (running = (1 - momentum) * running + momentum * batch), and saves
 // the batch mean and 1/sqrt(var + eps) (2C floats: means, then invstds) for the backward
-// pass. Eval mode normalises with the running stats. One workgroup per channel, reductions
-// in a fixed order (deterministic).
+// pass. Eval mode normalises with the running stats. One workgroup per channel; where the
+// channels are too few to keep the device busy (nn/ops/reduce.h), the training statistics
+// and the backward's sums split each channel into stretches, one workgroup each, combined
+// in a fixed order. No float atomics: a replay gives the same bits.
 #include "nn/tensor.h"
 
 namespace vkg::nn {

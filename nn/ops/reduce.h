@@ -15,6 +15,16 @@ namespace vkg::nn {
 uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
                           uint64_t min_terms);
 
+// While alive, reduction_splits() answers `splits` (at most the terms) whatever the device:
+// tests run the split paths on any device and compare them with the unsplit ones.
+class ForcedReductionSplits {
+ public:
+  explicit ForcedReductionSplits(uint32_t splits);
+  ~ForcedReductionSplits();
+  ForcedReductionSplits(const ForcedReductionSplits&) = delete;
+  ForcedReductionSplits& operator=(const ForcedReductionSplits&) = delete;
+};
+
 // out[i] += sum over s < splits of partials[s * out.numel() + i], s ascending (out[i] =
 // the sum when `add` is false).
 void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t splits,

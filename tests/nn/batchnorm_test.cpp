@@ -1,11 +1,12 @@
 // BatchNorm: a hand-computed batch of four numbers (training and eval), the backward
-// kernel against central finite differences of the CPU forward reference, and
-// bit-identical replays.
+// kernel against central finite differences of the CPU forward reference (unsplit and with
+// split statistics), and bit-identical replays of both paths.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "nn/ops/batchnorm.h"
+#include "nn/ops/reduce.h"
 #include "nn/reference/batchnorm.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
@@ -164,6 +165,82 @@ TEST(BatchNorm, BackwardMatchesFiniteDifferences2d) {
 }
 TEST(BatchNorm, BackwardMatchesFiniteDifferencesBatchOfTwoValues) {
   check_backward({1, 2, 2});
+}
+
+TEST(BatchNorm, BackwardWithSplitStatisticsMatchesFiniteDifferences) {
+  // Seven stretches of 8 or 9 values per channel for 3 x 4 x 20, one value each for 1 x 2 x 2.
+  ForcedReductionSplits split(7);
+  check_backward({3, 4, 20});
+  check_backward({1, 2, 2});
+}
+
+// One training step (forward and backward) of a layer, with its outputs and the recording's
+// dispatch count.
+struct Step {
+  std::vector<float> y, saved, running_mean, running_var, dx, dgamma, dbeta;
+  size_t dispatches = 0;
+  bool operator==(const Step&) const = default;
+};
+
+Step run_step(const std::vector<uint32_t>& shape, uint32_t replays = 1) {
+  uint32_t c = shape[1];
+  size_t n = 1;
+  for (uint32_t d : shape) n *= d;
+  Layer bn(random_floats(c, 1, 0.5f, 1.5f), random_floats(c, 2), random_floats(c, 3),
+           random_floats(c, 4, 0.5f, 2.0f));
+  Placed x(device(), random_floats(n, 5, -1.0f, 3.0f), shape),
+      y(device(), std::vector<float>(n), shape), dy(device(), random_floats(n, 6), shape),
+      dx(device(), std::vector<float>(n), shape);
+  Recording rec(device());
+  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor());
+  record_batchnorm_backward(rec, x.tensor(), dy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
+                            dx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+  for (uint32_t i = 0; i < replays; ++i) rec.submit();
+  return {y.read(),  bn.saved.read(),  bn.running_mean.read(), bn.running_var.read(),
+          dx.read(), bn.dgamma.read(), bn.dbeta.read(),        rec.dispatch_count()};
+}
+
+void expect_close(const std::vector<float>& got, const std::vector<float>& want, double rel,
+                  const char* name) {
+  ASSERT_EQ(got.size(), want.size()) << name;
+  double scale = 0;
+  for (float v : want) scale = std::max(scale, double(std::abs(v)));
+  for (size_t i = 0; i < got.size(); ++i)
+    ASSERT_NEAR(got[i], want[i], rel * scale) << name << "[" << i << "]";
+}
+
+TEST(BatchNorm, SplitStatisticsAgreeWithOneWorkgroupPerChannelAndReplayBitIdentically) {
+  // Two channels of 4 x 1500 values: on a CPU driver (4 workgroups wanted) they split into
+  // stretches by themselves; forcing 1 gives the one-workgroup-per-channel kernels, 5 an
+  // uneven split on any device.
+  std::vector<uint32_t> shape = {4, 2, 1500};
+  Step unsplit, natural, five;
+  {
+    ForcedReductionSplits one(1);
+    unsplit = run_step(shape);
+  }
+  natural = run_step(shape);
+  {
+    ForcedReductionSplits split(5);
+    five = run_step(shape);
+    EXPECT_EQ(five, run_step(shape)) << "a split step must give the same bits every run";
+    Step replayed = run_step(shape, 2);
+    EXPECT_EQ(replayed.saved, five.saved) << "a replay must give the same bits";
+  }
+  EXPECT_EQ(unsplit.dispatches, 2u);
+  EXPECT_EQ(five.dispatches, 6u);  // stats, finalize, apply; sums, reduce, apply
+  if (device().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    EXPECT_GT(natural.dispatches, 2u);
+  }
+  for (const Step* split : {&natural, &five}) {
+    expect_close(split->y, unsplit.y, 1e-5, "y");
+    expect_close(split->saved, unsplit.saved, 1e-5, "saved");
+    expect_close(split->running_mean, unsplit.running_mean, 1e-5, "running_mean");
+    expect_close(split->running_var, unsplit.running_var, 1e-5, "running_var");
+    expect_close(split->dx, unsplit.dx, 1e-5, "dx");
+    expect_close(split->dgamma, unsplit.dgamma, 1e-5, "dgamma");
+    expect_close(split->dbeta, unsplit.dbeta, 1e-5, "dbeta");
+  }
 }
 
 TEST(BatchNorm, ReplaysAreBitIdentical) {

@@ -1,0 +1,10 @@
+// Element m (of the N*S values) of channel c of an N x C x S tensor, from the tensor's start.
+#ifndef BATCHNORM_LAYOUT_GLSL
+#define BATCHNORM_LAYOUT_GLSL
+
+uint channel_element(uint c, uint m) {
+  uint n = m / p.spatial;
+  return (n * p.channels + c) * p.spatial + (m - n * p.spatial);
+}
+
+#endif
