@@ -1,5 +1,7 @@
 #include "nn/ops/batchnorm.h"
 
+#include <cstdint>
+
 #include "nn/ops/launch.h"
 #include "nn/ops/reduce.h"
 #include "runtime/device.h"
@@ -43,9 +45,16 @@ struct Split {
   uint32_t splits, chunk;
 };
 
+// A split costs two more dispatches (and a barrier each) than the one-workgroup-per-channel
+// kernel, and elementwise passes of its own, so each channel counts as two workgroups. On
+// lavapipe it measured 2-3x slower even for a single channel (the bench's batchnorm rows),
+// so CPU drivers keep one workgroup per channel unless a test forces a split; a GPU, which
+// wants ~128 workgroups, splits layers of fewer than 64 channels.
 Split split_of(const Device& device, const Layout& l) {
   uint32_t count = l.batch * l.spatial;
-  uint32_t splits = reduction_splits(device, l.channels, count, kMinStretch);
+  bool cpu = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  uint64_t min_stretch = cpu ? UINT64_MAX / 4 : kMinStretch;
+  uint32_t splits = reduction_splits(device, uint64_t(2) * l.channels, count, min_stretch);
   uint32_t chunk = (count + splits - 1) / splits;
   return {(count + chunk - 1) / chunk, chunk};
 }

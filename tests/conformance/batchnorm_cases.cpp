@@ -184,14 +184,14 @@ Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool acc
 std::vector<Case> batchnorm_cases() {
   // N x C x T (BatchNorm1d) covering batch 1 and 3, channels 1..257, lengths 1..128, and
   // N x C x H x W (BatchNorm2d) shapes like the audio encoder's.
-  // The last three have too few channels for a CPU driver's four workgroups: their
-  // statistics split into stretches (nn/ops/reduce.h) by themselves.
+  // The last three have one long channel: on a GPU their statistics split into stretches
+  // (nn/ops/reduce.h) by themselves.
   const std::vector<std::vector<uint32_t>> shapes = {
       {1, 1, 2},     {3, 1, 1},       {3, 3, 7},    {1, 13, 64},  {3, 32, 65},
       {1, 257, 7},   {3, 257, 128},   {3, 13, 2},   {1, 32, 128}, {3, 3, 7, 5},
-      {1, 13, 2, 1}, {3, 32, 64, 13}, {4, 1, 3000}, {2, 3, 1500}, {3, 2, 5, 211}};
+      {1, 13, 2, 1}, {3, 32, 64, 13}, {4, 1, 3000}, {2, 1, 1500}, {3, 1, 5, 211}};
   // Shapes run again with 5 forced stretches per channel (uneven, some of one value), so the
-  // split kernels run on every device.
+  // split kernels run on every device (a CPU driver never splits by itself).
   const std::vector<std::vector<uint32_t>> forced_split_shapes = {
       {1, 1, 2}, {3, 3, 7}, {3, 32, 65}, {3, 3, 7, 5}};
   // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5

@@ -210,10 +210,10 @@ void expect_close(const std::vector<float>& got, const std::vector<float>& want,
 }
 
 TEST(BatchNorm, SplitStatisticsAgreeWithOneWorkgroupPerChannelAndReplayBitIdentically) {
-  // Two channels of 4 x 1500 values: on a CPU driver (4 workgroups wanted) they split into
-  // stretches by themselves; forcing 1 gives the one-workgroup-per-channel kernels, 5 an
-  // uneven split on any device.
-  std::vector<uint32_t> shape = {4, 2, 1500};
+  // One channel of 4 x 3000 values: on a GPU it splits into stretches by itself (a CPU
+  // driver keeps one workgroup per channel); forcing 1 gives the one-workgroup-per-channel
+  // kernels, 5 an uneven split on any device.
+  std::vector<uint32_t> shape = {4, 1, 3000};
   Step unsplit, natural, five;
   {
     ForcedReductionSplits one(1);
@@ -229,8 +229,10 @@ TEST(BatchNorm, SplitStatisticsAgreeWithOneWorkgroupPerChannelAndReplayBitIdenti
   }
   EXPECT_EQ(unsplit.dispatches, 2u);
   EXPECT_EQ(five.dispatches, 6u);  // stats, finalize, apply; sums, reduce, apply
-  if (device().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+  if (device().info().type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
     EXPECT_GT(natural.dispatches, 2u);
+  } else {
+    EXPECT_EQ(natural.dispatches, 2u);
   }
   for (const Step* split : {&natural, &five}) {
     expect_close(split->y, unsplit.y, 1e-5, "y");

@@ -1,7 +1,7 @@
 // BatchNorm training layers at batch 16: the forward (batch statistics, running statistics,
 // normalised output) and the backward (dx, dgamma, dbeta) in one recording, as a training
 // step runs them, in millions of input values per second. Shapes of the network's layers,
-// and one with two channels, whose statistics split across workgroups.
+// and one with a single channel, whose statistics split across workgroups.
 #include <deque>
 #include <string>
 #include <vector>
@@ -52,6 +52,7 @@ void register_batchnorm_benchmarks() {
   add_row("audio.c1 bn2d 16x32x64x13", {16, 32, 64, 13});
   add_row("unet.down.0 bn1d 16x256x32", {16, 256, 32});
   add_row("unet.up.3 bn1d 16x256x128", {16, 256, 128});
+  add_row("one channel bn1d 16x1x8192", {16, 1, 8192});
   add_row("two channels bn1d 16x2x4096", {16, 2, 4096});
 }
 
