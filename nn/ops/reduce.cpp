@@ -1,14 +1,38 @@
 #include "nn/ops/reduce.h"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
 
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
+#include "shaders/common/reduce_partials_push.h"
 
 namespace vkg::nn {
 
+namespace {
+
+std::optional<uint32_t>& forced_splits() {
+  static std::optional<uint32_t> splits;
+  return splits;
+}
+
+}  // namespace
+
+ForcedReductionSplits::ForcedReductionSplits(uint32_t splits) {
+  if (forced_splits()) throw std::logic_error("ForcedReductionSplits: splits are already forced");
+  forced_splits() = std::max<uint32_t>(splits, 1);
+}
+
+ForcedReductionSplits::~ForcedReductionSplits() {
+  forced_splits().reset();
+}
+
 uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
                           uint64_t min_terms) {
+  if (forced_splits())
+    return static_cast<uint32_t>(
+        std::clamp<uint64_t>(*forced_splits(), 1, std::max<uint64_t>(terms, 1)));
   // lavapipe runs one workgroup per thread at a time: two per core balance the load (more
   // only add partial sums and a dispatch, measured slower); a GPU wants many in flight.
   uint64_t target = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 4 : 128;
@@ -23,14 +47,11 @@ void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t spl
     throw std::invalid_argument(std::string(label) + ": " + std::to_string(splits) +
                                 " partial sums of " + out.shape_string() +
                                 " overrun the scratch buffer");
-  struct {
-    uint32_t count, splits, offset_out;
-  } push{out.numel(), splits, out.offset};
-  const Pipeline& pipeline = rec.device().pipelines().get(
-      {"reduce_partials.comp", {Binding::Read, Binding::ReadWrite}, {add}, sizeof(push)});
-  rec.dispatch(pipeline,
-               {BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), out.range()},
-               grid_stride_groups(out.numel()), push, label);
+  shader::ReducePartialsPush push{out.numel(), splits, 0};
+  launch(rec, "reduce_partials.comp",
+         {{BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), Binding::Read},
+          {out, Binding::ReadWrite, &push.offset_out}},
+         {add}, push, grid_stride_groups(out.numel()), label);
 }
 
 }  // namespace vkg::nn

@@ -26,16 +26,6 @@ vkg_add_test(training_command_test SOURCES training_command_test.cpp
 target_compile_definitions(training_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(training_command_test vkgesture)
 
-# A network keeps many tensors in one buffer (activation arenas, the flat parameter and
-# gradient buffers) and its kernels bind whole buffers, so the validation layer's
-# synchronization checks see every dispatch touch the whole buffer and report hazards
-# between disjoint tensors that the recorder rightly leaves unordered. Until bindings carry
-# their tensor's own range, these suites run under core validation only.
-if(NOT VKG_SANITIZE)
-  set_property(TEST network_test interchange_command_test training_command_test APPEND
-    PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
-endif()
-
 # Parity with PyTorch (tools/bench/crosscheck.py: a training checkpoint loaded strictly,
 # forward, SGD and Adam train-steps, state dicts both ways). Optional: torch is no dependency,
 # so the test runs under the first of python3 and Debian's /usr/bin/python3 that imports it
@@ -65,6 +55,3 @@ else()
   add_test(NAME pytorch_crosscheck_test COMMAND sh -c "echo 'skipped: no python3'; exit 77")
 endif()
 set_tests_properties(pytorch_crosscheck_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
-if(NOT VKG_SANITIZE)
-  set_property(TEST pytorch_crosscheck_test APPEND PROPERTY ENVIRONMENT "VKG_VALIDATION=core")
-endif()
