@@ -9,7 +9,7 @@ set_source_files_properties(bench/eigen_baseline.cpp PROPERTIES
 target_link_libraries(vkgesture PRIVATE OpenMP::OpenMP_CXX Eigen3::Eigen)
 vkg_target_defaults(vkgesture)
 target_link_libraries(vkgesture PRIVATE CLI11::CLI11 benchmark::benchmark)
-foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render)
+foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render vkg_pipeline)
   if(TARGET ${lib})
     target_link_libraries(vkgesture PRIVATE ${lib})
   endif()

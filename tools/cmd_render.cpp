@@ -26,6 +26,7 @@
 #include "render/video_reader.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
+#include "tools/video_size.h"
 
 namespace vkg::cli {
 namespace {
@@ -40,15 +41,6 @@ struct Options {
   bool no_mark = false;
   bool floor = false;
 };
-
-std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w == 0 ||
-      h == 0 || w > 8192 || h > 8192)
-    throw InputError("--size: expected WIDTHxHEIGHT (1..8192 each), got '" + text + "'");
-  return {w, h};
-}
 
 std::array<float, 3> parse_colour(const std::string& text) {
   std::array<float, 3> c{};

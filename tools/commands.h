@@ -22,5 +22,6 @@ void add_evaluate(CLI::App& app);
 void add_render(CLI::App& app);
 void add_contact_sheet(CLI::App& app);
 void add_trace(CLI::App& app);
+void add_speak(CLI::App& app);
 
 }  // namespace vkg::cli

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   vkg::cli::add_render(app);
   vkg::cli::add_contact_sheet(app);
   vkg::cli::add_trace(app);
+  vkg::cli::add_speak(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

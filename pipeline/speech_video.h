@@ -1,0 +1,53 @@
+#pragma once
+// Speech to a finished MP4 in one process, the path `speak`, the demo and the bench share:
+// speech features -> nn::GestureModel (recurrent generation, Eq. 2 seams) -> GPU skinning
+// in batches -> rasterizer -> libx264 through ffmpeg with the speech muxed as AAC.
+// Streaming: generation of a whole speech takes well under a second per minute, so it runs
+// first; from then on frames are skinned and rasterized on the device while a worker thread
+// marks and encodes the previous ones (render::render_motion), so the first frames are in
+// the encoder long before the last are rendered.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "body/model.h"
+#include "body/motion.h"
+#include "nn/gesture_model.h"
+#include "render/render_motion.h"
+#include "runtime/device.h"
+
+namespace vkg::pipeline {
+
+struct SpeechVideoOptions {
+  uint32_t width = 1080, height = 1080;
+  double fps = 30;
+  uint32_t msaa = 4;
+  render::CameraKind camera = render::CameraKind::Fit;
+  uint64_t seed = 0;  // which training frame generation starts from
+  bool mark = true;   // the visible "generated" mark (the MP4 tags are always written)
+};
+
+struct SpeechVideoTimes {
+  int64_t frames = 0;
+  double speech_seconds = 0;
+  double features = 0, generation = 0, first_frame = 0, total = 0;  // seconds from the start
+  double frames_per_second() const { return total > 0 ? double(frames) / total : 0; }
+};
+
+// The motion generated for `speech` (a WAV, FLAC, ...), 30 fps, one frame per feature frame.
+body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::path& speech,
+                             uint64_t seed, SpeechVideoTimes* times = nullptr);
+
+// Renders `motion` with `speech` as its soundtrack and clock into `out` (atomically: a
+// failure leaves no file under that name). `times` gets the render's share.
+void render_speech_video(Device& device, const body::Model& body, const body::Motion& motion,
+                         const std::filesystem::path& speech, const std::filesystem::path& out,
+                         const SpeechVideoOptions& options, SpeechVideoTimes* times = nullptr);
+
+// Both: speech in, video out; times from the start of the feature analysis.
+SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
+                                   const std::filesystem::path& speech,
+                                   const std::filesystem::path& out,
+                                   const SpeechVideoOptions& options);
+
+}  // namespace vkg::pipeline

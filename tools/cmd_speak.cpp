@@ -1,0 +1,154 @@
+// vkgesture speak: speech (a file, or text spoken by espeak-ng) to a video of the trained
+// speaker gesturing with it, in one process (pipeline/speech_video.h): features, recurrent
+// generation, GPU skinning and rasterization, libx264 with the speech muxed in; marked as
+// generated (the visible mark unless --no-mark, the MP4 tags always).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <unistd.h>
+
+#include "audio/write_wav.h"
+#include "body/model.h"
+#include "body/motion.h"
+#include "body/procedural.h"
+#include "io/error.h"
+#include "io/outputs.h"
+#include "nn/gesture_model.h"
+#include "pipeline/speech_video.h"
+#include "runtime/device.h"
+#include "speaker/espeak.h"
+#include "tools/commands.h"
+#include "tools/video_size.h"
+
+namespace vkg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SpeakArgs {
+  fs::path weights, audio, out, model, save_speech, save_motion;
+  std::string text, voice = "en-us+m3", size = "1080x1080", camera = "fit";
+  int words_per_minute = 160;
+  double fps = 30;
+  uint32_t msaa = 4;
+  uint64_t seed = 0;
+  bool no_mark = false;
+};
+
+// A folder of this process's own for the synthesised speech, removed on the way out.
+class Scratch {
+ public:
+  Scratch() : path_(fs::temp_directory_path() / ("vkgesture-speak-" + std::to_string(getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void run(const SpeakArgs& a) {
+  if (a.audio.empty() == a.text.empty())
+    throw InputError("speak: give exactly one of --audio IN.wav and --text \"...\"");
+  if (!a.text.empty() && a.text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError("--text: nothing to say (the text is blank)");
+  pipeline::SpeechVideoOptions options;
+  std::tie(options.width, options.height) = parse_size(a.size);
+  options.fps = a.fps;
+  options.msaa = a.msaa;
+  options.seed = a.seed;
+  options.mark = !a.no_mark;
+  try {
+    options.camera = render::parse_camera(a.camera);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  // Checked before any work: each in an existing folder, none an input or another output.
+  std::vector<std::pair<fs::path, std::string>> outs{{a.out, "--out"}};
+  if (!a.save_speech.empty()) outs.emplace_back(a.save_speech, "--save-speech");
+  if (!a.save_motion.empty()) outs.emplace_back(a.save_motion, "--save-motion");
+  for (size_t i = 0; i < outs.size(); ++i) {
+    io::check_output_path(outs[i].first, outs[i].second);
+    for (const fs::path& in : {a.weights, a.audio, a.model})
+      if (!in.empty() && io::same_file(in, outs[i].first))
+        throw InputError(outs[i].first.string() + " (" + outs[i].second + ") is also an input");
+    for (size_t j = 0; j < i; ++j)
+      if (io::same_file(outs[j].first, outs[i].first))
+        throw InputError(outs[i].first.string() + " (" + outs[i].second +
+                         ") is also the output of " + outs[j].second);
+  }
+  if (!fs::is_regular_file(a.weights))
+    throw InputError(a.weights.string() + ": no such checkpoint (--weights; train writes one)");
+
+  const body::Model body =
+      a.model.empty() ? body::load_procedural_model() : body::load_model(a.model);
+  Scratch scratch;
+  fs::path speech = a.audio;
+  if (!a.text.empty()) {
+    speaker::Utterance u{a.text, a.voice, a.words_per_minute, 50};
+    const audio::Audio spoken = speaker::speak(u, scratch.path());
+    speech = a.save_speech.empty() ? scratch.path() / "speech.wav" : a.save_speech;
+    audio::write_wav(speech, spoken.samples, spoken.sample_rate);
+  }
+
+  Device device;
+  nn::GestureModel model(device, a.weights);
+  pipeline::SpeechVideoTimes times;
+  const body::Motion motion = pipeline::generate_motion(model, speech, a.seed, &times);
+  if (!a.save_motion.empty()) body::write_motion(a.save_motion, motion);
+  pipeline::SpeechVideoTimes render_times;
+  pipeline::render_speech_video(device, body, motion, speech, a.out, options, &render_times);
+  std::printf(
+      "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; generation %.2f s, first frame "
+      "encoding after %.2f s, all done in %.2f s (%.1f frames/s)\n",
+      a.out.string().c_str(), static_cast<long long>(render_times.frames), options.width,
+      options.height, options.fps, times.speech_seconds, times.generation,
+      times.generation + render_times.first_frame, times.generation + render_times.total,
+      double(render_times.frames) / (times.generation + render_times.total));
+}
+
+}  // namespace
+
+void add_speak(CLI::App& app) {
+  auto a = std::make_shared<SpeakArgs>();
+  auto* cmd = app.add_subcommand(
+      "speak", "Speech or text to a video of the trained speaker gesturing (marked as generated)");
+  cmd->add_option("--weights", a->weights, "Checkpoint .safetensors from train")->required();
+  cmd->add_option("--audio", a->audio, "Speech (WAV, FLAC, ...)");
+  cmd->add_option("--text", a->text, "Text to speak with espeak-ng instead of --audio");
+  cmd->add_option("--voice", a->voice, "espeak-ng voice for --text")->capture_default_str();
+  cmd->add_option("--words-per-minute", a->words_per_minute, "Speaking rate for --text")
+      ->check(CLI::Range(80, 450))
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "Video .mp4 (H.264 + AAC speech)")->required();
+  cmd->add_option("--model", a->model,
+                  "SMPL-X body model .npz to render (default: the procedural one)");
+  cmd->add_option("--seed", a->seed, "Chooses the training frame generation starts from")
+      ->capture_default_str();
+  cmd->add_option("--size", a->size, "WIDTHxHEIGHT (even)")->capture_default_str();
+  cmd->add_option("--fps", a->fps, "Video frames per second (the motion is 30 fps)")
+      ->check(CLI::Range(1.0, 240.0))
+      ->capture_default_str();
+  cmd->add_option("--msaa", a->msaa, "Samples per pixel")
+      ->check(CLI::IsMember({1u, 2u, 4u, 8u}))
+      ->capture_default_str();
+  cmd->add_option("--camera", a->camera, "fit (the fitting camera) | framing | orbit")
+      ->capture_default_str();
+  cmd->add_option("--save-speech", a->save_speech, "Also keep the speech --text made (.wav)");
+  cmd->add_option("--save-motion", a->save_motion, "Also write the generated motion (.npz)");
+  cmd->add_flag("--no-mark", a->no_mark,
+                "Omit the visible 'generated' mark (disclosing synthetic content is then the "
+                "user's responsibility)");
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace vkg::cli
