@@ -2,9 +2,17 @@
 // baseline measured in the same run, and the ratio).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <iostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "io/error.h"
 
 #include "tools/bench/bench.h"
 #include "tools/commands.h"
@@ -24,7 +32,13 @@ std::vector<Comparison>& comparison_list() {
 
 class CollectingReporter : public benchmark::ConsoleReporter {
  public:
-  CollectingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_Defaults : OO_Tabular) {}
+  // `to_stderr`: the benchmark lines go to stderr (stdout then carries only the JSON).
+  explicit CollectingReporter(bool to_stderr)
+      : ConsoleReporter(isatty(to_stderr ? STDERR_FILENO : STDOUT_FILENO) ? OO_Defaults
+                                                                           : OO_Tabular) {
+    SetOutputStream(to_stderr ? &std::cerr : &std::cout);
+    SetErrorStream(&std::cerr);
+  }
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
@@ -53,16 +67,90 @@ const std::vector<Comparison>& comparisons() {
 }  // namespace vkg::bench
 
 namespace vkg::cli {
+namespace {
+
+// One line of the table: a comparison, or a measured benchmark that has none.
+struct TableRow {
+  std::string row, unit, baseline_label;
+  double value = 0, baseline = std::nan("");
+  double ratio() const { return baseline > 0 ? value / baseline : std::nan(""); }
+};
+
+std::vector<TableRow> table_rows(const bench::CollectingReporter& reporter) {
+  std::vector<TableRow> rows;
+  std::set<std::string> shown;
+  for (const bench::Comparison& c : bench::comparisons()) {
+    auto ours = reporter.rates.find(c.ours);
+    if (ours == reporter.rates.end() || !ours->second.count(c.counter)) continue;
+    TableRow r{c.row, c.counter, c.baseline_label, ours->second.at(c.counter)};
+    shown.insert(c.ours);
+    if (!c.baseline.empty()) {
+      shown.insert(c.baseline);
+      auto base = reporter.rates.find(c.baseline);
+      if (base != reporter.rates.end() && base->second.count(c.counter))
+        r.baseline = base->second.at(c.counter);
+      if (r.baseline_label.empty()) r.baseline_label = c.baseline;
+    } else if (c.fixed_baseline > 0) {
+      r.baseline = c.fixed_baseline;
+    }
+    rows.push_back(r);
+  }
+  // Benchmarks no comparison names still get their rows (every counter they report).
+  for (const auto& [name, counters] : reporter.rates) {
+    if (shown.count(name)) continue;
+    for (const auto& [counter, value] : counters) rows.push_back({name, counter, "", value});
+  }
+  return rows;
+}
+
+void print_table(const std::vector<TableRow>& rows) {
+  std::printf("\n%-44s %12s %-10s %12s %-34s %8s\n", "row", "vkgesture", "unit", "baseline",
+              "(what)", "ratio");
+  for (const TableRow& r : rows) {
+    char base[32] = "-", ratio[32] = "-";
+    if (!std::isnan(r.baseline)) std::snprintf(base, sizeof base, "%.2f", r.baseline);
+    if (!std::isnan(r.ratio())) std::snprintf(ratio, sizeof ratio, "%.2fx", r.ratio());
+    std::printf("%-44s %12.2f %-10s %12s %-34s %8s\n", r.row.c_str(), r.value, r.unit.c_str(), base,
+                r.baseline_label.c_str(), ratio);
+  }
+}
+
+std::string json_rows(const std::string& device, const std::vector<TableRow>& rows) {
+  nlohmann::json j;
+  j["device"] = device;
+  j["rows"] = nlohmann::json::array();
+  for (const TableRow& r : rows) {
+    auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+    j["rows"].push_back({{"row", r.row},
+                         {"value", r.value},
+                         {"unit", r.unit},
+                         {"baseline", number(r.baseline)},
+                         {"baseline_label", r.baseline_label},
+                         {"ratio", number(r.ratio())}});
+  }
+  return j.dump(2);
+}
+
+// --quick leaves out the rows that take tens of seconds an iteration (whole videos, a minute
+// of speech, training the full step, three minutes of speaker data).
+constexpr const char* kSlowRows =
+    "speak/|render/end_to_end|render/libx264|model/dr2|dataset/|make_speaker/";
+
+}  // namespace
 
 void add_bench(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: GPU kernels against CPU baselines");
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: one table, each row beside its baseline");
   auto filter = std::make_shared<std::string>();
   auto min_time = std::make_shared<double>(0.5);
+  auto json = std::make_shared<bool>(false);
+  auto quick = std::make_shared<bool>(false);
   cmd->add_option("--filter", *filter,
                   "Only benchmarks whose name matches this regular expression");
   cmd->add_option("--min-time", *min_time, "Seconds each benchmark runs at least")
       ->capture_default_str();
-  cmd->callback([filter, min_time] {
+  cmd->add_flag("--json", *json, "Print the table as JSON on stdout (benchmark output on stderr)");
+  cmd->add_flag("--quick", *quick, "Under a minute: short runs, the slowest rows left out");
+  cmd->callback([filter, min_time, json, quick] {
     bench::register_gemm_benchmarks();
     bench::register_conv_benchmarks();
     bench::register_skin_benchmarks();
@@ -71,33 +159,29 @@ void add_bench(CLI::App& app) {
     bench::register_make_speaker_benchmarks();
     bench::register_dataset_benchmarks();
     bench::register_render_benchmarks();
-    std::string filter_flag =
-        "--benchmark_filter=" + (filter->empty() ? std::string(".") : *filter);
-    std::string time_flag = "--benchmark_min_time=" + std::to_string(*min_time);
-    std::vector<std::string> args = {"vkgesture-bench", filter_flag, time_flag};
+    bench::register_speak_benchmarks();
+    std::string pattern = filter->empty() ? std::string(".") : *filter;
+    if (*quick) pattern = "-" + std::string(kSlowRows);
+    if (*quick && !filter->empty())
+      throw InputError("bench: --quick chooses its own rows; give --filter or --quick, not both");
+    std::vector<std::string> args = {
+        "vkgesture-bench", "--benchmark_filter=" + pattern,
+        "--benchmark_min_time=" + std::to_string(*quick ? 0.05 : *min_time)};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     int argc = static_cast<int>(argv.size());
     benchmark::Initialize(&argc, argv.data());
-    std::printf("device: %s\n", bench::device().info().name.c_str());
-    bench::CollectingReporter reporter;
+    // With --json the JSON alone goes to stdout; Google Benchmark's own lines to stderr.
+    FILE* human = *json ? stderr : stdout;
+    const std::string device = bench::device().info().name;
+    std::fprintf(human, "device: %s\n", device.c_str());
+    bench::CollectingReporter reporter(*json);
     benchmark::RunSpecifiedBenchmarks(&reporter);
-
-    std::printf("\n%-36s %14s %14s %8s\n", "row", "vkgesture", "baseline", "ratio");
-    for (const bench::Comparison& c : bench::comparisons()) {
-      auto ours = reporter.rates.find(c.ours);
-      if (ours == reporter.rates.end()) continue;
-      double value = ours->second[c.counter];
-      auto base = reporter.rates.find(c.baseline);
-      if (base == reporter.rates.end()) {
-        std::printf("%-36s %9.1f %-4s %14s %8s\n", c.row.c_str(), value, c.counter.c_str(), "-",
-                    "-");
-        continue;
-      }
-      double baseline = base->second[c.counter];
-      std::printf("%-36s %9.1f %-4s %9.1f %-4s %7.2fx\n", c.row.c_str(), value, c.counter.c_str(),
-                  baseline, c.counter.c_str(), baseline > 0 ? value / baseline : 0.0);
-    }
+    const std::vector<TableRow> rows = table_rows(reporter);
+    if (*json)
+      std::printf("%s\n", json_rows(device, rows).c_str());
+    else
+      print_table(rows);
     benchmark::Shutdown();
   });
 }

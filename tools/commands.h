@@ -23,5 +23,6 @@ void add_render(CLI::App& app);
 void add_contact_sheet(CLI::App& app);
 void add_trace(CLI::App& app);
 void add_speak(CLI::App& app);
+void add_demo(CLI::App& app);
 
 }  // namespace vkg::cli

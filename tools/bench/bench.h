@@ -10,12 +10,15 @@
 
 namespace vkg::bench {
 
-// One table row: the rate counter `counter` of benchmark `ours` against `baseline`.
+// One table row: the counter `counter` of benchmark `ours` against the same counter of
+// benchmark `baseline`, or against a fixed figure (real time: 30 frames/s).
 struct Comparison {
   std::string row;
   std::string ours;
-  std::string baseline;  // empty: no baseline for this row
-  std::string counter;   // "GFLOP/s", "frames/s", ...
+  std::string baseline;        // empty: no baseline benchmark for this row
+  std::string counter;         // "GFLOP/s", "frames/s", ...
+  double fixed_baseline = 0;   // used when `baseline` is empty and this is positive
+  std::string baseline_label;  // what the baseline is ("Eigen", "real time"); default: its name
 };
 
 Device& device();
@@ -35,5 +38,6 @@ void register_fit_benchmarks();
 void register_make_speaker_benchmarks();
 void register_dataset_benchmarks();
 void register_render_benchmarks();
+void register_speak_benchmarks();
 
 }  // namespace vkg::bench
