@@ -20,9 +20,9 @@
 #include "io/error.h"
 #include "nn/gesture_model.h"
 #include "pipeline/demo_report.h"
-#include "pipeline/line_plot.h"
 #include "pipeline/side_by_side.h"
 #include "pipeline/speech_video.h"
+#include "render/chart.h"
 #include "render/pictures.h"
 #include "render/sheets.h"
 #include "speaker/dataset.h"
@@ -207,6 +207,10 @@ std::string DemoSettings::describe() const {
               speaker_minutes, static_cast<unsigned long long>(speaker_seed), held_out_clips);
   d += format("  keypoints: %.1f px noise, %.0f %% dropouts, %.0f %% glitching frames\n",
               keypoints.noise_px, 100 * keypoints.dropout, 100 * keypoints.glitch);
+  d += format("  posture: %s\n", posture == speaker::Posture::Seated ? "seated (translation held)"
+                                 : posture == speaker::Posture::Standing
+                                     ? "standing (translation learnt)"
+                                     : "found from the data");
   d += format("  training: %.2f minutes, validation every %lld steps, nn::TrainOptions %s\n",
               train_minutes, static_cast<long long>(validate_every), train.to_json().c_str());
   d += format("  videos: speech %ux%u, side by side 2 x %ux%u, %ux MSAA\n", video_size, video_size,
@@ -318,6 +322,7 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   t = Clock::now();
   speaker::DatasetOptions data_options;
   data_options.seed = uint32_t(s.train.seed);
+  data_options.posture = s.posture;
   const speaker::Dataset data = speaker::Dataset::load(l.fitted, model, data_options);
   Device device;
   {
@@ -399,19 +404,21 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   trace.size = 540;
   render::write_png(out / "trace.png", render::trace_map(device, model, generated[0], trace));
   render::write_png(out / "trace-truth.png", render::trace_map(device, model, truth, trace));
-  std::vector<Series> curve(3);
-  curve[0] = {"training L1", {}, {}, {30, 90, 200}};
-  curve[1] = {"validation L1", {}, {}, {220, 60, 30}};
-  curve[2] = {"mean pose (validation)", {}, {}, {120, 120, 120}, true};
+  render::Chart chart;
+  chart.title = "L1 of face, body and hands (normalised units)";
+  chart.x_label = "step";
+  chart.y_label = "L1";
+  render::ChartSeries training_l1{"training L1", {30, 90, 200}},
+      validation{"validation L1", {220, 60, 30}};
+  validation.markers = true;
   for (const auto& p : r.curve) {
-    curve[0].x.push_back(double(p.step)), curve[0].y.push_back(p.train_l1);
+    training_l1.x.push_back(double(p.step)), training_l1.y.push_back(p.train_l1);
     if (p.validation_l1 >= 0)
-      curve[1].x.push_back(double(p.step)), curve[1].y.push_back(p.validation_l1);
+      validation.x.push_back(double(p.step)), validation.y.push_back(p.validation_l1);
   }
-  curve[2].x = {double(r.curve.front().step), double(r.curve.back().step)};
-  curve[2].y = {r.mean_pose_validation_l1, r.mean_pose_validation_l1};
-  render::write_png(out / "loss.png",
-                    line_plot(curve, "L1 of face, body and hands (normalised units)", "step"));
+  chart.series = {training_l1, validation};
+  chart.lines = {{"mean pose (validation)", {120, 120, 120}, r.mean_pose_validation_l1}};
+  render::write_chart(out / "loss.png", chart);
   stage("pictures", "contact-sheet.png, trace.png, trace-truth.png, loss.png", t);
 
   r.total_seconds = since(begin);

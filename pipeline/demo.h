@@ -14,6 +14,7 @@
 
 #include "fitting/synthetic_keypoints.h"
 #include "nn/trainer.h"
+#include "speaker/dataset.h"
 #include "speaker/evaluation.h"
 #include "speaker/synthetic.h"
 
@@ -27,7 +28,10 @@ struct DemoSettings {
   fitting::KeypointNoise keypoints{.noise_px = 2.0, .dropout = 0.05, .glitch = 0.02};
   double train_minutes = 0;  // the training's time box
   int64_t validate_every = 0;
-  nn::TrainOptions train;                            // nn::TrainOptions' defaults, seed aside
+  // The synthetic speaker sits: its fitted translation moves only by the fit's jitter, which
+  // would otherwise read as a standing speaker's weight shifts.
+  speaker::Posture posture = speaker::Posture::Seated;
+  nn::TrainOptions train;  // nn::TrainOptions' defaults (quick: a narrower network)
   uint32_t video_size = 0, side_size = 0, msaa = 4;  // speech.mp4, each half of side-by-side
 
   static DemoSettings full();    // <= 10 minutes on 2 cores with lavapipe
