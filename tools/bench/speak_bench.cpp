@@ -75,6 +75,8 @@ void register_speak_benchmarks() {
       ->Iterations(1);
   add_comparison({"speak 1080x1080, 60 s of speech", "speak/end_to_end/1080/60s", "", "frames/s",
                   30.0, "real time"});
+  add_comparison({"speak: first frame to the encoder (s)", "speak/end_to_end/1080/60s", "",
+                  "first frame s"});
 }
 
 }  // namespace vkg::bench
