@@ -30,6 +30,11 @@ std::vector<Comparison>& comparison_list() {
   return list;
 }
 
+std::map<std::string, std::string>& note_map() {
+  static std::map<std::string, std::string> notes;
+  return notes;
+}
+
 class CollectingReporter : public benchmark::ConsoleReporter {
  public:
   // `to_stderr`: the benchmark lines go to stderr (stdout then carries only the JSON).
@@ -64,6 +69,14 @@ const std::vector<Comparison>& comparisons() {
   return comparison_list();
 }
 
+void set_baseline_note(const std::string& baseline, std::string note) {
+  note_map()[baseline] = std::move(note);
+}
+const std::string* baseline_note(const std::string& baseline) {
+  auto it = note_map().find(baseline);
+  return it == note_map().end() ? nullptr : &it->second;
+}
+
 }  // namespace vkg::bench
 
 namespace vkg::cli {
@@ -72,6 +85,7 @@ namespace {
 // One line of the table: a comparison, or a measured benchmark that has none.
 struct TableRow {
   std::string row, unit, baseline_label;
+  std::string note;  // what the baseline ran on, or why it measured nothing
   double value = 0, baseline = std::nan("");
   double ratio() const { return baseline > 0 ? value / baseline : std::nan(""); }
 };
@@ -82,7 +96,8 @@ std::vector<TableRow> table_rows(const bench::CollectingReporter& reporter) {
   for (const bench::Comparison& c : bench::comparisons()) {
     auto ours = reporter.rates.find(c.ours);
     if (ours == reporter.rates.end() || !ours->second.count(c.counter)) continue;
-    TableRow r{c.row, c.counter, c.baseline_label, ours->second.at(c.counter)};
+    TableRow r{c.row, c.counter, c.baseline_label, "", ours->second.at(c.counter)};
+    if (const std::string* note = bench::baseline_note(c.baseline)) r.note = *note;
     shown.insert(c.ours);
     if (!c.baseline.empty()) {
       shown.insert(c.baseline);
@@ -98,7 +113,7 @@ std::vector<TableRow> table_rows(const bench::CollectingReporter& reporter) {
   // Benchmarks no comparison names still get their rows (every counter they report).
   for (const auto& [name, counters] : reporter.rates) {
     if (shown.count(name)) continue;
-    for (const auto& [counter, value] : counters) rows.push_back({name, counter, "", value});
+    for (const auto& [counter, value] : counters) rows.push_back({name, counter, "", "", value});
   }
   return rows;
 }
@@ -113,6 +128,10 @@ void print_table(const std::vector<TableRow>& rows) {
     std::printf("%-44s %12.2f %-10s %12s %-34s %8s\n", r.row.c_str(), r.value, r.unit.c_str(), base,
                 r.baseline_label.c_str(), ratio);
   }
+  std::set<std::string> noted;
+  for (const TableRow& r : rows)
+    if (!r.note.empty() && noted.insert(r.baseline_label).second)
+      std::printf("baseline %s: %s\n", r.baseline_label.c_str(), r.note.c_str());
 }
 
 std::string json_rows(const std::string& device, const std::vector<TableRow>& rows) {
@@ -126,7 +145,8 @@ std::string json_rows(const std::string& device, const std::vector<TableRow>& ro
                          {"unit", r.unit},
                          {"baseline", number(r.baseline)},
                          {"baseline_label", r.baseline_label},
-                         {"ratio", number(r.ratio())}});
+                         {"ratio", number(r.ratio())},
+                         {"baseline_note", r.note}});
   }
   return j.dump(2);
 }

@@ -1,6 +1,7 @@
-// Rendered frames per second: skinning + rasterization (4x MSAA) + readback at 512x512 and
-// 1080x1080, and `render` end to end (those plus the mark and libx264 veryfast through the
-// ffmpeg pipe) beside libx264 alone encoding the same frames, at 1080x1080.
+// Rendered frames per second: skinning + rasterization (4x MSAA, of the pixels the meshes
+// can touch) + readback at 512x512 and 1080x1080, and `render` end to end (those plus the mark and
+// libx264 veryfast through the ffmpeg pipe) beside libx264 alone encoding the same frames, at
+// 1080x1080.
 #include <unistd.h>
 #include <filesystem>
 #include <string>
@@ -66,8 +67,12 @@ void run_raster(benchmark::State& state, uint32_t size) {
   camera.near = 20;
   camera.far = 30;
   std::vector<std::byte> out(size_t(size) * size * 4);
+  std::vector<float> skinned(size_t(kBatch) * model().num_vertices * render::kSkinnedVertexFloats);
   for (auto _ : state) {
     skinning.skin(frames);
+    // As render_motion does: only the pixels the batch's meshes can touch.
+    skinning.vertices().download(skinned.data(), skinned.size() * 4);
+    raster.restrict_to(render::covered_pixels(camera, skinned, render::kSkinnedVertexFloats));
     for (uint32_t i = 0; i < kBatch; ++i) {
       raster.render(i % raster.ring_size(), i, camera);
       auto px = raster.pixels(i % raster.ring_size());
