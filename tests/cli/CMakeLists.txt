@@ -16,6 +16,6 @@ add_dependencies(hostile_cli_test vkgesture)
 # bench: one table as JSON (each row with its baseline and ratio), and --quick's own choice.
 add_test(NAME cli_bench_json COMMAND vkgesture bench --json --filter "gemm/.*256" --min-time 0.01)
 set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
-  "\"baseline\": [0-9.e+-]+,\n *\"baseline_label\": \"gemm/eigen/256\\^3\",\n *\"ratio\": [0-9.e+-]+,\n *\"row\": \"gemm 256\\^3\"")
+  "\"baseline\": [0-9.e+-]+,\n *\"baseline_label\": \"gemm/eigen/256\\^3\",\n *\"baseline_note\": \"[^\"]*\",\n *\"ratio\": [0-9.e+-]+,\n *\"row\": \"gemm 256\\^3\"")
 vkg_add_cli_failure_test(cli_bench_quick_and_filter CODE 2 REGEX "--filter or --quick"
   ARGS bench --quick --filter gemm)
