@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <iostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -40,7 +40,7 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   // `to_stderr`: the benchmark lines go to stderr (stdout then carries only the JSON).
   explicit CollectingReporter(bool to_stderr)
       : ConsoleReporter(isatty(to_stderr ? STDERR_FILENO : STDOUT_FILENO) ? OO_Defaults
-                                                                           : OO_Tabular) {
+                                                                          : OO_Tabular) {
     SetOutputStream(to_stderr ? &std::cerr : &std::cout);
     SetErrorStream(&std::cerr);
   }

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace vkg::test {
@@ -33,15 +34,22 @@ inline std::string vkgesture() {
   return VKGESTURE_BINARY;
 }
 
-// Removed and made afresh once per process.
+// Made afresh once per process and removed when it exits (a demo folder is ~100 MB).
 inline const std::filesystem::path& scratch(const std::string& name) {
-  static const std::filesystem::path dir = [&] {
+  struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder dir{[&] {
     auto d = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;
-  }();
-  return dir;
+  }()};
+  return dir.path;
 }
 
 struct Stream {
