@@ -12,7 +12,7 @@ target_link_libraries(vkgesture PRIVATE CLI11::CLI11 benchmark::benchmark nlohma
 # The PyTorch baseline script the model rows run (VKG_PYTORCH_BASELINE overrides it).
 set_source_files_properties(bench/pytorch_baseline.cpp PROPERTIES COMPILE_DEFINITIONS
   "VKG_PYTORCH_BASELINE_SCRIPT=\"${PROJECT_SOURCE_DIR}/tools/bench/pytorch_baseline.py\"")
-foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render)
+foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render vkg_pipeline)
   if(TARGET ${lib})
     target_link_libraries(vkgesture PRIVATE ${lib})
   endif()
