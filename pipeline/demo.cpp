@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -140,6 +141,13 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+double best_validation(const DemoResult& r) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const TrainingPoint& p : r.curve)
+    if (p.validation_l1 >= 0) best = std::min(best, p.validation_l1);
+  return best;
+}
+
 double mean_l1(const nn::ValidationL1& v) {
   return (v.face + v.body + v.hands) / 3;
 }
@@ -174,6 +182,13 @@ void judge(DemoResult& r) {
 }
 
 }  // namespace
+
+nn::TrainOptions short_run_options() {
+  nn::TrainOptions o;
+  o.lr = 1e-3;
+  o.losses.w_velocity = 5;
+  return o;
+}
 
 DemoSettings DemoSettings::full() {
   DemoSettings s;
@@ -326,20 +341,27 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   const speaker::Dataset data = speaker::Dataset::load(l.fitted, model, data_options);
   Device device;
   {
+    // The checkpoint kept is the one of the lowest validation L1: a few minutes of speech
+    // overfit within a few hundred steps.
     nn::Trainer trainer(device, data, s.train);
     r.mean_pose_validation_l1 = mean_l1(trainer.mean_pose_baseline());
+    double best = std::numeric_limits<double>::infinity();
+    auto validate = [&](TrainingPoint& p) {
+      p.validation_l1 = mean_l1(trainer.validate());
+      if (p.validation_l1 < best) {
+        best = p.validation_l1;
+        r.best_step = p.step;
+        trainer.save(out / "model.safetensors");
+      }
+    };
     while (since(t) < 60 * s.train_minutes) {
       const nn::Dr2Losses losses = trainer.step();
       TrainingPoint p{trainer.steps_done(), (losses.face + losses.body + losses.hands) / 3, -1};
-      if (p.step % s.validate_every == 0 || p.step == 1)
-        p.validation_l1 = mean_l1(trainer.validate());
+      if (p.step % s.validate_every == 0 || p.step == 1) validate(p);
       r.curve.push_back(p);
     }
-    if (r.curve.empty() || r.curve.back().validation_l1 < 0) {
-      if (r.curve.empty()) throw std::runtime_error("demo: the training time box allowed no step");
-      r.curve.back().validation_l1 = mean_l1(trainer.validate());
-    }
-    trainer.save(out / "model.safetensors");
+    if (r.curve.empty()) throw std::runtime_error("demo: the training time box allowed no step");
+    if (r.curve.back().validation_l1 < 0) validate(r.curve.back());
   }
   io::write_file_atomic(out / "loss.csv", [&](std::ostream& csv) {
     csv << "step,train_l1,validation_l1\n";
@@ -350,9 +372,11 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
     }
   });
   stage("train",
-        format("%s; %lld steps of %u windows, validation L1 %.4f (mean pose %.4f)",
+        format("%s; %lld steps of %u windows, validation L1 %.4f at the end, %.4f at step %lld "
+               "(kept; mean pose %.4f)",
                data.summary().c_str(), static_cast<long long>(r.curve.back().step), s.train.batch,
-               r.curve.back().validation_l1, r.mean_pose_validation_l1),
+               r.curve.back().validation_l1, best_validation(r),
+               static_cast<long long>(r.best_step), r.mean_pose_validation_l1),
         t);
 
   // 5. Generation for the held-out speech.
@@ -369,10 +393,14 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
 
   // 6. The evaluate table on the held-out clips.
   t = Clock::now();
+  // In the checkpoint's parameter space: a PCA fitted on a few seconds of held-out motion
+  // would blow its barely varying components up.
   r.evaluation = speaker::evaluate(
-      speaker::read_evaluation_clips({l.held_out_fitted, {l.generated}, l.held_out}), model);
-  r.evaluation_truth = speaker::evaluate(
-      speaker::read_evaluation_clips({l.held_out, {l.generated}, l.held_out}), model);
+      speaker::read_evaluation_clips({l.held_out_fitted, {l.generated}, l.held_out}), model,
+      &gesture.speaker());
+  r.evaluation_truth =
+      speaker::evaluate(speaker::read_evaluation_clips({l.held_out, {l.generated}, l.held_out}),
+                        model, &gesture.speaker());
   judge(r);
   stage("evaluate",
         format("generated %s the mean pose: %s", r.beats_mean_pose ? "beats" : "does not beat",

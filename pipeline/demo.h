@@ -20,6 +20,8 @@
 
 namespace vkg::pipeline {
 
+nn::TrainOptions short_run_options();
+
 struct DemoSettings {
   std::string name;            // "full" or "quick"
   double speaker_minutes = 0;  // speech of the whole synthetic speaker, held-out clips included
@@ -31,7 +33,10 @@ struct DemoSettings {
   // The synthetic speaker sits: its fitted translation moves only by the fit's jitter, which
   // would otherwise read as a standing speaker's weight shifts.
   speaker::Posture posture = speaker::Posture::Seated;
-  nn::TrainOptions train;  // nn::TrainOptions' defaults (quick: a narrower network)
+  // A short time box on minutes of speech: Adam at 1e-3 rather than DESIGN.md's 1e-4 (which
+  // needs hours), and velocity weighted 5 so the first hundred steps learn smooth motion
+  // (at 1 the early network's frame-to-frame flicker reads as jitter and as false beats).
+  nn::TrainOptions train = short_run_options();
   uint32_t video_size = 0, side_size = 0, msaa = 4;  // speech.mp4, each half of side-by-side
 
   static DemoSettings full();    // <= 10 minutes on 2 cores with lavapipe
@@ -63,6 +68,7 @@ struct DemoResult {
   std::vector<StageTime> stages;
   FitAccuracy fit;  // every clip, held-out ones included
   std::vector<TrainingPoint> curve;
+  int64_t best_step = 0;  // the step of the checkpoint kept: the lowest validation L1
   double mean_pose_validation_l1 = 0;
   // The held-out clips as vkgesture evaluate gives them: against their fitted motion (the
   // paper's protocol, its test motion is fitted from video too; the check uses this one) and
