@@ -109,13 +109,15 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
         cv::circle(image, p, 4, bgr(s.rgb), cv::FILLED, cv::LINE_AA);
   }
 
-  // Legend, top right: series first, then the reference lines (dashed).
-  int row = top + 18;
+  // Legend, bottom right (curves of losses and errors run above it): series first, then
+  // the reference lines (dashed).
   const int key = W - right - 250;
   const int entries = int(chart.series.size() + chart.lines.size());
-  cv::rectangle(image, {key - 8, top + 4}, {W - right - 4, top + 10 + 18 * entries},
+  const int box_top = H - bottom - 10 - 18 * entries;
+  int row = box_top + 14;
+  cv::rectangle(image, {key - 8, box_top}, {W - right - 4, H - bottom - 4},
                 cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(image, {key - 8, top + 4}, {W - right - 4, top + 10 + 18 * entries}, grid, 1);
+  cv::rectangle(image, {key - 8, box_top}, {W - right - 4, H - bottom - 4}, grid, 1);
   auto legend = [&](const std::string& label, const std::array<uint8_t, 3>& rgb, bool dashed) {
     if (dashed) {
       cv::line(image, {key, row - 4}, {key + 8, row - 4}, bgr(rgb), 1, cv::LINE_AA);
