@@ -195,8 +195,8 @@ DemoSettings DemoSettings::full() {
   s.name = "full";
   s.speaker_minutes = 2.5;
   s.held_out_clips = 2;
-  s.train_minutes = 4;
-  s.validate_every = 20;
+  s.train_minutes = 5;
+  s.validate_every = 10;
   s.video_size = 1080;
   s.side_size = 540;
   return s;
