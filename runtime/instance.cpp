@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "runtime/error.h"
+#include "runtime/keep_drivers_mapped.h"
 
 namespace vkg {
 namespace {
@@ -96,6 +97,7 @@ Instance::Instance() {
         "no Vulkan driver found (vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER); "
         "install mesa-vulkan-drivers for the CPU driver lavapipe, or your GPU's driver");
   vk_check(result, "vkCreateInstance");
+  keep_drivers_mapped();
 
   if (validate) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
