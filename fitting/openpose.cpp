@@ -16,6 +16,11 @@ namespace {
 
 using nlohmann::json;
 
+// One frame's JSON is kilobytes; parsed, JSON takes tens of times its size, and each person
+// read takes 3.3 KB whatever the file spent on it ("{}" is one person), so both are bounded.
+constexpr size_t kMaxFileBytes = size_t(64) << 20;
+constexpr size_t kMaxPeople = 10000;
+
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what) {
   throw InputError(file.string() + ": " + what);
 }
@@ -120,7 +125,7 @@ KeypointFrame read_keypoint_file(const std::filesystem::path& path) {
   KeypointFrame frame;
   frame.file = path;
   frame.number = frame_number(path.filename().string());
-  const std::string text = io::read_file(path);
+  const std::string text = io::read_file(path, kMaxFileBytes);
   json doc;
   try {
     doc = json::parse(text);
@@ -131,6 +136,9 @@ KeypointFrame read_keypoint_file(const std::filesystem::path& path) {
   auto people = doc.find("people");
   if (people == doc.end()) fail(path, "missing key 'people'");
   if (!people->is_array()) fail(path, "'people': expected an array");
+  if (people->size() > kMaxPeople)
+    fail(path, "'people' holds " + std::to_string(people->size()) + " entries, more than the " +
+                   std::to_string(kMaxPeople) + " one frame can have");
   for (size_t i = 0; i < people->size(); ++i) {
     const json& person = (*people)[i];
     if (!person.is_object()) fail(path, "people[" + std::to_string(i) + "]: expected an object");

@@ -12,6 +12,9 @@ namespace {
 // Prefixes of the other modules a full checkpoint carries.
 constexpr const char* kOtherModules[] = {"disc.", "optim."};
 
+// Far beyond the paper's 256 (and train's --width limit of 1024).
+constexpr size_t kMaxWidth = 8192;
+
 bool belongs_elsewhere(const std::string& name) {
   for (const char* prefix : kOtherModules)
     if (name.starts_with(prefix)) return true;
@@ -24,10 +27,15 @@ Audio2GesturesConfig weights_config(const io::SafeTensors& file, const std::stri
   const io::SafeTensor& body = file.at("body.c3.weight", where);
   const io::SafeTensor& audio = file.at("audio.c3.conv.weight", where);
   Audio2GesturesConfig config;
-  if (audio.shape.size() != 4 || audio.shape[0] < 8)
-    throw InputError(where + ": tensor 'audio.c3.conv.weight' has shape " +
-                     io::shape_string(audio.shape) + ", expected [width, width / 2, 4, 4]");
-  config.width = uint32_t(audio.shape[0]);
+  // The whole shape, not just the width: a zero-sized tensor could otherwise claim any width
+  // and have the caller lay out (and allocate) a network that size before any other check.
+  const size_t width = audio.shape.size() == 4 ? audio.shape[0] : 0;
+  if (width < 8 || width > kMaxWidth || audio.shape[1] != width / 2 || audio.shape[2] != 4 ||
+      audio.shape[3] != 4)
+    throw InputError(
+        where + ": tensor 'audio.c3.conv.weight' has shape " + io::shape_string(audio.shape) +
+        ", expected [width, width / 2, 4, 4] with width from 8 to " + std::to_string(kMaxWidth));
+  config.width = uint32_t(width);
   if (body.shape.empty() || (body.shape[0] != 35 && body.shape[0] != 38))
     throw InputError(where + ": tensor 'body.c3.weight' has " +
                      (body.shape.empty() ? std::string("no") : std::to_string(body.shape[0])) +
@@ -38,10 +46,15 @@ Audio2GesturesConfig weights_config(const io::SafeTensors& file, const std::stri
 
 int64_t load_generator_weights(const io::SafeTensors& file, ParameterStore& store,
                                const std::string& where) {
-  const ParameterRegistry& registry = store.registry();
-  std::vector<float> flat(registry.total_floats());
-  registry.from_safetensors(file, "", flat, where);
+  std::vector<float> flat(store.registry().total_floats());
+  const int64_t batches = read_generator_weights(file, store.registry(), flat, where);
   store.upload(flat);
+  return batches;
+}
+
+int64_t read_generator_weights(const io::SafeTensors& file, const ParameterRegistry& registry,
+                               std::span<float> flat, const std::string& where) {
+  registry.from_safetensors(file, "", flat, where);
 
   std::vector<std::string> names = registry.names();
   std::set<std::string> known(names.begin(), names.end());

@@ -7,6 +7,7 @@
 // means the file is laid out for another network.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "io/safetensors.h"
@@ -22,6 +23,10 @@ Audio2GesturesConfig weights_config(const io::SafeTensors& file, const std::stri
 // returns the BatchNorm batch count the file records (0 when it has none).
 int64_t load_generator_weights(const io::SafeTensors& file, ParameterStore& store,
                                const std::string& where);
+
+// The same into a flat buffer of registry.total_floats() values, on the CPU (no device).
+int64_t read_generator_weights(const io::SafeTensors& file, const ParameterRegistry& registry,
+                               std::span<float> flat, const std::string& where);
 
 // The store's tensors, with every num_batches_tracked set to `batches_tracked`.
 io::SafeTensors generator_state_dict(const ParameterStore& store, int64_t batches_tracked);

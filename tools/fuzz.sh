@@ -10,7 +10,7 @@ cd "$root"
 seconds=${1:-60}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(npy npz model motion audio); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(npy npz model motion audio safetensors checkpoint openpose); fi
 
 build=${VKG_FUZZ_BUILD_DIR:-build-fuzz}
 launcher=()
@@ -24,10 +24,13 @@ for t in "${targets[@]}"; do
   corpus=$build/corpus/$t findings=$build/findings/$t
   mkdir -p "$corpus" "$findings"
   log=$build/fuzz_$t.log
+  # A whole (small) checkpoint seed is 106 KB; the other formats' seeds fit in 64 KB.
+  max_len=65536
+  if [ "$t" = checkpoint ]; then max_len=131072; fi
   # -rss_limit_mb: a reader that allocates what a hostile size field asks for is a finding.
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$build/tests/fuzz/fuzz_$t" "$corpus" "tests/corpus/$t" -max_total_time="$seconds" \
-    -timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$findings/" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=$max_len -artifact_prefix="$findings/" \
     -print_final_stats=1 >"$log" 2>&1; then
     runs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo "?")
     echo "fuzz_$t: no finding in ${seconds} s, $runs executions"

@@ -161,6 +161,19 @@ TEST_F(OpenPoseTest, MalformedFilesAreErrorsNamingTheFileAndField) {
   }
 }
 
+// "{}" is a person of 3.3 KB once read: a 64 MB file of them would ask for 70 GB.
+TEST_F(OpenPoseTest, AFrameOfMorePeopleThanAnyImageHoldsIsAnError) {
+  auto people = [](int count) {
+    std::string text = R"({"people":[)";
+    for (int i = 0; i < count; ++i) text += i ? ",{}" : "{}";
+    return text + "]}";
+  };
+  EXPECT_EQ(read_keypoint_file(write("many_0_keypoints.json", people(10000))).people.size(),
+            10000u);
+  expect_input_error([&] { read_keypoint_file(write("crowd_0_keypoints.json", people(10001))); },
+                     {"crowd_0_keypoints.json", "'people' holds 10001 entries", "10000"});
+}
+
 TEST_F(OpenPoseTest, BadFoldersAreErrors) {
   expect_input_error([&] { read_keypoint_folder(dir_ / "absent"); }, {"absent", "not a folder"});
   expect_input_error([&] { read_keypoint_folder(dir_); }, {"no *_keypoints.json files"});
