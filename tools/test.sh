@@ -2,7 +2,7 @@
 # Installs what is missing, builds, and runs every test on the chosen Vulkan device
 # (lavapipe on a machine without a GPU). Usage: tools/test.sh [--sanitize] [ctest args...]
 # --sanitize builds with ASan + UBSan in build-sanitize/ and runs the suite there; any report
-# fails the test it came from (leaks inside the Vulkan driver stack are suppressed,
+# fails the test it came from (leaks inside the Vulkan driver stack are suppressed by library,
 # tools/lsan.supp).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,8 +29,8 @@ cmake --build "$build" -j "$jobs"
 export LP_NUM_THREADS=${LP_NUM_THREADS:-1}
 # With the layer installed, every suite runs under core and synchronization validation
 # (VKG_VALIDATION=sync); any error or hazard fails the suite that caused it. A sanitizer run
-# checks our code, not our Vulkan use, and runs without the layer: the loader unloads it
-# before exit, so the allocations it keeps would be reported as leaks with no module name.
+# checks our code, not our Vulkan use, and runs without the layer; the ordinary run covers
+# validation.
 if [ ${#sanitize[@]} -gt 0 ]; then
   export VKG_VALIDATION=0
 elif [ -f /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ]; then
