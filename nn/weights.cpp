@@ -12,8 +12,10 @@ namespace {
 // Prefixes of the other modules a full checkpoint carries.
 constexpr const char* kOtherModules[] = {"disc.", "optim."};
 
-// Far beyond the paper's 256 (and train's --width limit of 1024).
-constexpr size_t kMaxWidth = 8192;
+// train's --width limit (the paper's network is 256 wide). The layout grows with the width
+// squared, several times faster than this one tensor, so a wider claim is refused before it
+// is laid out rather than after gigabytes are allocated for it.
+constexpr size_t kMaxWidth = 1024;
 
 bool belongs_elsewhere(const std::string& name) {
   for (const char* prefix : kOtherModules)
@@ -30,11 +32,12 @@ Audio2GesturesConfig weights_config(const io::SafeTensors& file, const std::stri
   // The whole shape, not just the width: a zero-sized tensor could otherwise claim any width
   // and have the caller lay out (and allocate) a network that size before any other check.
   const size_t width = audio.shape.size() == 4 ? audio.shape[0] : 0;
-  if (width < 8 || width > kMaxWidth || audio.shape[1] != width / 2 || audio.shape[2] != 4 ||
-      audio.shape[3] != 4)
-    throw InputError(
-        where + ": tensor 'audio.c3.conv.weight' has shape " + io::shape_string(audio.shape) +
-        ", expected [width, width / 2, 4, 4] with width from 8 to " + std::to_string(kMaxWidth));
+  if (audio.dtype != "F32" || width < 8 || width > kMaxWidth || audio.shape[1] != width / 2 ||
+      audio.shape[2] != 4 || audio.shape[3] != 4)
+    throw InputError(where + ": tensor 'audio.c3.conv.weight' has shape " +
+                     io::shape_string(audio.shape) + " of " + audio.dtype +
+                     ", expected F32 [width, width / 2, 4, 4] with width from 8 to " +
+                     std::to_string(kMaxWidth));
   config.width = uint32_t(width);
   if (body.shape.empty() || (body.shape[0] != 35 && body.shape[0] != 38))
     throw InputError(where + ": tensor 'body.c3.weight' has " +

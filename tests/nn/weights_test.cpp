@@ -44,7 +44,7 @@ TEST(Weights, AShapeThatIsNotTheNetworksIsRefusedBeforeAnythingIsLaidOut) {
                                                 {16, 8, 4, 3},
                                                 {16, 9, 4, 4},
                                                 {4, 2, 4, 4},
-                                                {16384, 8192, 4, 4}};
+                                                {2048, 1024, 4, 4}};
   for (const auto& shape : bad) {
     SCOPED_TRACE(io::shape_string(shape));
     try {
@@ -52,8 +52,19 @@ TEST(Weights, AShapeThatIsNotTheNetworksIsRefusedBeforeAnythingIsLaidOut) {
       ADD_FAILURE() << "accepted";
     } catch (const InputError& e) {
       EXPECT_THAT(e.what(), ::testing::HasSubstr("w.safetensors: tensor 'audio.c3.conv.weight'"));
-      EXPECT_THAT(e.what(), ::testing::HasSubstr("expected [width, width / 2, 4, 4]"));
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("expected F32 [width, width / 2, 4, 4]"));
     }
+  }
+}
+
+TEST(Weights, TheWidthTensorMustBeFloat32) {
+  io::SafeTensors file = config_tensors({16, 8, 4, 4});
+  file.tensors[0].dtype = "BOOL";  // a quarter of the bytes for the same shape
+  try {
+    weights_config(file, "w.safetensors");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("of BOOL, expected F32"));
   }
 }
 
