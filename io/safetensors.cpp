@@ -250,7 +250,11 @@ std::vector<float> read_f32(const SafeTensor& tensor, const std::vector<size_t>&
     throw InputError(at + " has shape " + shape_text(tensor.shape) + ", expected " +
                      shape_text(shape));
   std::vector<float> values(tensor.size());
-  std::memcpy(values.data(), tensor.data.data(), values.size() * 4);
+  if (tensor.data.size() != values.size() * 4)
+    throw InputError(at + " holds " + std::to_string(tensor.data.size()) + " bytes, its shape " +
+                     shape_text(shape) + " needs " + std::to_string(values.size() * 4));
+  // An empty vector's data() may be null, and memcpy from or to null is undefined even for 0.
+  if (!values.empty()) std::memcpy(values.data(), tensor.data.data(), values.size() * 4);
   for (size_t i = 0; i < values.size(); ++i)
     if (!std::isfinite(values[i]))
       throw InputError(at + " holds a non-finite value at element " + std::to_string(i));

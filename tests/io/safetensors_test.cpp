@@ -162,5 +162,28 @@ TEST(Safetensors, ReadF32ChecksDtypeShapeAndFiniteness) {
               HasSubstr("has dtype I64, expected F32"));
 }
 
+// Found by fuzz_safetensors (UBSan: memcpy to null when reading an empty tensor), replayed
+// from tests/corpus/safetensors/empty_and_scalar.safetensors; a sanitizer build fails here.
+TEST(Safetensors, ReadF32OfAnEmptyTensorIsEmpty) {
+  const std::string header = R"({"empty":{"dtype":"F32","shape":[0,4],"data_offsets":[0,0]},)"
+                             R"("one":{"dtype":"F32","shape":[],"data_offsets":[0,4]}})";
+  SafeTensors file = parse_safetensors(file_of(header, floats({2.5f})), "m.safetensors");
+  EXPECT_TRUE(read_f32(file.at("empty", "m"), {0, 4}, "m").empty());
+  EXPECT_EQ(read_f32(file.at("one", "m"), {}, "m"), std::vector<float>{2.5f});
+}
+
+// A tensor made by hand (not by the parser) whose bytes do not fill its shape is refused,
+// not read past its end.
+TEST(Safetensors, ReadF32RefusesBytesThatDoNotFillTheShape) {
+  SafeTensor short_tensor{"w", "F32", {3}, std::string(8, '\0')};
+  try {
+    read_f32(short_tensor, {3}, "m.safetensors");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("m.safetensors: tensor 'w' holds 8 bytes"));
+    EXPECT_THAT(e.what(), HasSubstr("needs 12"));
+  }
+}
+
 }  // namespace
 }  // namespace vkg::io
