@@ -12,7 +12,7 @@ namespace vkg::nn {
 ReconstructionStep::ReconstructionStep(Device& device, const Audio2Gestures& net,
                                        ParameterStore& store, uint32_t batch,
                                        const ReconstructionOptions& options)
-    : batch_(batch), store_(store) {
+    : batch_(batch) {
   if (!store.allocated()) throw std::logic_error("reconstruction step: parameters not allocated");
   const Audio2GesturesConfig& c = net.config();
   rec_ = std::make_unique<Recording>(device);

@@ -39,7 +39,6 @@ class ReconstructionStep {
 
  private:
   uint32_t batch_;
-  ParameterStore& store_;
   std::unique_ptr<Recording> rec_;
   std::unique_ptr<Graph> graph_;
   std::unique_ptr<Adam> adam_;
