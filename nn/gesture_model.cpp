@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <tuple>
 
 #include "io/error.h"
@@ -41,19 +42,25 @@ std::vector<std::vector<float>> read_initial_poses(const io::SafeTensors& file, 
   return out;
 }
 
-// The training run's seed and validation share, which chose its validation clips.
-std::pair<uint32_t, double> read_split(const io::SafeTensors& file, const std::string& where) {
+// The training run's config: its seed and, from checkpoints that record it, its validation
+// share (together they chose the validation clips).
+std::pair<uint32_t, std::optional<double>> read_split(const io::SafeTensors& file,
+                                                      const std::string& where) {
   const std::string key = "vkgesture.config";
   try {
     const nlohmann::json config = nlohmann::json::parse(metadata(file, key, where));
     const nlohmann::json& seed = config.at("seed");
-    const nlohmann::json& fraction = config.at("validation_fraction");
     if (!seed.is_number_unsigned()) throw InputError(where + ": '" + key + "' seed is not a count");
-    if (!fraction.is_number() || !(fraction.get<double>() >= 0 && fraction.get<double>() < 1))
-      throw InputError(where + ": '" + key + "' validation_fraction is not in [0, 1)");
-    return {uint32_t(seed.get<uint64_t>()), fraction.get<double>()};
+    std::optional<double> share;
+    if (config.contains("validation_fraction")) {
+      const nlohmann::json& fraction = config.at("validation_fraction");
+      if (!fraction.is_number() || !(fraction.get<double>() >= 0 && fraction.get<double>() < 1))
+        throw InputError(where + ": '" + key + "' validation_fraction is not in [0, 1)");
+      share = fraction.get<double>();
+    }
+    return {uint32_t(seed.get<uint64_t>()), share};
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(where + ": __metadata__ '" + key + "' lacks the split: " + e.what());
+    throw InputError(where + ": __metadata__ '" + key + "' has no seed: " + e.what());
   }
 }
 
@@ -76,6 +83,14 @@ GestureModel::GestureModel(Device& device, const std::filesystem::path& weights)
 }
 
 GestureModel::~GestureModel() = default;
+
+double GestureModel::validation_fraction() const {
+  if (!validation_fraction_)
+    throw InputError(where_ +
+                     ": the checkpoint does not record its validation split "
+                     "(written before train recorded it): train again to evaluate it");
+  return *validation_fraction_;
+}
 
 std::vector<float> GestureModel::initial_pose(uint64_t seed) const {
   return initial_poses_[seed % initial_poses_.size()];

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,7 +33,8 @@ class GestureModel {
   // The training run's seed and validation share (its config's): they chose its validation
   // clips (speaker::split_validation).
   uint32_t training_seed() const { return training_seed_; }
-  double validation_fraction() const { return validation_fraction_; }
+  // InputError for a checkpoint that does not record it.
+  double validation_fraction() const;
 
   // The training frame a seed starts generation from (normalised, config().pose() values).
   std::vector<float> initial_pose(uint64_t seed) const;
@@ -50,7 +52,7 @@ class GestureModel {
   Audio2GesturesConfig config_;
   speaker::SpeakerModel speaker_;
   uint32_t training_seed_ = 0;
-  double validation_fraction_ = 0;
+  std::optional<double> validation_fraction_;
   std::vector<std::vector<float>> initial_poses_;
   ParameterStore store_;
   std::unique_ptr<Audio2Gestures> net_;
