@@ -7,3 +7,8 @@ foreach(name speak_command_test demo_command_test own_speaker_test)
 endforeach()
 # The quick demo takes about two minutes on two cores.
 set_tests_properties(demo_command_test PROPERTIES TIMEOUT 400)
+# GCC 12 under -fsanitize=address flags std::regex's internal std::function members as
+# maybe-uninitialized (a false positive inside libstdc++'s headers, instantiated here).
+if(VKG_SANITIZE)
+  target_compile_options(demo_command_test PRIVATE -Wno-maybe-uninitialized)
+endif()
