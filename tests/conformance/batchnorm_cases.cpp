@@ -1,5 +1,8 @@
 // BatchNorm1d/2d training forward (output, saved stats, running stats), eval forward and
-// training backward over awkward batch / channel / length combinations. Inputs have a
+// training backward over awkward batch / channel / length combinations, one workgroup per
+// channel (batchnorm.comp, batchnorm_backward.comp) and with forced split statistics
+// (batchnorm_stats.comp, batchnorm_finalize.comp, batchnorm_apply.comp,
+// batchnorm_backward_sums.comp, batchnorm_backward_apply.comp). Inputs have a
 // non-zero mean so that a one-pass variance would show its cancellation error.
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,9 @@
 // BatchNorm: a hand-computed batch of four numbers (training and eval), the backward
 // kernel against central finite differences of the CPU forward reference (unsplit and with
-// split statistics), and bit-identical replays of both paths.
+// split statistics), and bit-identical replays of both paths. The split path's kernels:
+// batchnorm_stats.comp, batchnorm_finalize.comp and batchnorm_apply.comp forward,
+// batchnorm_backward_sums.comp, reduce_partials.comp and batchnorm_backward_apply.comp
+// backward.
 #include <gtest/gtest.h>
 
 #include <cmath>
