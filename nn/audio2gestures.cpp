@@ -7,6 +7,7 @@ namespace vkg::nn {
 namespace {
 
 constexpr uint32_t kUNetLevels = 4;
+constexpr float kSlope = 0.2f;  // every LeakyReLU of the table
 
 // "pad time (a, b)" of the table: the time axis is H of the Conv2d's N x 1 x T x F input.
 Conv2dParams audio_conv(uint32_t stride, uint32_t pad_before, uint32_t pad_after) {
@@ -44,7 +45,7 @@ AudioConvBlock::AudioConvBlock(ParameterStore& store, const std::string& name, u
     : conv_(store, name + ".conv", in, out, kh, kw, params), bn_(store, name + ".bn", out) {}
 
 Value AudioConvBlock::operator()(Graph& g, const Value& x) const {
-  return bn_(g, leaky_relu(g, conv_(g, x)));
+  return conv_(g, x, {kSlope, &bn_});
 }
 
 UNet1d::UNet1d(ParameterStore& store, const std::string& name, uint32_t channels) {
@@ -68,13 +69,13 @@ Value UNet1d::operator()(Graph& g, const Value& x) const {
   std::vector<Value> down;
   Value h = x;
   for (const Level& level : levels_) {
-    h = level.down_bn(g, leaky_relu(g, level.down(g, h)));
+    h = level.down(g, h, {kSlope, &level.down_bn});
     down.push_back(h);
   }
   for (size_t i = 0; i < levels_.size(); ++i) {
     // up.0 reads the deepest level; up.i (i > 0) its predecessor next to down.(3 - i).
     Value in = i == 0 ? h : concat(g, {h, down[levels_.size() - 1 - i]});
-    h = levels_[i].up_bn(g, relu(g, levels_[i].up(g, in)));
+    h = levels_[i].up(g, in, {0.0f, &levels_[i].up_bn});  // ReLU
   }
   return h;
 }
@@ -86,7 +87,7 @@ Decoder::Decoder(ParameterStore& store, const std::string& name, uint32_t in, ui
       c3_(store, name + ".c3", hidden, out, 3, same_padding()) {}
 
 Value Decoder::operator()(Graph& g, const Value& x) const {
-  return c3_(g, leaky_relu(g, c2_(g, leaky_relu(g, c1_(g, x)))));
+  return c3_(g, c2_(g, c1_(g, x, {kSlope}), {kSlope}));
 }
 
 Audio2Gestures::Audio2Gestures(ParameterStore& store, const Audio2GesturesConfig& config)
@@ -137,7 +138,7 @@ Audio2Gestures::Output Audio2Gestures::decode(Graph& g, const Value& audio,
                                               const Value& initial_pose, Trace* trace) const {
   Trace local;
   Trace& t = trace ? *trace : local;
-  t.pose = l3_(g, leaky_relu(g, l2_(g, leaky_relu(g, l1_(g, initial_pose)))));
+  t.pose = l3_(g, l2_(g, l1_(g, initial_pose, {kSlope}), {kSlope}));
   t.joined = concat(g, {audio, repeat_time(g, t.pose, config_.frames)});
   return {face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
 }

@@ -55,6 +55,23 @@ void push_weighted_backward(Graph& g, const ParameterStore& store, const Value& 
   });
 }
 
+// The ops a Then stands for, recorded one by one (a training graph).
+Value separately(Graph& g, const Value& y, const Then& then) {
+  Value a = leaky_relu(g, y, then.slope);
+  return then.bn ? (*then.bn)(g, a) : a;
+}
+
+// The epilogue a Then stands for; `bn` holds the BatchNorm's tensors while it is recorded.
+ConvEpilogue epilogue(const Then& then, BatchNormTensors& bn) {
+  ConvEpilogue e;
+  e.slope = then.slope;
+  if (then.bn) {
+    bn = then.bn->tensors();
+    e.bn = &bn;
+  }
+  return e;
+}
+
 }  // namespace
 
 Conv2d::Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
@@ -84,6 +101,19 @@ Value Conv2d::operator()(Graph& g, const Value& x) const {
   return y;
 }
 
+Value Conv2d::operator()(Graph& g, const Value& x, const Then& then) const {
+  if (g.training()) return separately(g, (*this)(g, x), then);
+  uint32_t oh =
+      conv_output_size(x.dim(2), kh_, params_.stride_h, params_.pad_top, params_.pad_bottom);
+  uint32_t ow =
+      conv_output_size(x.dim(3), kw_, params_.stride_w, params_.pad_left, params_.pad_right);
+  Value y = g.make({x.dim(0), out_, oh, ow}, false);
+  BatchNormTensors bn;
+  record_conv2d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor, params_,
+                epilogue(then, bn));
+  return y;
+}
+
 Conv1d::Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
                uint32_t k, const Conv1dParams& params)
     : store_(store), out_(out), k_(k), params_(params) {
@@ -105,6 +135,16 @@ Value Conv1d::operator()(Graph& g, const Value& x) const {
       [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
         record_conv1d_backward_weight(g.rec(), in, dy, dw, db, p);
       });
+  return y;
+}
+
+Value Conv1d::operator()(Graph& g, const Value& x, const Then& then) const {
+  if (g.training()) return separately(g, (*this)(g, x), then);
+  uint32_t t = conv_output_size(x.dim(2), k_, params_.stride, params_.pad_left, params_.pad_right);
+  Value y = g.make({x.dim(0), out_, t}, false);
+  BatchNormTensors bn;
+  record_conv1d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor, params_,
+                epilogue(then, bn));
   return y;
 }
 
@@ -133,6 +173,16 @@ Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
   return y;
 }
 
+Value ConvTranspose1d::operator()(Graph& g, const Value& x, const Then& then) const {
+  if (g.training()) return separately(g, (*this)(g, x), then);
+  uint32_t l = conv_transpose_output_size(x.dim(2), k_, params_.stride, params_.padding);
+  Value y = g.make({x.dim(0), out_, l}, false);
+  BatchNormTensors bn;
+  record_conv_transpose1d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor,
+                          params_, epilogue(then, bn));
+  return y;
+}
+
 Linear::Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
     : store_(store), out_(out) {
   auto [w, b] = register_weight_and_bias(store, name, {out, in}, out, in);
@@ -152,6 +202,15 @@ Value Linear::operator()(Graph& g, const Value& x) const {
       [&g](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
         record_linear_backward_weight(g.rec(), in, dy, dw, db);
       });
+  return y;
+}
+
+Value Linear::operator()(Graph& g, const Value& x, const Then& then) const {
+  if (g.training()) return separately(g, (*this)(g, x), then);
+  Value y = g.make({x.dim(0), out_}, false);
+  BatchNormTensors bn;
+  record_linear(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor,
+                epilogue(then, bn));
   return y;
 }
 

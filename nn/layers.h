@@ -12,12 +12,24 @@
 
 namespace vkg::nn {
 
+class BatchNorm;
+
+// What follows a convolution in the network table: LeakyReLU with `slope` (0: ReLU), then
+// `bn` when given. An inference graph runs all three as one kernel (the convolution's
+// epilogue); a training graph records them as separate ops, whose backward passes need each
+// intermediate value.
+struct Then {
+  float slope;
+  const BatchNorm* bn = nullptr;
+};
+
 class Conv2d {
  public:
   // x N x in x H x W -> N x out x OH x OW; weight out x in x kh x kw, bias out.
   Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t kh,
          uint32_t kw, const Conv2dParams& params);
   Value operator()(Graph& g, const Value& x) const;
+  Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
   ParameterStore& store_;
@@ -32,6 +44,7 @@ class Conv1d {
   Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t k,
          const Conv1dParams& params);
   Value operator()(Graph& g, const Value& x) const;
+  Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
   ParameterStore& store_;
@@ -46,6 +59,7 @@ class ConvTranspose1d {
   ConvTranspose1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
                   uint32_t k, const ConvTranspose1dParams& params);
   Value operator()(Graph& g, const Value& x) const;
+  Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
   ParameterStore& store_;
@@ -59,6 +73,7 @@ class Linear {
   // x N x in -> N x out; weight out x in, bias out.
   Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out);
   Value operator()(Graph& g, const Value& x) const;
+  Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
   ParameterStore& store_;
@@ -72,10 +87,9 @@ class BatchNorm {
  public:
   BatchNorm(ParameterStore& store, const std::string& name, uint32_t channels);
   Value operator()(Graph& g, const Value& x) const;
-
- private:
   BatchNormTensors tensors() const;
 
+ private:
   ParameterStore& store_;
   size_t weight_, bias_, running_mean_, running_var_;
 };

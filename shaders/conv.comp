@@ -20,6 +20,10 @@ layout(constant_id = 9) const bool ACCUMULATE = false;
 // KH * KW <= 32: which taps fall inside the input is one bit each per column, set up once,
 // a shift and a test per element instead of two range checks.
 layout(constant_id = 10) const bool TAP_MASK = false;
+// The inference epilogue (conv_epilogue.glsl).
+layout(constant_id = 11) const bool ACTIVATE = false;
+layout(constant_id = 12) const float SLOPE = 0.0;
+layout(constant_id = 13) const bool NORMALIZE = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F
@@ -27,6 +31,7 @@ layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
 #include "conv_push.h"
+#include "conv_epilogue.glsl"
 
 const uint KK = KH * KW;
 
@@ -99,12 +104,13 @@ void main() {
     uint o = m0 + i;
     if (o >= p.O) break;
     float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
+    Normalization norm = normalization_of(o);
     for (uint j = 0; j < TN; ++j) {
       uint column = n0 + j;
       if (column >= columns) break;
       uint n = column / P, q = column % P;
       uint at = p.offset_y + (n * p.O + o) * P + q;
-      float value = tile_acc[i][j / 4][j % 4] + bias;
+      float value = epilogue(norm, tile_acc[i][j / 4][j % 4] + bias);
       Y[at] = ACCUMULATE ? Y[at] + value : value;
     }
   }

@@ -31,6 +31,10 @@ layout(constant_id = 13) const bool TAP_MASK = false;
 // the taps of four consecutive output channels for one input channel, w[c][o .. o+3][..],
 // are 4 * KH * KW consecutive floats, so KH * KW 4-float fetches bring them all.
 layout(constant_id = 14) const bool VEC_ROWS = false;
+// The inference epilogue (conv_epilogue.glsl).
+layout(constant_id = 15) const bool ACTIVATE = false;
+layout(constant_id = 16) const float SLOPE = 0.0;
+layout(constant_id = 17) const bool NORMALIZE = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS or VEC_ROWS
@@ -38,6 +42,7 @@ layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
 
 #include "conv_transpose_push.h"
+#include "conv_epilogue.glsl"
 
 const uint AH = (KH + SH - 1) / SH;  // taps per phase along each axis
 const uint AW = (KW + SW - 1) / SW;
@@ -138,13 +143,14 @@ void main() {
     uint o = m0 + i;
     if (o >= p.O) break;
     float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
+    Normalization norm = normalization_of(o);
     for (uint j = 0; j < TN; ++j) {
       uint column = n0 + j;
       if (column >= columns) break;
       uint n = column / U, u = column % U;
       uint oy = oy0 + SH * (u / UW), ox = ox0 + SW * (u % UW);
       uint at = p.offset_y + ((n * p.O + o) * p.OH + oy) * p.OW + ox;
-      float value = tile_acc[i][j / 4][j % 4] + bias;
+      float value = epilogue(norm, tile_acc[i][j / 4][j % 4] + bias);
       Y[at] = ACCUMULATE ? Y[at] + value : value;
     }
   }

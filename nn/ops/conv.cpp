@@ -1,6 +1,7 @@
 #include "nn/ops/conv.h"
 
 #include <algorithm>
+#include <bit>
 #include <optional>
 #include <stdexcept>
 
@@ -52,6 +53,29 @@ void check_bias(const char* op, const Tensor& bias, uint32_t channels) {
   if (has(bias)) expect_shape(op, "bias", bias, {channels});
 }
 
+// The epilogue's BatchNorm tensors (none without one), its specialization constants
+// (ACTIVATE, SLOPE, NORMALIZE: conv_epilogue.glsl) and its eps, after checking the shapes.
+struct Epilogue {
+  BatchNormTensors bn;
+  std::vector<uint32_t> constants{0, 0, 0};
+  float eps = 0;
+};
+
+Epilogue epilogue_of(const char* op, const ConvEpilogue* then, uint32_t channels) {
+  Epilogue e;
+  if (!then) return e;
+  e.constants = {1, std::bit_cast<uint32_t>(then->slope), then->bn != nullptr};
+  if (then->bn) {
+    e.bn = *then->bn;
+    expect_shape(op, "BatchNorm weight", e.bn.gamma, {channels});
+    expect_shape(op, "BatchNorm bias", e.bn.beta, {channels});
+    expect_shape(op, "BatchNorm running_mean", e.bn.running_mean, {channels});
+    expect_shape(op, "BatchNorm running_var", e.bn.running_var, {channels});
+    e.eps = then->options.eps;
+  }
+  return e;
+}
+
 void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t rank) {
   if (t.rank() != rank)
     throw std::invalid_argument(std::string(op) + ": " + name + " has shape " + t.shape_string() +
@@ -84,15 +108,24 @@ Groups tile_groups(const GemmTile& tile, uint32_t rows, uint32_t columns, uint32
           (rows + tile.block_m() - 1) / tile.block_m(), z};
 }
 
-// conv.comp: y (+)= conv(x, w) + bias.
+// The constants after a kernel's own, then the epilogue's.
+std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const Epilogue& e) {
+  constants.insert(constants.end(), e.constants.begin(), e.constants.end());
+  return constants;
+}
+
+// conv.comp: y (+)= conv(x, w) + bias, or y = epilogue(conv(x, w) + bias).
 void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
-                   const Tensor& bias, const Tensor& y, const Geometry& g, bool accumulate) {
+                   const Tensor& bias, const Tensor& y, const Geometry& g, bool accumulate,
+                   const ConvEpilogue* then = nullptr) {
   Device& device = rec.device();
   check_texel_limit(device, op, "x", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   shader::ConvPush push{};
   set_geometry(push, g);
+  Epilogue e = epilogue_of(op, then, g.o);
+  push.eps = e.eps;
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
@@ -102,9 +135,14 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
          {{x, B::TexelFloat, &push.offset_x},
           {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
           {bias, B::TexelFloat, &push.offset_b},
-          {y, B::ReadWrite, &push.offset_y}},
-         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_w,
-          has(bias), accumulate, g.kh * g.kw <= 32},
+          {y, B::ReadWrite, &push.offset_y},
+          {e.bn.gamma, B::TexelFloat, &push.offset_gamma},
+          {e.bn.beta, B::TexelFloat, &push.offset_beta},
+          {e.bn.running_mean, B::TexelFloat, &push.offset_mean},
+          {e.bn.running_var, B::TexelFloat, &push.offset_var}},
+         with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
+                        g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32},
+                       e),
          push, tile_groups(tile, g.o, columns), op);
 }
 
@@ -153,16 +191,22 @@ void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tenso
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
 void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
                              const Tensor& bias, const Tensor& y, const Geometry& g,
-                             bool accumulate) {
+                             bool accumulate, const ConvEpilogue* then = nullptr) {
   Device& device = rec.device();
   check_texel_limit(device, op, "input", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   if (g.w < (g.kw + g.stride_w - 1) / g.stride_w) {
+    if (then)
+      throw std::invalid_argument(std::string(op) + ": an input " + std::to_string(g.w) +
+                                  " wide, narrower than the kernel's taps per stride, takes "
+                                  "no epilogue");
     dispatch_conv_transpose_columns(rec, op, x, w, bias, y, g, accumulate);
     return;
   }
   shader::ConvTransposePush push{g.n, g.c, g.h, g.w, g.o, g.oh, g.ow, g.pad_top, g.pad_left};
+  Epilogue e = epilogue_of(op, then, g.o);
+  push.eps = e.eps;
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
@@ -184,9 +228,15 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
          {{x, B::TexelFloat, &push.offset_x},
           {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
           {bias, B::TexelFloat, &push.offset_b},
-          {y, B::ReadWrite, &push.offset_y}},
-         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw,
-          g.stride_h, g.stride_w, has(bias), accumulate, vec_taps, all_taps, taps <= 32, vec_rows},
+          {y, B::ReadWrite, &push.offset_y},
+          {e.bn.gamma, B::TexelFloat, &push.offset_gamma},
+          {e.bn.beta, B::TexelFloat, &push.offset_beta},
+          {e.bn.running_mean, B::TexelFloat, &push.offset_mean},
+          {e.bn.running_var, B::TexelFloat, &push.offset_var}},
+         with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
+                        g.kw, g.stride_h, g.stride_w, has(bias), accumulate, vec_taps, all_taps,
+                        taps <= 32, vec_rows},
+                       e),
          push, tile_groups(tile, g.o, columns, phases), op);
 }
 
@@ -323,6 +373,13 @@ void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   dispatch_conv(rec, "conv2d", x, w, bias, y, g, accumulate);
 }
 
+void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv2dParams& params, const ConvEpilogue& then) {
+  Geometry g = conv2d_geometry("conv2d", x, w, y, "y", params);
+  check_bias("conv2d", bias, g.o);
+  dispatch_conv(rec, "conv2d", x, w, bias, y, g, false, &then);
+}
+
 void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv2dParams& params, bool accumulate) {
   const char* op = "conv2d_backward_data";
@@ -355,6 +412,15 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
   check_bias(op, bias, g.o);
   dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+}
+
+void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv1dParams& params, const ConvEpilogue& then) {
+  const char* op = "conv1d";
+  check_conv1d(op, x, w, y, "x", "y", params);
+  Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
+  check_bias(op, bias, g.o);
+  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, false, &then);
 }
 
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
@@ -404,6 +470,15 @@ void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, c
   Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
   check_bias(op, bias, g.o);
   dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+}
+
+void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                             const Tensor& y, const ConvTranspose1dParams& params,
+                             const ConvEpilogue& then) {
+  const char* op = "conv_transpose1d";
+  Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
+  check_bias(op, bias, g.o);
+  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, false, &then);
 }
 
 void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,

@@ -12,6 +12,7 @@
 // A transposed conv (or backward-data pass) whose input is narrower than the kernel, such as
 // audio.c3's backward-data, runs as a plain GEMM into a scratch buffer of the Recording
 // (N x O x kH x kW x H x W floats of the transposed conv's terms) and a col2im pass.
+#include "nn/ops/batchnorm.h"
 #include "nn/tensor.h"
 #include "runtime/gemm.h"
 
@@ -41,8 +42,21 @@ uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uin
 uint32_t conv_transpose_output_size(uint32_t length, uint32_t kernel, uint32_t stride,
                                     uint32_t padding);
 
+// What a forward convolution applies to its outputs before storing them, for inference
+// (a training pass keeps each intermediate value for its backward): LeakyReLU with `slope`
+// (0: ReLU), then, when `bn` is given, BatchNorm on its running statistics, each channel
+// of the output one BatchNorm channel. The same values as the separate ops (eltwise.h,
+// batchnorm.h) in one pass over the output.
+struct ConvEpilogue {
+  float slope = 0.2f;
+  const BatchNormTensors* bn = nullptr;
+  BatchNormOptions options;  // its eps
+};
+
 void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const Conv2dParams& params, bool accumulate = false);
+void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv2dParams& params, const ConvEpilogue& then);
 void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv2dParams& params,
                                  bool accumulate = false);
@@ -52,6 +66,8 @@ void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor
 
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const Conv1dParams& params, bool accumulate = false);
+void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const Conv1dParams& params, const ConvEpilogue& then);
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv1dParams& params,
                                  bool accumulate = false);
@@ -61,6 +77,11 @@ void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor
 void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                              const Tensor& y, const ConvTranspose1dParams& params,
                              bool accumulate = false);
+// With an epilogue, as above; not for an input narrower than the kernel's taps per stride
+// (the GEMM-and-col2im path), which throws.
+void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                             const Tensor& y, const ConvTranspose1dParams& params,
+                             const ConvEpilogue& then);
 void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                            const Tensor& dx, const ConvTranspose1dParams& params,
                                            bool accumulate = false);

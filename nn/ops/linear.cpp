@@ -35,6 +35,12 @@ void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), {}, accumulate);
 }
 
+void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const ConvEpilogue& then) {
+  check("linear", x, w, y, "x", "y");
+  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), {}, then);
+}
+
 void record_linear_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, bool accumulate) {
   check("linear_backward_data", dx, w, dy, "dx", "dy");

@@ -3,12 +3,16 @@
 // It runs on the convolution kernels as a 1 x 1 convolution over N samples of one
 // position, so it shares their GEMM tile, determinism and accumulation rules: dw and db
 // accumulate, dx is written or (accumulate) added to.
+#include "nn/ops/conv.h"
 #include "nn/tensor.h"
 
 namespace vkg::nn {
 
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, bool accumulate = false);
+// With the epilogue of nn/ops/conv.h (activation; the BatchNorm would see N x O as N x O x 1).
+void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
+                   const Tensor& y, const ConvEpilogue& then);
 void record_linear_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, bool accumulate = false);
 void record_linear_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,

@@ -10,6 +10,8 @@ VKG_PUSH_BEGIN(ConvPush)
   uint stride_h, stride_w;
   int pad_top, pad_left;
   uint offset_x, offset_w, offset_b, offset_y;  // elements
+  uint offset_gamma, offset_beta, offset_mean, offset_var;  // the epilogue's BatchNorm
+  float eps;
 VKG_PUSH_END(ConvPush)
 
 #endif

@@ -11,6 +11,7 @@
 #include "nn/ops/conv.h"
 #include "nn/ops/linear.h"
 #include "nn/reference/conv.h"
+#include "nn/reference/eltwise.h"
 #include "tests/conformance/families.h"
 
 namespace vkg::conformance {
@@ -205,6 +206,64 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
   return r;
 }
 
+// A forward pass with its inference epilogue: the activation (LeakyReLU of `slope`), then,
+// with `normalize`, BatchNorm on running statistics away from 0 and 1.
+Result run_epilogue(Device& device, const Spec& c, float slope, bool normalize, uint32_t offset,
+                    uint32_t seed, const Tolerance& tol) {
+  namespace ref = nn::reference;
+  const ConvShape& s = c.shape;
+  std::vector<float> x = random_floats(s.x_size(), seed + 1);
+  std::vector<float> w = random_floats(s.w_size(), seed + 2);
+  std::vector<float> b = random_floats(s.o, seed + 3);
+  std::vector<float> gamma = random_floats(s.o, seed + 4, 0.5f, 2.0f);
+  std::vector<float> beta = random_floats(s.o, seed + 5);
+  std::vector<float> mean = random_floats(s.o, seed + 6, -0.5f, 0.5f);
+  std::vector<float> var = random_floats(s.o, seed + 7, 0.3f, 1.5f);
+  Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
+  Placed gb = place(device, b, {s.o}, offset + 1);
+  Placed ggamma = place(device, gamma, {s.o}, offset + 2),
+         gbeta = place(device, beta, {s.o}, offset + 3),
+         gmean = place(device, mean, {s.o}, offset + 1),
+         gvar = place(device, var, {s.o}, offset + 2);
+  Placed gy = place(device, std::vector<float>(s.y_size(), std::numeric_limits<float>::quiet_NaN()),
+                    y_shape(c), offset + 2);
+  nn::BatchNormTensors bn{ggamma.tensor, gbeta.tensor, gmean.tensor, gvar.tensor};
+  nn::ConvEpilogue then{slope, normalize ? &bn : nullptr, {}};
+  Recording rec(device);
+  switch (c.op) {
+    case Op::Conv2d:
+      nn::record_conv2d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv2d, then);
+      break;
+    case Op::Conv1d:
+      nn::record_conv1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv1d, then);
+      break;
+    case Op::ConvTranspose1d:
+      nn::record_conv_transpose1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.transpose,
+                                  then);
+      break;
+    case Op::Linear:
+      nn::record_linear(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, then);
+      break;
+  }
+  rec.submit();
+  std::vector<double> scale;
+  std::vector<double> want = c.op == Op::ConvTranspose1d
+                                 ? ref::conv_transpose<float>(s, x, w, b, &scale)
+                                 : ref::conv<float>(s, x, w, b, &scale);
+  uint64_t spatial = uint64_t(s.oh) * s.ow;
+  for (size_t i = 0; i < want.size(); ++i) {
+    double v = want[i] > 0 ? want[i] : slope * want[i];
+    if (normalize) {
+      size_t o = (i / spatial) % s.o;
+      double k = gamma[o] / std::sqrt(double(var[o]) + 1e-5);
+      v = (v - mean[o]) * k + beta[o];
+      scale[i] = scale[i] * std::abs(k) + std::abs(mean[o] * k) + std::abs(beta[o]);
+    }
+    want[i] = v;
+  }
+  return compare(region(gy), want, tol, scale);
+}
+
 Spec conv2d(uint32_t n, uint32_t c, uint32_t h, uint32_t w, uint32_t o, uint32_t kh, uint32_t kw,
             nn::Conv2dParams p) {
   return {Op::Conv2d, nn::reference::conv2d_shape(n, c, h, w, o, kh, kw, p), p, {}, {}};
@@ -318,6 +377,23 @@ std::vector<Case> conv_cases() {
                        }});
     };
     add("", Pass::Forward, accumulate);
+    // The inference epilogue, cycling through LeakyReLU + BatchNorm, ReLU + BatchNorm and
+    // LeakyReLU alone (no epilogue where a transposed conv's input is narrower than its taps:
+    // that path refuses one).
+    bool narrow = spec.op == Op::ConvTranspose1d &&
+                  spec.shape.w < (spec.shape.kw + spec.shape.stride_w - 1) / spec.shape.stride_w;
+    if (!narrow) {
+      float slope = index % 3 == 1 ? 0.0f : 0.2f;
+      bool normalize = index % 3 != 2;
+      uint32_t case_seed = seed;
+      seed += 10;
+      cases.push_back({kernel + "_epilogue",
+                       name + (slope == 0 ? " relu" : " leaky") + (normalize ? " batchnorm" : ""),
+                       tol,
+                       [spec, slope, normalize, offset, case_seed](Device& d, const Tolerance& t) {
+                         return run_epilogue(d, spec, slope, normalize, offset, case_seed, t);
+                       }});
+    }
     add("_backward_data", Pass::Data, !accumulate);
     add("_backward_weight", Pass::Weight, true);
   }

@@ -158,6 +158,24 @@ TEST(ConvShapes, MismatchesNameTheTensor) {
             "conv_transpose1d: weight has shape [4, 3, 4], expected [3, 3, 4]");
   EXPECT_EQ(message([&] { record_linear(rec, x.tensor, w.tensor, b.tensor, y.tensor); }),
             "linear: x has shape [2, 3, 8], expected rank 2");
+  // The inference epilogue's BatchNorm has one channel per output channel.
+  DeviceTensor three(std::vector<float>(3, 1.0f), {3});
+  BatchNormTensors bn{three.tensor, three.tensor, three.tensor, three.tensor};
+  EXPECT_EQ(message([&] {
+              record_conv1d(rec, x.tensor, w.tensor, b.tensor, y.tensor, {1, 1, 1}, {0.2f, &bn});
+            }),
+            "conv1d: BatchNorm weight has shape [3], expected [4]");
+  // A transposed conv over an input narrower than its taps per stride runs as a GEMM and
+  // col2im, which take no epilogue.
+  DeviceTensor narrow(std::vector<float>(2 * 4 * 1), {2, 4, 1}),
+      wn(std::vector<float>(4 * 3 * 5), {4, 3, 5});
+  DeviceTensor yn(std::vector<float>(2 * 3 * 5), {2, 3, 5});
+  EXPECT_EQ(message([&] {
+              record_conv_transpose1d(rec, narrow.tensor, wn.tensor, Tensor(), yn.tensor, {2, 0},
+                                      ConvEpilogue{});
+            }),
+            "conv_transpose1d: an input 1 wide, narrower than the kernel's taps per stride, "
+            "takes no epilogue");
 }
 
 TEST(FastDivisor, MatchesIntegerDivision) {

@@ -151,6 +151,25 @@ void register_conv_benchmarks() {
             nn::record_bias_backward(rec, t.make({n, 256, 128}), t.make({256}));
           },
           {256, 1, n * 128});
+  // Batch 1 (one inference window): few outputs per layer, so the tile plan decides.
+  add_row("decoder conv1d fwd batch 1",
+          [=](Recording& rec, Tensors& t) {
+            nn::record_conv1d(rec, t.make({1, 288, 128}), t.make({256, 288, 3}), t.make({256}),
+                              t.make({1, 256, 128}), dec);
+          },
+          {256, 128, 288 * 3});
+  add_row("unet.up convT1d fwd batch 1",
+          [=](Recording& rec, Tensors& t) {
+            nn::record_conv_transpose1d(rec, t.make({1, 512, 64}), t.make({512, 256, 4}),
+                                        t.make({256}), t.make({1, 256, 128}), up);
+          },
+          {256, 128, 512 * 2});
+  add_row("audio.c3 conv2d fwd batch 1",
+          [=](Recording& rec, Tensors& t) {
+            nn::record_conv2d(rec, t.make({1, 128, 32, 5}), t.make({256, 128, 4, 4}), t.make({256}),
+                              t.make({1, 256, 32, 2}), c3);
+          },
+          {256, 64, 128 * 16});
 }
 
 }  // namespace vkg::bench
