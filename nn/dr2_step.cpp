@@ -55,8 +55,14 @@ Dr2Step::Dr2Step(Device& device, const Audio2Gestures& generator, ParameterStore
                        &in.loss_first_x, &in.loss_first_y, &in.loss_gan_g, &in.loss_gan_d})
     *loss = g.scratch({1});
 
-  Audio2Gestures::Output x = generator(g, in.features, in.pose_x);
-  Audio2Gestures::Output y = generator(g, in.features, in.pose_y);
+  // The audio path does not depend on the pose, and both branches read the same features:
+  // they share one encoding (the two decoders' gradients add up in it, as those of two
+  // passes would), whose BatchNorms update their running statistics as two passes would.
+  g.set_batchnorm_passes(2);
+  Value audio = generator.encode_audio(g, in.features);
+  g.set_batchnorm_passes(1);
+  Audio2Gestures::Output x = generator.decode(g, audio, in.pose_x);
+  Audio2Gestures::Output y = generator.decode(g, audio, in.pose_y);
 
   // Paired: reconstruction of x, its velocity, and its first frame.
   record_l1_loss(rec, x.face.tensor, in.face.tensor, in.loss_face, g.grad_for_adding(x.face),

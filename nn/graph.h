@@ -89,6 +89,12 @@ class Graph {
   void thaw(const ParameterStore& store) { frozen_.erase(&store); }
   bool frozen(const ParameterStore& store) const { return frozen_.count(&store) != 0; }
 
+  // How many forward passes over the same batch each BatchNorm recorded from now on stands
+  // for (a value computed once for several branches that would each run it): its running
+  // statistics take that many momentum updates, as they would in those passes.
+  void set_batchnorm_passes(uint32_t passes) { batchnorm_passes_ = passes; }
+  uint32_t batchnorm_passes() const { return batchnorm_passes_; }
+
   uint64_t activation_bytes() const { return activations_.bytes() + gradients_.bytes(); }
 
  private:
@@ -106,6 +112,7 @@ class Graph {
   std::vector<Slot> slots_;
   std::vector<std::function<void()>> tape_;
   std::set<const ParameterStore*> frozen_;
+  uint32_t batchnorm_passes_ = 1;
 };
 
 }  // namespace vkg::nn

@@ -1,5 +1,6 @@
 #include "nn/layers.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "nn/ops/concat.h"
@@ -238,7 +239,11 @@ Value BatchNorm::operator()(Graph& g, const Value& x) const {
   }
   uint32_t channels = x.dim(1);
   Tensor saved = g.scratch({2 * channels});
-  record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, saved);
+  // n updates with the same batch statistics s are one with momentum 1 - (1 - m)^n:
+  // r <- (1 - m)^n r + (1 - (1 - m)^n) s.
+  BatchNormOptions options;
+  options.momentum = 1.0f - float(std::pow(1.0 - options.momentum, g.batchnorm_passes()));
+  record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, saved, options);
   g.on_backward([&g, &store = store_, x, y, gamma = bn.gamma, saved, channels, weight = weight_,
                  bias = bias_, frozen = g.frozen(store_)] {
     if (!g.has_grad(y)) return;
@@ -279,25 +284,20 @@ Value concat(Graph& g, const std::vector<Value>& parts) {
   record_concat(g.rec(), tensors, y.tensor);
   g.on_backward([&g, parts, y] {
     if (!g.has_grad(y)) return;
-    // One split writes every part's gradient under one accumulate flag, so either every
-    // part's gradient is new here or every one was started by another op; parts that take
-    // no gradient get a scratch destination.
+    // One split writes every part's gradient under one accumulate flag. When some parts'
+    // gradients were started by other ops and some not (a value shared with another branch,
+    // such as an audio encoding both DR² branches decode), the new ones are zeroed first and
+    // every part adds. Parts that take no gradient get a scratch destination.
+    bool started = false;
+    for (const Value& p : parts) started = started || g.has_grad(p);
     std::vector<Tensor> grads;
-    int adds = 0, writes = 0;
     for (const Value& p : parts) {
-      if (!p.requires_grad()) {
+      if (!p.requires_grad())
         grads.push_back(g.scratch(p.shape()));
-        continue;
-      }
-      GradTarget t = grad_target(g, p);
-      grads.push_back(t.tensor);
-      (t.accumulate ? adds : writes) += 1;
+      else
+        grads.push_back(started ? g.grad_for_adding(p) : grad_target(g, p).tensor);
     }
-    if (adds && writes)
-      throw std::logic_error(
-          "concat backward: some parts' gradients were written before, others not; record the "
-          "concat's consumers so that its gradient arrives first");
-    record_split(g.rec(), g.grad(y), grads, adds > 0);
+    record_split(g.rec(), g.grad(y), grads, started);
   });
   return y;
 }

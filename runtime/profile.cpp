@@ -17,6 +17,11 @@ void Profile::add(const std::string& label, double milliseconds) {
   e.total_ms += milliseconds;
 }
 
+void Profile::clear() {
+  std::lock_guard lock(mutex_);
+  entries_.clear();
+}
+
 void Profile::print(std::FILE* out) const {
   std::lock_guard lock(mutex_);
   std::vector<std::pair<std::string, Entry>> rows(entries_.begin(), entries_.end());

@@ -15,6 +15,8 @@ class Profile {
   void enable() { enabled_ = true; }
   bool enabled() const { return enabled_; }
   void add(const std::string& label, double milliseconds);
+  // Forgets what was added so far (a benchmark's warm-up, which compiles the pipelines).
+  void clear();
   // label, calls, total, mean and share of the total, longest first.
   void print(std::FILE* out) const;
 

@@ -144,6 +144,69 @@ TEST(Dr2Step, TheAdversarialTermReachesTheGenerator) {
   EXPECT_LT(differ, scale) << "weight 0.1 should not swamp the reconstruction terms";
 }
 
+// The step encodes the audio once for both branches. The same step with two whole generator
+// passes, as DESIGN.md writes it: the same generator gradients, and the same running
+// statistics (two momentum updates).
+TEST(Dr2Step, OneSharedAudioEncodingEqualsTwoGeneratorPasses) {
+  Problem s;
+  Dr2Options options;
+  options.gan = false;
+  std::vector<float> start = s.g_store.download();
+
+  Recording rec(device());
+  Graph g(rec, Pass::Train);
+  g.zero_grads(s.g_store);
+  Value f = g.input({kBatch, 128, 29}), px = g.input({kBatch, 59}), py = g.input({kBatch, 59});
+  Value face = g.input({kBatch, 10, 128}), body = g.input({kBatch, 35, 128}),
+        hands = g.input({kBatch, 24, 128});
+  auto x = s.generator(g, f, px);
+  auto y = s.generator(g, f, py);
+  Tensor loss = g.scratch({1});
+  record_l1_loss(rec, x.face.tensor, face.tensor, loss, g.grad_for_adding(x.face), 1.0f);
+  record_l1_loss(rec, x.body.tensor, body.tensor, loss, g.grad_for_adding(x.body), 1.0f);
+  record_l1_loss(rec, x.hands.tensor, hands.tensor, loss, g.grad_for_adding(x.hands), 1.0f);
+  Value all_x = concat(g, {x.face, x.body, x.hands});
+  Value target_x = concat(g, {face, body, hands});
+  record_velocity_l1_loss(rec, all_x.tensor, target_x.tensor, loss, g.grad_for_adding(all_x),
+                          float(options.w_velocity));
+  Value pose_x = concat(g, {x.body, x.hands}), pose_y = concat(g, {y.body, y.hands});
+  record_first_frame_l1_loss(rec, pose_x.tensor, px.tensor, loss, g.grad_for_adding(pose_x),
+                             float(options.w_first));
+  record_first_frame_l1_loss(rec, pose_y.tensor, py.tensor, loss, g.grad_for_adding(pose_y),
+                             float(options.w_first));
+  g.backward();
+  g.upload(f.tensor, s.features);
+  g.upload(px.tensor, s.pose_x);
+  g.upload(py.tensor, s.pose_y);
+  g.upload(face.tensor, part(s.target, 0, 10));
+  g.upload(body.tensor, part(s.target, 10, 35));
+  g.upload(hands.tensor, part(s.target, 45, 24));
+  rec.submit();
+  std::vector<float> want_grads = s.g_store.download_grads(), want = s.g_store.download();
+
+  s.g_store.upload(start);
+  Dr2Step step(device(), s.generator, s.g_store, nullptr, nullptr, kBatch, options);
+  step.run(s.batch());
+  std::vector<float> got_grads = s.g_store.download_grads(), got = s.g_store.download();
+  double worst = 0, scale = 0;
+  for (size_t i = 0; i < want_grads.size(); ++i) {
+    worst = std::max(worst, double(std::abs(got_grads[i] - want_grads[i])));
+    scale = std::max(scale, double(std::abs(want_grads[i])));
+  }
+  EXPECT_GT(scale, 0);
+  EXPECT_LT(worst, 1e-5 * scale);
+  size_t stats = 0;
+  for (const auto& info : s.g_store.registry().all()) {
+    if (info.role != Role::RunningStat) continue;
+    for (uint64_t i = 0; i < info.numel(); ++i) {
+      float w = want[info.offset + i], v = got[info.offset + i];
+      EXPECT_NEAR(v, w, 1e-6 * (1 + std::abs(w))) << info.name << "[" << i << "]";
+      ++stats;
+    }
+  }
+  EXPECT_GT(stats, 0u);
+}
+
 TEST(Dr2Step, WithoutTheGanThereIsNoDiscriminatorStep) {
   Problem s;
   Dr2Options options;

@@ -11,6 +11,7 @@
 #include "nn/dr2_step.h"
 #include "nn/generate.h"
 #include "nn/reconstruction_step.h"
+#include "runtime/profile.h"
 #include "tests/conformance/conformance.h"
 #include "tools/bench/bench.h"
 #include "tools/bench/pytorch_baseline.h"
@@ -37,6 +38,7 @@ void reconstruction(benchmark::State& state) {
   auto f = values(kBatch * 128 * 29, 2), p = values(kBatch * 59, 3),
        t = values(kBatch * 69 * 128, 4);
   step.run(f, p, t);  // compiles the pipelines
+  Profile::global().clear();
   for (auto _ : state) step.run(f, p, t);
   state.counters["windows/s"] = rate(kBatch);
   state.counters["GFLOP/s"] = rate(kBatch * 3 * kForwardGflop);
@@ -52,7 +54,8 @@ void dr2(benchmark::State& state) {
   auto f = values(kBatch * 128 * 29, 2), px = values(kBatch * 59, 3), py = values(kBatch * 59, 5);
   auto t = values(kBatch * 69 * 128, 4), r = values(kBatch * 69 * 128, 6);
   nn::Dr2Batch batch{f, px, t, py, r};
-  step.run(batch);
+  step.run(batch);  // compiles the pipelines
+  Profile::global().clear();
   for (auto _ : state) step.run(batch);
   state.counters["windows/s"] = rate(kBatch);
 }
@@ -63,7 +66,8 @@ void inference_window(benchmark::State& state) {
   store.allocate(device(), 1);
   nn::Generator gen(device(), net, store);
   auto f = values(128 * 29, 2), p = values(59, 3);
-  gen.run(f, 128, p);
+  gen.run(f, 128, p);  // compiles the pipelines
+  Profile::global().clear();
   for (auto _ : state) gen.run(f, 128, p);
   state.counters["windows/s"] = rate(1);
 }
