@@ -99,6 +99,26 @@ void add_prior(std::vector<double>& want, std::vector<double>& scale,
   }
 }
 
+// The op's forward pass; `store` is the accumulate flag or an inference epilogue.
+template <typename Store>
+void record_forward(Recording& rec, const Spec& c, const Placed& x, const Placed& w,
+                    const Placed& b, const Placed& y, const Store& store) {
+  switch (c.op) {
+    case Op::Conv2d:
+      nn::record_conv2d(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.conv2d, store);
+      break;
+    case Op::Conv1d:
+      nn::record_conv1d(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.conv1d, store);
+      break;
+    case Op::ConvTranspose1d:
+      nn::record_conv_transpose1d(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.transpose, store);
+      break;
+    case Op::Linear:
+      nn::record_linear(rec, x.tensor, w.tensor, b.tensor, y.tensor, store);
+      break;
+  }
+}
+
 Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t offset,
            uint32_t seed, const Tolerance& tol) {
   namespace ref = nn::reference;
@@ -123,21 +143,7 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
     Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
     Placed gb = place(device, b, {s.o}, offset + 1);
     Placed gy = place(device, poisoned(y, accumulate), y_shape(c), offset + 2);
-    switch (c.op) {
-      case Op::Conv2d:
-        nn::record_conv2d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv2d, accumulate);
-        break;
-      case Op::Conv1d:
-        nn::record_conv1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv1d, accumulate);
-        break;
-      case Op::ConvTranspose1d:
-        nn::record_conv_transpose1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.transpose,
-                                    accumulate);
-        break;
-      case Op::Linear:
-        nn::record_linear(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, accumulate);
-        break;
-    }
+    record_forward(rec, c, gx, gw, gb, gy, accumulate);
     rec.submit();
     std::vector<double> want = transposed ? ref::conv_transpose<float>(s, x, w, b, &scale)
                                           : ref::conv<float>(s, x, w, b, &scale);
@@ -230,21 +236,7 @@ Result run_epilogue(Device& device, const Spec& c, float slope, bool normalize, 
   nn::BatchNormTensors bn{ggamma.tensor, gbeta.tensor, gmean.tensor, gvar.tensor};
   nn::ConvEpilogue then{slope, normalize ? &bn : nullptr, {}};
   Recording rec(device);
-  switch (c.op) {
-    case Op::Conv2d:
-      nn::record_conv2d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv2d, then);
-      break;
-    case Op::Conv1d:
-      nn::record_conv1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.conv1d, then);
-      break;
-    case Op::ConvTranspose1d:
-      nn::record_conv_transpose1d(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, c.transpose,
-                                  then);
-      break;
-    case Op::Linear:
-      nn::record_linear(rec, gx.tensor, gw.tensor, gb.tensor, gy.tensor, then);
-      break;
-  }
+  record_forward(rec, c, gx, gw, gb, gy, then);
   rec.submit();
   std::vector<double> scale;
   std::vector<double> want = c.op == Op::ConvTranspose1d
