@@ -55,10 +55,11 @@ TEST(Spirv, BindingsAreReflectedWithTheirQualifiers) {
   ASSERT_EQ(fill.size(), 1u);
   EXPECT_TRUE(fill[0].non_readable);
   EXPECT_FALSE(fill[0].non_writable);
-  // conv.comp reads x, the weight and the bias through samplerBuffers.
+  // conv.comp reads x, the weight, the bias and its epilogue's four BatchNorm tensors
+  // through samplerBuffers and writes y through a storage buffer.
   std::vector<ShaderBinding> conv = reflect_bindings(find_shader("conv.comp"));
-  ASSERT_EQ(conv.size(), 4u);
-  EXPECT_TRUE(conv[0].texel_buffer);
+  ASSERT_EQ(conv.size(), 8u);
+  for (uint32_t i : {0u, 1u, 2u, 4u, 5u, 6u, 7u}) EXPECT_TRUE(conv[i].texel_buffer) << i;
   EXPECT_TRUE(conv[3].storage_buffer);
   std::vector<uint32_t> garbage = {1, 2, 3, 4, 5, 6};
   EXPECT_THROW(reflect_bindings(garbage), std::invalid_argument);
