@@ -128,7 +128,7 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
       GraphicsPipelineDesc{"mesh.vert",
                            "mesh.frag",
                            {Binding::Read, Binding::Read, Binding::Read, Binding::Read},
-                           {uint32_t(options_.pass)},
+                           {uint32_t(options_.pass), options_.floor ? 1u : 0u},
                            true});
 
   if (shaded) clear_ = {options_.background[0], options_.background[1], options_.background[2], 0};

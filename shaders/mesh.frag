@@ -11,6 +11,11 @@
 #include "mesh_frame.glsl"
 
 layout(constant_id = 0) const uint kPass = 0;
+// Whether the draw holds the floor's triangles (specialization constant 1). Without a floor
+// its shading is compiled out: a CPU driver runs a branch under a mask of its pixels even
+// when none takes it, which cost every body pixel the shadow's 13 joint reads and 26
+// exponentials (about half of lavapipe's CPU time for a speaker filling the frame).
+layout(constant_id = 1) const bool kFloor = false;
 
 layout(std430, binding = 2) readonly buffer Frame { MeshFrame frame; };
 layout(std430, binding = 3) readonly buffer Joints { float joints[]; };
@@ -46,7 +51,7 @@ vec4 floor_colour() {
 }
 
 void main() {
-  if (part == kFloorPart) {
+  if (kFloor && part == kFloorPart) {
     if (kPass != 0u) discard;  // the conditioning maps show the body only
     colour = floor_colour();
     return;

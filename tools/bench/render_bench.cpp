@@ -27,28 +27,41 @@ const body::Model& model() {
   return m;
 }
 
-// A speaker-like clip: small random pose changes, the body facing the fitting camera 25 m
-// away (where a full body fills a 1080-pixel frame at focal 5000).
-const body::Motion& motion() {
-  static const body::Motion m = [] {
-    body::RandomPoseRange range;
-    range.angle = 0.25;
-    range.translation = 0;
-    auto frames = body::random_frames(model(), kVideoFrames, 99, range);
-    body::Motion out;
-    out.frames = kVideoFrames;
-    for (auto& f : frames) {
-      f.global_orient = {3.14159265358979, 0, 0};
-      f.translation = {0, 0.3, 25};
-      auto pose = body::to_full_pose(f);
-      out.poses.insert(out.poses.end(), pose.begin(), pose.end());
-      out.translation.insert(out.translation.end(), f.translation.begin(), f.translation.end());
-      out.expressions.insert(out.expressions.end(), 10, 0.0);
-    }
-    out.betas.assign(10, 0.0);
-    return out;
-  }();
-  return m;
+// Speaker-like clips: small random pose changes, the body facing the fitting camera. Two
+// framings: 25 m away (the whole body, about 340 px tall, a small share of the frame) and the
+// synthetic speaker's (speaker/gesture_rules.h: 5 m away, the pelvis 0.43 m below the image
+// centre, pelvis to head filling most of the height), which is what `speak` renders.
+enum class Framing { WholeBody, Speaker };
+
+body::Motion make_motion(Framing framing) {
+  body::RandomPoseRange range;
+  range.angle = 0.25;
+  range.translation = 0;
+  auto frames = body::random_frames(model(), kVideoFrames, 99, range);
+  // The rest pelvis (joint 0): the regressor's first row applied to the template.
+  double pelvis_y = 0;
+  for (int v = 0; v < model().num_vertices; ++v)
+    pelvis_y += model().j_regressor[size_t(v)] * model().v_template[3 * size_t(v) + 1];
+  body::Motion out;
+  out.frames = kVideoFrames;
+  for (auto& f : frames) {
+    // A half turn about x: the body's +y (up) becomes the camera's -y (image up).
+    f.global_orient = {3.14159265358979, 0, 0};
+    f.translation = framing == Framing::WholeBody ? std::array<double, 3>{0, 0.3, 25}
+                                                  : std::array<double, 3>{0, 0.43 + pelvis_y, 5};
+    auto pose = body::to_full_pose(f);
+    out.poses.insert(out.poses.end(), pose.begin(), pose.end());
+    out.translation.insert(out.translation.end(), f.translation.begin(), f.translation.end());
+    out.expressions.insert(out.expressions.end(), 10, 0.0);
+  }
+  out.betas.assign(10, 0.0);
+  return out;
+}
+
+const body::Motion& motion(Framing framing) {
+  static const body::Motion whole = make_motion(Framing::WholeBody);
+  static const body::Motion speaker = make_motion(Framing::Speaker);
+  return framing == Framing::WholeBody ? whole : speaker;
 }
 
 std::filesystem::path scratch_video() {
@@ -56,16 +69,17 @@ std::filesystem::path scratch_video() {
          ("vkgesture-bench-" + std::to_string(getpid()) + ".mp4");
 }
 
-void run_raster(benchmark::State& state, uint32_t size) {
+void run_raster(benchmark::State& state, uint32_t size, Framing framing) {
   std::vector<body::FrameParams<double>> frames;
-  for (int t = 0; t < int(kBatch); ++t) frames.push_back(motion().frame(model(), t));
+  for (int t = 0; t < int(kBatch); ++t) frames.push_back(motion(framing).frame(model(), t));
   render::GpuSkinning skinning(device(), model(), kBatch);
   render::RasterOptions options;
   options.width = options.height = size;
   render::Rasterizer raster(device(), model(), skinning.vertices(), options);
   render::Camera camera = render::fitting_camera(size, size);
-  camera.near = 20;
-  camera.far = 30;
+  double depth = framing == Framing::WholeBody ? 25 : 5;
+  camera.near = depth - 5;
+  camera.far = depth + 5;
   std::vector<std::byte> out(size_t(size) * size * 4);
   std::vector<float> skinned(size_t(kBatch) * model().num_vertices * render::kSkinnedVertexFloats);
   for (auto _ : state) {
@@ -82,12 +96,12 @@ void run_raster(benchmark::State& state, uint32_t size) {
   state.counters["frames/s"] = rate(kBatch);
 }
 
-void run_end_to_end(benchmark::State& state) {
+void run_end_to_end(benchmark::State& state, Framing framing) {
   render::RenderJob job;  // 1080x1080, 4x MSAA, fitting camera
   for (auto _ : state) {
     render::VideoWriter video(scratch_video(), {});
     render::Picture frame{1080, 1080, std::vector<std::byte>(1080 * 1080 * 4)};
-    render::render_motion(device(), model(), motion(), job,
+    render::render_motion(device(), model(), motion(framing), job,
                           [&](int64_t, std::span<const std::byte> px) {
                             std::copy(px.begin(), px.end(), frame.rgba.begin());
                             render::draw_mark(frame);
@@ -99,12 +113,12 @@ void run_end_to_end(benchmark::State& state) {
   state.counters["frames/s"] = rate(kVideoFrames);
 }
 
-void run_encode_only(benchmark::State& state) {
+void run_encode_only(benchmark::State& state, Framing framing) {
   // The same frames, rendered once beforehand, then only encoded.
   std::vector<std::vector<std::byte>> frames;
   render::RenderJob job;
   render::render_motion(
-      device(), model(), motion(), job,
+      device(), model(), motion(framing), job,
       [&](int64_t, std::span<const std::byte> px) { frames.emplace_back(px.begin(), px.end()); });
   for (auto _ : state) {
     render::VideoWriter video(scratch_video(), {});
@@ -120,22 +134,33 @@ void run_encode_only(benchmark::State& state) {
 void register_render_benchmarks() {
   for (uint32_t size : {512u, 1080u}) {
     std::string name = "render/raster/" + std::to_string(size);
-    benchmark::RegisterBenchmark(name.c_str(), run_raster, size)
+    benchmark::RegisterBenchmark(name.c_str(), run_raster, size, Framing::WholeBody)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     std::string side = std::to_string(size);
     add_comparison({"render " + side + "x" + side + " skin+raster+readback", name, "", "frames/s"});
   }
-  benchmark::RegisterBenchmark("render/end_to_end/1080", run_end_to_end)
+  benchmark::RegisterBenchmark("render/raster/1080/speaker", run_raster, 1080u, Framing::Speaker)
       ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(2);
-  benchmark::RegisterBenchmark("render/libx264_only/1080", run_encode_only)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(2);
-  add_comparison({"render 1080x1080 end to end vs x264", "render/end_to_end/1080",
-                  "render/libx264_only/1080", "frames/s"});
+      ->UseRealTime();
+  add_comparison({"render 1080x1080 skin+raster+readback, speaker framing",
+                  "render/raster/1080/speaker", "", "frames/s"});
+  for (Framing framing : {Framing::WholeBody, Framing::Speaker}) {
+    std::string suffix = framing == Framing::Speaker ? "/speaker" : "";
+    std::string ours = "render/end_to_end/1080" + suffix;
+    std::string x264 = "render/libx264_only/1080" + suffix;
+    benchmark::RegisterBenchmark(ours.c_str(), run_end_to_end, framing)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+    benchmark::RegisterBenchmark(x264.c_str(), run_encode_only, framing)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+    add_comparison({std::string("render 1080x1080 end to end vs x264") +
+                        (framing == Framing::Speaker ? ", speaker framing" : ""),
+                    ours, x264, "frames/s"});
+  }
 }
 
 }  // namespace vkg::bench
