@@ -1,7 +1,6 @@
 #include "pipeline/speech_video.h"
 
 #include <chrono>
-#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -9,8 +8,8 @@
 #include "audio/decode.h"
 #include "audio/features.h"
 #include "io/error.h"
-#include "render/pictures.h"
 #include "render/video.h"
+#include "render/yuv420.h"
 
 namespace vkg::pipeline {
 namespace {
@@ -51,6 +50,9 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
   job.raster.msaa = options.msaa;
   job.camera = options.camera;
   job.fps = options.fps;
+  job.mark = options.mark;
+  // Converted on the GPU where the size allows: 1.5 bytes a pixel to pipe, not 4.
+  job.yuv420 = render::gpu_yuv420_size(options.width, options.height);
   // The speech is the clock: the video covers it to the frame.
   job.frames =
       audio::Clock(options.fps, samples.sample_rate, int64_t(samples.samples.size())).frames();
@@ -63,19 +65,16 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
   settings.height = options.height;
   settings.fps = options.fps;
   settings.audio = speech;
+  settings.yuv420_input = job.yuv420;
   std::unique_ptr<render::VideoWriter> video;
   try {
     video = std::make_unique<render::VideoWriter>(out, settings);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--size: ") + e.what());
   }
-  render::Picture frame{options.width, options.height,
-                        std::vector<std::byte>(size_t(options.width) * options.height * 4)};
   double first_frame = 0;
   render::render_motion(device, body, motion, job, [&](int64_t t, std::span<const std::byte> px) {
-    std::memcpy(frame.rgba.data(), px.data(), frame.rgba.size());
-    if (options.mark) render::draw_mark(frame);
-    video->write(frame.rgba);
+    video->write(px);
     if (t == 0) first_frame = since(begin);
   });
   video->finish();

@@ -3,9 +3,10 @@
 // speech features -> nn::GestureModel (recurrent generation, Eq. 2 seams) -> GPU skinning
 // in batches -> rasterizer -> libx264 through ffmpeg with the speech muxed as AAC.
 // Streaming: generation of a whole speech takes well under a second per minute, so it runs
-// first; from then on frames are skinned and rasterized on the device while a worker thread
-// marks and encodes the previous ones (render::render_motion), so the first frames are in
-// the encoder long before the last are rendered.
+// first; from then on frames are skinned, rasterized and converted to yuv420p on the device
+// while a worker thread marks and pipes the previous ones to the encoder
+// (render::render_motion), so the first frames are in the encoder long before the last are
+// rendered.
 #include <cstdint>
 #include <filesystem>
 #include <string>

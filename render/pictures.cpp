@@ -86,6 +86,13 @@ struct MarkLayout {
 
 }  // namespace
 
+PixelRect mark_box(uint32_t width, uint32_t height, uint32_t sized_for) {
+  cv::Rect box = MarkLayout(sized_for ? sized_for : height).box(width, height) &
+                 cv::Rect(0, 0, int(width), int(height));
+  if (box.empty()) return {};
+  return {uint32_t(box.x), uint32_t(box.y), uint32_t(box.width), uint32_t(box.height)};
+}
+
 uint32_t mark_height(uint32_t sized_for) {
   MarkLayout m(sized_for);
   return uint32_t(m.size.height + m.baseline + 3 * m.pad);  // the box and the gap below it

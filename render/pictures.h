@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "render/camera.h"
+
 namespace vkg::render {
 
 // An RGBA8 picture, rows top to bottom.
@@ -28,6 +30,8 @@ Picture read_picture(const std::filesystem::path& path, uint32_t width, uint32_t
 // the frame (or as for a frame `sized_for` pixels high, when not 0), so that every
 // rendered video shows it is synthetic.
 void draw_mark(Picture& frame, uint32_t sized_for = 0);
+// The pixels draw_mark changes in a width x height frame (sized as there): its box, clipped.
+PixelRect mark_box(uint32_t width, uint32_t height, uint32_t sized_for = 0);
 // The height of the mark's box as draw_mark sizes it for a frame `sized_for` pixels high.
 uint32_t mark_height(uint32_t sized_for);
 

@@ -7,7 +7,9 @@
 #include <string>
 
 #include "body/joint_map.h"
+#include "render/reference/yuv420.h"
 #include "render/skinning.h"
+#include "render/yuv420.h"
 
 namespace vkg::render {
 namespace {
@@ -105,6 +107,10 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
   VkFormat format = shaded ? VK_FORMAT_R8G8B8A8_UNORM : VK_FORMAT_R32G32B32A32_SFLOAT;
 
   if (!shaded) options_.floor.reset();
+  if (!shaded) options_.yuv420 = false;
+  if (options_.yuv420 && !gpu_yuv420_size(options_.width, options_.height))
+    throw std::invalid_argument(
+        "Rasterizer: yuv420p frames need a width that is a multiple of 8 and an even height");
   if (options_.floor && !joints)
     throw std::invalid_argument("Rasterizer: the floor's shadow needs the skinned joints");
   std::vector<uint32_t> corners = model.faces;
@@ -138,6 +144,8 @@ Rasterizer::Rasterizer(Device& device, const body::Model& model, const Buffer& v
   for (Slot& s : slots_) {
     s.frame = Buffer(device, sizeof(MeshFrame), MemoryUse::Host);
     s.readback = Buffer(device, image_bytes, MemoryUse::Host);
+    if (options_.yuv420)
+      s.yuv = Buffer(device, (reference::yuv420_bytes(w, h) + 3) / 4 * 4, MemoryUse::Host);
   }
 }
 
@@ -162,6 +170,11 @@ void Rasterizer::record(Slot& s) {
   s.recording->draw(*target_, *pipeline_, {{vertices_, parts_, s.frame, *joints_}}, corners_,
                     clear_, "raster", area_);
   s.recording->copy(target_->output(), area_, s.readback);
+  uint32_t w = options_.width, h = options_.height;
+  if (options_.yuv420)
+    record_rgba_to_yuv420(*s.recording, s.readback, s.yuv, w, h,
+                          {uint32_t(area_.offset.x), uint32_t(area_.offset.y), area_.extent.width,
+                           area_.extent.height});
   s.area = area_;
   // The background as the clear writes it: RGBA8 UNORM rounds to nearest; float passes clear
   // to zero.
@@ -173,6 +186,17 @@ void Rasterizer::record(Slot& s) {
     uint32_t word;
     std::memcpy(&word, texel, 4);
     std::fill_n(reinterpret_cast<uint32_t*>(bytes), s.readback.size() / 4, word);
+    if (options_.yuv420) {
+      // The background's Y, U and V, from a 2x2 frame of it.
+      uint32_t block[4] = {word, word, word, word};
+      uint8_t yuv[6];
+      reference::rgba_to_yuv420(block, 2, 2, {0, 0, 2, 2}, yuv);
+      auto* planes = static_cast<uint8_t*>(s.yuv.data());
+      size_t pixels = size_t(w) * h;
+      std::fill_n(planes, pixels, yuv[0]);
+      std::fill_n(planes + pixels, pixels / 4, yuv[4]);
+      std::fill_n(planes + pixels + pixels / 4, pixels / 4, yuv[5]);
+    }
   } else {
     std::memset(bytes, 0, size_t(s.readback.size()));
   }
@@ -190,6 +214,17 @@ void Rasterizer::render(uint32_t slot, uint32_t frame, const Camera& camera) {
   if (!s.recording || std::memcmp(&s.area, &area_, sizeof(area_)) != 0) record(s);
   s.frame.upload(&block, sizeof(block));
   s.recording->submit();
+}
+
+std::span<const std::byte> Rasterizer::yuv420(uint32_t slot) const {
+  return const_cast<Rasterizer*>(this)->yuv420(slot);
+}
+
+std::span<std::byte> Rasterizer::yuv420(uint32_t slot) {
+  if (!options_.yuv420) throw std::logic_error("Rasterizer: frames are not converted to yuv420p");
+  Buffer& b = slots_.at(slot).yuv;
+  return {static_cast<std::byte*>(b.data()),
+          reference::yuv420_bytes(options_.width, options_.height)};
 }
 
 std::span<const std::byte> Rasterizer::pixels(uint32_t slot) const {

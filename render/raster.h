@@ -2,8 +2,9 @@
 // The offscreen rasterizer: draws frames of the GPU skinning's output (no CPU round trip)
 // with mesh.vert/mesh.frag into a colour + depth target (multisampled and resolved for the
 // shaded pass), and copies each frame into one of a ring of host-visible buffers. Each ring
-// slot has its own recording (render pass + image copy, encoded once) and its own per-frame
-// block, so the host can read slot k while the GPU renders into slot k+1.
+// slot has its own recording (render pass + image copy, and with `yuv420` the conversion of
+// the copied frame to yuv420p for the encoder; encoded once) and its own per-frame block, so
+// the host can read slot k while the GPU renders into slot k+1.
 //
 // Passes: shaded (RGBA8, display-encoded; alpha is the body's coverage, 0 on the background)
 // and the conditioning maps for neural renderers, float RGBA32 without multisampling: unit
@@ -47,7 +48,10 @@ struct RasterOptions {
   std::array<float, 3> colour{0.70f, 0.72f, 0.78f};   // material, display-encoded
   std::array<float, 3> background{1.0f, 1.0f, 1.0f};  // shaded pass, display-encoded
   uint32_t ring = 2;                                  // readback slots
-  std::optional<Floor> floor;                         // shaded pass only
+  // Shaded pass: each frame also converted to yuv420p on the GPU for the encoder (sizes that
+  // render/yuv420.h's gpu_yuv420_size accepts).
+  bool yuv420 = false;
+  std::optional<Floor> floor;  // shaded pass only
 };
 
 // Each vertex's label: the joint with its largest skinning weight (ties: the lower joint).
@@ -75,6 +79,11 @@ class Rasterizer {
   void render(uint32_t slot, uint32_t frame, const Camera& camera);
   // The slot's image, rows top to bottom: RGBA8 (shaded) or 4 float32 per pixel.
   std::span<const std::byte> pixels(uint32_t slot) const;
+  // The slot's frame as yuv420p (options().yuv420 only): the Y plane, then U and V.
+  std::span<const std::byte> yuv420(uint32_t slot) const;
+  // The same bytes, for a host that patches a few pixels before they go out (the mark); the
+  // next render into the slot converts its rows afresh.
+  std::span<std::byte> yuv420(uint32_t slot);
 
   const RasterOptions& options() const { return options_; }
   uint32_t samples() const { return uint32_t(samples_); }
@@ -85,6 +94,7 @@ class Rasterizer {
   struct Slot {
     Buffer frame;     // the MeshFrame block, host-written before each submit
     Buffer readback;  // the copied-out image (the background outside `area`)
+    Buffer yuv;       // options_.yuv420: the readback converted (the background outside `area`)
     std::unique_ptr<Recording> recording;
     VkRect2D area{};  // what the recording renders and copies
   };

@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "body/joint_map.h"
+#include "render/pictures.h"
+#include "render/reference/yuv420.h"
 #include "render/skinning.h"
 
 namespace vkg::render {
@@ -120,6 +122,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
   int64_t total = frame_count(motion, job);
   MeasuredMotion measured = measure_motion(device, model, motion);
   RasterOptions options = job.raster;
+  options.yuv420 = job.yuv420;
   std::vector<float> depth_points = measured.points;  // what each camera's depth range holds
   if (job.floor && options.pass == Pass::Shaded) {
     options.floor = floor_under(measured);
@@ -143,6 +146,42 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
     for (const Vec3& c : options.floor->corners())
       floor_corners.insert(floor_corners.end(), {float(c[0]), float(c[1]), float(c[2])});
 
+  // The mark goes into a copy of each frame; for yuv420p frames only the copy's box (widened
+  // to even pixels, with a margin for the letters' antialiasing) is taken from the frame,
+  // marked, converted as the GPU converts and written over the slot's planes.
+  Picture marked;
+  PixelRect mark_region;
+  if (job.mark) {
+    marked = {options.width, options.height,
+              std::vector<std::byte>(size_t(options.width) * options.height * 4)};
+    PixelRect box = mark_box(options.width, options.height);
+    uint32_t x0 = box.x >= 2 ? (box.x - 2) / 2 * 2 : 0, y0 = box.y >= 2 ? (box.y - 2) / 2 * 2 : 0;
+    uint32_t x1 = std::min(options.width, (box.x + box.width + 3) / 2 * 2);
+    uint32_t y1 = std::min(options.height, (box.y + box.height + 3) / 2 * 2);
+    mark_region = box.empty() ? PixelRect{} : PixelRect{x0, y0, x1 - x0, y1 - y0};
+  }
+  auto frame_of = [&](uint32_t slot) -> std::span<const std::byte> {
+    std::span<const std::byte> rgba = raster.pixels(slot);
+    if (!job.mark) return job.yuv420 ? raster.yuv420(slot) : rgba;
+    if (!job.yuv420) {
+      std::copy(rgba.begin(), rgba.end(), marked.rgba.begin());
+      draw_mark(marked);
+      return marked.rgba;
+    }
+    size_t row = size_t(options.width) * 4;
+    for (uint32_t y = mark_region.y; y < mark_region.y + mark_region.height; ++y) {
+      size_t at = y * row + size_t(mark_region.x) * 4;
+      std::copy_n(rgba.begin() + at, size_t(mark_region.width) * 4, marked.rgba.begin() + at);
+    }
+    draw_mark(marked);
+    std::span<std::byte> planes = raster.yuv420(slot);
+    reference::rgba_to_yuv420(
+        {reinterpret_cast<const uint32_t*>(marked.rgba.data()), marked.rgba.size() / 4},
+        options.width, options.height, mark_region,
+        {reinterpret_cast<uint8_t*>(planes.data()), planes.size()});
+    return planes;
+  };
+
   // Slots handed to the worker in order; a slot is free again once consumed.
   std::mutex mutex;
   std::condition_variable changed;
@@ -161,7 +200,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
         ready.pop_front();
       }
       try {
-        consume(item.first, raster.pixels(item.second));
+        consume(item.first, frame_of(item.second));
       } catch (...) {
         std::lock_guard lock(mutex);
         failure = std::current_exception();

@@ -29,6 +29,13 @@ struct RenderJob {
   // another render's camera).
   std::optional<Camera> fixed_camera;
   bool floor = false;  // a floor under the motion's lowest point, with a contact shadow
+  // The visible "generated" mark drawn into every frame before it is consumed (consumers
+  // that composite over a background draw it themselves, last).
+  bool mark = false;
+  // Frames consumed as yuv420p (render/yuv420.h: converted on the GPU, the mark patched in
+  // on the host) rather than RGBA: what VideoWriter takes with yuv420_input. Shaded pass,
+  // sizes that gpu_yuv420_size accepts.
+  bool yuv420 = false;
 };
 
 // Frames the job renders: job.frames, or the motion's length at job.fps.
@@ -54,7 +61,8 @@ Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_
                         uint32_t height, int64_t t, int64_t frames);
 
 // Renders the job's frames and calls consume(t, pixels) for each in order, on a worker
-// thread; pixels are valid during the call only (see Rasterizer::pixels for the layout).
+// thread; pixels are valid during the call only (see Rasterizer::pixels and
+// Rasterizer::yuv420 for the layouts).
 // An exception from consume stops the rendering and is rethrown here.
 void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
                    const RenderJob& job,

@@ -69,7 +69,7 @@ VideoWriter::VideoWriter(std::filesystem::path destination, VideoSettings settin
       "-f",
       "rawvideo",
       "-pix_fmt",
-      "rgba",
+      settings_.yuv420_input ? "yuv420p" : "rgba",
       "-s",
       std::to_string(settings_.width) + "x" + std::to_string(settings_.height),
       "-framerate",
@@ -138,7 +138,8 @@ int VideoWriter::wait_for_exit() {
 
 void VideoWriter::write(std::span<const std::byte> rgba) {
   if (finished_ || socket_ < 0) throw std::logic_error("VideoWriter: write after finish");
-  size_t want = size_t(settings_.width) * settings_.height * 4;
+  size_t pixels = size_t(settings_.width) * settings_.height;
+  size_t want = settings_.yuv420_input ? pixels * 3 / 2 : pixels * 4;
   if (rgba.size() != want)
     throw std::invalid_argument("VideoWriter: frame of " + std::to_string(rgba.size()) +
                                 " bytes, expected " + std::to_string(want));

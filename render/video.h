@@ -1,9 +1,9 @@
 #pragma once
-// An MP4 written by an ffmpeg process: raw RGBA frames go down a socket to its stdin and it
-// encodes H.264 (yuv420p, +faststart), muxing the speech as AAC when an audio file is given.
-// ffmpeg writes a temporary file beside the destination; finish() renames it into place only
-// after ffmpeg exited cleanly, so a failure never leaves a file under the final name.
-// VKG_FFMPEG names another ffmpeg binary (default: ffmpeg on PATH).
+// An MP4 written by an ffmpeg process: raw frames (RGBA, or yuv420p converted beforehand
+// on the GPU) go down a socket to its stdin and it encodes H.264 (yuv420p, +faststart), muxing the
+// speech as AAC when an audio file is given. ffmpeg writes a temporary file beside the destination;
+// finish() renames it into place only after ffmpeg exited cleanly, so a failure never leaves a file
+// under the final name. VKG_FFMPEG names another ffmpeg binary (default: ffmpeg on PATH).
 #include <sys/types.h>
 
 #include <cstdint>
@@ -17,6 +17,9 @@ struct VideoSettings {
   uint32_t width = 1080, height = 1080;  // even (yuv420p)
   double fps = 30;
   std::filesystem::path audio;  // empty: no audio stream
+  // Frames given as yuv420p (BT.601 limited range, render/yuv420.h) rather than RGBA: ffmpeg
+  // then encodes them as they are, with no conversion of its own.
+  bool yuv420_input = false;
   std::string preset = "veryfast";
   int crf = 18;
   // The MP4 `comment` and `description` tags.
@@ -30,7 +33,8 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // One frame, width*height RGBA8, rows top to bottom.
+  // One frame, rows top to bottom: width*height RGBA8, or the Y, U and V planes
+  // (width*height*3/2 bytes) with yuv420_input.
   void write(std::span<const std::byte> rgba);
   // Closes the stream, waits for ffmpeg and renames the file into place.
   void finish();

@@ -25,6 +25,7 @@
 #include "render/render_motion.h"
 #include "render/video.h"
 #include "render/video_reader.h"
+#include "render/yuv420.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
 #include "tools/video_size.h"
@@ -130,6 +131,13 @@ void run(const Options& o) {
   std::vector<fitting::PersonKeypoints> keypoints;  // the person `fit` would follow
   if (!o.overlay.empty()) keypoints = fitting::read_keypoints(o.overlay);
 
+  // A plain video (nothing composited on the host) takes the frames as the GPU converts them
+  // to yuv420p, marked by render_motion (sizes the GPU converts; others go as RGBA).
+  const bool direct =
+      !folder && !still && !footage && keypoints.empty() && render::gpu_yuv420_size(width, height);
+  job.yuv420 = direct;
+  job.mark = direct && !o.no_mark;
+
   Device device;
   std::unique_ptr<render::VideoWriter> video;
   if (folder) {
@@ -140,6 +148,7 @@ void run(const Options& o) {
     settings.height = height;
     settings.fps = o.fps;
     settings.audio = o.audio;
+    settings.yuv420_input = direct;
     try {
       video = std::make_unique<render::VideoWriter>(o.out, settings);
     } catch (const std::invalid_argument& e) {
@@ -160,6 +169,10 @@ void run(const Options& o) {
       char name[32];
       std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
       write_pass_png(job.raster.pass, fs::path(o.out) / name, width, height, px);
+      return;
+    }
+    if (direct) {
+      video->write(px);
       return;
     }
     std::memcpy(frame.rgba.data(), px.data(), frame.rgba.size());

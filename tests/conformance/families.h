@@ -18,5 +18,6 @@ std::vector<Case> optimizer_cases();
 std::vector<Case> skin_cases();
 std::vector<Case> velocity_cases();
 std::vector<Case> raster_cases();
+std::vector<Case> yuv420_cases();
 
 }  // namespace vkg::conformance

@@ -84,7 +84,8 @@ const Inputs& inputs() {
 std::string probe(const fs::path& video) {
   return shell(
              "ffprobe -v error -show_entries "
-             "stream=codec_type,codec_name,width,height,nb_frames,duration,pix_fmt "
+             "stream=codec_type,codec_name,width,height,nb_frames,duration,pix_fmt,color_range,"
+             "color_space,color_transfer,color_primaries "
              "-show_entries format_tags=comment,description -of default=nw=1 " +
              video.string())
       .output;
@@ -240,6 +241,57 @@ TEST(RenderCommand, BackgroundImageOrVideoShowsWhereTheBodyIsNot) {
             (scratch() / "x").string() + "/");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("garbage.png"), std::string::npos) << r.output;
+}
+
+// A plain video's frames go to the encoder converted to yuv420p on the GPU; a composited one
+// (here over a white picture, the clear colour itself, so the frames are the same) as RGBA,
+// converted by ffmpeg's swscale. Both must carry the same colour tags and decode to the same
+// colours: no shift of range or matrix, differences only where chroma is subsampled
+// differently at edges.
+TEST(RenderCommand, GpuConvertedFramesDecodeToTheColoursOfTheRgbaPath) {
+  const Inputs& in = inputs();
+  fs::path white = scratch() / "white.png", direct = scratch() / "direct.mp4",
+           composited = scratch() / "composited.mp4";
+  ASSERT_EQ(
+      shell("ffmpeg -v error -y -f lavfi -i color=c=white:s=256x192 -frames:v 1 " + white.string())
+          .status,
+      0);
+  for (const fs::path& out : {direct, composited}) {
+    std::string extra = out == composited ? " --background " + white.string() : "";
+    Result r = shell(in.args() + " --camera framing --size 256x192 --out " + out.string() + extra);
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  std::string a = probe(direct), b = probe(composited);
+  for (const char* key :
+       {"pix_fmt", "color_range", "color_space", "color_transfer", "color_primaries", "nb_frames"})
+    EXPECT_EQ(value_of(a, key), value_of(b, key)) << key;
+  std::string ra = first_frame(direct), rb = first_frame(composited);
+  ASSERT_EQ(ra.size(), size_t(256) * 192 * 3);
+  ASSERT_EQ(rb.size(), ra.size());
+  double sum = 0;
+  size_t far = 0;
+  for (size_t i = 0; i < ra.size(); ++i) {
+    int d = std::abs(int(uint8_t(ra[i])) - int(uint8_t(rb[i])));
+    sum += d;
+    far += d > 8;
+  }
+  EXPECT_LT(sum / double(ra.size()), 1.0);
+  EXPECT_LT(double(far), 0.01 * double(ra.size()));
+  EXPECT_EQ(pixel(direct, 256, 1, 1), (std::array<int, 3>{255, 255, 255}));  // the background
+}
+
+// A width that is not whole 8-pixel blocks goes to the encoder as RGBA, marked as well.
+TEST(RenderCommand, WidthsTheGpuDoesNotConvertStillMakeAMarkedVideo) {
+  const Inputs& in = inputs();
+  fs::path out = scratch() / "odd_blocks.mp4";
+  Result r = shell(in.args() + " --camera framing --size 260x192 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string info = probe(out);
+  EXPECT_EQ(value_of(info, "width"), "260");
+  EXPECT_EQ(value_of(info, "nb_frames", 0), "45");
+  auto [dark, bright] = corner_tones(first_frame(out), 260, 192);
+  EXPECT_GT(dark, 50);
+  EXPECT_GT(bright, 20);
 }
 
 TEST(SheetCommands, WritePngsOfTheRequestedSizeAndRejectBadOptions) {

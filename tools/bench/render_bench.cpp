@@ -1,7 +1,7 @@
 // Rendered frames per second: skinning + rasterization (4x MSAA, of the pixels the meshes
-// can touch) + readback at 512x512 and 1080x1080, and `render` end to end (those plus the mark and
-// libx264 veryfast through the ffmpeg pipe) beside libx264 alone encoding the same frames, at
-// 1080x1080.
+// can touch) + readback at 512x512 and 1080x1080, and `render` end to end (those plus the
+// GPU's yuv420p conversion, the mark and libx264 veryfast through the ffmpeg pipe) beside
+// libx264 alone encoding the same frames, at 1080x1080.
 #include <unistd.h>
 #include <filesystem>
 #include <string>
@@ -9,7 +9,6 @@
 #include "body/motion.h"
 #include "body/procedural.h"
 #include "body/random_pose.h"
-#include "render/pictures.h"
 #include "render/raster.h"
 #include "render/render_motion.h"
 #include "render/skinning.h"
@@ -96,17 +95,26 @@ void run_raster(benchmark::State& state, uint32_t size, Framing framing) {
   state.counters["frames/s"] = rate(kBatch);
 }
 
-void run_end_to_end(benchmark::State& state, Framing framing) {
+// As `render --out video.mp4` runs: frames converted to yuv420p on the GPU, the mark patched
+// in, piped to libx264.
+render::RenderJob video_job() {
   render::RenderJob job;  // 1080x1080, 4x MSAA, fitting camera
+  job.mark = true;
+  job.yuv420 = true;
+  return job;
+}
+
+render::VideoSettings video_settings() {
+  render::VideoSettings settings;
+  settings.yuv420_input = true;
+  return settings;
+}
+
+void run_end_to_end(benchmark::State& state, Framing framing) {
   for (auto _ : state) {
-    render::VideoWriter video(scratch_video(), {});
-    render::Picture frame{1080, 1080, std::vector<std::byte>(1080 * 1080 * 4)};
-    render::render_motion(device(), model(), motion(framing), job,
-                          [&](int64_t, std::span<const std::byte> px) {
-                            std::copy(px.begin(), px.end(), frame.rgba.begin());
-                            render::draw_mark(frame);
-                            video.write(frame.rgba);
-                          });
+    render::VideoWriter video(scratch_video(), video_settings());
+    render::render_motion(device(), model(), motion(framing), video_job(),
+                          [&](int64_t, std::span<const std::byte> px) { video.write(px); });
     video.finish();
   }
   std::filesystem::remove(scratch_video());
@@ -114,14 +122,13 @@ void run_end_to_end(benchmark::State& state, Framing framing) {
 }
 
 void run_encode_only(benchmark::State& state, Framing framing) {
-  // The same frames, rendered once beforehand, then only encoded.
+  // The same (yuv420p) frames, rendered once beforehand, then only encoded.
   std::vector<std::vector<std::byte>> frames;
-  render::RenderJob job;
   render::render_motion(
-      device(), model(), motion(framing), job,
+      device(), model(), motion(framing), video_job(),
       [&](int64_t, std::span<const std::byte> px) { frames.emplace_back(px.begin(), px.end()); });
   for (auto _ : state) {
-    render::VideoWriter video(scratch_video(), {});
+    render::VideoWriter video(scratch_video(), video_settings());
     for (const auto& f : frames) video.write(f);
     video.finish();
   }
