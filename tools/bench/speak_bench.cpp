@@ -1,8 +1,8 @@
 // `speak` end to end at 1080x1080 for 60 s of speech: features, generation, skinning,
-// raster (4x MSAA), the mark and libx264 with the speech muxed, against real time (30
-// frames/s: a video made faster than it plays), and the seconds until the first frame goes
-// to the encoder. The checkpoint is an untrained full-width network of a small synthetic
-// speaker (the arithmetic does not depend on the weights); the speech is that speaker's
+// raster (4x MSAA), yuv420p on the GPU, the mark and libx264 with the speech muxed, against
+// real time (30 frames/s: a video made faster than it plays), and the seconds until the
+// first frame goes to the encoder. The checkpoint is an untrained full-width network of a small
+// synthetic speaker (the arithmetic does not depend on the weights); the speech is that speaker's
 // clips tiled to 60 s.
 #include <unistd.h>
 
@@ -75,8 +75,8 @@ void register_speak_benchmarks() {
       ->Iterations(1);
   add_comparison({"speak 1080x1080, 60 s of speech", "speak/end_to_end/1080/60s", "", "frames/s",
                   30.0, "real time"});
-  add_comparison({"speak: first frame to the encoder (s)", "speak/end_to_end/1080/60s", "",
-                  "first frame s"});
+  add_comparison(
+      {"speak: first frame to the encoder (s)", "speak/end_to_end/1080/60s", "", "first frame s"});
 }
 
 }  // namespace vkg::bench
