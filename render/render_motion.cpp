@@ -119,6 +119,8 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
                    const RenderJob& job,
                    const std::function<void(int64_t, std::span<const std::byte>)>& consume) {
   if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
+  if ((job.mark || job.yuv420) && job.raster.pass != Pass::Shaded)
+    throw std::invalid_argument("render: the mark and yuv420p frames are for the shaded pass");
   int64_t total = frame_count(motion, job);
   MeasuredMotion measured = measure_motion(device, model, motion);
   RasterOptions options = job.raster;

@@ -108,6 +108,11 @@ TEST(Yuv420, MarkedFramesOfRenderMotionAreTheConvertedMarkedRgbaFrames) {
     return out;
   };
   auto rgba = frames_of(false, true), yuv = frames_of(true, true), plain = frames_of(true, false);
+  RenderJob normals;
+  normals.raster.pass = Pass::Normal;
+  normals.yuv420 = true;
+  EXPECT_THROW(render_motion(device(), model, motion, normals, [](int64_t, auto) {}),
+               std::invalid_argument);
   ASSERT_EQ(rgba.size(), 3u);
   ASSERT_EQ(yuv.size(), 3u);
   for (size_t t = 0; t < 3; ++t) {
