@@ -62,15 +62,20 @@ Value separately(Graph& g, const Value& y, const Then& then) {
   return then.bn ? (*then.bn)(g, a) : a;
 }
 
-// The epilogue a Then stands for; `bn` holds the BatchNorm's tensors while it is recorded.
-ConvEpilogue epilogue(const Then& then, BatchNormTensors& bn) {
+// A layer's forward followed by what `then` stands for: the separate ops in a training
+// graph, the convolution's epilogue in an inference one. forward(nullptr) records the plain
+// op with its backward, forward(&epilogue) the fused one.
+template <typename Forward>
+Value followed_by(Graph& g, const Then& then, const Forward& forward) {
+  if (g.training()) return separately(g, forward(nullptr), then);
   ConvEpilogue e;
   e.slope = then.slope;
+  BatchNormTensors bn;
   if (then.bn) {
     bn = then.bn->tensors();
     e.bn = &bn;
   }
-  return e;
+  return forward(&e);
 }
 
 }  // namespace
@@ -84,12 +89,24 @@ Conv2d::Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint
 }
 
 Value Conv2d::operator()(Graph& g, const Value& x) const {
+  return forward(g, x, nullptr);
+}
+
+Value Conv2d::operator()(Graph& g, const Value& x, const Then& then) const {
+  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
+}
+
+Value Conv2d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
   uint32_t oh =
       conv_output_size(x.dim(2), kh_, params_.stride_h, params_.pad_top, params_.pad_bottom);
   uint32_t ow =
       conv_output_size(x.dim(3), kw_, params_.stride_w, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, oh, ow}, true);
+  Value y = g.make({x.dim(0), out_, oh, ow}, then == nullptr);
   Tensor w = store_.value(weight_);
+  if (then) {
+    record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
+    return y;
+  }
   record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
   push_weighted_backward(
       g, store_, x, y, weight_, bias_,
@@ -102,19 +119,6 @@ Value Conv2d::operator()(Graph& g, const Value& x) const {
   return y;
 }
 
-Value Conv2d::operator()(Graph& g, const Value& x, const Then& then) const {
-  if (g.training()) return separately(g, (*this)(g, x), then);
-  uint32_t oh =
-      conv_output_size(x.dim(2), kh_, params_.stride_h, params_.pad_top, params_.pad_bottom);
-  uint32_t ow =
-      conv_output_size(x.dim(3), kw_, params_.stride_w, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, oh, ow}, false);
-  BatchNormTensors bn;
-  record_conv2d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor, params_,
-                epilogue(then, bn));
-  return y;
-}
-
 Conv1d::Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
                uint32_t k, const Conv1dParams& params)
     : store_(store), out_(out), k_(k), params_(params) {
@@ -124,9 +128,21 @@ Conv1d::Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint
 }
 
 Value Conv1d::operator()(Graph& g, const Value& x) const {
+  return forward(g, x, nullptr);
+}
+
+Value Conv1d::operator()(Graph& g, const Value& x, const Then& then) const {
+  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
+}
+
+Value Conv1d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
   uint32_t t = conv_output_size(x.dim(2), k_, params_.stride, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, t}, true);
+  Value y = g.make({x.dim(0), out_, t}, then == nullptr);
   Tensor w = store_.value(weight_);
+  if (then) {
+    record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
+    return y;
+  }
   record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
   push_weighted_backward(
       g, store_, x, y, weight_, bias_,
@@ -136,16 +152,6 @@ Value Conv1d::operator()(Graph& g, const Value& x) const {
       [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
         record_conv1d_backward_weight(g.rec(), in, dy, dw, db, p);
       });
-  return y;
-}
-
-Value Conv1d::operator()(Graph& g, const Value& x, const Then& then) const {
-  if (g.training()) return separately(g, (*this)(g, x), then);
-  uint32_t t = conv_output_size(x.dim(2), k_, params_.stride, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, t}, false);
-  BatchNormTensors bn;
-  record_conv1d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor, params_,
-                epilogue(then, bn));
   return y;
 }
 
@@ -159,9 +165,21 @@ ConvTranspose1d::ConvTranspose1d(ParameterStore& store, const std::string& name,
 }
 
 Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
+  return forward(g, x, nullptr);
+}
+
+Value ConvTranspose1d::operator()(Graph& g, const Value& x, const Then& then) const {
+  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
+}
+
+Value ConvTranspose1d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
   uint32_t l = conv_transpose_output_size(x.dim(2), k_, params_.stride, params_.padding);
-  Value y = g.make({x.dim(0), out_, l}, true);
+  Value y = g.make({x.dim(0), out_, l}, then == nullptr);
   Tensor w = store_.value(weight_);
+  if (then) {
+    record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
+    return y;
+  }
   record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
   push_weighted_backward(
       g, store_, x, y, weight_, bias_,
@@ -174,16 +192,6 @@ Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
   return y;
 }
 
-Value ConvTranspose1d::operator()(Graph& g, const Value& x, const Then& then) const {
-  if (g.training()) return separately(g, (*this)(g, x), then);
-  uint32_t l = conv_transpose_output_size(x.dim(2), k_, params_.stride, params_.padding);
-  Value y = g.make({x.dim(0), out_, l}, false);
-  BatchNormTensors bn;
-  record_conv_transpose1d(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor,
-                          params_, epilogue(then, bn));
-  return y;
-}
-
 Linear::Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
     : store_(store), out_(out) {
   auto [w, b] = register_weight_and_bias(store, name, {out, in}, out, in);
@@ -192,8 +200,20 @@ Linear::Linear(ParameterStore& store, const std::string& name, uint32_t in, uint
 }
 
 Value Linear::operator()(Graph& g, const Value& x) const {
-  Value y = g.make({x.dim(0), out_}, true);
+  return forward(g, x, nullptr);
+}
+
+Value Linear::operator()(Graph& g, const Value& x, const Then& then) const {
+  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
+}
+
+Value Linear::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
+  Value y = g.make({x.dim(0), out_}, then == nullptr);
   Tensor w = store_.value(weight_);
+  if (then) {
+    record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, *then);
+    return y;
+  }
   record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor);
   push_weighted_backward(
       g, store_, x, y, weight_, bias_,
@@ -203,15 +223,6 @@ Value Linear::operator()(Graph& g, const Value& x) const {
       [&g](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
         record_linear_backward_weight(g.rec(), in, dy, dw, db);
       });
-  return y;
-}
-
-Value Linear::operator()(Graph& g, const Value& x, const Then& then) const {
-  if (g.training()) return separately(g, (*this)(g, x), then);
-  Value y = g.make({x.dim(0), out_}, false);
-  BatchNormTensors bn;
-  record_linear(g.rec(), x.tensor, store_.value(weight_), store_.value(bias_), y.tensor,
-                epilogue(then, bn));
   return y;
 }
 

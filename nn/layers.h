@@ -32,6 +32,8 @@ class Conv2d {
   Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
+  // The op with its backward, or (inference) fused with `then`'s epilogue.
+  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
   ParameterStore& store_;
   size_t weight_, bias_;
   uint32_t out_, kh_, kw_;
@@ -47,6 +49,8 @@ class Conv1d {
   Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
+  // The op with its backward, or (inference) fused with `then`'s epilogue.
+  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
   ParameterStore& store_;
   size_t weight_, bias_;
   uint32_t out_, k_;
@@ -62,6 +66,8 @@ class ConvTranspose1d {
   Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
+  // The op with its backward, or (inference) fused with `then`'s epilogue.
+  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
   ParameterStore& store_;
   size_t weight_, bias_;
   uint32_t out_, k_;
@@ -76,6 +82,8 @@ class Linear {
   Value operator()(Graph& g, const Value& x, const Then& then) const;
 
  private:
+  // The op with its backward, or (inference) fused with `then`'s epilogue.
+  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
   ParameterStore& store_;
   size_t weight_, bias_;
   uint32_t out_;

@@ -108,10 +108,23 @@ Groups tile_groups(const GemmTile& tile, uint32_t rows, uint32_t columns, uint32
           (rows + tile.block_m() - 1) / tile.block_m(), z};
 }
 
-// The constants after a kernel's own, then the epilogue's.
+// A kernel's own constants, then the epilogue's.
 std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const Epilogue& e) {
   constants.insert(constants.end(), e.constants.begin(), e.constants.end());
   return constants;
+}
+
+// A kernel's own bindings, then the epilogue's four (conv_epilogue.glsl's bindings 4-7), with
+// their offsets and eps going into the push block both kernels share the member names of.
+template <typename Push>
+std::vector<Arg> with_epilogue(std::vector<Arg> args, const Epilogue& e, Push& push) {
+  using B = Binding;
+  args.insert(args.end(), {{e.bn.gamma, B::TexelFloat, &push.offset_gamma},
+                           {e.bn.beta, B::TexelFloat, &push.offset_beta},
+                           {e.bn.running_mean, B::TexelFloat, &push.offset_mean},
+                           {e.bn.running_var, B::TexelFloat, &push.offset_var}});
+  push.eps = e.eps;
+  return args;
 }
 
 // conv.comp: y (+)= conv(x, w) + bias, or y = epilogue(conv(x, w) + bias).
@@ -125,21 +138,17 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   shader::ConvPush push{};
   set_geometry(push, g);
   Epilogue e = epilogue_of(op, then, g.o);
-  push.eps = e.eps;
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
   GemmTile tile = plan_conv_tile(device, g.o, columns);
   using B = Binding;
   launch(rec, "conv.comp",
-         {{x, B::TexelFloat, &push.offset_x},
-          {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
-          {bias, B::TexelFloat, &push.offset_b},
-          {y, B::ReadWrite, &push.offset_y},
-          {e.bn.gamma, B::TexelFloat, &push.offset_gamma},
-          {e.bn.beta, B::TexelFloat, &push.offset_beta},
-          {e.bn.running_mean, B::TexelFloat, &push.offset_mean},
-          {e.bn.running_var, B::TexelFloat, &push.offset_var}},
+         with_epilogue({{x, B::TexelFloat, &push.offset_x},
+                        {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+                        {bias, B::TexelFloat, &push.offset_b},
+                        {y, B::ReadWrite, &push.offset_y}},
+                       e, push),
          with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
                         g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32},
                        e),
@@ -206,7 +215,6 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   }
   shader::ConvTransposePush push{g.n, g.c, g.h, g.w, g.o, g.oh, g.ow, g.pad_top, g.pad_left};
   Epilogue e = epilogue_of(op, then, g.o);
-  push.eps = e.eps;
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
@@ -225,14 +233,11 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   }
   using B = Binding;
   launch(rec, "conv_transpose.comp",
-         {{x, B::TexelFloat, &push.offset_x},
-          {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
-          {bias, B::TexelFloat, &push.offset_b},
-          {y, B::ReadWrite, &push.offset_y},
-          {e.bn.gamma, B::TexelFloat, &push.offset_gamma},
-          {e.bn.beta, B::TexelFloat, &push.offset_beta},
-          {e.bn.running_mean, B::TexelFloat, &push.offset_mean},
-          {e.bn.running_var, B::TexelFloat, &push.offset_var}},
+         with_epilogue({{x, B::TexelFloat, &push.offset_x},
+                        {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+                        {bias, B::TexelFloat, &push.offset_b},
+                        {y, B::ReadWrite, &push.offset_y}},
+                       e, push),
          with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
                         g.kw, g.stride_h, g.stride_w, has(bias), accumulate, vec_taps, all_taps,
                         taps <= 32, vec_rows},

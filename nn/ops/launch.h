@@ -6,7 +6,6 @@
 // inside its binding, so an op never computes those itself.
 #include <algorithm>
 #include <cstdint>
-#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -35,7 +34,7 @@ struct Arg {
 };
 
 template <typename Push>
-void launch(Recording& rec, const char* shader, std::initializer_list<Arg> args,
+void launch(Recording& rec, const char* shader, const std::vector<Arg>& args,
             std::vector<uint32_t> constants, Push& push, Groups groups, std::string label) {
   const DeviceInfo& info = rec.device().info();
   PipelineDesc desc{shader, {}, std::move(constants), uint32_t(sizeof(Push))};
