@@ -1,5 +1,6 @@
 #include "runtime/gemm.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "runtime/device.h"
@@ -62,18 +63,52 @@ bool fits_texels(const DeviceInfo& info, const BufferRange& r) {
 
 }  // namespace
 
-GemmTile plan_gemm_tile(const Device& device, uint64_t outputs) {
+Groups GemmTile::groups(uint32_t rows, uint32_t columns, uint32_t depth) const {
+  uint32_t row_blocks = (rows + block_m() - 1) / block_m();
+  uint32_t column_blocks = (columns + block_n() - 1) / block_n();
+  return rows_along_x ? Groups{row_blocks, column_blocks, depth}
+                      : Groups{column_blocks, row_blocks, depth};
+}
+
+std::vector<uint32_t> GemmTile::constants() const {
+  return {local_x, local_y, tile_m, tile_n, k_unroll, rows_along_x};
+}
+
+GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
+                        bool gathered) {
   GemmTile tile;
-  if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-    // CPU drivers: big register blocks; smaller ones when the output is too small to give
-    // every core several workgroups.
-    bool small = outputs < 256 * 256;
-    tile.tile_m = tile.tile_n = small ? 4 : 16;
-    tile.local_x = small ? 8 : 16;
-    tile.local_y = 8;
-  } else {
+  const DeviceInfo& info = device.info();
+  if (info.type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
     tile.tile_m = tile.tile_n = 4;
     tile.local_x = tile.local_y = 16;
+    return tile;
+  }
+  // CPU drivers run a workgroup on one core, its x axis in the SIMD lanes (lavapipe: 8 at 256
+  // bits). Big outputs: big register blocks.
+  if (uint64_t(rows) * columns * batch >= 256 * 256) {
+    tile.local_x = 16;
+    tile.local_y = 8;
+    // Gathered operands: a block twice as tall uses each gathered column value for 32 rows
+    // instead of 16, while the output still gives several workgroups.
+    GemmTile tall = tile;
+    tall.tile_m = 32;
+    Groups g = tall.groups(rows, columns, batch);
+    if (gathered && uint64_t(g.x) * g.y * g.z >= 4) return tall;
+    return tile;
+  }
+  // Small outputs (one inference window): 16 x 8 blocks, one SIMD width of invocations along x
+  // and 2 along y, so that every core still gets several workgroups. Tiny ones: 4 x 4 blocks,
+  // as fast there and several times quicker to compile. An output narrower than the lanes'
+  // columns gets x along its rows instead.
+  uint32_t lanes = std::clamp(info.subgroup_size, 4u, 16u);
+  bool tiny = uint64_t(rows) * columns * batch < 64 * 64;
+  tile.tile_m = tiny ? 4 : 16;
+  tile.tile_n = tiny ? 4 : 8;
+  tile.local_x = lanes;
+  tile.local_y = tiny ? 8 : 2;
+  if (columns < lanes * tile.tile_n) {
+    tile.rows_along_x = true;
+    tile.local_y = std::min(tile.local_y, (columns + tile.tile_n - 1) / tile.tile_n);
   }
   return tile;
 }
@@ -88,12 +123,7 @@ GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a
     plan.vec_a = aligned4(s.lda, s.offset_a, s.stride_a, s.batch) && (!s.trans_a || s.m % 4 == 0);
     plan.vec_b = aligned4(s.ldb, s.offset_b, s.stride_b, s.batch) && (s.trans_b || s.n % 4 == 0);
   }
-  GemmTile tile = plan_gemm_tile(device, uint64_t(s.m) * s.n * s.batch);
-  plan.tile_m = tile.tile_m;
-  plan.tile_n = tile.tile_n;
-  plan.k_unroll = tile.k_unroll;
-  plan.local_x = tile.local_x;
-  plan.local_y = tile.local_y;
+  plan.tile = plan_gemm_tile(device, s.m, s.n, s.batch, false);
   return plan;
 }
 
@@ -109,7 +139,7 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
   Device& device = rec.device();
   const GemmPlan natural = plan_gemm(device, s, a, b);
   const GemmPlan plan = forced ? *forced : natural;
-  if (plan.tile_m % 4 || plan.tile_n % 4 || plan.k_unroll % 4 ||
+  if (plan.tile.tile_m % 4 || plan.tile.tile_n % 4 || plan.tile.k_unroll % 4 ||
       (!plan.texel && (plan.vec_a || plan.vec_b)))
     throw std::invalid_argument(
         "gemm: invalid plan (tiles must be multiples of 4; no vector loads without texels)");
@@ -120,8 +150,8 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
   Binding input = plan.texel ? Binding::TexelFloat : Binding::Read;
   desc.bindings = {plan.vec_a ? Binding::TexelFloat4 : input,
                    plan.vec_b ? Binding::TexelFloat4 : input, Binding::ReadWrite};
-  desc.constants = {plan.local_x, plan.local_y, plan.tile_m, plan.tile_n, plan.k_unroll,
-                    s.trans_a,    s.trans_b,    plan.vec_a,  plan.vec_b};
+  desc.constants = plan.tile.constants();
+  desc.constants.insert(desc.constants.end(), {s.trans_a, s.trans_b, plan.vec_a, plan.vec_b});
   desc.push_bytes = sizeof(shader::GemmPush);
   const Pipeline& pipeline = device.pipelines().get(desc);
 
@@ -144,10 +174,7 @@ void record_gemm(Recording& rec, const GemmShape& shape, const Buffer& a, const 
                         s.stride_c,
                         s.alpha,
                         s.beta};
-  uint32_t block_n = plan.tile_n * plan.local_x;
-  uint32_t block_m = plan.tile_m * plan.local_y;
-  Groups groups{(s.n + block_n - 1) / block_n, (s.m + block_m - 1) / block_m, s.batch};
-  rec.dispatch(pipeline, ranges, groups, &push, sizeof(push),
+  rec.dispatch(pipeline, ranges, plan.tile.groups(s.m, s.n, s.batch), &push, sizeof(push),
                label.empty() ? "gemm" : std::move(label));
 }
 

@@ -3,6 +3,7 @@
 // Matrices are row-major float32; op(X) is X or its transpose. beta == 0 never reads C.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "runtime/buffer.h"
 #include "runtime/recorder.h"
@@ -22,25 +23,35 @@ struct GemmShape {
   uint64_t flops() const { return 2ull * m * n * k * batch; }
 };
 
-// Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
-struct GemmPlan {                     // tile sizes must be multiples of 4
-  bool texel = true;                  // operands through texel buffers (else storage buffers)
-  bool vec_a = false, vec_b = false;  // 4-float texel fetches along the contiguous axis
+// The register tile and workgroup shape of gemm_tile.glsl (its specialization constants 0-5);
+// every kernel built on the tile takes its plan from plan_gemm_tile.
+struct GemmTile {  // tile sizes must be multiples of 4
   uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
   uint32_t local_x = 16, local_y = 8;
+  bool rows_along_x = false;  // the workgroup's x axis along the output's rows, y along columns
+  uint32_t block_m() const {
+    return tile_m * (rows_along_x ? local_x : local_y);
+  }  // rows per workgroup
+  uint32_t block_n() const { return tile_n * (rows_along_x ? local_y : local_x); }  // columns
+  // Workgroups that cover a rows x columns output, `depth` deep along z.
+  Groups groups(uint32_t rows, uint32_t columns, uint32_t depth = 1) const;
+  std::vector<uint32_t> constants() const;  // specialization constants 0-5
+};
+
+// The tile for `batch` outputs of rows x columns on this device. `gathered`: the operands are
+// gathered from tensors as they load (implicit-GEMM convolutions), which costs more per
+// element than a matrix's plain fetches.
+GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
+                        bool gathered);
+
+// Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
+struct GemmPlan {
+  bool texel = true;                  // operands through texel buffers (else storage buffers)
+  bool vec_a = false, vec_b = false;  // 4-float texel fetches along the contiguous axis
+  GemmTile tile;
 };
 
 GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a, const Buffer& b);
-
-// The register tile and local size of gemm_tile.glsl for an output of `outputs` elements
-// (M x N x batch) on this device; every kernel built on the tile uses the same choice.
-struct GemmTile {
-  uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
-  uint32_t local_x = 16, local_y = 8;
-  uint32_t block_m() const { return tile_m * local_y; }  // output rows per workgroup
-  uint32_t block_n() const { return tile_n * local_x; }  // output columns per workgroup
-};
-GemmTile plan_gemm_tile(const Device& device, uint64_t outputs);
 
 // Validates the shape against the buffers (throws naming the operand) and records one
 // dispatch, with plan_gemm's choice unless `plan` forces one (the conformance suite runs

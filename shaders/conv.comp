@@ -12,18 +12,18 @@
 
 #include "gemm_tile.glsl"
 
-layout(constant_id = 5) const uint KH = 1;
-layout(constant_id = 6) const uint KW = 1;
-layout(constant_id = 7) const bool VEC_W = false;  // 4-float fetches of weight rows
-layout(constant_id = 8) const bool BIAS = false;
-layout(constant_id = 9) const bool ACCUMULATE = false;
+layout(constant_id = 6) const uint KH = 1;
+layout(constant_id = 7) const uint KW = 1;
+layout(constant_id = 8) const bool VEC_W = false;  // 4-float fetches of weight rows
+layout(constant_id = 9) const bool BIAS = false;
+layout(constant_id = 10) const bool ACCUMULATE = false;
 // KH * KW <= 32: which taps fall inside the input is one bit each per column, set up once,
 // a shift and a test per element instead of two range checks.
-layout(constant_id = 10) const bool TAP_MASK = false;
+layout(constant_id = 11) const bool TAP_MASK = false;
 // The inference epilogue (conv_epilogue.glsl).
-layout(constant_id = 11) const bool ACTIVATE = false;
-layout(constant_id = 12) const float SLOPE = 0.0;
-layout(constant_id = 13) const bool NORMALIZE = false;
+layout(constant_id = 12) const bool ACTIVATE = false;
+layout(constant_id = 13) const float SLOPE = 0.0;
+layout(constant_id = 14) const bool NORMALIZE = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F

@@ -13,28 +13,28 @@
 
 #include "gemm_tile.glsl"
 
-layout(constant_id = 5) const uint KH = 1;
-layout(constant_id = 6) const uint KW = 1;
-layout(constant_id = 7) const uint SH = 1;
-layout(constant_id = 8) const uint SW = 1;
-layout(constant_id = 9) const bool BIAS = false;
-layout(constant_id = 10) const bool ACCUMULATE = false;
+layout(constant_id = 6) const uint KH = 1;
+layout(constant_id = 7) const uint KW = 1;
+layout(constant_id = 8) const uint SH = 1;
+layout(constant_id = 9) const uint SW = 1;
+layout(constant_id = 10) const bool BIAS = false;
+layout(constant_id = 11) const bool ACCUMULATE = false;
 // KH * KW == 4 with 4-aligned weights and AA dividing KU (ConvTranspose1d and Conv1d
 // backward-data with kernel 4): one 4-float fetch brings all taps of a (c, o) pair.
-layout(constant_id = 11) const bool VEC_TAPS = false;
+layout(constant_id = 12) const bool VEC_TAPS = false;
 // The strides divide the kernel: every phase has exactly AH x AW real taps.
-layout(constant_id = 12) const bool ALL_TAPS = false;
+layout(constant_id = 13) const bool ALL_TAPS = false;
 // AH * AW <= 32: which taps read inside the input is one bit each per column (as in
 // conv.comp).
-layout(constant_id = 13) const bool TAP_MASK = false;
+layout(constant_id = 14) const bool TAP_MASK = false;
 // One phase (unit strides), O % 4 == 0, 4-aligned weights and KU a multiple of KH * KW:
 // the taps of four consecutive output channels for one input channel, w[c][o .. o+3][..],
 // are 4 * KH * KW consecutive floats, so KH * KW 4-float fetches bring them all.
-layout(constant_id = 14) const bool VEC_ROWS = false;
+layout(constant_id = 15) const bool VEC_ROWS = false;
 // The inference epilogue (conv_epilogue.glsl).
-layout(constant_id = 15) const bool ACTIVATE = false;
-layout(constant_id = 16) const float SLOPE = 0.0;
-layout(constant_id = 17) const bool NORMALIZE = false;
+layout(constant_id = 16) const bool ACTIVATE = false;
+layout(constant_id = 17) const float SLOPE = 0.0;
+layout(constant_id = 18) const bool NORMALIZE = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS or VEC_ROWS

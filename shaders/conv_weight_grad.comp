@@ -14,10 +14,10 @@
 #include "gemm_tile.glsl"
 #include "fastdiv.glsl"
 
-layout(constant_id = 5) const uint KH = 1;
-layout(constant_id = 6) const uint KW = 1;
-layout(constant_id = 7) const bool VEC_DY = false;  // 4-float fetches of dy along (oh, ow)
-layout(constant_id = 8) const bool SPLIT = false;
+layout(constant_id = 6) const uint KH = 1;
+layout(constant_id = 7) const uint KW = 1;
+layout(constant_id = 8) const bool VEC_DY = false;  // 4-float fetches of dy along (oh, ow)
+layout(constant_id = 9) const bool SPLIT = false;
 
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) uniform samplerBuffer DY;  // RGBA32F view when VEC_DY, else R32F

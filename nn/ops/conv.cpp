@@ -82,9 +82,6 @@ void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t ran
                                 ", expected rank " + std::to_string(rank));
 }
 
-// The GEMM's tile, made twice as tall on CPU drivers when the output still gives several
-// workgroups: gathered operands cost more per element than the GEMM's plain fetches, and a
-// taller block uses each gathered column value for 32 rows instead of 16.
 std::optional<GemmTile>& forced_tile() {
   static std::optional<GemmTile> tile;
   return tile;
@@ -92,20 +89,14 @@ std::optional<GemmTile>& forced_tile() {
 
 GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns) {
   if (forced_tile()) return *forced_tile();
-  GemmTile tile = plan_gemm_tile(device, uint64_t(rows) * columns);
-  if (device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && tile.tile_m == 16) {
-    GemmTile tall = tile;
-    tall.tile_m = 32;
-    uint64_t groups = uint64_t((rows + tall.block_m() - 1) / tall.block_m()) *
-                      ((columns + tall.block_n() - 1) / tall.block_n());
-    if (groups >= 4) return tall;
-  }
-  return tile;
+  return plan_gemm_tile(device, rows, columns, 1, true);
 }
 
-Groups tile_groups(const GemmTile& tile, uint32_t rows, uint32_t columns, uint32_t z = 1) {
-  return {(columns + tile.block_n() - 1) / tile.block_n(),
-          (rows + tile.block_m() - 1) / tile.block_m(), z};
+// The tile's constants, then a kernel's own.
+std::vector<uint32_t> kernel_constants(const GemmTile& tile, std::initializer_list<uint32_t> own) {
+  std::vector<uint32_t> constants = tile.constants();
+  constants.insert(constants.end(), own);
+  return constants;
 }
 
 // A kernel's own constants, then the epilogue's.
@@ -143,16 +134,16 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   uint32_t columns = g.n * g.oh * g.ow;
   GemmTile tile = plan_conv_tile(device, g.o, columns);
   using B = Binding;
-  launch(rec, "conv.comp",
-         with_epilogue({{x, B::TexelFloat, &push.offset_x},
-                        {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
-                        {bias, B::TexelFloat, &push.offset_b},
-                        {y, B::ReadWrite, &push.offset_y}},
-                       e, push),
-         with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
-                        g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32},
-                       e),
-         push, tile_groups(tile, g.o, columns), op);
+  launch(
+      rec, "conv.comp",
+      with_epilogue({{x, B::TexelFloat, &push.offset_x},
+                     {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+                     {bias, B::TexelFloat, &push.offset_b},
+                     {y, B::ReadWrite, &push.offset_y}},
+                    e, push),
+      with_epilogue(
+          kernel_constants(tile, {g.kh, g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32}), e),
+      push, tile.groups(g.o, columns), op);
 }
 
 // conv_transpose for inputs narrower than the taps a phase has along x, where
@@ -183,7 +174,9 @@ void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tenso
   // A sample has few positions (64 for audio.c3): halve the workgroup's rows while half of
   // them still cover it, or most of each block would compute rows past the edge. Along x
   // (many taps) it stays as planned: 4 wide ran at half speed on lavapipe.
-  while (plan.local_y > 1 && plan.tile_m * (plan.local_y / 2) >= positions) plan.local_y /= 2;
+  GemmTile& tile = plan.tile;
+  if (!tile.rows_along_x)
+    while (tile.local_y > 1 && tile.tile_m * (tile.local_y / 2) >= positions) tile.local_y /= 2;
   record_gemm(rec, shape, *x.buffer, *w.buffer, cols, op, &plan);
 
   shader::Col2imPush push{g.h, g.o, g.oh, g.pad_top, 0, 0};
@@ -218,7 +211,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
-  GemmTile tile = plan_conv_tile(device, g.o, g.n * g.oh * g.ow);
+  GemmTile tile = plan_conv_tile(device, g.o, columns);
   uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
   bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
@@ -232,17 +225,17 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
     if (rows_unroll > 8) tile.tile_m = std::min(tile.tile_m, 16u);
   }
   using B = Binding;
-  launch(rec, "conv_transpose.comp",
-         with_epilogue({{x, B::TexelFloat, &push.offset_x},
-                        {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
-                        {bias, B::TexelFloat, &push.offset_b},
-                        {y, B::ReadWrite, &push.offset_y}},
-                       e, push),
-         with_epilogue({tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh,
-                        g.kw, g.stride_h, g.stride_w, has(bias), accumulate, vec_taps, all_taps,
-                        taps <= 32, vec_rows},
-                       e),
-         push, tile_groups(tile, g.o, columns, phases), op);
+  launch(
+      rec, "conv_transpose.comp",
+      with_epilogue({{x, B::TexelFloat, &push.offset_x},
+                     {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+                     {bias, B::TexelFloat, &push.offset_b},
+                     {y, B::ReadWrite, &push.offset_y}},
+                    e, push),
+      with_epilogue(kernel_constants(tile, {g.kh, g.kw, g.stride_h, g.stride_w, has(bias),
+                                            accumulate, vec_taps, all_taps, taps <= 32, vec_rows}),
+                    e),
+      push, tile.groups(g.o, columns, phases), op);
 }
 
 // conv_weight_grad.comp: dw += dL/dw of y = conv(x, w) for the gradient dy of y.
@@ -256,7 +249,7 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
   uint32_t columns = g.c * g.kh * g.kw;
   GemmTile tile = plan_conv_tile(device, g.o, columns);
-  Groups groups = tile_groups(tile, g.o, columns);
+  Groups groups = tile.groups(g.o, columns);
   // Few output blocks over a long reduction (audio.c1: one block, 13 312 terms): split the
   // reduction along z, each split a whole number of k steps.
   uint32_t terms = g.n * p;
@@ -282,9 +275,7 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
           {dy, vec_dy ? Binding::TexelFloat4 : Binding::TexelFloat, &push.offset_dy},
           partials ? Arg(*partials, Binding::ReadWrite, &push.offset_dw)
                    : Arg(dw, Binding::ReadWrite, &push.offset_dw)},
-         {tile.local_x, tile.local_y, tile.tile_m, tile.tile_n, tile.k_unroll, g.kh, g.kw, vec_dy,
-          partials != nullptr},
-         push, groups, op);
+         kernel_constants(tile, {g.kh, g.kw, vec_dy, partials != nullptr}), push, groups, op);
   if (partials) record_reduce_partials(rec, *partials, splits, dw, op);
 }
 

@@ -10,10 +10,10 @@
 
 #include "gemm_tile.glsl"
 
-layout(constant_id = 5) const bool TRANS_A = false;
-layout(constant_id = 6) const bool TRANS_B = false;
-layout(constant_id = 7) const bool VEC_A = false;
-layout(constant_id = 8) const bool VEC_B = false;
+layout(constant_id = 6) const bool TRANS_A = false;
+layout(constant_id = 7) const bool TRANS_B = false;
+layout(constant_id = 8) const bool VEC_A = false;
+layout(constant_id = 9) const bool VEC_B = false;
 
 #include "gemm_push.h"
 

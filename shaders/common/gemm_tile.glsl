@@ -18,7 +18,11 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint TM = 16;  // rows of the output per invocation, multiple of 4
 layout(constant_id = 3) const uint TN = 16;  // columns per invocation, multiple of 4
 layout(constant_id = 4) const uint KU = 8;   // k per main-loop iteration, multiple of 4
-// Constant ids from 5 on belong to the including shader.
+// The workgroup's x axis runs along the output's rows and y along its columns (by default the
+// reverse). CPU drivers fill their SIMD lanes along x: an output only a few columns wide
+// keeps them busy this way.
+layout(constant_id = 5) const bool ROWS_ALONG_X = false;
+// Constant ids from 6 on belong to the including shader.
 
 const uint TN4 = TN / 4;
 
@@ -30,8 +34,8 @@ void tile_load(uint k0);
 void tile_load_one(uint k);
 
 // The first output row and column of this invocation's block.
-uint tile_m0() { return gl_GlobalInvocationID.y * TM; }
-uint tile_n0() { return gl_GlobalInvocationID.x * TN; }
+uint tile_m0() { return (ROWS_ALONG_X ? gl_GlobalInvocationID.x : gl_GlobalInvocationID.y) * TM; }
+uint tile_n0() { return (ROWS_ALONG_X ? gl_GlobalInvocationID.y : gl_GlobalInvocationID.x) * TN; }
 
 // tile_acc = the block's products summed over k in [k_begin, k_end), in k order (KU at a
 // time from k_begin, then the tail one by one).

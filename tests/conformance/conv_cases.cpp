@@ -391,14 +391,16 @@ std::vector<Case> conv_cases() {
   }
 
   // Every tile plan on the awkward shapes, whatever this device would choose (as for GEMM):
-  // the GPU's 4 x 4 tile, the CPU's 16 x 16 one, the small CPU one, and an odd 8 x 12 tile
-  // with a 4-deep k step. (The CPU's tall 32 x 16 tile runs in the cases above on a CPU
-  // driver; forced on every shape its pipelines take lavapipe ~20 s each to compile.)
+  // the GPU's 4 x 4 tile, the CPU's 16 x 16 and 16 x 8 ones, and an odd 8 x 12 tile with a
+  // 4-deep k step with x along the columns and along the rows. (The CPU's tall 32 x 16 tile
+  // runs in the cases above on a CPU driver; forced on every shape its pipelines take lavapipe
+  // ~20 s each to compile.)
   const std::pair<const char*, GemmTile> plans[] = {
       {"gpu4x4", {4, 4, 8, 16, 16}},
       {"cpu16x16", {16, 16, 8, 16, 8}},
-      {"cpu4x4", {4, 4, 8, 8, 8}},
+      {"cpu16x8", {16, 8, 8, 8, 2}},
       {"tile8x12k4", {8, 12, 4, 3, 5}},
+      {"tile8x12k4_rows_x", {8, 12, 4, 5, 3, true}},
   };
   // clang-format off
   const std::vector<Spec> awkward = {

@@ -143,13 +143,16 @@ std::vector<Case> gemm_cases() {
         add("gemm_exact", {m, n, k, bool(ta), bool(tb)}, Inputs::SmallInts, Tolerance{0, 0});
     }
   // Every kernel variant, whatever this device would choose: the GPU tile, the big and
-  // small CPU tiles, an odd local size, and the storage-buffer fallback.
+  // small CPU tiles, an odd local size with x along the columns and along the rows, and the
+  // storage-buffer fallback. (The shapes above take the CPU's tiny, small and big tiles both
+  // ways on a CPU driver.)
   const std::pair<const char*, GemmPlan> plans[] = {
-      {"gpu4x4", {true, false, false, 4, 4, 8, 16, 16}},
-      {"cpu16x16", {true, false, false, 16, 16, 8, 16, 8}},
-      {"cpu4x4", {true, false, false, 4, 4, 8, 8, 8}},
-      {"tile8x12k4", {true, false, false, 8, 12, 4, 3, 5}},
-      {"ssbo", {false, false, false, 8, 8, 8, 8, 8}},
+      {"gpu4x4", {true, false, false, {4, 4, 8, 16, 16}}},
+      {"cpu16x16", {true, false, false, {16, 16, 8, 16, 8}}},
+      {"cpu16x8", {true, false, false, {16, 8, 8, 8, 2}}},
+      {"tile8x12k4", {true, false, false, {8, 12, 4, 3, 5}}},
+      {"tile8x12k4_rows_x", {true, false, false, {8, 12, 4, 5, 3, true}}},
+      {"ssbo", {false, false, false, {8, 8, 8, 8, 8}}},
   };
   for (const auto& [plan_name, plan] : plans)
     for (int ta = 0; ta < 2; ++ta)
