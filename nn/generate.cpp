@@ -60,73 +60,104 @@ Generator::Encoder& Generator::encoder(uint32_t batch) {
 
 Generated Generator::run(std::span<const float> features, uint32_t frames,
                          std::span<const float> initial_pose) {
-  const Audio2GesturesConfig& c = net_.config();
+  return stream(features, frames, initial_pose).take();
+}
+
+GenerationStream Generator::stream(std::span<const float> features, uint32_t frames,
+                                   std::span<const float> initial_pose) {
+  return GenerationStream(*this, features, frames, initial_pose);
+}
+
+GenerationStream::GenerationStream(Generator& generator, std::span<const float> features,
+                                   uint32_t frames, std::span<const float> initial_pose)
+    : generator_(generator), options_(generator.options_) {
+  const Audio2GesturesConfig& c = generator.net_.config();
   if (frames == 0) throw std::invalid_argument("generation needs at least one frame");
   if (features.size() != size_t(frames) * c.features)
     throw std::invalid_argument("generation: features do not hold frames x features values");
   if (initial_pose.size() != c.pose())
     throw std::invalid_argument("generation: the initial pose needs " + std::to_string(c.pose()) +
                                 " values");
-  const uint32_t window = c.frames, outputs = c.outputs(), face = c.face();
-  std::vector<uint32_t> starts = generation_windows(frames, window, options_.stride);
+  features_.assign(features.begin(), features.end());
+  starts_ = generation_windows(frames, c.frames, options_.stride);
+  audio_.resize(starts_.size() * size_t(c.width) * c.frames);
+  pose_.assign(initial_pose.begin(), initial_pose.end());
+  frame_major_.resize(size_t(c.frames) * c.outputs());
+  result_.frames = frames;
+  result_.channels = c.outputs();
+  result_.window_starts = starts_;
+  result_.values.assign(size_t(frames) * c.outputs(), 0.0f);
+  if (!generator.decoder_)
+    generator.decoder_ = std::make_unique<Generator::Decoder>(generator.device_, generator.net_);
+}
 
-  // The audio path of every window, in batches.
+uint32_t GenerationStream::final_frames() const {
+  if (decoded_ == 0) return 0;
+  return decoded_ < starts_.size() ? starts_[decoded_] : result_.frames;
+}
+
+// The audio path of the windows from `first` on, as many as one encoder submit takes.
+void GenerationStream::encode_batch(size_t first) {
+  const Audio2GesturesConfig& c = generator_.net_.config();
+  const uint32_t window = c.frames, frames = result_.frames;
   const size_t audio_floats = size_t(c.width) * window;
-  std::vector<float> audio(starts.size() * audio_floats);
-  for (size_t first = 0; first < starts.size(); first += options_.encoder_batch) {
-    uint32_t batch = uint32_t(std::min<size_t>(options_.encoder_batch, starts.size() - first));
-    Encoder& e = encoder(batch);
-    std::vector<float> input(size_t(batch) * window * c.features);
-    for (uint32_t b = 0; b < batch; ++b)
-      for (uint32_t t = 0; t < window; ++t) {
-        uint32_t source = std::min(starts[first + b] + t, frames - 1);
-        std::copy_n(features.begin() + size_t(source) * c.features, c.features,
-                    input.begin() + (size_t(b) * window + t) * c.features);
-      }
-    e.graph.upload(e.features.tensor, input);
-    e.rec.submit();
-    std::vector<float> encoded = e.graph.download(e.audio.tensor);
-    std::copy(encoded.begin(), encoded.end(), audio.begin() + first * audio_floats);
-  }
-
-  // Window after window: decode, smooth onto the previous window, hand on the pose.
-  if (!decoder_) decoder_ = std::make_unique<Decoder>(device_, net_);
-  Decoder& d = *decoder_;
-  Generated result;
-  result.frames = frames;
-  result.channels = outputs;
-  result.window_starts = starts;
-  result.values.assign(size_t(frames) * outputs, 0.0f);
-  std::vector<float> pose(initial_pose.begin(), initial_pose.end());
-  std::vector<float> shared;  // the previous window's frame where this window begins
-  std::vector<float> frame_major(size_t(window) * outputs);
-  for (size_t k = 0; k < starts.size(); ++k) {
-    d.graph.upload(d.audio.tensor,
-                   std::span<const float>(audio).subspan(k * audio_floats, audio_floats));
-    d.graph.upload(d.pose.tensor, pose);
-    d.rec.submit();
-    std::vector<float> out = d.graph.download(d.out.tensor);  // outputs x window
-    for (uint32_t ch = 0; ch < outputs; ++ch)
-      for (uint32_t t = 0; t < window; ++t)
-        frame_major[size_t(t) * outputs + ch] = out[size_t(ch) * window + t];
-    if (k > 0 && options_.smooth)
-      for (uint32_t t = 0; t < std::min(options_.smooth_frames, window); ++t) {
-        float weight = 1.0f - float(t) / float(options_.smooth_frames);
-        for (uint32_t ch = 0; ch < outputs; ++ch)
-          frame_major[size_t(t) * outputs + ch] += weight * (shared[ch] - frame_major[ch]);
-      }
-    // Later windows replace earlier ones from their first frame on.
-    uint32_t keep = std::min(window, frames - starts[k]);
-    std::copy_n(frame_major.begin(), size_t(keep) * outputs,
-                result.values.begin() + size_t(starts[k]) * outputs);
-    if (k + 1 < starts.size()) {
-      uint32_t at = starts[k + 1] - starts[k];
-      shared.assign(frame_major.begin() + size_t(at) * outputs,
-                    frame_major.begin() + size_t(at + 1) * outputs);
-      pose.assign(shared.begin() + face, shared.end());  // P = body ‖ hands
+  const uint32_t batch = uint32_t(std::min<size_t>(options_.encoder_batch, starts_.size() - first));
+  Generator::Encoder& e = generator_.encoder(batch);
+  std::vector<float> input(size_t(batch) * window * c.features);
+  for (uint32_t b = 0; b < batch; ++b)
+    for (uint32_t t = 0; t < window; ++t) {
+      uint32_t source = std::min(starts_[first + b] + t, frames - 1);
+      std::copy_n(features_.begin() + size_t(source) * c.features, c.features,
+                  input.begin() + (size_t(b) * window + t) * c.features);
     }
+  e.graph.upload(e.features.tensor, input);
+  e.rec.submit();
+  std::vector<float> encoded = e.graph.download(e.audio.tensor);
+  std::copy(encoded.begin(), encoded.end(), audio_.begin() + first * audio_floats);
+  encoded_ = first + batch;
+}
+
+// Decode, smooth onto the previous window, hand on the pose.
+bool GenerationStream::next() {
+  if (done()) return false;
+  const Audio2GesturesConfig& c = generator_.net_.config();
+  const uint32_t window = c.frames, outputs = c.outputs(), face = c.face();
+  const size_t audio_floats = size_t(c.width) * window;
+  const size_t k = decoded_;
+  if (k == encoded_) encode_batch(k);
+  Generator::Decoder& d = *generator_.decoder_;
+  d.graph.upload(d.audio.tensor,
+                 std::span<const float>(audio_).subspan(k * audio_floats, audio_floats));
+  d.graph.upload(d.pose.tensor, pose_);
+  d.rec.submit();
+  std::vector<float> out = d.graph.download(d.out.tensor);  // outputs x window
+  for (uint32_t ch = 0; ch < outputs; ++ch)
+    for (uint32_t t = 0; t < window; ++t)
+      frame_major_[size_t(t) * outputs + ch] = out[size_t(ch) * window + t];
+  if (k > 0 && options_.smooth)
+    for (uint32_t t = 0; t < std::min(options_.smooth_frames, window); ++t) {
+      float weight = 1.0f - float(t) / float(options_.smooth_frames);
+      for (uint32_t ch = 0; ch < outputs; ++ch)
+        frame_major_[size_t(t) * outputs + ch] += weight * (shared_[ch] - frame_major_[ch]);
+    }
+  // Later windows replace earlier ones from their first frame on.
+  uint32_t keep = std::min(window, result_.frames - starts_[k]);
+  std::copy_n(frame_major_.begin(), size_t(keep) * outputs,
+              result_.values.begin() + size_t(starts_[k]) * outputs);
+  if (k + 1 < starts_.size()) {
+    uint32_t at = starts_[k + 1] - starts_[k];
+    shared_.assign(frame_major_.begin() + size_t(at) * outputs,
+                   frame_major_.begin() + size_t(at + 1) * outputs);
+    pose_.assign(shared_.begin() + face, shared_.end());  // P = body ‖ hands
   }
-  return result;
+  ++decoded_;
+  return true;
+}
+
+Generated GenerationStream::take() {
+  while (next()) {
+  }
+  return std::move(result_);
 }
 
 }  // namespace vkg::nn

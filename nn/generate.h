@@ -9,6 +9,11 @@
 // counted from 0, so a window starts exactly where the previous one was. Smoothing applies
 // to all outputs (face as well as pose). Clips shorter than a window are padded with their
 // last feature frame and cut back.
+// Streaming: a window changes only frames from its own first one on, so once window k is
+// decoded the frames before window k+1's start are final (after the last window, all of
+// them). GenerationStream decodes one window per next() and encodes the audio of a batch of
+// windows only when the batch's first window is due, so the first frames do not wait for the
+// whole speech's encoding.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -35,6 +40,41 @@ struct Generated {
   std::vector<uint32_t> window_starts;
 };
 
+class Generator;
+
+// One generation, window after window (from Generator::stream). It holds its own copy of the
+// features and uses the generator's recordings: the generator must outlive it.
+class GenerationStream {
+ public:
+  // Decodes the next window; false (and nothing done) once every window is decoded.
+  bool next();
+  bool done() const { return decoded_ == starts_.size(); }
+  uint32_t windows() const { return uint32_t(starts_.size()); }
+  uint32_t windows_decoded() const { return uint32_t(decoded_); }
+  // Frames [0, final_frames()) of values() are final: later windows do not change them.
+  uint32_t final_frames() const;
+  // frames x channels; frames from final_frames() on are provisional or still zero.
+  const Generated& generated() const { return result_; }
+  // The finished generation (every window decoded first).
+  Generated take();
+
+ private:
+  friend class Generator;
+  GenerationStream(Generator& generator, std::span<const float> features, uint32_t frames,
+                   std::span<const float> initial_pose);
+  void encode_batch(size_t first);
+
+  Generator& generator_;
+  GenerateOptions options_;  // the generator's when the stream began
+  std::vector<float> features_;
+  std::vector<uint32_t> starts_;
+  std::vector<float> audio_;  // the audio path of each window, filled batch by batch
+  size_t encoded_ = 0;        // windows whose audio path is in audio_
+  size_t decoded_ = 0;
+  std::vector<float> pose_, shared_, frame_major_;
+  Generated result_;
+};
+
 class Generator {
  public:
   Generator(Device& device, const Audio2Gestures& net, const ParameterStore& store,
@@ -46,10 +86,14 @@ class Generator {
   // features: frames x features, normalised; initial_pose: pose(), normalised.
   Generated run(std::span<const float> features, uint32_t frames,
                 std::span<const float> initial_pose);
+  // The same generation window by window; run() is this stream run to its end.
+  GenerationStream stream(std::span<const float> features, uint32_t frames,
+                          std::span<const float> initial_pose);
   // Eq. 2 on or off for later runs (the recordings do not depend on it).
   void set_smoothing(bool on) { options_.smooth = on; }
 
  private:
+  friend class GenerationStream;
   struct Encoder;
   struct Decoder;
   Encoder& encoder(uint32_t batch);

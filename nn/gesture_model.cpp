@@ -1,5 +1,6 @@
 #include "nn/gesture_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -64,6 +65,10 @@ std::pair<uint32_t, std::optional<double>> read_split(const io::SafeTensors& fil
   }
 }
 
+std::string generated_where(const std::string& weights) {
+  return weights + ": generated parameters (the weights overflow)";
+}
+
 }  // namespace
 
 GestureModel::GestureModel(Device& device, const std::filesystem::path& weights)
@@ -96,25 +101,74 @@ std::vector<float> GestureModel::initial_pose(uint64_t seed) const {
   return initial_poses_[seed % initial_poses_.size()];
 }
 
-Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
-                                            std::span<const float> pose, bool smooth) {
-  const uint32_t frames = uint32_t(track.frames());
-  if (frames == 0) throw InputError("the speech is shorter than half a video frame");
+std::vector<float> GestureModel::network_features(const audio::FeatureTrack& track,
+                                                  std::span<const float> pose) const {
+  if (track.frames() == 0) throw InputError("the speech is shorter than half a video frame");
   if (pose.size() != config_.pose())
     throw InputError("an initial pose of " + std::to_string(pose.size()) +
                      " values for a network that takes " + std::to_string(config_.pose()));
   std::vector<double> raw(track.values.begin(), track.values.end());
   std::vector<float> features(raw.size());
   speaker_.features.normalize(raw, features);
+  return features;
+}
+
+Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
+                                            std::span<const float> pose, bool smooth) {
+  const std::vector<float> features = network_features(track, pose);
   generator_->set_smoothing(smooth);
-  Generated g = generator_->run(features, frames, pose);
-  io::require_finite(g.values, where_ + ": generated parameters (the weights overflow)");
+  Generated g = generator_->run(features, uint32_t(track.frames()), pose);
+  io::require_finite(g.values, generated_where(where_));
   return g;
 }
 
 body::Motion GestureModel::generate(const audio::FeatureTrack& track, std::span<const float> pose,
                                     bool smooth) {
-  return speaker::decode_normalised(speaker_, generate_normalised(track, pose, smooth).values);
+  return stream(track, pose, smooth).take();
+}
+
+MotionStream GestureModel::stream(const audio::FeatureTrack& track, std::span<const float> pose,
+                                  bool smooth) {
+  const std::vector<float> features = network_features(track, pose);
+  generator_->set_smoothing(smooth);
+  return MotionStream(speaker_, where_,
+                      generator_->stream(features, uint32_t(track.frames()), pose));
+}
+
+MotionStream::MotionStream(const speaker::SpeakerModel& speaker, std::string where,
+                           GenerationStream generation)
+    : speaker_(speaker), where_(std::move(where)), generation_(std::move(generation)) {}
+
+bool MotionStream::next() {
+  if (!generation_.next()) return false;
+  const Generated& g = generation_.generated();
+  const uint32_t from = uint32_t(motion_.frames), to = generation_.final_frames();
+  if (to == from) return true;
+  const std::span<const float> values(g.values);
+  const std::span<const float> fresh =
+      values.subspan(size_t(from) * g.channels, size_t(to - from) * g.channels);
+  // The check over every final frame names the element as a check of the whole motion does.
+  if (!std::all_of(fresh.begin(), fresh.end(), [](float v) { return std::isfinite(v); }))
+    io::require_finite(values.first(size_t(to) * g.channels), generated_where(where_));
+  // Decoding is frame by frame, so chunks decoded apart join into the motion decoded whole.
+  body::Motion chunk = speaker::decode_normalised(speaker_, fresh);
+  if (motion_.frames == 0) {
+    motion_ = std::move(chunk);
+    return true;
+  }
+  motion_.frames += chunk.frames;
+  motion_.poses.insert(motion_.poses.end(), chunk.poses.begin(), chunk.poses.end());
+  motion_.translation.insert(motion_.translation.end(), chunk.translation.begin(),
+                             chunk.translation.end());
+  motion_.expressions.insert(motion_.expressions.end(), chunk.expressions.begin(),
+                             chunk.expressions.end());
+  return true;
+}
+
+body::Motion MotionStream::take() {
+  while (next()) {
+  }
+  return std::move(motion_);
 }
 
 }  // namespace vkg::nn

@@ -19,6 +19,32 @@
 
 namespace vkg::nn {
 
+// A generation handed out as SMPL-X motion while it runs (GestureModel::stream): each next()
+// decodes one more window and appends the frames it made final, decoded, to motion(). The
+// model must outlive it.
+class MotionStream {
+ public:
+  // False (and nothing done) once the motion is complete. InputError when a final frame is
+  // not finite (the text generate() gives).
+  bool next();
+  bool complete() const { return generation_.done(); }
+  const body::Motion& motion() const { return motion_; }
+  uint32_t windows() const { return generation_.windows(); }
+  uint32_t windows_decoded() const { return generation_.windows_decoded(); }
+  // The whole motion (the remaining windows decoded first).
+  body::Motion take();
+
+ private:
+  friend class GestureModel;
+  MotionStream(const speaker::SpeakerModel& speaker, std::string where,
+               GenerationStream generation);
+
+  const speaker::SpeakerModel& speaker_;
+  std::string where_;
+  GenerationStream generation_;
+  body::Motion motion_;
+};
+
 class GestureModel {
  public:
   // Reads and validates `weights` (a checkpoint from train); errors are vkg::InputError
@@ -46,8 +72,15 @@ class GestureModel {
   // The same, decoded to SMPL-X parameters (AMASS/BEAT2 layout, 30 fps).
   body::Motion generate(const audio::FeatureTrack& track, std::span<const float> pose,
                         bool smooth = true);
+  // generate() window by window: the same motion, handed out as its frames become final.
+  MotionStream stream(const audio::FeatureTrack& track, std::span<const float> pose,
+                      bool smooth = true);
 
  private:
+  // Features normalised for the network, after checking the track and the pose.
+  std::vector<float> network_features(const audio::FeatureTrack& track,
+                                      std::span<const float> pose) const;
+
   std::string where_;
   Audio2GesturesConfig config_;
   speaker::SpeakerModel speaker_;

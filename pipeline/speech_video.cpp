@@ -1,6 +1,8 @@
 #include "pipeline/speech_video.h"
 
+#include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 
@@ -20,30 +22,14 @@ double since(Clock::time_point begin) {
   return std::chrono::duration<double>(Clock::now() - begin).count();
 }
 
-}  // namespace
-
-body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::path& speech,
-                             uint64_t seed, SpeechVideoTimes* times) {
-  const auto begin = Clock::now();
-  const audio::Audio samples = audio::decode(speech);
-  const audio::FeatureTrack track = audio::speech_features(samples, {}, speech.string());
-  if (track.frames() == 0)
-    throw InputError(speech.string() + ": shorter than half a video frame; nothing to say");
-  const double features = since(begin);
-  body::Motion motion = model.generate(track, model.initial_pose(seed));
-  if (times) {
-    times->speech_seconds = samples.duration();
-    times->features = features;
-    times->generation = since(begin);
-  }
-  return motion;
-}
-
-void render_speech_video(Device& device, const body::Model& body, const body::Motion& motion,
-                         const std::filesystem::path& speech, const std::filesystem::path& out,
-                         const SpeechVideoOptions& options, SpeechVideoTimes* times) {
-  const auto begin = Clock::now();
-  const audio::Audio samples = audio::decode(speech);
+// Frames of `motion` (growing through `extend` when given) with `samples` (decoded from
+// `speech`) as soundtrack and clock into `out`; times from `begin`, the generated-window
+// count at the first frame from `windows` (read on the encoding thread).
+void encode_video(Device& device, const body::Model& body, const body::Motion& motion,
+                  const std::function<bool()>& extend, const audio::Audio& samples,
+                  const std::filesystem::path& speech, const std::filesystem::path& out,
+                  const SpeechVideoOptions& options, Clock::time_point begin,
+                  const std::atomic<uint32_t>* windows, SpeechVideoTimes& times) {
   render::RenderJob job;
   job.raster.width = options.width;
   job.raster.height = options.height;
@@ -72,29 +58,87 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--size: ") + e.what());
   }
-  double first_frame = 0;
-  render::render_motion(device, body, motion, job, [&](int64_t t, std::span<const std::byte> px) {
-    video->write(px);
-    if (t == 0) first_frame = since(begin);
-  });
+  render::render_motion(
+      device, body, motion, job,
+      [&](int64_t t, std::span<const std::byte> px) {
+        video->write(px);
+        if (t == 0) {
+          times.first_frame = since(begin);
+          if (windows) times.windows_at_first_frame = windows->load();
+        }
+      },
+      extend);
   video->finish();
+  times.frames = video->frames_written();
+  times.total = since(begin);
+}
+
+audio::FeatureTrack speech_track(const audio::Audio& samples, const std::filesystem::path& speech) {
+  audio::FeatureTrack track = audio::speech_features(samples, {}, speech.string());
+  if (track.frames() == 0)
+    throw InputError(speech.string() + ": shorter than half a video frame; nothing to say");
+  return track;
+}
+
+}  // namespace
+
+body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::path& speech,
+                             uint64_t seed, SpeechVideoTimes* times) {
+  const auto begin = Clock::now();
+  const audio::Audio samples = audio::decode(speech);
+  const audio::FeatureTrack track = speech_track(samples, speech);
+  const double features = since(begin);
+  body::Motion motion = model.generate(track, model.initial_pose(seed));
   if (times) {
-    times->frames = video->frames_written();
-    times->first_frame = first_frame;
-    times->total = since(begin);
+    times->speech_seconds = samples.duration();
+    times->features = features;
+    times->generation = since(begin);
+  }
+  return motion;
+}
+
+void render_speech_video(Device& device, const body::Model& body, const body::Motion& motion,
+                         const std::filesystem::path& speech, const std::filesystem::path& out,
+                         const SpeechVideoOptions& options, SpeechVideoTimes* times) {
+  const auto begin = Clock::now();
+  SpeechVideoTimes t;
+  encode_video(device, body, motion, {}, audio::decode(speech), speech, out, options, begin,
+               nullptr, t);
+  if (times) {
+    times->frames = t.frames;
+    times->first_frame = t.first_frame;
+    times->total = t.total;
   }
 }
 
 SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
                                    const std::filesystem::path& speech,
                                    const std::filesystem::path& out,
-                                   const SpeechVideoOptions& options) {
-  SpeechVideoTimes times, render_times;
-  const body::Motion motion = generate_motion(model, speech, options.seed, &times);
-  render_speech_video(device, body, motion, speech, out, options, &render_times);
-  times.frames = render_times.frames;
-  times.first_frame = times.generation + render_times.first_frame;
-  times.total = times.generation + render_times.total;
+                                   const SpeechVideoOptions& options, body::Motion* motion) {
+  const auto begin = Clock::now();
+  SpeechVideoTimes times;
+  const audio::Audio samples = audio::decode(speech);
+  times.speech_seconds = samples.duration();
+  const audio::FeatureTrack track = speech_track(samples, speech);
+  times.features = since(begin);
+  nn::MotionStream stream = model.stream(track, model.initial_pose(options.seed));
+  times.windows = stream.windows();
+  // Written on this thread, read on the encoding one.
+  std::atomic<uint32_t> windows{0};
+  auto extend = [&] {
+    stream.next();
+    windows = stream.windows_decoded();
+    if (!stream.complete()) return true;
+    if (times.generation == 0) times.generation = since(begin);
+    return false;
+  };
+  encode_video(device, body, stream.motion(), extend, samples, speech, out, options, begin,
+               &windows, times);
+  // The video's last frame may need fewer motion frames than the speech has.
+  while (extend()) {
+  }
+  times.total = since(begin);
+  if (motion) *motion = stream.take();
   return times;
 }
 

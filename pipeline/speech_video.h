@@ -2,11 +2,12 @@
 // Speech to a finished MP4 in one process, the path `speak`, the demo and the bench share:
 // speech features -> nn::GestureModel (recurrent generation, Eq. 2 seams) -> GPU skinning
 // in batches -> rasterizer -> libx264 through ffmpeg with the speech muxed as AAC.
-// Streaming: generation of a whole speech takes well under a second per minute, so it runs
-// first; from then on frames are skinned, rasterized and converted to yuv420p on the device
-// while a worker thread marks and pipes the previous ones to the encoder
-// (render::render_motion), so the first frames are in the encoder long before the last are
-// rendered.
+// Streaming (make_speech_video): the motion is generated window by window as the renderer
+// needs its frames (nn::MotionStream into render::render_motion's `extend`), so the first
+// frames are skinned, rasterized, converted to yuv420p and piped to the encoder by a worker
+// thread while later windows are still being generated. The fit camera (the default) takes
+// its depth range from the first window; framing and orbit cameras frame the whole motion,
+// so with those the whole speech is generated first.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -31,7 +32,12 @@ struct SpeechVideoOptions {
 struct SpeechVideoTimes {
   int64_t frames = 0;
   double speech_seconds = 0;
-  double features = 0, generation = 0, first_frame = 0, total = 0;  // seconds from the start
+  // Seconds from the start: features analysed, the last window generated, the first frame
+  // handed to the encoder, the video finished.
+  double features = 0, generation = 0, first_frame = 0, total = 0;
+  // Generation windows: all of them, and those generated when the first frame went to the
+  // encoder (fewer when the video streams).
+  uint32_t windows = 0, windows_at_first_frame = 0;
   double frames_per_second() const { return total > 0 ? double(frames) / total : 0; }
 };
 
@@ -45,10 +51,12 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
                          const std::filesystem::path& speech, const std::filesystem::path& out,
                          const SpeechVideoOptions& options, SpeechVideoTimes* times = nullptr);
 
-// Both: speech in, video out; times from the start of the feature analysis.
+// Both, streaming: speech in, video out; times from the start of the feature analysis.
+// `motion`, when given, gets the whole generated motion.
 SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
                                    const std::filesystem::path& speech,
                                    const std::filesystem::path& out,
-                                   const SpeechVideoOptions& options);
+                                   const SpeechVideoOptions& options,
+                                   body::Motion* motion = nullptr);
 
 }  // namespace vkg::pipeline

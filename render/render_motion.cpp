@@ -117,16 +117,35 @@ Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_
 
 void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
                    const RenderJob& job,
-                   const std::function<void(int64_t, std::span<const std::byte>)>& consume) {
-  if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
+                   const std::function<void(int64_t, std::span<const std::byte>)>& consume,
+                   const std::function<bool()>& extend) {
   if ((job.mark || job.yuv420) && job.raster.pass != Pass::Shaded)
     throw std::invalid_argument("render: the mark and yuv420p frames are for the shaded pass");
+  if (extend && job.frames < 0)
+    throw std::invalid_argument("render: a growing motion needs the job's frame count");
+  bool growing = bool(extend);
+  auto grow = [&] {
+    if (growing) growing = extend();
+    return growing;
+  };
+  while (motion.frames <= 0 && grow()) {
+  }
+  if (motion.frames <= 0) throw std::invalid_argument("render: the motion has no frames");
+  const bool floor = job.floor && job.raster.pass == Pass::Shaded;
+  const bool framed = !job.fixed_camera && job.camera != CameraKind::Fit;
+  while ((floor || framed) && grow()) {
+  }
+  // Until the motion is complete, the motion frame video frame t shows must be there.
+  auto wait_for = [&](int64_t t) {
+    while (growing && double(motion.frames) <= std::round(double(t) * motion.frame_rate / job.fps))
+      grow();
+  };
   int64_t total = frame_count(motion, job);
   MeasuredMotion measured = measure_motion(device, model, motion);
   RasterOptions options = job.raster;
   options.yuv420 = job.yuv420;
   std::vector<float> depth_points = measured.points;  // what each camera's depth range holds
-  if (job.floor && options.pass == Pass::Shaded) {
+  if (floor) {
     options.floor = floor_under(measured);
     for (const Vec3& c : options.floor->corners())
       depth_points.insert(depth_points.end(), {float(c[0]), float(c[1]), float(c[2])});
@@ -232,6 +251,7 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
     std::vector<float> skinned;  // the batch's vertices, read back for the covered area
     for (int64_t first = 0; first < total && !failed(); first += batch) {
       uint32_t count = uint32_t(std::min<int64_t>(batch, total - first));
+      wait_for(first + count - 1);
       frames.clear();
       for (uint32_t i = 0; i < count; ++i)
         frames.push_back(motion.frame(model, motion_frame_at(motion, job.fps, first + i)));

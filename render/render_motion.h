@@ -1,7 +1,8 @@
 #pragma once
-// A whole motion rendered frame by frame: GPU skinning in batches, then each frame of a
-// batch rasterized into the next readback slot while a worker thread hands the previous
-// slot's pixels to the consumer (encoding, PNG writing), so the two overlap.
+// A motion rendered frame by frame: GPU skinning in batches, then each frame of a batch
+// rasterized into the next readback slot while a worker thread hands the previous slot's
+// pixels to the consumer (encoding, PNG writing), so the two overlap. The motion may still
+// be growing (render_motion's `extend`): every GPU submit stays on the calling thread.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -64,8 +65,17 @@ Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_
 // thread; pixels are valid during the call only (see Rasterizer::pixels and
 // Rasterizer::yuv420 for the layouts).
 // An exception from consume stops the rendering and is rethrown here.
+// A motion that grows while it is rendered (speech generated window by window): `extend`
+// adds frames to `motion` and returns false once the motion is complete. It is called on
+// this (the calling) thread, between this function's GPU submits, so it may submit work of
+// its own: whenever a batch needs a motion frame that is not there yet, and before the first
+// batch until there is a frame. Then job.frames must be given. The fit camera takes its depth
+// range from the motion there is when rendering starts; framing and orbit cameras (unless
+// job.fixed_camera) and the floor need the whole motion, so for those it is completed first.
+// An exception from extend stops the rendering and is rethrown here.
 void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
                    const RenderJob& job,
-                   const std::function<void(int64_t, std::span<const std::byte>)>& consume);
+                   const std::function<void(int64_t, std::span<const std::byte>)>& consume,
+                   const std::function<bool()>& extend = {});
 
 }  // namespace vkg::render

@@ -1,7 +1,7 @@
 // vkgesture speak: speech (a file, or text spoken by espeak-ng) to a video of the trained
 // speaker gesturing with it, in one process (pipeline/speech_video.h): features, recurrent
-// generation, GPU skinning and rasterization, libx264 with the speech muxed in; marked as
-// generated (the visible mark unless --no-mark, the MP4 tags always).
+// generation streamed into GPU skinning and rasterization, libx264 with the speech muxed in;
+// marked as generated (the visible mark unless --no-mark, the MP4 tags always).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -102,18 +102,17 @@ void run(const SpeakArgs& a) {
 
   Device device;
   nn::GestureModel model(device, a.weights);
-  pipeline::SpeechVideoTimes times;
-  const body::Motion motion = pipeline::generate_motion(model, speech, a.seed, &times);
+  body::Motion motion;
+  const pipeline::SpeechVideoTimes times = pipeline::make_speech_video(
+      device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);
   if (!a.save_motion.empty()) body::write_motion(a.save_motion, motion);
-  pipeline::SpeechVideoTimes render_times;
-  pipeline::render_speech_video(device, body, motion, speech, a.out, options, &render_times);
   std::printf(
-      "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; generation %.2f s, first frame "
-      "encoding after %.2f s, all done in %.2f s (%.1f frames/s)\n",
-      a.out.string().c_str(), static_cast<long long>(render_times.frames), options.width,
-      options.height, options.fps, times.speech_seconds, times.generation,
-      times.generation + render_times.first_frame, times.generation + render_times.total,
-      double(render_times.frames) / (times.generation + render_times.total));
+      "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; first frame encoding after %.2f s "
+      "(%u of %u windows generated), generation done after %.2f s, all done in %.2f s (%.1f "
+      "frames/s)\n",
+      a.out.string().c_str(), static_cast<long long>(times.frames), options.width, options.height,
+      options.fps, times.speech_seconds, times.first_frame, times.windows_at_first_frame,
+      times.windows, times.generation, times.total, times.frames_per_second());
 }
 
 }  // namespace
