@@ -1,5 +1,6 @@
 // Recurrent generation: the window plan, output length for any clip, the split network
-// agreeing with the whole one, seamless smoothing, and reproducibility.
+// agreeing with the whole one, seamless smoothing, reproducibility, and the stream of windows
+// giving run()'s values bit for bit with final frames that never change afterwards.
 #include "nn/generate.h"
 
 #include <gtest/gtest.h>
@@ -113,6 +114,92 @@ TEST(Generator, SameInputsSameOutputs) {
   Generator gen(device(), n.net, n.store);
   Generated a = gen.run(features, 300, pose), b = gen.run(features, 300, pose);
   EXPECT_EQ(a.values, b.values);
+}
+
+// Streamed window by window, the values handed out as final are run()'s, and are never
+// changed by later windows.
+void expect_stream_equals_run(Generator& gen, uint32_t frames, uint64_t seed) {
+  SCOPED_TRACE(std::to_string(frames) + " frames");
+  auto features = random_floats(size_t(frames) * 29, seed), pose = random_floats(59, seed + 1);
+  const Generated whole = gen.run(features, frames, pose);
+  GenerationStream stream = gen.stream(features, frames, pose);
+  EXPECT_EQ(stream.windows(), whole.window_starts.size());
+  EXPECT_EQ(stream.final_frames(), 0u);
+  std::vector<float> handed;  // each frame's values when it became final
+  uint32_t final_frames = 0, windows = 0;
+  while (stream.next()) {
+    ++windows;
+    EXPECT_EQ(stream.windows_decoded(), windows);
+    const uint32_t now = stream.final_frames();
+    EXPECT_GT(now, final_frames) << "window " << windows << " made no frame final";
+    if (windows < stream.windows()) {
+      EXPECT_EQ(now, whole.window_starts[windows]);
+    }
+    const std::vector<float>& v = stream.generated().values;
+    handed.insert(handed.end(), v.begin() + size_t(final_frames) * 69,
+                  v.begin() + size_t(now) * 69);
+    final_frames = now;
+  }
+  EXPECT_TRUE(stream.done());
+  EXPECT_EQ(windows, whole.window_starts.size());
+  EXPECT_EQ(final_frames, frames);
+  EXPECT_FALSE(stream.next());
+  ASSERT_EQ(handed.size(), whole.values.size());
+  // Bit for bit (NaN-free, so == is the bitwise comparison).
+  EXPECT_TRUE(handed == whole.values);
+  const Generated taken = stream.take();
+  EXPECT_TRUE(taken.values == whole.values);
+  EXPECT_EQ(taken.window_starts, whole.window_starts);
+}
+
+TEST(GenerationStream, HandsOutRunsValuesWindowByWindowWithAndWithoutSmoothing) {
+  Net n;
+  for (bool smooth : {true, false}) {
+    SCOPED_TRACE(smooth ? "smoothed" : "not smoothed");
+    GenerateOptions options;
+    options.smooth = smooth;
+    Generator gen(device(), n.net, n.store, options);
+    // 2200 frames: 18 windows, more than one encoder batch of 16.
+    for (uint32_t frames : {1u, 127u, 128u, 129u, 1000u, 2200u})
+      expect_stream_equals_run(gen, frames, frames);
+  }
+}
+
+TEST(GenerationStream, EncoderBatchesSmallerThanTheSpeechGiveTheSameAsOneBatch) {
+  Net n;
+  const uint32_t frames = 1000;  // 8 windows: 3 batches of 3, 3 and 2
+  auto features = random_floats(size_t(frames) * 29, 31), pose = random_floats(59, 32);
+  GenerateOptions small;
+  small.encoder_batch = 3;
+  Generator batched(device(), n.net, n.store, small), whole(device(), n.net, n.store);
+  const Generated a = batched.run(features, frames, pose), b = whole.run(features, frames, pose);
+  ASSERT_EQ(a.values.size(), b.values.size());
+  for (size_t i = 0; i < a.values.size(); ++i)
+    ASSERT_NEAR(a.values[i], b.values[i], 1e-4 * (1 + std::abs(b.values[i]))) << i;
+  Generator again(device(), n.net, n.store, small);
+  expect_stream_equals_run(again, frames, 33);
+}
+
+TEST(GenerationStream, KeepsTheSmoothingItBeganWith) {
+  Net n;
+  const uint32_t frames = 400;
+  auto features = random_floats(size_t(frames) * 29, 41), pose = random_floats(59, 42);
+  Generator gen(device(), n.net, n.store);
+  const Generated smoothed = gen.run(features, frames, pose);
+  GenerationStream stream = gen.stream(features, frames, pose);
+  gen.set_smoothing(false);
+  EXPECT_TRUE(stream.take().values == smoothed.values);
+  EXPECT_FALSE(gen.run(features, frames, pose).values == smoothed.values);
+}
+
+TEST(GenerationStream, BadInputsAreRefusedWhenTheStreamBegins) {
+  Net n;
+  Generator gen(device(), n.net, n.store);
+  auto pose = random_floats(59, 3);
+  auto features = random_floats(10 * 29, 4);
+  EXPECT_THROW(gen.stream(features, 0, pose), std::invalid_argument);
+  EXPECT_THROW(gen.stream(features, 11, pose), std::invalid_argument);
+  EXPECT_THROW(gen.stream(features, 10, std::span(pose).first(58)), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@ vkg_add_test(render_test
   SOURCES skinning_test.cpp
   LIBS vkg_render vkg_body_test_common vkg_test_common)
 vkg_add_test(raster_test
-  SOURCES raster_test.cpp yuv420_test.cpp
+  SOURCES raster_test.cpp yuv420_test.cpp growing_motion_test.cpp
   LIBS vkg_render vkg_body_test_common vkg_test_common)
 vkg_add_test(sheets_test
   SOURCES sheets_test.cpp
