@@ -5,6 +5,8 @@ foreach(name speak_command_test demo_command_test own_speaker_test)
   target_compile_definitions(${name} PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
   add_dependencies(${name} vkgesture)
 endforeach()
+# The streamed generation is also compared in-process with the motion decoded whole.
+target_link_libraries(speak_command_test PRIVATE vkg_nn vkg_test_common)
 # The quick demo takes about two minutes on two cores.
 set_tests_properties(demo_command_test PROPERTIES TIMEOUT 400)
 # GCC 12 under -fsanitize=address flags std::regex's internal std::function members as

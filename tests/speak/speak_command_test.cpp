@@ -1,12 +1,23 @@
 // `vkgesture speak` as a user runs it, on a tiny model trained here through the command
 // line: the video of a text is exactly as long as the speech espeak-ng made for it (frames
 // from the audio clock, streams checked with ffprobe), a given WAV gives its own frame count
-// and the generated motion, and bad inputs get one clear error.
+// and the generated motion, a speech of several windows streams (its first frame is encoding
+// before the last window is generated; with a framing camera it is not) and saves the motion
+// `generate` makes, the motion handed out window by window is the one decoded whole, and bad
+// inputs get one clear error.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
 
 #include "audio/clock.h"
 #include "audio/decode.h"
+#include "audio/features.h"
+#include "audio/write_wav.h"
 #include "body/motion.h"
+#include "nn/gesture_model.h"
+#include "speaker/parameters.h"
+#include "tests/common/test_device.h"
 #include "tests/speak/command.h"
 
 namespace vkg {
@@ -76,6 +87,92 @@ TEST_F(SpeakCommand, AudioGivesItsFrameCountAndTheMotion) {
   ASSERT_TRUE(video) << r.output;
   EXPECT_EQ(video->frames, audio::Clock(15, speech.sample_rate, n).frames());
   EXPECT_EQ(video->height, 64);
+}
+
+// The speaker's clips one after another, at least `seconds` long.
+fs::path long_speech(double seconds) {
+  const fs::path out = dir() / "long.wav";
+  if (fs::exists(out)) return out;
+  std::vector<fs::path> clips;
+  for (const auto& entry : fs::directory_iterator(dir() / "speaker"))
+    if (entry.path().extension() == ".wav") clips.push_back(entry.path());
+  std::sort(clips.begin(), clips.end());
+  std::vector<float> samples;
+  int rate = 1;
+  for (size_t k = 0; !clips.empty() && samples.size() < size_t(seconds * rate); ++k) {
+    const audio::Audio a = audio::decode(clips[k % clips.size()]);
+    rate = a.sample_rate;
+    samples.insert(samples.end(), a.samples.begin(), a.samples.end());
+  }
+  audio::write_wav(out, samples, rate);
+  return out;
+}
+
+// speak's "(K of N windows generated)" at the first frame.
+std::pair<int, int> windows_at_first_frame(const std::string& output) {
+  const size_t at = output.find(" windows generated)");
+  const size_t open = output.rfind('(', at);
+  int k = -1, n = -1;
+  if (at != std::string::npos && open != std::string::npos)
+    std::sscanf(output.c_str() + open, "(%d of %d", &k, &n);
+  return {k, n};
+}
+
+TEST_F(SpeakCommand, ALongSpeechStreamsAndSavesTheMotionGenerateMakes) {
+  const fs::path wav = long_speech(25);  // 750 frames: 6 windows
+  const test::Result r =
+      shell(speak() + "--audio " + wav.string() +
+            " --out long.mp4 --save-motion long.npz --size 64x64 --msaa 1 && " + vkgesture() +
+            " generate --weights w.safetensors --audio " + wav.string() + " --out generated.npz");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto [first, windows] = windows_at_first_frame(r.output);
+  EXPECT_GE(windows, 6) << r.output;
+  EXPECT_GE(first, 1) << r.output;
+  EXPECT_LT(first, windows) << "the first frame waited for the whole generation\n" << r.output;
+  const body::Motion saved = body::read_motion(dir() / "long.npz", 10, 10);
+  const body::Motion generated = body::read_motion(dir() / "generated.npz", 10, 10);
+  EXPECT_EQ(saved.frames, generated.frames);
+  EXPECT_TRUE(saved.poses == generated.poses);
+  EXPECT_TRUE(saved.translation == generated.translation);
+  EXPECT_TRUE(saved.expressions == generated.expressions);
+  const audio::Audio speech = audio::decode(wav);
+  const auto streams = test::probe_streams(dir() / "long.mp4");
+  const test::Stream* video = test::find_stream(streams, "h264");
+  ASSERT_TRUE(video) << r.output;
+  EXPECT_EQ(video->frames,
+            audio::Clock(30, speech.sample_rate, int64_t(speech.samples.size())).frames());
+}
+
+TEST_F(SpeakCommand, AFramingCameraWaitsForTheWholeMotion) {
+  const fs::path wav = long_speech(25);
+  const test::Result r = shell(speak() + "--audio " + wav.string() +
+                               " --out framed.mp4 --size 64x64 --msaa 1 --camera framing");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto [first, windows] = windows_at_first_frame(r.output);
+  EXPECT_GE(windows, 6) << r.output;
+  EXPECT_EQ(first, windows) << r.output;
+}
+
+TEST_F(SpeakCommand, TheMotionHandedOutWindowByWindowIsTheOneDecodedWhole) {
+  nn::GestureModel model(testing_support::device(), dir() / "w.safetensors");
+  const audio::FeatureTrack track = audio::speech_features(long_speech(25), {});
+  const std::vector<float> pose = model.initial_pose(0);
+  const body::Motion whole =
+      speaker::decode_normalised(model.speaker(), model.generate_normalised(track, pose).values);
+  nn::MotionStream stream = model.stream(track, pose);
+  std::vector<int> lengths;
+  while (stream.next()) lengths.push_back(stream.motion().frames);
+  ASSERT_EQ(lengths.size(), stream.windows());
+  EXPECT_LT(lengths.front(), whole.frames);
+  EXPECT_TRUE(std::is_sorted(lengths.begin(), lengths.end()));
+  const body::Motion streamed = stream.take();
+  EXPECT_EQ(streamed.frames, whole.frames);
+  EXPECT_EQ(streamed.frame_rate, whole.frame_rate);
+  EXPECT_EQ(streamed.betas, whole.betas);
+  EXPECT_TRUE(streamed.poses == whole.poses);
+  EXPECT_TRUE(streamed.translation == whole.translation);
+  EXPECT_TRUE(streamed.expressions == whole.expressions);
+  EXPECT_TRUE(model.generate(track, pose).poses == whole.poses);
 }
 
 TEST_F(SpeakCommand, WithoutEspeakNamesThePackage) {
