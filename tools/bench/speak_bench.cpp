@@ -1,9 +1,10 @@
 // `speak` end to end at 1080x1080 for 60 s of speech: features, generation, skinning,
 // raster (4x MSAA), yuv420p on the GPU, the mark and libx264 with the speech muxed, against
-// real time (30 frames/s: a video made faster than it plays), and the seconds until the
-// first frame goes to the encoder. The checkpoint is an untrained full-width network of a small
-// synthetic speaker (the arithmetic does not depend on the weights); the speech is that speaker's
-// clips tiled to 60 s.
+// real time (30 frames/s: a video made faster than it plays), the seconds until the first
+// frame goes to the encoder (generation streams: that is after the first window, not the
+// whole speech) and until the last window is generated. The checkpoint is an untrained full-width
+// network of a small synthetic speaker (the arithmetic does not depend on the weights); the speech
+// is that speaker's clips tiled to 60 s.
 #include <unistd.h>
 
 #include <filesystem>
@@ -64,6 +65,9 @@ void run_speak(benchmark::State& state) {
         pipeline::make_speech_video(device(), model, in.body, in.speech, in.dir / "speak.mp4", {});
   state.counters["frames/s"] = rate(double(times.frames));
   state.counters["first frame s"] = times.first_frame;
+  state.counters["generation done s"] = times.generation;
+  state.counters["windows at first frame"] = times.windows_at_first_frame;
+  state.counters["windows"] = times.windows;
 }
 
 }  // namespace
@@ -77,6 +81,8 @@ void register_speak_benchmarks() {
                   30.0, "real time"});
   add_comparison(
       {"speak: first frame to the encoder (s)", "speak/end_to_end/1080/60s", "", "first frame s"});
+  add_comparison(
+      {"speak: last window generated (s)", "speak/end_to_end/1080/60s", "", "generation done s"});
 }
 
 }  // namespace vkg::bench
