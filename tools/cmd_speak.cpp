@@ -107,12 +107,13 @@ void run(const SpeakArgs& a) {
       device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);
   if (!a.save_motion.empty()) body::write_motion(a.save_motion, motion);
   std::printf(
-      "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; first frame encoding after %.2f s "
-      "(%u of %u windows generated), generation done after %.2f s, all done in %.2f s (%.1f "
-      "frames/s)\n",
+      "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; features after %.2f s, first "
+      "frame encoding after %.2f s (%u of %u windows generated), generation done after %.2f s, "
+      "all done in %.2f s (%.1f frames/s)\n",
       a.out.string().c_str(), static_cast<long long>(times.frames), options.width, options.height,
-      options.fps, times.speech_seconds, times.first_frame, times.windows_at_first_frame,
-      times.windows, times.generation, times.total, times.frames_per_second());
+      options.fps, times.speech_seconds, times.features, times.first_frame,
+      times.windows_at_first_frame, times.windows, times.generation, times.total,
+      times.frames_per_second());
 }
 
 }  // namespace

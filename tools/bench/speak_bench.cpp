@@ -64,6 +64,7 @@ void run_speak(benchmark::State& state) {
     times =
         pipeline::make_speech_video(device(), model, in.body, in.speech, in.dir / "speak.mp4", {});
   state.counters["frames/s"] = rate(double(times.frames));
+  state.counters["features s"] = times.features;
   state.counters["first frame s"] = times.first_frame;
   state.counters["generation done s"] = times.generation;
   state.counters["windows at first frame"] = times.windows_at_first_frame;
