@@ -80,7 +80,6 @@ GenerationStream::GenerationStream(Generator& generator, std::span<const float> 
                                 " values");
   features_.assign(features.begin(), features.end());
   starts_ = generation_windows(frames, c.frames, options_.stride);
-  audio_.resize(starts_.size() * size_t(c.width) * c.frames);
   pose_.assign(initial_pose.begin(), initial_pose.end());
   frame_major_.resize(size_t(c.frames) * c.outputs());
   result_.frames = frames;
@@ -100,7 +99,6 @@ uint32_t GenerationStream::final_frames() const {
 void GenerationStream::encode_batch(size_t first) {
   const Audio2GesturesConfig& c = generator_.net_.config();
   const uint32_t window = c.frames, frames = result_.frames;
-  const size_t audio_floats = size_t(c.width) * window;
   const uint32_t batch = uint32_t(std::min<size_t>(options_.encoder_batch, starts_.size() - first));
   Generator::Encoder& e = generator_.encoder(batch);
   std::vector<float> input(size_t(batch) * window * c.features);
@@ -112,8 +110,8 @@ void GenerationStream::encode_batch(size_t first) {
     }
   e.graph.upload(e.features.tensor, input);
   e.rec.submit();
-  std::vector<float> encoded = e.graph.download(e.audio.tensor);
-  std::copy(encoded.begin(), encoded.end(), audio_.begin() + first * audio_floats);
+  audio_ = e.graph.download(e.audio.tensor);
+  batch_first_ = first;
   encoded_ = first + batch;
 }
 
@@ -126,8 +124,8 @@ bool GenerationStream::next() {
   const size_t k = decoded_;
   if (k == encoded_) encode_batch(k);
   Generator::Decoder& d = *generator_.decoder_;
-  d.graph.upload(d.audio.tensor,
-                 std::span<const float>(audio_).subspan(k * audio_floats, audio_floats));
+  d.graph.upload(d.audio.tensor, std::span<const float>(audio_).subspan(
+                                     (k - batch_first_) * audio_floats, audio_floats));
   d.graph.upload(d.pose.tensor, pose_);
   d.rec.submit();
   std::vector<float> out = d.graph.download(d.out.tensor);  // outputs x window

@@ -51,7 +51,8 @@ class GenerationStream {
   bool done() const { return decoded_ == starts_.size(); }
   uint32_t windows() const { return uint32_t(starts_.size()); }
   uint32_t windows_decoded() const { return uint32_t(decoded_); }
-  // Frames [0, final_frames()) of values() are final: later windows do not change them.
+  // Frames [0, final_frames()) of generated().values are final: later windows do not change
+  // them.
   uint32_t final_frames() const;
   // frames x channels; frames from final_frames() on are provisional or still zero.
   const Generated& generated() const { return result_; }
@@ -68,8 +69,9 @@ class GenerationStream {
   GenerateOptions options_;  // the generator's when the stream began
   std::vector<float> features_;
   std::vector<uint32_t> starts_;
-  std::vector<float> audio_;  // the audio path of each window, filled batch by batch
-  size_t encoded_ = 0;        // windows whose audio path is in audio_
+  // The audio path of the windows [batch_first_, encoded_): one encoder batch at a time.
+  std::vector<float> audio_;
+  size_t batch_first_ = 0, encoded_ = 0;
   size_t decoded_ = 0;
   std::vector<float> pose_, shared_, frame_major_;
   Generated result_;
