@@ -3,8 +3,9 @@
 // from the audio clock, streams checked with ffprobe), a given WAV gives its own frame count
 // and the generated motion, a speech of several windows streams (its first frame is encoding
 // before the last window is generated; with a framing camera it is not) and saves the motion
-// `generate` makes, the motion handed out window by window is the one decoded whole, and bad
-// inputs get one clear error.
+// `generate` makes, the motion handed out window by window is the one decoded whole, weights
+// that overflow stop the stream with generate's error and leave no video, and bad inputs get
+// one clear error.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "audio/features.h"
 #include "audio/write_wav.h"
 #include "body/motion.h"
+#include "io/safetensors.h"
 #include "nn/gesture_model.h"
 #include "speaker/parameters.h"
 #include "tests/common/test_device.h"
@@ -173,6 +175,36 @@ TEST_F(SpeakCommand, TheMotionHandedOutWindowByWindowIsTheOneDecodedWhole) {
   EXPECT_TRUE(streamed.translation == whole.translation);
   EXPECT_TRUE(streamed.expressions == whole.expressions);
   EXPECT_TRUE(model.generate(track, pose).poses == whole.poses);
+}
+
+TEST_F(SpeakCommand, WeightsThatOverflowStopTheStreamWithTheGenerationError) {
+  // Every generator weight at 1e30: finite in the file, infinite or NaN after a layer or two.
+  io::SafeTensors file = io::read_safetensors(dir() / "w.safetensors");
+  int scaled = 0;
+  for (io::SafeTensor& t : file.tensors)
+    if (t.dtype == "F32" && t.name.find("weight") != std::string::npos) {
+      std::vector<float> huge(t.size(), 1e30f);
+      t.data.assign(reinterpret_cast<const char*>(huge.data()), huge.size() * sizeof(float));
+      ++scaled;
+    }
+  ASSERT_GT(scaled, 0);
+  io::write_safetensors(dir() / "overflow.safetensors", file);
+  const std::string wav = (dir() / "speaker" / "clip_000.wav").string();
+  const test::Result streamed =
+      shell(speak("overflow.safetensors") + "--audio " + wav + " --out overflow.mp4 --size 64x64");
+  const test::Result whole =
+      shell("cd " + dir().string() + " && " + vkgesture() +
+            " generate --weights overflow.safetensors --audio " + wav + " --out overflow.npz");
+  EXPECT_EQ(streamed.status, 2) << streamed.output;
+  EXPECT_EQ(whole.status, 2) << whole.output;
+  const std::string error = "overflow.safetensors: generated parameters (the weights overflow)";
+  EXPECT_NE(streamed.output.find(error), std::string::npos) << streamed.output;
+  // The same element named as when the whole motion is checked at once.
+  const size_t at = whole.output.find(error);
+  ASSERT_NE(at, std::string::npos) << whole.output;
+  const std::string line = whole.output.substr(at, whole.output.find('\n', at) - at);
+  EXPECT_NE(streamed.output.find(line), std::string::npos) << streamed.output << "\n" << line;
+  EXPECT_FALSE(fs::exists(dir() / "overflow.mp4"));
 }
 
 TEST_F(SpeakCommand, WithoutEspeakNamesThePackage) {
