@@ -96,14 +96,15 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
     if (gathered && uint64_t(g.x) * g.y * g.z >= 4) return tall;
     return tile;
   }
-  // Small outputs (one inference window): 16 x 8 blocks, one SIMD width of invocations along x
-  // and 2 along y, so that every core still gets several workgroups. Tiny ones: 4 x 4 blocks,
+  // Small outputs (one inference window): 16 x 8 blocks (16 x 16 over 16 lanes' columns or
+  // more), one SIMD width of invocations along x and 2 along y, so that every core still gets
+  // several workgroups. Tiny ones: 4 x 4 blocks,
   // as fast there and several times quicker to compile. An output narrower than the lanes'
   // columns gets x along its rows instead.
   uint32_t lanes = std::clamp(info.subgroup_size, 4u, 16u);
   bool tiny = uint64_t(rows) * columns * batch < 64 * 64;
   tile.tile_m = tiny ? 4 : 16;
-  tile.tile_n = tiny ? 4 : 8;
+  tile.tile_n = tiny ? 4 : columns >= 16 * lanes ? 16 : 8;
   tile.local_x = lanes;
   tile.local_y = tiny ? 8 : 2;
   if (columns < lanes * tile.tile_n) {
