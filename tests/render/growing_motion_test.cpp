@@ -112,22 +112,31 @@ Frames render_growing(Growing& g, const RenderJob& job) {
   return out;
 }
 
+// The fit camera as render_motion sets it up for `motion`.
+Camera fit_camera_of(const body::Motion& motion, const RenderJob& job) {
+  return camera_for_frame(CameraKind::Fit, measure_motion(device(), procedural_model(), motion),
+                          job.raster.width, job.raster.height, 0, job.frames);
+}
+
+// The growing motion's frames, byte for byte those of the whole one.
+void expect_same_frames(const Frames& want, const Frames& got) {
+  ASSERT_EQ(got.pixels.size(), want.pixels.size());
+  for (size_t t = 0; t < want.pixels.size(); ++t)
+    ASSERT_TRUE(got.pixels[t] == want.pixels[t]) << "frame " << t;
+}
+
 class GrowingMotion : public ::testing::TestWithParam<double> {};
 
 TEST_P(GrowingMotion, SameFramesAsTheWholeMotionAndTheFirstBeforeTheLastChunk) {
   const double fps = GetParam();
   const body::Motion whole = gesturing(kChunk * kChunks);
   RenderJob job = small_job(fps, std::llround(whole.frames * fps / whole.frame_rate));
-  job.fixed_camera =
-      camera_for_frame(CameraKind::Fit, measure_motion(device(), procedural_model(), whole),
-                       job.raster.width, job.raster.height, 0, job.frames);
+  job.fixed_camera = fit_camera_of(whole, job);
   const Frames want = render_whole(whole, job);
   Growing g(whole);
   const Frames got = render_growing(g, job);
-  ASSERT_EQ(got.pixels.size(), size_t(job.frames));
   ASSERT_EQ(want.pixels.size(), size_t(job.frames));
-  for (size_t t = 0; t < want.pixels.size(); ++t)
-    ASSERT_TRUE(got.pixels[t] == want.pixels[t]) << "frame " << t;
+  expect_same_frames(want, got);
   EXPECT_FALSE(want.pixels.front() == want.pixels.back()) << "the motion moves";
   EXPECT_FALSE(g.other_thread) << "extend ran on render_motion's worker thread";
   EXPECT_EQ(g.motion.frames, whole.frames);
@@ -147,9 +156,7 @@ TEST(GrowingMotionCamera, FramingCompletesTheMotionFirstAndFramesItWhole) {
   Growing g(whole);
   const Frames got = render_growing(g, job);
   EXPECT_EQ(got.chunks_then.front(), 3) << "framing needs the whole motion before a frame";
-  ASSERT_EQ(got.pixels.size(), want.pixels.size());
-  for (size_t t = 0; t < want.pixels.size(); ++t)
-    ASSERT_TRUE(got.pixels[t] == want.pixels[t]) << "frame " << t;
+  expect_same_frames(want, got);
 }
 
 TEST(GrowingMotionCamera, FitTakesItsDepthRangeFromTheFirstChunk) {
@@ -162,16 +169,12 @@ TEST(GrowingMotionCamera, FitTakesItsDepthRangeFromTheFirstChunk) {
   // The whole motion rendered with the camera of its first chunk: what the growing one gives.
   RenderJob job = small_job(30, whole.frames);
   RenderJob fixed = job;
-  fixed.fixed_camera =
-      camera_for_frame(CameraKind::Fit, measure_motion(device(), procedural_model(), first),
-                       job.raster.width, job.raster.height, 0, job.frames);
+  fixed.fixed_camera = fit_camera_of(first, job);
   const Frames want = render_whole(whole, fixed);
   Growing g(whole);
   const Frames got = render_growing(g, job);
   EXPECT_LT(got.chunks_then.front(), 3);
-  ASSERT_EQ(got.pixels.size(), want.pixels.size());
-  for (size_t t = 0; t < want.pixels.size(); ++t)
-    ASSERT_TRUE(got.pixels[t] == want.pixels[t]) << "frame " << t;
+  expect_same_frames(want, got);
 }
 
 TEST(GrowingMotionErrors, RefusedWithoutAFrameCountOrAFrameAndStoppedByExtend) {
