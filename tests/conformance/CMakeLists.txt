@@ -12,4 +12,8 @@ endforeach()
 
 if(BUILD_TESTING)
   vkg_add_test(conformance_test SOURCES conformance_test.cpp LIBS vkg_conformance vkg_test_common)
+  # Two processes, so that ctest -j compiles the suite's pipelines on two cores.
+  set_tests_properties(conformance_test PROPERTIES ENVIRONMENT "VKG_CONFORMANCE_PART=rest")
+  add_test(NAME conformance_gemm_test COMMAND conformance_test)
+  set_tests_properties(conformance_gemm_test PROPERTIES ENVIRONMENT "VKG_CONFORMANCE_PART=gemm")
 endif()

@@ -1,7 +1,12 @@
 // Every registered conformance case as its own GoogleTest case.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "runtime/pipeline.h"
 #include "runtime/spirv.h"
@@ -47,15 +52,37 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return name;
 }
 
-INSTANTIATE_TEST_SUITE_P(All, Conformance, ::testing::ValuesIn(all_cases()), case_name);
+// ctest runs the suite as two processes side by side, since a CPU driver compiles each
+// pipeline on the thread that asks for it: VKG_CONFORMANCE_PART=gemm takes the GEMM families
+// (all but the storage-buffer one), =rest every other case; unset, the whole suite.
+const char* part() {
+  return std::getenv("VKG_CONFORMANCE_PART");
+}
+
+std::vector<Case> cases_of_this_part() {
+  std::vector<Case> cases = all_cases();
+  if (!part()) return cases;
+  const std::string which = part();
+  if (which != "gemm" && which != "rest")
+    throw std::invalid_argument("VKG_CONFORMANCE_PART must be gemm or rest, not '" + which + "'");
+  auto in_gemm_part = [](const Case& c) {
+    return c.kernel.rfind("gemm", 0) == 0 && c.kernel != "gemm_ssbo";
+  };
+  std::erase_if(cases, [&](const Case& c) { return in_gemm_part(c) != (which == "gemm"); });
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Conformance, ::testing::ValuesIn(cases_of_this_part()), case_name);
 
 // After a full run, every embedded compute shader must have been built by some case: a
 // kernel no case reaches is a kernel nobody checks. Some are reached only through an op's
 // variants, e.g. col2im (transposed convolutions and backward-data passes whose input is
 // narrower than the kernel), conv_weight_grad and conv_bias_grad (every *_backward_weight),
-// interp_backward, repeat_backward, and gemm_ssbo (the forced storage-buffer plan).
+// interp_backward, repeat_backward, and gemm_ssbo (the forced storage-buffer plan). The "rest"
+// part builds every shader too (gemm.comp through the transposed convs' GEMM + col2im path).
 void check_every_shader_ran(Device& device) {
-  if (::testing::GTEST_FLAG(filter) != "*") return;  // a partial run proves nothing
+  // A partial run proves nothing.
+  if (::testing::GTEST_FLAG(filter) != "*" || (part() && std::string(part()) == "gemm")) return;
   auto built = device.pipelines().shaders();
   for (const EmbeddedShader& shader : embedded_shaders()) {
     std::string name = shader.name;
