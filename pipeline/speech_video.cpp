@@ -100,15 +100,9 @@ body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::pat
 void render_speech_video(Device& device, const body::Model& body, const body::Motion& motion,
                          const std::filesystem::path& speech, const std::filesystem::path& out,
                          const SpeechVideoOptions& options, SpeechVideoTimes* times) {
-  const auto begin = Clock::now();
-  SpeechVideoTimes t;
-  encode_video(device, body, motion, {}, audio::decode(speech), speech, out, options, begin,
-               nullptr, t);
-  if (times) {
-    times->frames = t.frames;
-    times->first_frame = t.first_frame;
-    times->total = t.total;
-  }
+  SpeechVideoTimes unused;
+  encode_video(device, body, motion, {}, audio::decode(speech), speech, out, options, Clock::now(),
+               nullptr, times ? *times : unused);
 }
 
 SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
