@@ -6,24 +6,41 @@
 //   param -= step_size * m / (sqrt(v) / sqrt(1 - beta2^t) + eps),  step_size = lr / (1 - beta1^t)
 // The step t and the values that depend on it are read from a small host-written buffer,
 // so one recorded dispatch serves every step; t == 0 (never advanced) leaves all unchanged.
+// Each buffer is also viewed as vec4s (quads.glsl): four values per access where every
+// offset allows.
 layout(local_size_x = 256) in;
 layout(binding = 0) buffer Param { float param[]; };
+layout(binding = 0) buffer Param4 { vec4 param4[]; };
 layout(binding = 1) readonly buffer Grad { float grad[]; };
+layout(binding = 1) readonly buffer Grad4 { vec4 grad4[]; };
 layout(binding = 2) buffer M { float m[]; };
+layout(binding = 2) buffer M4 { vec4 m4[]; };
 layout(binding = 3) buffer V { float v[]; };
+layout(binding = 3) buffer V4 { vec4 v4[]; };
 layout(binding = 4) readonly buffer Step {
   uint t;
   float step_size;
   float bias_correction2_sqrt;
 } step;
 #include "adam_push.h"
+#include "quads.glsl"
 
 void main() {
   if (step.t == 0) return;
   float step_size = step.step_size;
   float bc2_sqrt = step.bias_correction2_sqrt;
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
+  uint quads = quads_of(p.count, p.offset_param | p.offset_grad | p.offset_m | p.offset_v);
+  for (uint q = gl_GlobalInvocationID.x; q < quads; q += stride) {
+    vec4 w = param4[p.offset_param / 4 + q];
+    vec4 g = grad4[p.offset_grad / 4 + q] + p.weight_decay * w;
+    vec4 mi = p.beta1 * m4[p.offset_m / 4 + q] + p.one_minus_beta1 * g;
+    vec4 vi = p.beta2 * v4[p.offset_v / 4 + q] + p.one_minus_beta2 * g * g;
+    m4[p.offset_m / 4 + q] = mi;
+    v4[p.offset_v / 4 + q] = vi;
+    param4[p.offset_param / 4 + q] = w - step_size * mi / (sqrt(vi) / bc2_sqrt + p.eps);
+  }
+  for (uint i = quads * 4 + gl_GlobalInvocationID.x; i < p.count; i += stride) {
     float w = param[p.offset_param + i];
     float g = grad[p.offset_grad + i] + p.weight_decay * w;
     float mi = p.beta1 * m[p.offset_m + i] + p.one_minus_beta1 * g;

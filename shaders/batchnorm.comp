@@ -7,7 +7,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool TRAINING = true;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) writeonly buffer Y { float y[]; };
@@ -17,12 +17,8 @@ layout(binding = 4) buffer RunningMean { float running_mean[]; };
 layout(binding = 5) buffer RunningVar { float running_var[]; };
 layout(binding = 6) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
 #include "batchnorm_push.h"
+#include "batchnorm_layout.glsl"
 
-// Element m (of N*S) of channel c, relative to the tensor's start.
-uint at(uint c, uint m) {
-  uint n = m / p.spatial;
-  return (n * p.channels + c) * p.spatial + (m - n * p.spatial);
-}
 
 void main() {
   uint c = gl_WorkGroupID.x;
@@ -31,11 +27,11 @@ void main() {
   float mean, invstd;
   if (TRAINING) {
     float s = 0.0;
-    for (uint m = l; m < count; m += 256) s += x[p.offset_x + at(c, m)];
+    for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) s += x[p.offset_x + channel_element(c, m)];
     mean = workgroup_sum(s) / float(count);
     float q = 0.0;
-    for (uint m = l; m < count; m += 256) {
-      float d = x[p.offset_x + at(c, m)] - mean;
+    for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+      float d = x[p.offset_x + channel_element(c, m)] - mean;
       q += d * d;
     }
     float var = workgroup_sum(q) / float(count);
@@ -54,8 +50,8 @@ void main() {
   }
   float scale = gamma[p.offset_gamma + c] * invstd;
   float shift = beta[p.offset_beta + c];
-  for (uint m = l; m < count; m += 256) {
-    uint i = at(c, m);
+  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+    uint i = channel_element(c, m);
     y[p.offset_y + i] = (x[p.offset_x + i] - mean) * scale + shift;
   }
 }

@@ -8,7 +8,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) readonly buffer DY { float dy[]; };
@@ -18,11 +18,8 @@ layout(binding = 4) buffer DX { float dx[]; };
 layout(binding = 5) buffer DGamma { float dgamma[]; };
 layout(binding = 6) buffer DBeta { float dbeta[]; };
 #include "batchnorm_backward_push.h"
+#include "batchnorm_layout.glsl"
 
-uint at(uint c, uint m) {
-  uint n = m / p.spatial;
-  return (n * p.channels + c) * p.spatial + (m - n * p.spatial);
-}
 
 void main() {
   uint c = gl_WorkGroupID.x;
@@ -31,8 +28,8 @@ void main() {
   float mean = saved[p.offset_saved + c];
   float invstd = saved[p.offset_saved + p.channels + c];
   vec2 s = vec2(0.0);  // (sum dy, sum dy * xhat)
-  for (uint m = l; m < count; m += 256) {
-    uint i = at(c, m);
+  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+    uint i = channel_element(c, m);
     float g = dy[p.offset_dy + i];
     s += vec2(g, g * (x[p.offset_x + i] - mean) * invstd);
   }
@@ -44,8 +41,8 @@ void main() {
   float k = gamma[p.offset_gamma + c] * invstd;
   float mean_dy = total.x / float(count);
   float mean_dy_xhat = total.y / float(count);
-  for (uint m = l; m < count; m += 256) {
-    uint i = at(c, m);
+  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+    uint i = channel_element(c, m);
     float xhat = (x[p.offset_x + i] - mean) * invstd;
     float g = k * (dy[p.offset_dy + i] - mean_dy - xhat * mean_dy_xhat);
     uint o = p.offset_dx + i;

@@ -9,7 +9,7 @@
 #include "batchnorm_layout.glsl"
 #include "workgroup_sum.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) readonly buffer DY { float dy[]; };
 layout(binding = 2) readonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
@@ -23,7 +23,7 @@ void main() {
   float mean = saved[p.offset_saved + c];
   float invstd = saved[p.offset_saved + p.channels + c];
   vec2 sum = vec2(0.0);
-  for (uint m = begin + l; m < end; m += 256) {
+  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) {
     uint i = channel_element(c, m);
     float g = dy[p.offset_dy + i];
     sum += vec2(g, g * (x[p.offset_x + i] - mean) * invstd);

@@ -10,7 +10,7 @@
 #include "batchnorm_layout.glsl"
 #include "workgroup_sum.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 1) writeonly buffer Partials { float partial[]; };
 
@@ -20,10 +20,10 @@ void main() {
   uint count = p.batch * p.spatial;
   uint begin = s * p.chunk, end = min(begin + p.chunk, count);
   float sum = 0.0;
-  for (uint m = begin + l; m < end; m += 256) sum += x[p.offset_x + channel_element(c, m)];
+  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) sum += x[p.offset_x + channel_element(c, m)];
   float mean = workgroup_sum(sum) / float(end - begin);
   float q = 0.0;
-  for (uint m = begin + l; m < end; m += 256) {
+  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) {
     float d = x[p.offset_x + channel_element(c, m)] - mean;
     q += d * d;
   }

@@ -16,7 +16,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const uint MODE = 0;
 layout(constant_id = 1) const bool ADD_VALUE = false;
 layout(constant_id = 2) const bool SPLIT = false;
@@ -34,7 +34,7 @@ void main() {
   float k = p.weight * per_term;
   float s = 0.0;
   uint begin = gl_WorkGroupID.x * p.chunk, end = min(p.count, begin + p.chunk);
-  for (uint i = begin + l; i < end; i += 256) {
+  for (uint i = begin + l; i < end; i += WORKGROUP_SUM_WIDTH) {
     uint ip = p.offset_pred + i, it = p.offset_target + i, ig = p.offset_grad + i;
     if (MODE == L1) {
       float d = pred[ip] - target[it];

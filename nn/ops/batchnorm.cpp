@@ -5,6 +5,7 @@
 #include "nn/ops/launch.h"
 #include "nn/ops/reduce.h"
 #include "runtime/device.h"
+#include "runtime/fastdiv.h"
 #include "shaders/common/batchnorm_backward_push.h"
 #include "shaders/common/batchnorm_push.h"
 #include "shaders/common/batchnorm_split_push.h"
@@ -15,6 +16,17 @@ namespace {
 struct Layout {
   uint32_t batch, channels, spatial;
 };
+
+// The layout's members every BatchNorm push block starts with.
+template <typename Push>
+void set_layout(Push& push, const Layout& l) {
+  FastDivisor by_spatial = fast_divisor(l.spatial);
+  push.batch = l.batch;
+  push.channels = l.channels;
+  push.spatial = l.spatial;
+  push.spatial_multiplier = by_spatial.multiplier;
+  push.spatial_shifts = by_spatial.shifts;
+}
 
 // N x C x (spatial axes): rank 3 for BatchNorm1d, 4 for BatchNorm2d.
 Layout layout_of(const char* op, const Tensor& x) {
@@ -61,9 +73,7 @@ Split split_of(const Device& device, const Layout& l) {
 
 shader::BatchNormSplitPush split_push(const Layout& l, const Split& split) {
   shader::BatchNormSplitPush push{};
-  push.batch = l.batch;
-  push.channels = l.channels;
-  push.spatial = l.spatial;
+  set_layout(push, l);
   push.splits = split.splits;
   push.chunk = split.chunk;
   return push;
@@ -136,9 +146,7 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
     if (split.splits > 1) return record_split_forward(rec, op, l, split, x, y, bn, *saved, options);
   }
   shader::BatchNormPush push{};
-  push.batch = l.batch;
-  push.channels = l.channels;
-  push.spatial = l.spatial;
+  set_layout(push, l);
   push.eps = options.eps;
   push.momentum = options.momentum;
   using B = Binding;
@@ -196,7 +204,8 @@ void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy
   if (split.splits > 1)
     return record_split_backward(rec, op, l, split, x, dy, gamma, saved, dx, dgamma, dbeta,
                                  accumulate);
-  shader::BatchNormBackwardPush push{l.batch, l.channels, l.spatial};
+  shader::BatchNormBackwardPush push{};
+  set_layout(push, l);
   using B = Binding;
   launch(rec, "batchnorm_backward.comp",
          {{x, B::Read, &push.offset_x},

@@ -6,6 +6,7 @@
 
 VKG_PUSH_BEGIN(BatchNormBackwardPush)
   uint batch, channels, spatial;
+  uint spatial_multiplier, spatial_shifts;  // fast division by spatial (fastdiv.glsl)
   uint offset_x, offset_dy, offset_gamma, offset_saved, offset_dx, offset_dgamma, offset_dbeta;
 VKG_PUSH_END(BatchNormBackwardPush)
 

@@ -2,8 +2,10 @@
 #ifndef BATCHNORM_LAYOUT_GLSL
 #define BATCHNORM_LAYOUT_GLSL
 
+#include "fastdiv.glsl"
+
 uint channel_element(uint c, uint m) {
-  uint n = m / p.spatial;
+  uint n = fast_div(m, p.spatial_multiplier, p.spatial_shifts);
   return (n * p.channels + c) * p.spatial + (m - n * p.spatial);
 }
 

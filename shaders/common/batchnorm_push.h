@@ -6,6 +6,7 @@
 
 VKG_PUSH_BEGIN(BatchNormPush)
   uint batch, channels, spatial;
+  uint spatial_multiplier, spatial_shifts;  // fast division by spatial (fastdiv.glsl)
   uint offset_x, offset_y, offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;
   float eps, momentum;
 VKG_PUSH_END(BatchNormPush)

@@ -9,6 +9,7 @@
 
 VKG_PUSH_BEGIN(BatchNormSplitPush)
   uint batch, channels, spatial;
+  uint spatial_multiplier, spatial_shifts;  // fast division by spatial (fastdiv.glsl)
   uint splits, chunk;  // stretches of the N*S values of a channel, values per stretch
   uint offset_x, offset_y, offset_dy, offset_dx;
   uint offset_gamma, offset_beta, offset_mean, offset_var, offset_saved;

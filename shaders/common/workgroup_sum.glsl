@@ -1,21 +1,31 @@
-// Deterministic workgroup sums for 256-wide workgroups: every invocation passes its partial
-// sum and receives the total, added in a fixed tree order (no float atomics), so a replay
-// gives bit-identical results. Call in uniform control flow (it holds barrier()s).
+// Deterministic workgroup sums: every invocation passes its partial sum and receives the
+// total, added in a fixed order (no float atomics), so a replay gives bit-identical results.
+// Kernels that use it run WORKGROUP_SUM_WIDTH invocations per workgroup. Two levels of eight
+// (two barriers) instead of a binary tree (eight): a CPU driver runs a workgroup's
+// subgroups one after another between barriers, so each barrier costs a switch per subgroup.
+// Call in uniform control flow (it holds barrier()s).
 #ifndef WORKGROUP_SUM_GLSL
 #define WORKGROUP_SUM_GLSL
 
-shared vec2 workgroup_partial[256];
+#define WORKGROUP_SUM_WIDTH 64
+
+shared vec2 workgroup_partial[WORKGROUP_SUM_WIDTH];
+shared vec2 workgroup_eighths[8];
 
 vec2 workgroup_sum2(vec2 v) {
   uint l = gl_LocalInvocationID.x;
   workgroup_partial[l] = v;
   barrier();
-  for (uint half_width = 128; half_width > 0; half_width >>= 1) {
-    if (l < half_width) workgroup_partial[l] += workgroup_partial[l + half_width];
-    barrier();
+  if (l < 8) {
+    vec2 s = vec2(0.0);
+    for (uint i = 0; i < 8; ++i) s += workgroup_partial[l * 8 + i];
+    workgroup_eighths[l] = s;
   }
-  vec2 total = workgroup_partial[0];
-  barrier();  // everyone has read the total before the array is reused
+  barrier();
+  // A next call writes workgroup_eighths only after its first barrier, which every
+  // invocation reaches after reading these: no third barrier is needed.
+  vec2 total = vec2(0.0);
+  for (uint i = 0; i < 8; ++i) total += workgroup_eighths[i];
   return total;
 }
 

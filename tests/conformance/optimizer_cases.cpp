@@ -1,6 +1,7 @@
 // Adam and SGD: ONE recording replayed for 10 steps, with new gradients written into the
 // gradient buffer before each submit (as the training loop writes a batch), against 10
 // steps of the double reference. Parameters, moments and momentum buffers are compared.
+#include <array>
 #include <cmath>
 
 #include "nn/ops/optimizer.h"
@@ -20,16 +21,23 @@ std::vector<float> gradient(uint32_t n, uint32_t step) {
   return random_floats(n, 1000 + step);
 }
 
-Result run_adam(Device& device, uint32_t n, const nn::AdamOptions& options, const Tolerance& tol) {
+// Parameters, gradients and moments share one buffer, as the flat buffers of a model
+// might: the four views are disjoint. Quad-aligned, every view starts on a multiple of four
+// floats (the kernel's vec4 path, with a float tail when n is not a multiple of four);
+// otherwise the starts fall on different residues (the float path).
+Result run_adam(Device& device, uint32_t n, bool quad_aligned, const nn::AdamOptions& options,
+                const Tolerance& tol) {
+  uint32_t s = (n + 3) / 4 * 4 + 4;
+  std::array<uint32_t, 4> at = quad_aligned
+                                   ? std::array<uint32_t, 4>{4, 4 + s, 4 + 2 * s, 4 + 3 * s}
+                                   : std::array<uint32_t, 4>{1, n + 2, 2 * n + 2, 3 * n + 3};
   std::vector<float> params = random_floats(n, n);
-  // Parameters, gradients and moments share one buffer, as the flat buffers of a model
-  // might: the four views are disjoint.
-  std::vector<float> all(4 * size_t(n) + 3, 0.0f);
-  std::copy(params.begin(), params.end(), all.begin() + 1);
+  std::vector<float> all(at[3] + size_t(n) + 3, 0.0f);
+  std::copy(params.begin(), params.end(), all.begin() + at[0]);
   Placed flat(device, all, {uint32_t(all.size())}, 0, 0);
   nn::Tensor whole = flat.tensor();
-  nn::Tensor p(*whole.buffer, {n}, 1), g(*whole.buffer, {n}, n + 2),
-      m(*whole.buffer, {n}, 2 * n + 2), v(*whole.buffer, {n}, 3 * n + 3);
+  nn::Tensor p(*whole.buffer, {n}, at[0]), g(*whole.buffer, {n}, at[1]),
+      m(*whole.buffer, {n}, at[2]), v(*whole.buffer, {n}, at[3]);
   nn::Adam adam(device, options);
   Recording rec(device);
   adam.record(rec, p, g, m, v);
@@ -108,13 +116,16 @@ std::vector<Case> optimizer_cases() {
   const AdamCase adams[] = {{"defaults", {}},
                             {"lr=1e-4 betas=0.5,0.999", {1e-4, 0.5, 0.999, 1e-8, 0.0}},
                             {"weight_decay=0.01", {1e-3, 0.9, 0.999, 1e-8, 0.01}}};
-  for (uint32_t n : {1u, 257u, 100003u})
-    for (const AdamCase& a : adams) {
-      nn::AdamOptions options = a.options;
-      cases.push_back(
-          {"adam", "n=" + std::to_string(n) + " " + a.name, tol,
-           [n, options](Device& d, const Tolerance& t) { return run_adam(d, n, options, t); }});
-    }
+  for (uint32_t n : {1u, 257u, 100003u, 100004u})
+    for (bool quads : {false, true})
+      for (const AdamCase& a : adams) {
+        nn::AdamOptions options = a.options;
+        cases.push_back({"adam",
+                         "n=" + std::to_string(n) + (quads ? " quad-aligned " : " ") + a.name, tol,
+                         [n, quads, options](Device& d, const Tolerance& t) {
+                           return run_adam(d, n, quads, options, t);
+                         }});
+      }
   struct SgdCase {
     const char* name;
     nn::SgdOptions options;
