@@ -3,14 +3,18 @@
 // semantics. One workgroup per channel. TRAINING: batch mean and biased variance over
 // N*S (two passes, for accuracy), running stats updated with the unbiased variance,
 // mean and 1/sqrt(var + eps) saved for the backward pass. Otherwise: the running stats
-// normalise, and nothing is written but y (the saved binding is unused).
+// normalise, and nothing is written but y (the saved binding is unused). When the spatial
+// size and both offsets are multiples of four, a channel's values are read and written four
+// at a time (quads.glsl; four consecutive values then share a batch item).
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
 
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool TRAINING = true;
 layout(binding = 0) readonly buffer X { float x[]; };
+layout(binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(binding = 1) writeonly buffer Y { float y[]; };
+layout(binding = 1) writeonly buffer Y4 { vec4 y4[]; };
 layout(binding = 2) readonly buffer Gamma { float gamma[]; };
 layout(binding = 3) readonly buffer Beta { float beta[]; };
 layout(binding = 4) buffer RunningMean { float running_mean[]; };
@@ -18,23 +22,33 @@ layout(binding = 5) buffer RunningVar { float running_var[]; };
 layout(binding = 6) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
 #include "batchnorm_push.h"
 #include "batchnorm_layout.glsl"
-
+#include "quads.glsl"
 
 void main() {
   uint c = gl_WorkGroupID.x;
   uint l = gl_LocalInvocationID.x;
   uint count = p.batch * p.spatial;
+  uint quads = quads_of(count, p.offset_x | p.offset_y | p.spatial);
+  const uint W = WORKGROUP_SUM_WIDTH;
   float mean, invstd;
   if (TRAINING) {
     float s = 0.0;
-    for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) s += x[p.offset_x + channel_element(c, m)];
-    mean = workgroup_sum(s) / float(count);
-    float q = 0.0;
-    for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
-      float d = x[p.offset_x + channel_element(c, m)] - mean;
-      q += d * d;
+    for (uint q = l; q < quads; q += W) {
+      vec4 v = x4[(p.offset_x + channel_element(c, 4 * q)) / 4];
+      s += (v.x + v.y) + (v.z + v.w);
     }
-    float var = workgroup_sum(q) / float(count);
+    for (uint m = 4 * quads + l; m < count; m += W) s += x[p.offset_x + channel_element(c, m)];
+    mean = workgroup_sum(s) / float(count);
+    float sq = 0.0;
+    for (uint q = l; q < quads; q += W) {
+      vec4 d = x4[(p.offset_x + channel_element(c, 4 * q)) / 4] - mean;
+      sq += dot(d, d);
+    }
+    for (uint m = 4 * quads + l; m < count; m += W) {
+      float d = x[p.offset_x + channel_element(c, m)] - mean;
+      sq += d * d;
+    }
+    float var = workgroup_sum(sq) / float(count);
     invstd = 1.0 / sqrt(var + p.eps);
     if (l == 0) {
       float unbiased = var * (float(count) / float(count - 1));
@@ -50,7 +64,11 @@ void main() {
   }
   float scale = gamma[p.offset_gamma + c] * invstd;
   float shift = beta[p.offset_beta + c];
-  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+  for (uint q = l; q < quads; q += W) {
+    uint i = channel_element(c, 4 * q);
+    y4[(p.offset_y + i) / 4] = (x4[(p.offset_x + i) / 4] - mean) * scale + shift;
+  }
+  for (uint m = 4 * quads + l; m < count; m += W) {
     uint i = channel_element(c, m);
     y[p.offset_y + i] = (x[p.offset_x + i] - mean) * scale + shift;
   }

@@ -4,31 +4,43 @@
 //   dbeta = sum dy,  dgamma = sum dy * xhat,
 //   dx = gamma * invstd * (dy - dbeta / M - xhat * dgamma / M).
 // dgamma and dbeta are added to their gradients (parameter gradients always accumulate);
-// dx is written, or added when ACCUMULATE.
+// dx is written, or added when ACCUMULATE. Four values per access where the spatial size
+// and the offsets allow, as in batchnorm.comp.
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
 
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer X { float x[]; };
+layout(binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(binding = 1) readonly buffer DY { float dy[]; };
+layout(binding = 1) readonly buffer DY4 { vec4 dy4[]; };
 layout(binding = 2) readonly buffer Gamma { float gamma[]; };
 layout(binding = 3) readonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
 layout(binding = 4) buffer DX { float dx[]; };
+layout(binding = 4) buffer DX4 { vec4 dx4[]; };
 layout(binding = 5) buffer DGamma { float dgamma[]; };
 layout(binding = 6) buffer DBeta { float dbeta[]; };
 #include "batchnorm_backward_push.h"
 #include "batchnorm_layout.glsl"
+#include "quads.glsl"
 
 
 void main() {
   uint c = gl_WorkGroupID.x;
   uint l = gl_LocalInvocationID.x;
   uint count = p.batch * p.spatial;
+  uint quads = quads_of(count, p.offset_x | p.offset_dy | p.offset_dx | p.spatial);
+  const uint W = WORKGROUP_SUM_WIDTH;
   float mean = saved[p.offset_saved + c];
   float invstd = saved[p.offset_saved + p.channels + c];
   vec2 s = vec2(0.0);  // (sum dy, sum dy * xhat)
-  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+  for (uint q = l; q < quads; q += W) {
+    uint i = channel_element(c, 4 * q);
+    vec4 g = dy4[(p.offset_dy + i) / 4];
+    s += vec2((g.x + g.y) + (g.z + g.w), dot(g, (x4[(p.offset_x + i) / 4] - mean) * invstd));
+  }
+  for (uint m = 4 * quads + l; m < count; m += W) {
     uint i = channel_element(c, m);
     float g = dy[p.offset_dy + i];
     s += vec2(g, g * (x[p.offset_x + i] - mean) * invstd);
@@ -41,7 +53,14 @@ void main() {
   float k = gamma[p.offset_gamma + c] * invstd;
   float mean_dy = total.x / float(count);
   float mean_dy_xhat = total.y / float(count);
-  for (uint m = l; m < count; m += WORKGROUP_SUM_WIDTH) {
+  for (uint q = l; q < quads; q += W) {
+    uint i = channel_element(c, 4 * q);
+    vec4 xhat = (x4[(p.offset_x + i) / 4] - mean) * invstd;
+    vec4 g = k * (dy4[(p.offset_dy + i) / 4] - mean_dy - xhat * mean_dy_xhat);
+    uint o = (p.offset_dx + i) / 4;
+    dx4[o] = ACCUMULATE ? dx4[o] + g : g;
+  }
+  for (uint m = 4 * quads + l; m < count; m += W) {
     uint i = channel_element(c, m);
     float xhat = (x[p.offset_x + i] - mean) * invstd;
     float g = k * (dy[p.offset_dy + i] - mean_dy - xhat * mean_dy_xhat);

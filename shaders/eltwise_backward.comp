@@ -1,17 +1,29 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // dx = dy * (x > 0 ? 1 : slope), written or added to dx (ACCUMULATE) so that gradients
-// from several consumers sum without a separate pass.
+// from several consumers sum without a separate pass; four values per access where the
+// offsets allow (quads.glsl).
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
 layout(binding = 0) readonly buffer In { float x[]; };
+layout(binding = 0) readonly buffer In4 { vec4 x4[]; };
 layout(binding = 1) readonly buffer Grad { float dy[]; };
+layout(binding = 1) readonly buffer Grad4 { vec4 dy4[]; };
 layout(binding = 2) buffer GradIn { float dx[]; };
+layout(binding = 2) buffer GradIn4 { vec4 dx4[]; };
 #include "eltwise_backward_push.h"
+#include "quads.glsl"
 
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
+  uint quads = quads_of(p.count, p.offset_x | p.offset_dy | p.offset_dx);
+  for (uint q = gl_GlobalInvocationID.x; q < quads; q += stride) {
+    vec4 d = dy4[p.offset_dy / 4 + q];
+    vec4 g = mix(p.slope * d, d, greaterThan(x4[p.offset_x / 4 + q], vec4(0.0)));
+    uint at = p.offset_dx / 4 + q;
+    dx4[at] = ACCUMULATE ? dx4[at] + g : g;
+  }
+  for (uint i = quads * 4 + gl_GlobalInvocationID.x; i < p.count; i += stride) {
     float d = dy[p.offset_dy + i];
     float g = x[p.offset_x + i] > 0.0 ? d : p.slope * d;
     uint at = p.offset_dx + i;

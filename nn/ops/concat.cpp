@@ -10,6 +10,13 @@
 namespace vkg::nn {
 namespace {
 
+// concat.comp's grid: x covers a row in quads, y walks the rows (up to the device's limit;
+// the shader loops over any beyond it).
+Groups row_copy_groups(const shader::ConcatPush& c) {
+  uint32_t x = grid_stride_groups((uint64_t(c.row_length) + 3) / 4).x;
+  return {x, std::clamp<uint32_t>(c.rows, 1, 65535)};
+}
+
 // One part's copy; src_offset and dst_offset count from the whole's and the part's first
 // elements until launch() makes them binding-relative.
 using RowCopy = shader::ConcatPush;
@@ -72,7 +79,7 @@ void record_concat(Recording& rec, const std::vector<Tensor>& parts, const Tenso
     launch(rec, "concat.comp",
            {{parts[i], Binding::Read, &c.src_offset},
             {rows_range(y, c.dst_offset, c.dst_stride, c), Binding::ReadWrite, &c.dst_offset}},
-           {false}, c, grid_stride_groups(uint64_t(parts[i].numel())), "concat");
+           {false}, c, row_copy_groups(c), "concat");
   }
 }
 
@@ -84,7 +91,7 @@ void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& pa
     launch(rec, "concat.comp",
            {{rows_range(y, c.src_offset, c.src_stride, c), Binding::Read, &c.src_offset},
             {parts[i], Binding::ReadWrite, &c.dst_offset}},
-           {accumulate}, c, grid_stride_groups(uint64_t(parts[i].numel())), "split");
+           {accumulate}, c, row_copy_groups(c), "split");
   }
 }
 

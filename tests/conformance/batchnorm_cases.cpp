@@ -6,6 +6,7 @@
 // non-zero mean so that a one-pass variance would show its cancellation error.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "nn/ops/batchnorm.h"
 #include "nn/ops/reduce.h"
@@ -34,12 +35,14 @@ struct Params {
         var(random_floats(c, seed + 3, 0.5f, 2.0f)) {}
 };
 
-Result run_train(Device& device, const std::vector<uint32_t>& shape, const Tolerance& tol) {
+Result run_train(Device& device, const std::vector<uint32_t>& shape, bool quads,
+                 const Tolerance& tol) {
   auto s = layout(shape);
   uint32_t c = s.channels;
   std::vector<float> x = random_floats(s.size(), s.size() + c, -1.0f, 3.0f);
   Params p(c, c);
-  Placed gx(device, x, shape), gy(device, std::vector<float>(x.size()), shape, 7);
+  Placed gx(device, x, shape, quads ? 4 : 7),
+      gy(device, std::vector<float>(x.size()), shape, quads ? 8 : 7);
   Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}, 1), rm(device, p.mean, {c}, 2),
       rv(device, p.var, {c}, 4), saved(device, std::vector<float>(2 * c), {2 * c}, 6);
   Recording rec(device);
@@ -88,12 +91,14 @@ Result run_train(Device& device, const std::vector<uint32_t>& shape, const Toler
   return r;
 }
 
-Result run_eval(Device& device, const std::vector<uint32_t>& shape, const Tolerance& tol) {
+Result run_eval(Device& device, const std::vector<uint32_t>& shape, bool quads,
+                const Tolerance& tol) {
   auto s = layout(shape);
   uint32_t c = s.channels;
   std::vector<float> x = random_floats(s.size(), s.size() + 2 * c, -1.0f, 3.0f);
   Params p(c, c + 5);
-  Placed gx(device, x, shape), gy(device, std::vector<float>(x.size()), shape, 1);
+  Placed gx(device, x, shape, quads ? 4 : 7),
+      gy(device, std::vector<float>(x.size()), shape, quads ? 8 : 1);
   Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}), rm(device, p.mean, {c}),
       rv(device, p.var, {c});
   Recording rec(device);
@@ -122,7 +127,7 @@ Result run_eval(Device& device, const std::vector<uint32_t>& shape, const Tolera
 // reference recomputes the statistics from x in double. dx carries cancellation between
 // dy and the two mean terms, so it is judged against the magnitudes of those terms, and
 // dgamma / dbeta against the sums of |term|.
-Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool accumulate,
+Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool accumulate, bool quads,
                     const Tolerance& tol) {
   auto s = layout(shape);
   uint32_t c = s.channels;
@@ -132,8 +137,9 @@ Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool acc
   std::vector<float> prior_dx = random_floats(n, n + 5 * c);
   std::vector<float> prior_dgamma = random_floats(c, c + 6), prior_dbeta = random_floats(c, c + 7);
   Params p(c, c + 9);
-  Placed gx(device, x, shape), gy(device, std::vector<float>(n), shape), gdy(device, dy, shape, 5);
-  Placed gdx(device, prior_dx, shape, 2);
+  Placed gx(device, x, shape, quads ? 4 : 7), gy(device, std::vector<float>(n), shape),
+      gdy(device, dy, shape, quads ? 12 : 5);
+  Placed gdx(device, prior_dx, shape, quads ? 16 : 2);
   Placed gamma(device, p.gamma, {c}), beta(device, p.beta, {c}), rm(device, p.mean, {c}),
       rv(device, p.var, {c}), saved(device, std::vector<float>(2 * c), {2 * c});
   Placed dgamma(device, prior_dgamma, {c}, 1), dbeta(device, prior_dbeta, {c}, 4);
@@ -201,31 +207,33 @@ std::vector<Case> batchnorm_cases() {
   // leaves room for other devices yet fails a changed epsilon or a dropped term.
   const Tolerance tol{1e-7, 1e-5};
   std::vector<Case> cases;
-  for (const auto& shape : shapes) {
-    std::string name = shape_name(shape);
-    cases.push_back({"batchnorm_train", name, tol,
-                     [shape](Device& d, const Tolerance& t) { return run_train(d, shape, t); }});
-    cases.push_back({"batchnorm_eval", name, tol,
-                     [shape](Device& d, const Tolerance& t) { return run_eval(d, shape, t); }});
-    for (bool accumulate : {false, true})
-      cases.push_back({"batchnorm_backward", name + (accumulate ? " accumulate" : ""), tol,
-                       [shape, accumulate](Device& d, const Tolerance& t) {
-                         return run_backward(d, shape, accumulate, t);
-                       }});
-  }
-  for (const auto& shape : forced_split_shapes) {
-    std::string name = shape_name(shape) + " split 5";
-    cases.push_back({"batchnorm_train", name, tol, [shape](Device& d, const Tolerance& t) {
-                       nn::ForcedReductionSplits split(5);
-                       return run_train(d, shape, t);
+  // A spatial size that is a multiple of four with quad-aligned tensors takes the kernels'
+  // vec4 path; the odd offsets elsewhere keep every shape on the float path too.
+  auto add = [&](const std::vector<uint32_t>& shape, bool quads, uint32_t forced_splits) {
+    std::string name = shape_name(shape) + (quads ? " quad-aligned" : "") +
+                       (forced_splits ? " split " + std::to_string(forced_splits) : "");
+    cases.push_back({"batchnorm_train", name, tol, [=](Device& d, const Tolerance& t) {
+                       std::optional<nn::ForcedReductionSplits> forced;
+                       if (forced_splits) forced.emplace(forced_splits);
+                       return run_train(d, shape, quads, t);
                      }});
+    if (!forced_splits)
+      cases.push_back({"batchnorm_eval", name, tol, [=](Device& d, const Tolerance& t) {
+                         return run_eval(d, shape, quads, t);
+                       }});
     for (bool accumulate : {false, true})
       cases.push_back({"batchnorm_backward", name + (accumulate ? " accumulate" : ""), tol,
-                       [shape, accumulate](Device& d, const Tolerance& t) {
-                         nn::ForcedReductionSplits split(5);
-                         return run_backward(d, shape, accumulate, t);
+                       [=](Device& d, const Tolerance& t) {
+                         std::optional<nn::ForcedReductionSplits> forced;
+                         if (forced_splits) forced.emplace(forced_splits);
+                         return run_backward(d, shape, accumulate, quads, t);
                        }});
+  };
+  for (const auto& shape : shapes) {
+    add(shape, false, 0);
+    if (shape.back() % 4 == 0) add(shape, true, 0);
   }
+  for (const auto& shape : forced_split_shapes) add(shape, false, 5);
   // A training batch of one value per channel is refused, as PyTorch refuses it.
   cases.push_back({"batchnorm_train", "1x4x1 rejected", tol, [](Device& d, const Tolerance&) {
                      Result r;

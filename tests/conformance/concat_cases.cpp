@@ -1,5 +1,6 @@
 // Concatenation and split along channels (rank 2, 3 and 4; split also accumulating, as
-// concat's backward), and repeat over time with its backward.
+// concat's backward), with tensors at odd offsets and quad-aligned (the kernel's vec4 path
+// for rows whose ends fall on multiples of four), and repeat over time with its backward.
 #include <cmath>
 #include <memory>
 
@@ -48,17 +49,18 @@ struct Shape {
   }
 };
 
-Result run_concat(Device& device, const Shape& s, const Tolerance& tol) {
+Result run_concat(Device& device, const Shape& s, bool quads, const Tolerance& tol) {
   std::vector<std::vector<float>> host;
   std::vector<std::unique_ptr<Placed>> parts;
   std::vector<nn::Tensor> tensors;
   for (size_t i = 0; i < s.channels.size(); ++i) {
     host.push_back(random_floats(size_t(s.batch) * s.channels[i] * s.inner_size(), 40 + i));
-    parts.push_back(std::make_unique<Placed>(device, host.back(), s.with(s.channels[i]), 1 + i));
+    parts.push_back(std::make_unique<Placed>(device, host.back(), s.with(s.channels[i]),
+                                             quads ? 4 * uint32_t(i + 1) : 1 + uint32_t(i)));
     tensors.push_back(parts.back()->tensor());
   }
   Placed y(device, std::vector<float>(size_t(s.batch) * s.total() * s.inner_size()),
-           s.with(s.total()), 5);
+           s.with(s.total()), quads ? 8 : 5);
   Recording rec(device);
   nn::record_concat(rec, tensors, y.tensor());
   rec.submit();
@@ -69,15 +71,17 @@ Result run_concat(Device& device, const Shape& s, const Tolerance& tol) {
                  nn::reference::concat_channels(spans, s.channels, s.batch, s.inner_size()), tol);
 }
 
-Result run_split(Device& device, const Shape& s, bool accumulate, const Tolerance& tol) {
+Result run_split(Device& device, const Shape& s, bool accumulate, bool quads,
+                 const Tolerance& tol) {
   std::vector<float> whole = random_floats(size_t(s.batch) * s.total() * s.inner_size(), 50);
-  Placed y(device, whole, s.with(s.total()), 2);
+  Placed y(device, whole, s.with(s.total()), quads ? 4 : 2);
   std::vector<std::vector<float>> priors;
   std::vector<std::unique_ptr<Placed>> parts;
   std::vector<nn::Tensor> tensors;
   for (size_t i = 0; i < s.channels.size(); ++i) {
     priors.push_back(random_floats(size_t(s.batch) * s.channels[i] * s.inner_size(), 60 + i));
-    parts.push_back(std::make_unique<Placed>(device, priors.back(), s.with(s.channels[i]), 3 + i));
+    parts.push_back(std::make_unique<Placed>(device, priors.back(), s.with(s.channels[i]),
+                                             quads ? 4 * uint32_t(i + 2) : 3 + uint32_t(i)));
     tensors.push_back(parts.back()->tensor());
   }
   Recording rec(device);
@@ -129,15 +133,18 @@ std::vector<Case> concat_cases() {
       {3, {3, 1, 13}, {1}}, {1, {256, 256}, {64}}, {3, {13, 7}, {}},    {3, {1, 32}, {7, 5}}};
   const Tolerance exact{0, 0}, tol{1e-7, 1e-6};
   std::vector<Case> cases;
-  for (const Shape& s : shapes) {
-    cases.push_back({"concat", s.name(), exact,
-                     [s](Device& d, const Tolerance& t) { return run_concat(d, s, t); }});
-    for (bool accumulate : {false, true})
-      cases.push_back({"split", s.name() + (accumulate ? " accumulate" : ""), tol,
-                       [s, accumulate](Device& d, const Tolerance& t) {
-                         return run_split(d, s, accumulate, t);
+  for (const Shape& s : shapes)
+    for (bool quads : {false, true}) {
+      std::string name = s.name() + (quads ? " quad-aligned" : "");
+      cases.push_back({"concat", name, exact, [s, quads](Device& d, const Tolerance& t) {
+                         return run_concat(d, s, quads, t);
                        }});
-  }
+      for (bool accumulate : {false, true})
+        cases.push_back({"split", name + (accumulate ? " accumulate" : ""), tol,
+                         [s, accumulate, quads](Device& d, const Tolerance& t) {
+                           return run_split(d, s, accumulate, quads, t);
+                         }});
+    }
   struct Repeat {
     uint32_t n, c, t;
   };

@@ -1,5 +1,6 @@
 // LeakyReLU / ReLU forward and backward over lengths around the 256-wide workgroup and
-// past the 1024-group grid-stride cap.
+// past the 1024-group grid-stride cap, with tensors at odd offsets (the kernels' float path)
+// and quad-aligned ones (their vec4 path, with a float tail for lengths not a multiple of 4).
 #include "nn/ops/eltwise.h"
 #include "nn/reference/eltwise.h"
 #include "tests/conformance/families.h"
@@ -16,22 +17,23 @@ std::vector<float> away_from_zero(size_t n, uint32_t seed) {
   return x;
 }
 
-Result run_forward(Device& device, uint32_t n, float slope, const Tolerance& tol) {
+Result run_forward(Device& device, uint32_t n, float slope, bool quads, const Tolerance& tol) {
   std::vector<float> x = away_from_zero(n, n);
-  // Input and output live at odd offsets inside larger buffers of guards.
-  Placed gx(device, x, {n}, 5), gy(device, std::vector<float>(n), {n});
+  // Input and output live inside larger buffers of guards.
+  Placed gx(device, x, {n}, quads ? 4 : 5), gy(device, std::vector<float>(n), {n}, quads ? 8 : 7);
   Recording rec(device);
   nn::record_leaky_relu(rec, gx.tensor(), gy.tensor(), slope);
   rec.submit();
   return compare(gy.read(), nn::reference::leaky_relu(x, slope), tol);
 }
 
-Result run_backward(Device& device, uint32_t n, float slope, bool accumulate,
+Result run_backward(Device& device, uint32_t n, float slope, bool accumulate, bool quads,
                     const Tolerance& tol) {
   std::vector<float> x = away_from_zero(n, n + 1);
   std::vector<float> dy = random_floats(n, n + 2);
   std::vector<float> prior = random_floats(n, n + 3);
-  Placed gx(device, x, {n}), gdy(device, dy, {n}, 1), gdx(device, prior, {n}, 2);
+  Placed gx(device, x, {n}, quads ? 4 : 7), gdy(device, dy, {n}, quads ? 8 : 1),
+      gdx(device, prior, {n}, quads ? 12 : 2);
   Recording rec(device);
   nn::record_leaky_relu_backward(rec, gx.tensor(), gdy.tensor(), gdx.tensor(), slope, accumulate);
   rec.submit();
@@ -45,18 +47,22 @@ Result run_backward(Device& device, uint32_t n, float slope, bool accumulate,
 std::vector<Case> eltwise_cases() {
   std::vector<Case> cases;
   const Tolerance tol{1e-7, 1e-6};
-  for (uint32_t n : {1u, 3u, 7u, 13u, 17u, 33u, 255u, 256u, 257u, 1000u, 300001u})
-    for (float slope : {0.2f, 0.0f}) {
-      std::string name = "n=" + std::to_string(n) + " slope=" + std::to_string(slope);
-      cases.push_back({"leaky_relu", name, tol, [n, slope](Device& d, const Tolerance& t) {
-                         return run_forward(d, n, slope, t);
+  auto add = [&](uint32_t n, float slope, bool quads) {
+    std::string name = "n=" + std::to_string(n) + " slope=" + std::to_string(slope) +
+                       (quads ? " quad-aligned" : "");
+    cases.push_back({"leaky_relu", name, tol, [n, slope, quads](Device& d, const Tolerance& t) {
+                       return run_forward(d, n, slope, quads, t);
+                     }});
+    for (bool accumulate : {false, true})
+      cases.push_back({"leaky_relu_backward", name + (accumulate ? " accumulate" : ""), tol,
+                       [n, slope, accumulate, quads](Device& d, const Tolerance& t) {
+                         return run_backward(d, n, slope, accumulate, quads, t);
                        }});
-      for (bool accumulate : {false, true})
-        cases.push_back({"leaky_relu_backward", name + (accumulate ? " accumulate" : ""), tol,
-                         [n, slope, accumulate](Device& d, const Tolerance& t) {
-                           return run_backward(d, n, slope, accumulate, t);
-                         }});
-    }
+  };
+  for (uint32_t n : {1u, 3u, 7u, 13u, 17u, 33u, 255u, 256u, 257u, 1000u, 300001u})
+    for (float slope : {0.2f, 0.0f}) add(n, slope, false);
+  for (uint32_t n : {3u, 257u, 1000u, 300001u, 300004u})
+    for (float slope : {0.2f, 0.0f}) add(n, slope, true);
   return cases;
 }
 
