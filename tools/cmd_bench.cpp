@@ -174,6 +174,7 @@ void add_bench(CLI::App& app) {
     bench::register_gemm_benchmarks();
     bench::register_conv_benchmarks();
     bench::register_batchnorm_benchmarks();
+    bench::register_elementwise_benchmarks();
     bench::register_skin_benchmarks();
     bench::register_model_benchmarks();
     bench::register_fit_benchmarks();

@@ -103,7 +103,7 @@ void record_split_forward(Recording& rec, const char* op, const Layout& l, const
           {bn.gamma, B::Read, &push.offset_gamma},
           {bn.beta, B::Read, &push.offset_beta},
           {saved, B::Read, &push.offset_saved}},
-         {}, push, grid_stride_groups(x.numel()), op);
+         {}, push, grid_stride_groups(rec.device(), x.numel()), op);
 }
 
 // The backward with split sums: batchnorm_backward_sums.comp per stretch, their fixed-order
@@ -132,7 +132,7 @@ void record_split_backward(Recording& rec, const char* op, const Layout& l, cons
           {dx, B::ReadWrite, &push.offset_dx},
           {dgamma, B::ReadWrite, &push.offset_dgamma},
           {dbeta, B::ReadWrite, &push.offset_dbeta}},
-         {accumulate}, push, grid_stride_groups(x.numel()), op);
+         {accumulate}, push, grid_stride_groups(rec.device(), x.numel()), op);
 }
 
 // batchnorm.comp in training mode (saves the batch statistics and updates the running

@@ -10,11 +10,14 @@
 namespace vkg::nn {
 namespace {
 
-// concat.comp's grid: x covers a row in quads, y walks the rows (up to the device's limit;
-// the shader loops over any beyond it).
-Groups row_copy_groups(const shader::ConcatPush& c) {
-  uint32_t x = grid_stride_groups((uint64_t(c.row_length) + 3) / 4).x;
-  return {x, std::clamp<uint32_t>(c.rows, 1, 65535)};
+// concat.comp's grid: x covers a row in quads, y walks the rows (the shader loops over any
+// beyond the grid), together as many groups as a grid-stride pass over all the rows gets.
+Groups row_copy_groups(const Device& device, const shader::ConcatPush& c) {
+  uint64_t quads = (uint64_t(c.row_length) + 3) / 4;
+  uint32_t budget = grid_stride_groups(device, quads * c.rows).x;
+  uint32_t x = std::min(budget, grid_stride_groups(device, quads).x);
+  uint32_t rows = std::clamp<uint32_t>(c.rows, 1, 65535);
+  return {x, std::clamp<uint32_t>(budget / x, 1, rows)};
 }
 
 // One part's copy; src_offset and dst_offset count from the whole's and the part's first
@@ -79,7 +82,7 @@ void record_concat(Recording& rec, const std::vector<Tensor>& parts, const Tenso
     launch(rec, "concat.comp",
            {{parts[i], Binding::Read, &c.src_offset},
             {rows_range(y, c.dst_offset, c.dst_stride, c), Binding::ReadWrite, &c.dst_offset}},
-           {false}, c, row_copy_groups(c), "concat");
+           {false}, c, row_copy_groups(rec.device(), c), "concat");
   }
 }
 
@@ -91,7 +94,7 @@ void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& pa
     launch(rec, "concat.comp",
            {{rows_range(y, c.src_offset, c.src_stride, c), Binding::Read, &c.src_offset},
             {parts[i], Binding::ReadWrite, &c.dst_offset}},
-           {accumulate}, c, row_copy_groups(c), "split");
+           {accumulate}, c, row_copy_groups(rec.device(), c), "split");
   }
 }
 
@@ -106,7 +109,7 @@ void record_repeat_time(Recording& rec, const Tensor& x, const Tensor& y) {
   shader::RepeatPush push{x.numel(), y.dim(2), 0, 0};
   launch(rec, "repeat.comp",
          {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(uint64_t(y.numel())), "repeat_time");
+         grid_stride_groups(rec.device(), uint64_t(y.numel())), "repeat_time");
 }
 
 void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
@@ -118,7 +121,8 @@ void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor&
   shader::RepeatPush push{dx.numel(), dy.dim(2), 0, 0};
   launch(rec, "repeat_backward.comp",
          {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
-         {accumulate}, push, grid_stride_groups(uint64_t(dx.numel())), "repeat_time_backward");
+         {accumulate}, push, grid_stride_groups(rec.device(), uint64_t(dx.numel())),
+         "repeat_time_backward");
 }
 
 }  // namespace vkg::nn

@@ -22,7 +22,7 @@ void record_leaky_relu(Recording& rec, const Tensor& x, const Tensor& y, float s
   shader::EltwisePush push{x.numel(), slope, 0, 0};
   launch(rec, "eltwise.comp",
          {{x, Binding::Read, &push.offset_x}, {y, Binding::Write, &push.offset_y}}, {}, push,
-         grid_stride_groups(x.numel()), "leaky_relu");
+         grid_stride_groups(rec.device(), x.numel()), "leaky_relu");
 }
 
 void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& dy, const Tensor& dx,
@@ -34,7 +34,7 @@ void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& d
          {{x, Binding::Read, &push.offset_x},
           {dy, Binding::Read, &push.offset_dy},
           {dx, Binding::ReadWrite, &push.offset_dx}},
-         {accumulate}, push, grid_stride_groups(x.numel()), "leaky_relu_backward");
+         {accumulate}, push, grid_stride_groups(rec.device(), x.numel()), "leaky_relu_backward");
 }
 
 }  // namespace vkg::nn

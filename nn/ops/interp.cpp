@@ -36,7 +36,7 @@ void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y)
   Push push = check("interpolate_linear", "x", x, "y", y, false);
   launch(rec, "interp.comp",
          {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(uint64_t(y.numel())), "interpolate_linear");
+         grid_stride_groups(rec.device(), uint64_t(y.numel())), "interpolate_linear");
 }
 
 void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
@@ -44,7 +44,7 @@ void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const 
   Push push = check("interpolate_linear_backward", "dy", dy, "dx", dx, true);
   launch(rec, "interp_backward.comp",
          {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
-         {accumulate}, push, grid_stride_groups(uint64_t(dx.numel())),
+         {accumulate}, push, grid_stride_groups(rec.device(), uint64_t(dx.numel())),
          "interpolate_linear_backward");
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "nn/tensor.h"
@@ -74,9 +75,15 @@ inline void check_texel_limit(const Device& device, const char* op, const char* 
 }
 
 // Workgroup counts for the grid-stride elementwise kernels (local size 256): enough groups
-// to cover `count` once, capped so a huge tensor loops instead of launching millions.
-inline Groups grid_stride_groups(uint64_t count) {
-  return {static_cast<uint32_t>(std::clamp<uint64_t>((count + 255) / 256, 1, 1024))};
+// to cover `count` once, capped so a big tensor loops instead of launching more. A GPU
+// keeps 1024 groups; a CPU driver runs one workgroup per thread at a time and pays for each
+// (a few microseconds on lavapipe), so it gets 16 per core: the bench's elementwise rows
+// ran 2.7x faster with 32 groups on two cores than with 1024 (LeakyReLU; Adam the same).
+inline Groups grid_stride_groups(const Device& device, uint64_t count) {
+  uint64_t cap = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU
+                     ? 16 * uint64_t(std::max(1u, std::thread::hardware_concurrency()))
+                     : 1024;
+  return {static_cast<uint32_t>(std::clamp<uint64_t>((count + 255) / 256, 1, cap))};
 }
 
 }  // namespace vkg::nn

@@ -65,7 +65,7 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
           {m, B::ReadWrite, &push.offset_m},
           {v, B::ReadWrite, &push.offset_v},
           {state_, B::Read}},
-         {}, push, grid_stride_groups(params.numel()), "adam");
+         {}, push, grid_stride_groups(rec.device(), params.numel()), "adam");
 }
 
 void Adam::advance() {
@@ -98,7 +98,7 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
           {grads, B::Read, &push.offset_grad},
           {momentum ? buffer : Tensor(), B::ReadWrite, &push.offset_buf},
           {state_, B::Read}},
-         {momentum}, push, grid_stride_groups(params.numel()), "sgd");
+         {momentum}, push, grid_stride_groups(rec.device(), params.numel()), "sgd");
 }
 
 void Sgd::advance() {

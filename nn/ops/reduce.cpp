@@ -51,7 +51,7 @@ void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t spl
   launch(rec, "reduce_partials.comp",
          {{BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), Binding::Read},
           {out, Binding::ReadWrite, &push.offset_out}},
-         {add}, push, grid_stride_groups(out.numel()), label);
+         {add}, push, grid_stride_groups(rec.device(), out.numel()), label);
 }
 
 }  // namespace vkg::nn

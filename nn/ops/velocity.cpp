@@ -24,14 +24,14 @@ void record_velocity(Recording& rec, const Tensor& x, const Tensor& v) {
   Push push = geometry("velocity", x, v);
   launch(rec, "velocity.comp",
          {{x, Binding::Read, &push.offset_src}, {v, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(x.numel()), "velocity");
+         grid_stride_groups(rec.device(), x.numel()), "velocity");
 }
 
 void record_velocity_backward(Recording& rec, const Tensor& dv, const Tensor& dx, bool accumulate) {
   Push push = geometry("velocity_backward", dv, dx);
   launch(rec, "velocity_backward.comp",
          {{dv, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
-         {accumulate}, push, grid_stride_groups(dv.numel()), "velocity_backward");
+         {accumulate}, push, grid_stride_groups(rec.device(), dv.numel()), "velocity_backward");
 }
 
 }  // namespace vkg::nn

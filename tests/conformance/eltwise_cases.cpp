@@ -1,6 +1,7 @@
 // LeakyReLU / ReLU forward and backward over lengths around the 256-wide workgroup and
-// past the 1024-group grid-stride cap, with tensors at odd offsets (the kernels' float path)
-// and quad-aligned ones (their vec4 path, with a float tail for lengths not a multiple of 4).
+// past the grid-stride cap (32 groups on a two-core CPU driver, 1024 on a GPU), with tensors at odd
+// offsets (the kernels' float path) and quad-aligned ones (their vec4 path, with a float tail for
+// lengths not a multiple of 4).
 #include "nn/ops/eltwise.h"
 #include "nn/reference/eltwise.h"
 #include "tests/conformance/families.h"

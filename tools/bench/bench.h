@@ -37,6 +37,7 @@ inline benchmark::Counter rate(double per_iteration) {
 void register_gemm_benchmarks();
 void register_conv_benchmarks();
 void register_batchnorm_benchmarks();
+void register_elementwise_benchmarks();
 void register_skin_benchmarks();
 void register_model_benchmarks();
 void register_fit_benchmarks();
