@@ -63,6 +63,19 @@ bool fits_texels(const DeviceInfo& info, const BufferRange& r) {
 
 }  // namespace
 
+// Invocations along y (4 to 8) for a big block of tile_m rows each: the fewest padded rows,
+// the most invocations among equals. 288 rows (a decoder's input gradient) take 6 x 16 = 96
+// per workgroup, three exactly, instead of three blocks of 128 with a quarter wasted.
+uint32_t fitted_local_y(uint32_t rows, uint32_t tile_m) {
+  uint32_t best = 8;
+  uint64_t best_rows = UINT64_MAX;
+  for (uint32_t y = 8; y >= 4; --y) {
+    uint64_t block = uint64_t(y) * tile_m, padded = (rows + block - 1) / block * block;
+    if (padded < best_rows) best = y, best_rows = padded;
+  }
+  return best;
+}
+
 Groups GemmTile::groups(uint32_t rows, uint32_t columns, uint32_t depth) const {
   uint32_t row_blocks = (rows + block_m() - 1) / block_m();
   uint32_t column_blocks = (columns + block_n() - 1) / block_n();
@@ -87,11 +100,12 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
   // bits). Big outputs: big register blocks.
   if (uint64_t(rows) * columns * batch >= 256 * 256) {
     tile.local_x = 16;
-    tile.local_y = 8;
+    tile.local_y = fitted_local_y(rows, tile.tile_m);
     // Gathered operands: a block twice as tall uses each gathered column value for 32 rows
     // instead of 16, while the output still gives several workgroups.
     GemmTile tall = tile;
     tall.tile_m = 32;
+    tall.local_y = fitted_local_y(rows, tall.tile_m);
     Groups g = tall.groups(rows, columns, batch);
     if (gathered && uint64_t(g.x) * g.y * g.z >= 4) return tall;
     return tile;

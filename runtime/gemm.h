@@ -44,6 +44,10 @@ struct GemmTile {  // tile sizes must be multiples of 4
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
                         bool gathered);
 
+// Invocations along y (4 to 8) for a CPU plan's big blocks of tile_m rows each: the fewest
+// padded rows, the most invocations among equals.
+uint32_t fitted_local_y(uint32_t rows, uint32_t tile_m);
+
 // Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
 struct GemmPlan {
   bool texel = true;                  // operands through texel buffers (else storage buffers)

@@ -222,7 +222,10 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   if (vec_rows) {
     tile.k_unroll = rows_unroll;
     // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
-    if (rows_unroll > 8) tile.tile_m = std::min(tile.tile_m, 16u);
+    if (rows_unroll > 8 && tile.tile_m > 16) {
+      tile.tile_m = 16;
+      tile.local_y = fitted_local_y(g.o, tile.tile_m);
+    }
   }
   using B = Binding;
   launch(
