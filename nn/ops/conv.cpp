@@ -7,6 +7,7 @@
 
 #include "nn/ops/launch.h"
 #include "nn/ops/reduce.h"
+#include "nn/ops/winograd.h"
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
 #include "runtime/gemm.h"
@@ -410,6 +411,8 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   check_conv1d(op, x, w, y, "x", "y", params);
   Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
   check_bias(op, bias, g.o);
+  if (winograd_geometry(w.dim(2), params, x, y) && winograd_pays(rec.device(), g.n, g.c, g.o, g.ow))
+    return record_conv1d_winograd(rec, op, x, w, bias, y, false, accumulate);
   dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
 }
 
@@ -424,7 +427,13 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
 
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv1dParams& params, bool accumulate) {
-  check_conv1d("conv1d_backward_data", dx, w, dy, "dx", "dy", params);
+  const char* op = "conv1d_backward_data";
+  check_conv1d(op, dx, w, dy, "dx", "dy", params);
+  // Stride 1, padding 1, 3 taps: dx is the same convolution of dy with the kernel
+  // transposed and flipped.
+  if (winograd_geometry(w.dim(2), params, dy, dx) &&
+      winograd_pays(rec.device(), dy.dim(0), dy.dim(1), dx.dim(1), dy.dim(2)))
+    return record_conv1d_winograd(rec, op, dy, w, Tensor(), dx, true, accumulate);
   record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_2d(params), accumulate);
 }
 

@@ -10,6 +10,7 @@
 
 #include "nn/ops/conv.h"
 #include "nn/ops/linear.h"
+#include "nn/ops/winograd.h"
 #include "nn/reference/conv.h"
 #include "nn/reference/eltwise.h"
 #include "tests/conformance/families.h"
@@ -119,8 +120,10 @@ void record_forward(Recording& rec, const Spec& c, const Placed& x, const Placed
   }
 }
 
+// Tensors at `offset` (x, w) and a little after it (bias, output), or, quad-aligned, every
+// one on a multiple of four floats past `offset` (as the Winograd path requires).
 Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t offset,
-           uint32_t seed, const Tolerance& tol) {
+           uint32_t seed, const Tolerance& tol, bool quad_aligned = false) {
   namespace ref = nn::reference;
   const ConvShape& s = c.shape;
   bool transposed = c.op == Op::ConvTranspose1d;
@@ -142,7 +145,7 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
   if (pass == Pass::Forward) {
     Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
     Placed gb = place(device, b, {s.o}, offset + 1);
-    Placed gy = place(device, poisoned(y, accumulate), y_shape(c), offset + 2);
+    Placed gy = place(device, poisoned(y, accumulate), y_shape(c), offset + (quad_aligned ? 4 : 2));
     record_forward(rec, c, gx, gw, gb, gy, accumulate);
     rec.submit();
     std::vector<double> want = transposed ? ref::conv_transpose<float>(s, x, w, b, &scale)
@@ -152,7 +155,8 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
   }
   if (pass == Pass::Data) {
     Placed gdy = place(device, y, y_shape(c), offset), gw = place(device, w, w_shape(c), offset);
-    Placed gdx = place(device, poisoned(prior_x, accumulate), x_shape(c), offset + 3);
+    Placed gdx =
+        place(device, poisoned(prior_x, accumulate), x_shape(c), offset + (quad_aligned ? 4 : 3));
     switch (c.op) {
       case Op::Conv2d:
         nn::record_conv2d_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, c.conv2d,
@@ -439,6 +443,34 @@ std::vector<Case> conv_cases() {
              }});
       }
     }
+
+  // The Winograd F(2, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and input
+  // gradient; the weight gradient stays direct), forced on any device: the decoders' layers
+  // at batch 2, one frame-octet, single channels, odd channel counts.
+  // clang-format off
+  const std::vector<Spec> winograd = {
+      conv1d(2, 288, 128, 256, 3, {1, 1, 1}),
+      conv1d(2, 256, 128, 35, 3, {1, 1, 1}),
+      conv1d(3, 64, 8, 64, 3, {1, 1, 1}),
+      conv1d(1, 1, 8, 1, 3, {1, 1, 1}),
+      conv1d(3, 13, 24, 7, 3, {1, 1, 1}),
+      conv1d(1, 5, 136, 300, 3, {1, 1, 1}),
+  };
+  // clang-format on
+  for (size_t index = 0; index < winograd.size(); ++index)
+    for (auto [suffix, pass] :
+         {std::pair{"", Pass::Forward}, std::pair{"_backward_data", Pass::Data}})
+      for (bool acc : {false, true}) {
+        const Spec& spec = winograd[index];
+        uint32_t case_seed = seed;
+        seed += 10;
+        cases.push_back({std::string("conv1d_winograd") + suffix,
+                         describe(spec) + (acc ? " accumulate" : ""), tol,
+                         [spec, pass, acc, case_seed](Device& d, const Tolerance& t) {
+                           nn::ForcedWinograd force(true);
+                           return run(d, spec, pass, acc, 4, case_seed, t, true);
+                         }});
+      }
   return cases;
 }
 

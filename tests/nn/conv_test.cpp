@@ -11,6 +11,7 @@
 
 #include "nn/ops/conv.h"
 #include "nn/ops/linear.h"
+#include "nn/ops/winograd.h"
 #include "nn/reference/conv.h"
 #include "runtime/fastdiv.h"
 #include "tests/common/finite_difference.h"
@@ -339,6 +340,15 @@ TEST(ConvGradients, Conv1dKernel3Padding1) {
   Conv1dParams q{1, 1, 1};  // decoders
   check_against_finite_differences(
       {Op::Conv1d, reference::conv1d_shape(2, 7, 9, 3, 3, q), {}, q, {}});
+}
+
+TEST(ConvGradients, Conv1dKernel3Padding1ByWinograd) {
+  // The decoders' geometry with 16 frames (a multiple of 8), through the Winograd F(2, 3)
+  // input gradient (flipped weights) on any device.
+  ForcedWinograd winograd(true);
+  Conv1dParams q{1, 1, 1};
+  check_against_finite_differences(
+      {Op::Conv1d, reference::conv1d_shape(2, 7, 16, 3, 3, q), {}, q, {}});
 }
 
 TEST(ConvGradients, ConvTranspose1dKernel4Stride2) {
