@@ -16,12 +16,18 @@
 //            convolution of the output gradient)
 //   INPUT    V[u][c][n][s] = (B^T d)_u of row (n, c) of x
 //   OUTPUT   y[n][o][2s + r] = (A^T m)_r (+ bias[o]) of M[u][o][n][s], written or added
+// The weight gradient is the same algebra transposed, dL/dg = G^T [(A dy) * (B^T d)] summed
+// over pairs and samples: per u one GEMM dU_u [C_out x C_in] = P_u [C_out x N*S] * V_u^T,
+//   OUTPUT_GRADIENT  P[u][o][n][s] = (A dy)_u = (dy0, dy0 + dy1, dy0 - dy1, -dy1) of the pair
+//                    dy0, dy1 = dy[n][o][2s], dy[n][o][2s + 1]
+//   WEIGHT_GRADIENT  dw[o][c][:] += G^T dU[:][o][c]
+//                    = (dU0 + (dU1 + dU2) / 2, (dU1 - dU2) / 2, (dU1 + dU2) / 2 + dU3)
 // V's and M's rows are (channel, n), so each plane is one GEMM operand. The input and output
 // stages take four pairs (eight frames) per invocation through vec4 views: T is a multiple
 // of 8 and x, y start on multiples of four floats (nn/ops/winograd.h checks).
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint STAGE = 0;
-const uint WEIGHTS = 0, INPUT = 1, OUTPUT = 2;
+const uint WEIGHTS = 0, INPUT = 1, OUTPUT = 2, OUTPUT_GRADIENT = 3, WEIGHT_GRADIENT = 4;
 layout(constant_id = 1) const bool FLIPPED = false;
 layout(constant_id = 2) const bool HAS_BIAS = false;
 layout(constant_id = 3) const bool ACCUMULATE = false;
@@ -33,10 +39,12 @@ layout(binding = 2) buffer Dst4 { vec4 dst4[]; };
 #include "winograd_push.h"
 #include "fastdiv.glsl"
 
-// Element i of the stage as (row, column): weights by (o, c), the others by quads of pairs.
+// Element i of the stage as (row, column): weights and their gradient by (o, c), the others
+// by quads of pairs.
 uvec2 row_and_column(uint i) {
   uint row = fast_div(i, p.mul_columns, p.shifts_columns);
-  return uvec2(row, i - row * (STAGE == WEIGHTS ? p.in_channels : p.tiles / 4));
+  bool by_weight = STAGE == WEIGHTS || STAGE == WEIGHT_GRADIENT;
+  return uvec2(row, i - row * (by_weight ? p.in_channels : p.tiles / 4));
 }
 
 // A (channel, n) row of V or M as its channel and n.
@@ -89,6 +97,28 @@ void transform_output(uint i) {
   dst4[to + 1] = ACCUMULATE ? dst4[to + 1] + hi : hi;
 }
 
+// Quad i of P: frames 8q .. 8q + 7 of a row of dy.
+void transform_output_gradient(uint i) {
+  uvec2 rq = row_and_column(i);
+  uvec2 on = channel_and_sample(rq.x);
+  uint first = (p.offset_src + (on.y * p.out_channels + on.x) * p.frames) / 4 + 2 * rq.y;
+  vec4 lo = src4[first], hi = src4[first + 1];
+  vec4 dy0 = vec4(lo.x, lo.z, hi.x, hi.z), dy1 = vec4(lo.y, lo.w, hi.y, hi.w);
+  uint plane = p.count, to = p.offset_dst / 4 + i;
+  dst4[to] = dy0;
+  dst4[to + plane] = dy0 + dy1;
+  dst4[to + 2 * plane] = dy0 - dy1;
+  dst4[to + 3 * plane] = -dy1;
+}
+
+void transform_weight_gradient(uint i) {
+  uint plane = p.out_channels * p.in_channels, at = p.offset_src + i;
+  float u0 = src[at], u1 = src[at + plane], u2 = src[at + 2 * plane], u3 = src[at + 3 * plane];
+  float g[3] = {u0 + 0.5 * (u1 + u2), 0.5 * (u1 - u2), 0.5 * (u1 + u2) + u3};
+  uint to = p.offset_dst + i * 3;
+  for (uint j = 0; j < 3; ++j) dst[to + j] += g[j];
+}
+
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
@@ -96,7 +126,11 @@ void main() {
       transform_weights(i);
     else if (STAGE == INPUT)
       transform_input(i);
-    else
+    else if (STAGE == OUTPUT)
       transform_output(i);
+    else if (STAGE == OUTPUT_GRADIENT)
+      transform_output_gradient(i);
+    else
+      transform_weight_gradient(i);
   }
 }

@@ -439,7 +439,15 @@ void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor&
 
 void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
                                    const Tensor& dw, const Tensor& db, const Conv1dParams& params) {
-  check_conv1d("conv1d_backward_weight", x, dw, dy, "x", "dy", params);
+  const char* op = "conv1d_backward_weight";
+  check_conv1d(op, x, dw, dy, "x", "dy", params);
+  if (winograd_geometry(dw.dim(2), params, x, dy) &&
+      winograd_pays(rec.device(), x.dim(0), x.dim(1), dy.dim(1), x.dim(2))) {
+    check_bias(op, db, dy.dim(1));
+    record_conv1d_winograd_weight_grad(rec, op, x, dy, dw);
+    if (has(db)) record_bias_backward(rec, dy, db);
+    return;
+  }
   record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_2d(params));
 }
 

@@ -47,49 +47,88 @@ bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
          out_channels >= 64 && uint64_t(batch) * frames >= 256;
 }
 
-void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
-                            const Tensor& bias, const Tensor& y, bool flipped, bool accumulate) {
-  Device& device = rec.device();
-  uint32_t n = x.dim(0), ci = x.dim(1), t = x.dim(2), co = y.dim(1);
-  uint32_t tiles = t / 2, columns = n * tiles;
-  const Buffer& u = rec.scratch(uint64_t(4) * co * ci * 4);
-  const Buffer& v = rec.scratch(uint64_t(4) * ci * columns * 4);
-  const Buffer& m = rec.scratch(uint64_t(4) * co * columns * 4);
+namespace {
+
+enum Stage : uint32_t { Weights, Input, Output, OutputGradient, WeightGradient };
+
+shader::WinogradPush base_push(uint32_t n, uint32_t ci, uint32_t co, uint32_t t) {
   shader::WinogradPush base{};
   base.batch = n;
   base.in_channels = ci;
   base.out_channels = co;
   base.frames = t;
-  base.tiles = tiles;
-  using B = Binding;
-  enum Stage : uint32_t { Weights, Input, Output };
-  shader::WinogradPush weights = stage_push(base, co, ci);
-  launch(rec, "winograd.comp",
-         {{w, B::Read, &weights.offset_src}, {Tensor(), B::Read}, {u, B::ReadWrite}},
-         {Weights, flipped, false, false}, weights, grid_stride_groups(device, weights.count), op);
-  shader::WinogradPush input = stage_push(base, ci * n, tiles / 4);
-  launch(rec, "winograd.comp",
-         {{x, B::Read, &input.offset_src}, {Tensor(), B::Read}, {v, B::ReadWrite}},
-         {Input, false, false, false}, input, grid_stride_groups(device, input.count), op);
+  base.tiles = t / 2;
+  return base;
+}
 
+// One stage over `items` rows of `columns` (src -> dst, bias only for the output).
+void record_stage(Recording& rec, const char* op, Stage stage, const shader::WinogradPush& base,
+                  uint32_t rows, uint32_t columns, const Arg& src, const Arg& dst,
+                  const Tensor& bias = Tensor(), bool flipped = false, bool accumulate = false) {
+  shader::WinogradPush push = stage_push(base, rows, columns);
+  Arg s = src, d = dst;
+  s.offset = &push.offset_src;
+  d.offset = &push.offset_dst;
+  launch(rec, "winograd.comp", {s, {bias, Binding::Read, &push.offset_bias}, d},
+         {stage, flipped, bias.buffer != nullptr, accumulate}, push,
+         grid_stride_groups(rec.device(), push.count), op);
+}
+
+// V = B^T d of every row of x (channels ci), into a new scratch buffer.
+const Buffer& transformed_input(Recording& rec, const char* op, const shader::WinogradPush& base,
+                                const Tensor& x) {
+  uint32_t ci = base.in_channels, n = base.batch, tiles = base.tiles;
+  const Buffer& v = rec.scratch(uint64_t(4) * ci * n * tiles * 4);
+  record_stage(rec, op, Input, base, ci * n, tiles / 4, {x, Binding::Read},
+               {v, Binding::ReadWrite});
+  return v;
+}
+
+// The four GEMMs, one per component: C_u (M x N) = A_u (M x K) * B_u (K x N, or N x K).
+void record_components(Recording& rec, const char* op, uint32_t m, uint32_t n, uint32_t k,
+                       bool trans_b, const Buffer& a, const Buffer& b, const Buffer& c) {
   GemmShape shape;
-  shape.m = co;
-  shape.n = columns;
-  shape.k = ci;
+  shape.m = m;
+  shape.n = n;
+  shape.k = k;
+  shape.trans_b = trans_b;
   shape.batch = 4;
-  shape.stride_a = co * ci;
-  shape.stride_b = ci * columns;
-  shape.stride_c = co * columns;
-  record_gemm(rec, shape, u, v, m, op);
+  shape.stride_a = m * k;
+  shape.stride_b = k * n;
+  shape.stride_c = m * n;
+  record_gemm(rec, shape, a, b, c, op);
+}
 
-  shader::WinogradPush output = stage_push(base, co * n, tiles / 4);
-  bool has_bias = bias.buffer != nullptr;
-  launch(rec, "winograd.comp",
-         {{m, B::Read, &output.offset_src},
-          {bias, B::Read, &output.offset_bias},
-          {y, B::ReadWrite, &output.offset_dst}},
-         {Output, false, has_bias, accumulate}, output, grid_stride_groups(device, output.count),
-         op);
+}  // namespace
+
+void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
+                            const Tensor& bias, const Tensor& y, bool flipped, bool accumulate) {
+  uint32_t n = x.dim(0), ci = x.dim(1), co = y.dim(1);
+  shader::WinogradPush base = base_push(n, ci, co, x.dim(2));
+  uint32_t columns = n * base.tiles;
+  const Buffer& u = rec.scratch(uint64_t(4) * co * ci * 4);
+  const Buffer& m = rec.scratch(uint64_t(4) * co * columns * 4);
+  using B = Binding;
+  record_stage(rec, op, Weights, base, co, ci, {w, B::Read}, {u, B::ReadWrite}, Tensor(), flipped);
+  const Buffer& v = transformed_input(rec, op, base, x);
+  record_components(rec, op, co, columns, ci, false, u, v, m);
+  record_stage(rec, op, Output, base, co * n, base.tiles / 4, {m, B::Read}, {y, B::ReadWrite}, bias,
+               false, accumulate);
+}
+
+void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Tensor& x,
+                                        const Tensor& dy, const Tensor& dw) {
+  uint32_t n = x.dim(0), ci = x.dim(1), co = dy.dim(1);
+  shader::WinogradPush base = base_push(n, ci, co, x.dim(2));
+  uint32_t columns = n * base.tiles;
+  const Buffer& p = rec.scratch(uint64_t(4) * co * columns * 4);
+  const Buffer& du = rec.scratch(uint64_t(4) * co * ci * 4);
+  using B = Binding;
+  record_stage(rec, op, OutputGradient, base, co * n, base.tiles / 4, {dy, B::Read},
+               {p, B::ReadWrite});
+  const Buffer& v = transformed_input(rec, op, base, x);
+  record_components(rec, op, co, ci, columns, true, p, v, du);
+  record_stage(rec, op, WeightGradient, base, co, ci, {du, B::Read}, {dw, B::ReadWrite});
 }
 
 ForcedWinograd::ForcedWinograd(bool use) {

@@ -1,9 +1,9 @@
 #pragma once
 // Conv1d with 3 taps, stride 1 and padding 1 (the decoders' layers) by Winograd's F(2, 3):
-// two transforms around one batched GEMM of the runtime (shaders/winograd.comp has the
-// algebra), two thirds of a direct convolution's multiplies. record_conv1d and
-// record_conv1d_backward_data take this path by themselves where it pays; the functions here
-// are the path itself, for them and for the conformance suite.
+// transforms around one batched GEMM of the runtime (shaders/winograd.comp has the algebra),
+// two thirds of a direct convolution's multiplies, for the forward pass and both gradients.
+// record_conv1d, record_conv1d_backward_data and record_conv1d_backward_weight take this
+// path by themselves where it pays; the functions here are the path itself.
 #include "nn/ops/conv.h"
 #include "nn/tensor.h"
 #include "runtime/recorder.h"
@@ -27,6 +27,12 @@ bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
 // are the caller's to check.
 void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
                             const Tensor& bias, const Tensor& y, bool flipped, bool accumulate);
+
+// dw += conv1d_backward_weight(x, dy) of a stride-1, padding-1 layer with 3 taps (x N x C_in
+// x T, dy N x C_out x T, dw C_out x C_in x 3), by the transposed F(2, 3). The bias gradient
+// is not part of it.
+void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Tensor& x,
+                                        const Tensor& dy, const Tensor& dw);
 
 // While one lives, every Conv1d of the Winograd geometry takes the Winograd path (`use`) or
 // the direct kernels (!use) on any device, as the conformance suite needs. Not thread-safe;

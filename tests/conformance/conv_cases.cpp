@@ -444,9 +444,9 @@ std::vector<Case> conv_cases() {
       }
     }
 
-  // The Winograd F(2, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and input
-  // gradient; the weight gradient stays direct), forced on any device: the decoders' layers
-  // at batch 2, one frame-octet, single channels, odd channel counts.
+  // The Winograd F(2, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and both
+  // gradients), forced on any device: the decoders' layers at batch 2, one octet of frames,
+  // single channels, odd channel counts.
   // clang-format off
   const std::vector<Spec> winograd = {
       conv1d(2, 288, 128, 256, 3, {1, 1, 1}),
@@ -458,9 +458,11 @@ std::vector<Case> conv_cases() {
   };
   // clang-format on
   for (size_t index = 0; index < winograd.size(); ++index)
-    for (auto [suffix, pass] :
-         {std::pair{"", Pass::Forward}, std::pair{"_backward_data", Pass::Data}})
+    for (auto [suffix, pass] : {std::pair{"", Pass::Forward},
+                                {"_backward_data", Pass::Data},
+                                {"_backward_weight", Pass::Weight}})
       for (bool acc : {false, true}) {
+        if (pass == Pass::Weight && !acc) continue;  // parameter gradients always accumulate
         const Spec& spec = winograd[index];
         uint32_t case_seed = seed;
         seed += 10;
