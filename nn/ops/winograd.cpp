@@ -34,7 +34,7 @@ shader::WinogradPush stage_push(const shader::WinogradPush& base, uint32_t rows,
 bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x,
                        const Tensor& y) {
   return taps == 3 && params.stride == 1 && params.pad_left == 1 && params.pad_right == 1 &&
-         x.dim(2) % 8 == 0 && x.offset % 4 == 0 && y.offset % 4 == 0;
+         x.dim(2) % 16 == 0 && x.offset % 4 == 0 && y.offset % 4 == 0;
 }
 
 // On lavapipe the decoders' layers (16 x 288 or 256 x 128 -> 16 x 256 x 128) ran 1.3-1.6x
@@ -51,13 +51,16 @@ namespace {
 
 enum Stage : uint32_t { Weights, Input, Output, OutputGradient, WeightGradient };
 
+// F(4, 3): six products per tile of four outputs.
+constexpr uint32_t kComponents = 6;
+
 shader::WinogradPush base_push(uint32_t n, uint32_t ci, uint32_t co, uint32_t t) {
   shader::WinogradPush base{};
   base.batch = n;
   base.in_channels = ci;
   base.out_channels = co;
   base.frames = t;
-  base.tiles = t / 2;
+  base.tiles = t / 4;
   return base;
 }
 
@@ -78,13 +81,13 @@ void record_stage(Recording& rec, const char* op, Stage stage, const shader::Win
 const Buffer& transformed_input(Recording& rec, const char* op, const shader::WinogradPush& base,
                                 const Tensor& x) {
   uint32_t ci = base.in_channels, n = base.batch, tiles = base.tiles;
-  const Buffer& v = rec.scratch(uint64_t(4) * ci * n * tiles * 4);
+  const Buffer& v = rec.scratch(uint64_t(kComponents) * ci * n * tiles * 4);
   record_stage(rec, op, Input, base, ci * n, tiles / 4, {x, Binding::Read},
                {v, Binding::ReadWrite});
   return v;
 }
 
-// The four GEMMs, one per component: C_u (M x N) = A_u (M x K) * B_u (K x N, or N x K).
+// The GEMMs, one per component: C_u (M x N) = A_u (M x K) * B_u (K x N, or N x K).
 void record_components(Recording& rec, const char* op, uint32_t m, uint32_t n, uint32_t k,
                        bool trans_b, const Buffer& a, const Buffer& b, const Buffer& c) {
   GemmShape shape;
@@ -92,7 +95,7 @@ void record_components(Recording& rec, const char* op, uint32_t m, uint32_t n, u
   shape.n = n;
   shape.k = k;
   shape.trans_b = trans_b;
-  shape.batch = 4;
+  shape.batch = kComponents;
   shape.stride_a = m * k;
   shape.stride_b = k * n;
   shape.stride_c = m * n;
@@ -106,8 +109,8 @@ void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, con
   uint32_t n = x.dim(0), ci = x.dim(1), co = y.dim(1);
   shader::WinogradPush base = base_push(n, ci, co, x.dim(2));
   uint32_t columns = n * base.tiles;
-  const Buffer& u = rec.scratch(uint64_t(4) * co * ci * 4);
-  const Buffer& m = rec.scratch(uint64_t(4) * co * columns * 4);
+  const Buffer& u = rec.scratch(uint64_t(kComponents) * co * ci * 4);
+  const Buffer& m = rec.scratch(uint64_t(kComponents) * co * columns * 4);
   using B = Binding;
   record_stage(rec, op, Weights, base, co, ci, {w, B::Read}, {u, B::ReadWrite}, Tensor(), flipped);
   const Buffer& v = transformed_input(rec, op, base, x);
@@ -121,8 +124,8 @@ void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Te
   uint32_t n = x.dim(0), ci = x.dim(1), co = dy.dim(1);
   shader::WinogradPush base = base_push(n, ci, co, x.dim(2));
   uint32_t columns = n * base.tiles;
-  const Buffer& p = rec.scratch(uint64_t(4) * co * columns * 4);
-  const Buffer& du = rec.scratch(uint64_t(4) * co * ci * 4);
+  const Buffer& p = rec.scratch(uint64_t(kComponents) * co * columns * 4);
+  const Buffer& du = rec.scratch(uint64_t(kComponents) * co * ci * 4);
   using B = Binding;
   record_stage(rec, op, OutputGradient, base, co * n, base.tiles / 4, {dy, B::Read},
                {p, B::ReadWrite});

@@ -1,7 +1,7 @@
 #pragma once
-// Conv1d with 3 taps, stride 1 and padding 1 (the decoders' layers) by Winograd's F(2, 3):
+// Conv1d with 3 taps, stride 1 and padding 1 (the decoders' layers) by Winograd's F(4, 3):
 // transforms around one batched GEMM of the runtime (shaders/winograd.comp has the algebra),
-// two thirds of a direct convolution's multiplies, for the forward pass and both gradients.
+// half a direct convolution's multiplies, for the forward pass and both gradients.
 // record_conv1d, record_conv1d_backward_data and record_conv1d_backward_weight take this
 // path by themselves where it pays; the functions here are the path itself.
 #include "nn/ops/conv.h"
@@ -10,9 +10,9 @@
 
 namespace vkg::nn {
 
-// Whether F(2, 3) computes y = conv1d(x, w) with `taps` and `params` here: 3 taps, stride 1,
-// padding 1, T a multiple of 8, x and y starting on multiples of four floats (the transforms
-// move four pairs of frames at a time).
+// Whether F(4, 3) computes y = conv1d(x, w) with `taps` and `params` here: 3 taps, stride 1,
+// padding 1, T a multiple of 16, x and y starting on multiples of four floats (the transforms
+// move four tiles of four frames at a time).
 bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x, const Tensor& y);
 
 // Whether this device should take the Winograd path for N x C_in x T -> N x C_out x T (the
@@ -29,7 +29,7 @@ void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, con
                             const Tensor& bias, const Tensor& y, bool flipped, bool accumulate);
 
 // dw += conv1d_backward_weight(x, dy) of a stride-1, padding-1 layer with 3 taps (x N x C_in
-// x T, dy N x C_out x T, dw C_out x C_in x 3), by the transposed F(2, 3). The bias gradient
+// x T, dy N x C_out x T, dw C_out x C_in x 3), by the transposed F(4, 3). The bias gradient
 // is not part of it.
 void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Tensor& x,
                                         const Tensor& dy, const Tensor& dw);

@@ -444,17 +444,17 @@ std::vector<Case> conv_cases() {
       }
     }
 
-  // The Winograd F(2, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and both
-  // gradients), forced on any device: the decoders' layers at batch 2, one octet of frames,
+  // The Winograd F(4, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and both
+  // gradients), forced on any device: the decoders' layers at batch 2, a single tile group (16 frames),
   // single channels, odd channel counts.
   // clang-format off
   const std::vector<Spec> winograd = {
       conv1d(2, 288, 128, 256, 3, {1, 1, 1}),
       conv1d(2, 256, 128, 35, 3, {1, 1, 1}),
-      conv1d(3, 64, 8, 64, 3, {1, 1, 1}),
-      conv1d(1, 1, 8, 1, 3, {1, 1, 1}),
-      conv1d(3, 13, 24, 7, 3, {1, 1, 1}),
-      conv1d(1, 5, 136, 300, 3, {1, 1, 1}),
+      conv1d(3, 64, 16, 64, 3, {1, 1, 1}),
+      conv1d(1, 1, 16, 1, 3, {1, 1, 1}),
+      conv1d(3, 13, 48, 7, 3, {1, 1, 1}),
+      conv1d(1, 5, 144, 300, 3, {1, 1, 1}),
   };
   // clang-format on
   for (size_t index = 0; index < winograd.size(); ++index)

@@ -343,8 +343,8 @@ TEST(ConvGradients, Conv1dKernel3Padding1) {
 }
 
 TEST(ConvGradients, Conv1dKernel3Padding1ByWinograd) {
-  // The decoders' geometry with 16 frames (a multiple of 8), through the Winograd F(2, 3)
-  // input gradient (flipped weights) on any device.
+  // The decoders' geometry with 16 frames (a multiple of 16), through the Winograd F(4, 3)
+  // gradients (the input gradient with flipped weights) on any device.
   ForcedWinograd winograd(true);
   Conv1dParams q{1, 1, 1};
   check_against_finite_differences(
