@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <Eigen/Dense>
@@ -354,13 +355,18 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
         trainer.save(out / "model.safetensors");
       }
     };
-    while (since(t) < 60 * s.train_minutes) {
+    // The box counts training from the end of the first step and its validation, which
+    // record the step and the validation pass and, on a cold pipeline cache, compile their
+    // kernels (tens of seconds on lavapipe under load): the run trains as long as asked
+    // whatever the cache holds, and its result does not depend on the compile time.
+    std::optional<Clock::time_point> box;
+    while (!box || since(*box) < 60 * s.train_minutes) {
       const nn::Dr2Losses losses = trainer.step();
       TrainingPoint p{trainer.steps_done(), (losses.face + losses.body + losses.hands) / 3, -1};
       if (p.step % s.validate_every == 0 || p.step == 1) validate(p);
       r.curve.push_back(p);
+      if (!box) box = Clock::now();
     }
-    if (r.curve.empty()) throw std::runtime_error("demo: the training time box allowed no step");
     if (r.curve.back().validation_l1 < 0) validate(r.curve.back());
   }
   io::write_file_atomic(out / "loss.csv", [&](std::ostream& csv) {

@@ -87,7 +87,19 @@ std::vector<ShaderBinding> reflect_bindings(std::span<const uint32_t> words) {
     auto [non_writable, non_readable] = member_flags[pointee];
     b.non_writable = d.non_writable || (members && non_writable == members);
     b.non_readable = d.non_readable || (members && non_readable == members);
-    out.push_back(b);
+    // Variables aliasing one binding (a float and a vec4 view of the same buffer) are one
+    // binding: readonly or writeonly only if every view is.
+    auto same = std::find_if(out.begin(), out.end(),
+                             [&](const ShaderBinding& o) { return o.binding == b.binding; });
+    if (same == out.end()) {
+      out.push_back(b);
+      continue;
+    }
+    if (same->storage_buffer != b.storage_buffer || same->texel_buffer != b.texel_buffer)
+      throw std::invalid_argument("reflect_bindings: binding " + std::to_string(b.binding) +
+                                  " is declared as two kinds of descriptor");
+    same->non_writable = same->non_writable && b.non_writable;
+    same->non_readable = same->non_readable && b.non_readable;
   }
   std::sort(out.begin(), out.end(),
             [](const ShaderBinding& a, const ShaderBinding& b) { return a.binding < b.binding; });

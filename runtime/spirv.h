@@ -28,7 +28,8 @@ struct ShaderBinding {
   bool non_readable = false;
 };
 
-// The set-0 bindings of a module, by binding number; throws on a malformed module.
+// The set-0 bindings of a module, one per binding number (aliased views merged), in order;
+// throws on a malformed module.
 std::vector<ShaderBinding> reflect_bindings(std::span<const uint32_t> words);
 
 }  // namespace vkg

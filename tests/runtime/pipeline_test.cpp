@@ -39,7 +39,8 @@ TEST(Pipelines, KeyedByShaderAndConstants) {
 }
 
 TEST(Spirv, BindingsAreReflectedWithTheirQualifiers) {
-  // eltwise_backward.comp: readonly x, readonly dy, read-write dx.
+  // eltwise_backward.comp: readonly x, readonly dy, read-write dx, each declared twice (a
+  // float and a vec4 view), reflected once.
   std::vector<ShaderBinding> b = reflect_bindings(find_shader("eltwise_backward.comp"));
   ASSERT_EQ(b.size(), 3u);
   for (uint32_t i = 0; i < 3; ++i) {
