@@ -445,8 +445,8 @@ std::vector<Case> conv_cases() {
     }
 
   // The Winograd F(4, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and both
-  // gradients), forced on any device: the decoders' layers at batch 2, a single tile group (16 frames),
-  // single channels, odd channel counts.
+  // gradients), forced on any device: the decoders' layers at batch 2, a single group of four
+  // tiles (16 frames), single channels, odd channel counts.
   // clang-format off
   const std::vector<Spec> winograd = {
       conv1d(2, 288, 128, 256, 3, {1, 1, 1}),
