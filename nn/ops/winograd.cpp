@@ -29,26 +29,6 @@ shader::WinogradPush stage_push(const shader::WinogradPush& base, uint32_t rows,
   return push;
 }
 
-}  // namespace
-
-bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x,
-                       const Tensor& y) {
-  return taps == 3 && params.stride == 1 && params.pad_left == 1 && params.pad_right == 1 &&
-         x.dim(2) % 16 == 0 && x.offset % 4 == 0 && y.offset % 4 == 0;
-}
-
-// On lavapipe the decoders' layers (16 x 288 or 256 x 128 -> 16 x 256 x 128) ran 1.3-1.6x
-// faster this way (the GEMM at the kernels' rate, the transforms a few percent). Small layers
-// gain nothing over the transforms' extra passes; GPUs keep the direct kernels (unmeasured).
-bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
-                   uint32_t out_channels, uint32_t frames) {
-  if (forced_winograd()) return *forced_winograd();
-  return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in_channels >= 64 &&
-         out_channels >= 64 && uint64_t(batch) * frames >= 256;
-}
-
-namespace {
-
 enum Stage : uint32_t { Weights, Input, Output, OutputGradient, WeightGradient };
 
 // F(4, 3): six products per tile of four outputs.
@@ -64,7 +44,7 @@ shader::WinogradPush base_push(uint32_t n, uint32_t ci, uint32_t co, uint32_t t)
   return base;
 }
 
-// One stage over `items` rows of `columns` (src -> dst, bias only for the output).
+// One stage over `rows` rows of `columns` items (src -> dst; a bias only for the output).
 void record_stage(Recording& rec, const char* op, Stage stage, const shader::WinogradPush& base,
                   uint32_t rows, uint32_t columns, const Arg& src, const Arg& dst,
                   const Tensor& bias = Tensor(), bool flipped = false, bool accumulate = false) {
@@ -103,6 +83,23 @@ void record_components(Recording& rec, const char* op, uint32_t m, uint32_t n, u
 }
 
 }  // namespace
+
+bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x,
+                       const Tensor& y) {
+  return taps == 3 && params.stride == 1 && params.pad_left == 1 && params.pad_right == 1 &&
+         x.dim(2) % 16 == 0 && x.offset % 4 == 0 && y.offset % 4 == 0;
+}
+
+// On lavapipe the decoders' layers (16 x 288 or 256 x 128 -> 16 x 256 x 128) ran at 1.4-1.6x
+// the direct kernels' GFLOP/s this way (the `conv/vulkan/decoder conv1d` bench rows; a third of
+// the time in the transforms). Small layers gain little over the transforms' extra passes;
+// GPUs keep the direct kernels (not measured).
+bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
+                   uint32_t out_channels, uint32_t frames) {
+  if (forced_winograd()) return *forced_winograd();
+  return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in_channels >= 64 &&
+         out_channels >= 64 && uint64_t(batch) * frames >= 256;
+}
 
 void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
                             const Tensor& bias, const Tensor& y, bool flipped, bool accumulate) {
