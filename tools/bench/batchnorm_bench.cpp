@@ -2,7 +2,6 @@
 // normalised output) and the backward (dx, dgamma, dbeta) in one recording, as a training
 // step runs them, in millions of input values per second. Shapes of the network's layers,
 // and one with a single channel, whose statistics split across workgroups.
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -17,19 +16,11 @@ void run_batchnorm(benchmark::State& state, std::vector<uint32_t> shape) {
   uint32_t c = shape[1];
   uint64_t n = 1;
   for (uint32_t d : shape) n *= d;
-  std::deque<Buffer> buffers;
-  auto make = [&](std::vector<uint32_t> s, uint64_t floats, uint32_t word) {
-    buffers.emplace_back(dev, floats * 4);
-    Recording fill(dev);
-    fill.fill(buffers.back(), word);
-    fill.submit();
-    return nn::Tensor(buffers.back(), std::move(s));
-  };
-  const uint32_t small = 0x3c23d70a, one = 0x3f800000;  // 0.01f, 1.0f
-  nn::Tensor x = make(shape, n, small), y = make(shape, n, 0), dy = make(shape, n, small),
-             dx = make(shape, n, 0);
-  nn::BatchNormTensors bn{make({c}, c, one), make({c}, c, 0), make({c}, c, 0), make({c}, c, one)};
-  nn::Tensor saved = make({2 * c}, 2 * c, 0), dgamma = make({c}, c, 0), dbeta = make({c}, c, 0);
+  Tensors t(dev);
+  const uint32_t one = 0x3f800000;  // 1.0f
+  nn::Tensor x = t.make(shape), y = t.make(shape, 0), dy = t.make(shape), dx = t.make(shape, 0);
+  nn::BatchNormTensors bn{t.make({c}, one), t.make({c}, 0), t.make({c}, 0), t.make({c}, one)};
+  nn::Tensor saved = t.make({2 * c}, 0), dgamma = t.make({c}, 0), dbeta = t.make({c}, 0);
   Recording rec(dev);
   nn::record_batchnorm_train(rec, x, y, bn, saved);
   nn::record_batchnorm_backward(rec, x, dy, bn.gamma, saved, dx, dgamma, dbeta);

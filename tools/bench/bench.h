@@ -3,10 +3,15 @@
 // CPU baseline from the same run. Each suite registers its benchmarks and comparisons.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
+#include "nn/tensor.h"
+#include "runtime/buffer.h"
 #include "runtime/device.h"
+#include "runtime/recorder.h"
 
 namespace vkg::bench {
 
@@ -28,6 +33,24 @@ const std::vector<Comparison>& comparisons();
 // missing); the table prints it below the rows that compare with `baseline`.
 void set_baseline_note(const std::string& baseline, std::string note);
 const std::string* baseline_note(const std::string& baseline);
+
+// Device tensors for a benchmark, one buffer each, filled with one 32-bit pattern (0.01f by
+// default: finite values keep the timing honest); they live as long as this object.
+struct Tensors {
+  static constexpr uint32_t kHundredth = 0x3c23d70a;  // 0.01f
+  explicit Tensors(Device& dev) : device(dev) {}
+  nn::Tensor make(std::vector<uint32_t> shape, uint32_t word = kHundredth) {
+    uint64_t n = 1;
+    for (uint32_t d : shape) n *= d;
+    buffers.emplace_back(device, n * 4);
+    Recording fill(device);
+    fill.fill(buffers.back(), word);
+    fill.submit();
+    return nn::Tensor(buffers.back(), std::move(shape));
+  }
+  Device& device;
+  std::deque<Buffer> buffers;
+};
 
 // Rate counter helper: value per second of measured time.
 inline benchmark::Counter rate(double per_iteration) {

@@ -2,7 +2,6 @@
 // each beside the plain GEMM kernel doing a GEMM of the same M, N, K (the im2col / col2im
 // formulation of that pass), so the ratio shows what gathering the operands costs.
 // FLOPs are 2 M N K of that GEMM for both rows.
-#include <deque>
 #include <functional>
 #include <string>
 
@@ -16,22 +15,6 @@ namespace {
 struct Sizes {
   uint32_t m, n, k;
   uint64_t flops() const { return 2ull * m * n * k; }
-};
-
-// One float buffer per tensor, filled with 0.01 (finite values keep the timing honest).
-struct Tensors {
-  explicit Tensors(Device& dev) : device(dev) {}
-  nn::Tensor make(std::vector<uint32_t> shape) {
-    uint64_t n = 1;
-    for (uint32_t d : shape) n *= d;
-    buffers.emplace_back(device, n * 4);
-    Recording fill(device);
-    fill.fill(buffers.back(), 0x3c23d70a);
-    fill.submit();
-    return nn::Tensor(buffers.back(), std::move(shape));
-  }
-  Device& device;
-  std::deque<Buffer> buffers;
 };
 
 using Record = std::function<void(Recording&, Tensors&)>;
