@@ -61,8 +61,6 @@ bool fits_texels(const DeviceInfo& info, const BufferRange& r) {
   return (e.end - e.begin) / 4 <= info.max_texel_buffer_elements;
 }
 
-}  // namespace
-
 // Invocations along y (4 to 8) for a big block of tile_m rows each: the fewest padded rows,
 // the most invocations among equals. 288 rows (a decoder's input gradient) take 6 x 16 = 96
 // per workgroup, three exactly, instead of three blocks of 128 with a quarter wasted.
@@ -75,6 +73,8 @@ uint32_t fitted_local_y(uint32_t rows, uint32_t tile_m) {
   }
   return best;
 }
+
+}  // namespace
 
 Groups GemmTile::groups(uint32_t rows, uint32_t columns, uint32_t depth) const {
   uint32_t row_blocks = (rows + block_m() - 1) / block_m();

@@ -29,10 +29,9 @@ struct GemmTile {  // tile sizes must be multiples of 4
   uint32_t tile_m = 16, tile_n = 16, k_unroll = 8;
   uint32_t local_x = 16, local_y = 8;
   bool rows_along_x = false;  // the workgroup's x axis along the output's rows, y along columns
-  uint32_t block_m() const {
-    return tile_m * (rows_along_x ? local_x : local_y);
-  }  // rows per workgroup
-  uint32_t block_n() const { return tile_n * (rows_along_x ? local_y : local_x); }  // columns
+  // Output rows and columns per workgroup.
+  uint32_t block_m() const { return tile_m * (rows_along_x ? local_x : local_y); }
+  uint32_t block_n() const { return tile_n * (rows_along_x ? local_y : local_x); }
   // Workgroups that cover a rows x columns output, `depth` deep along z.
   Groups groups(uint32_t rows, uint32_t columns, uint32_t depth = 1) const;
   std::vector<uint32_t> constants() const;  // specialization constants 0-5
@@ -40,13 +39,9 @@ struct GemmTile {  // tile sizes must be multiples of 4
 
 // The tile for `batch` outputs of rows x columns on this device. `gathered`: the operands are
 // gathered from tensors as they load (implicit-GEMM convolutions), which costs more per
-// element than a matrix's plain fetches.
+// element than a matrix's plain fetches, so a CPU driver gets a block twice as tall.
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
                         bool gathered);
-
-// Invocations along y (4 to 8) for a CPU plan's big blocks of tile_m rows each: the fewest
-// padded rows, the most invocations among equals.
-uint32_t fitted_local_y(uint32_t rows, uint32_t tile_m);
 
 // Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
 struct GemmPlan {

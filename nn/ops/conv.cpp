@@ -88,9 +88,11 @@ std::optional<GemmTile>& forced_tile() {
   return tile;
 }
 
-GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns) {
+// `tall_allowed`: the kernel may take plan_gemm_tile's taller block for gathered operands.
+GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns,
+                        bool tall_allowed = true) {
   if (forced_tile()) return *forced_tile();
-  return plan_gemm_tile(device, rows, columns, 1, true);
+  return plan_gemm_tile(device, rows, columns, 1, tall_allowed);
 }
 
 // The tile's constants, then a kernel's own.
@@ -212,22 +214,16 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
-  GemmTile tile = plan_conv_tile(device, g.o, columns);
   uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
   bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
-  bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   // Whole channels of taps per k block: 12 k for 3 or 6 taps.
   uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
-  bool vec_rows =
-      !vec_taps && phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
-  if (vec_rows) {
-    tile.k_unroll = rows_unroll;
-    // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
-    if (rows_unroll > 8 && tile.tile_m > 16) {
-      tile.tile_m = 16;
-      tile.local_y = fitted_local_y(g.o, tile.tile_m);
-    }
-  }
+  bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
+  // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
+  GemmTile tile = plan_conv_tile(device, g.o, columns, !(rows_fit && rows_unroll > 8));
+  bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
+  bool vec_rows = !vec_taps && rows_fit;
+  if (vec_rows) tile.k_unroll = rows_unroll;
   using B = Binding;
   launch(
       rec, "conv_transpose.comp",
@@ -411,7 +407,7 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   check_conv1d(op, x, w, y, "x", "y", params);
   Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
   check_bias(op, bias, g.o);
-  if (winograd_geometry(w.dim(2), params, x, y) && winograd_pays(rec.device(), g.n, g.c, g.o, g.ow))
+  if (winograd_applies(rec.device(), w.dim(2), params, x, y))
     return record_conv1d_winograd(rec, op, x, w, bias, y, false, accumulate);
   dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
 }
@@ -431,8 +427,7 @@ void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor&
   check_conv1d(op, dx, w, dy, "dx", "dy", params);
   // Stride 1, padding 1, 3 taps: dx is the same convolution of dy with the kernel
   // transposed and flipped.
-  if (winograd_geometry(w.dim(2), params, dy, dx) &&
-      winograd_pays(rec.device(), dy.dim(0), dy.dim(1), dx.dim(1), dy.dim(2)))
+  if (winograd_applies(rec.device(), w.dim(2), params, dy, dx))
     return record_conv1d_winograd(rec, op, dy, w, Tensor(), dx, true, accumulate);
   record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_2d(params), accumulate);
 }
@@ -441,8 +436,7 @@ void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor
                                    const Tensor& dw, const Tensor& db, const Conv1dParams& params) {
   const char* op = "conv1d_backward_weight";
   check_conv1d(op, x, dw, dy, "x", "dy", params);
-  if (winograd_geometry(dw.dim(2), params, x, dy) &&
-      winograd_pays(rec.device(), x.dim(0), x.dim(1), dy.dim(1), x.dim(2))) {
+  if (winograd_applies(rec.device(), dw.dim(2), params, x, dy)) {
     check_bias(op, db, dy.dim(1));
     record_conv1d_winograd_weight_grad(rec, op, x, dy, dw);
     if (has(db)) record_bias_backward(rec, dy, db);

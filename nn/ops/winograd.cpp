@@ -84,21 +84,19 @@ void record_components(Recording& rec, const char* op, uint32_t m, uint32_t n, u
 
 }  // namespace
 
-bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x,
-                       const Tensor& y) {
-  return taps == 3 && params.stride == 1 && params.pad_left == 1 && params.pad_right == 1 &&
-         x.dim(2) % 16 == 0 && x.offset % 4 == 0 && y.offset % 4 == 0;
-}
-
 // On lavapipe the decoders' layers (16 x 288 or 256 x 128 -> 16 x 256 x 128) ran at 1.4-1.6x
 // the direct kernels' GFLOP/s this way (the `conv/vulkan/decoder conv1d` bench rows; a third of
 // the time in the transforms). Small layers gain little over the transforms' extra passes;
 // GPUs keep the direct kernels (not measured).
-bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
-                   uint32_t out_channels, uint32_t frames) {
+bool winograd_applies(const Device& device, uint32_t taps, const Conv1dParams& params,
+                      const Tensor& in, const Tensor& out) {
+  bool geometry = taps == 3 && params.stride == 1 && params.pad_left == 1 &&
+                  params.pad_right == 1 && in.dim(2) % 16 == 0 && in.offset % 4 == 0 &&
+                  out.offset % 4 == 0;
+  if (!geometry) return false;
   if (forced_winograd()) return *forced_winograd();
-  return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in_channels >= 64 &&
-         out_channels >= 64 && uint64_t(batch) * frames >= 256;
+  return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in.dim(1) >= 64 && out.dim(1) >= 64 &&
+         uint64_t(in.dim(0)) * in.dim(2) >= 256;
 }
 
 void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,

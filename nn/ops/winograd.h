@@ -10,16 +10,14 @@
 
 namespace vkg::nn {
 
-// Whether F(4, 3) computes y = conv1d(x, w) with `taps` and `params` here: 3 taps, stride 1,
-// padding 1, T a multiple of 16, x and y starting on multiples of four floats (the transforms
-// move four tiles of four frames at a time).
-bool winograd_geometry(uint32_t taps, const Conv1dParams& params, const Tensor& x, const Tensor& y);
-
-// Whether this device should take the Winograd path for N x C_in x T -> N x C_out x T (the
-// geometry already checked): on CPU drivers, for layers big enough that the GEMM dominates
-// the transforms. A ForcedWinograd overrides the choice.
-bool winograd_pays(const Device& device, uint32_t batch, uint32_t in_channels,
-                   uint32_t out_channels, uint32_t frames);
+// Whether a Conv1d from `in` (N x C_in x T) to `out` (N x C_out x T) with `taps` and `params`
+// takes the Winograd path on this device: 3 taps, stride 1, padding 1, T a multiple of 16,
+// both tensors starting on multiples of four floats (the transforms move four tiles of four
+// frames at a time), and, unless a ForcedWinograd decides, a CPU driver with a layer big
+// enough that the GEMM outweighs the transforms. For a gradient, `in` and `out` are the
+// tensors the transforms read and write (dy and dx, or x and dy).
+bool winograd_applies(const Device& device, uint32_t taps, const Conv1dParams& params,
+                      const Tensor& in, const Tensor& out);
 
 // y (+)= conv1d(x, w) + bias for x N x C_in x T, w C_out x C_in x 3, y N x C_out x T, padding
 // 1. With `flipped`, w is C_in x C_out x 3 and the kernel applied is its transpose with the
