@@ -33,7 +33,8 @@ struct Dr2Batch {
   std::span<const float> pose_x;    // N x P, noised
   std::span<const float> target_x;  // N x outputs x frames (face ‖ body ‖ hands), pose noised
   std::span<const float> pose_y;    // N x P, noised: the unpaired branch's initial pose
-  std::span<const float> real;      // N x outputs x frames: real windows for the discriminator
+  std::span<const float> real;      // N x outputs x frames: real windows for the discriminator,
+                                    // noised as the unpaired branch's initial pose (Eq. 1)
 };
 
 struct Dr2Losses {

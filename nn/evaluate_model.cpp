@@ -34,7 +34,7 @@ std::vector<speaker::EvaluationClip> generate_validation_clips(GestureModel& mod
     generated.push_back(model.generate(track, own_start));
     for (uint32_t k = 1; k < sets; ++k)
       generated.push_back(model.generate(track, model.initial_pose(k - 1)));
-    body::Motion unsmoothed = model.generate(track, own_start, false);
+    body::Motion unsmoothed = model.generate(track, own_start, {.smooth = false});
     clips.push_back(speaker::make_evaluation_clip(raw.name, std::move(raw.motion),
                                                   std::move(generated), files[i].audio,
                                                   std::move(unsmoothed)));

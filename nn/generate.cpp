@@ -86,13 +86,28 @@ GenerationStream::GenerationStream(Generator& generator, std::span<const float> 
   result_.channels = c.outputs();
   result_.window_starts = starts_;
   result_.values.assign(size_t(frames) * c.outputs(), 0.0f);
+  assembled_ = result_.values;
   if (!generator.decoder_)
     generator.decoder_ = std::make_unique<Generator::Decoder>(generator.device_, generator.net_);
 }
 
-uint32_t GenerationStream::final_frames() const {
-  if (decoded_ == 0) return 0;
-  return decoded_ < starts_.size() ? starts_[decoded_] : result_.frames;
+void GenerationStream::publish() {
+  const uint32_t frames = result_.frames, channels = result_.channels;
+  const bool filtered = options_.filter && frames >= uint32_t(filter_.window());
+  uint32_t final = frames;
+  if (!done()) {
+    const uint32_t assembled = starts_[decoded_], reach = filtered ? uint32_t(filter_.half()) : 0;
+    final = assembled > reach ? assembled - reach : 0;
+  }
+  for (uint32_t t = published_; t < final; ++t) {
+    const std::span<float> out =
+        std::span<float>(result_.values).subspan(size_t(t) * channels, channels);
+    if (filtered)
+      filter_.filter_frame(assembled_, frames, channels, t, out);
+    else
+      std::copy_n(assembled_.begin() + size_t(t) * channels, channels, out.begin());
+  }
+  published_ = std::max(published_, final);
 }
 
 // The audio path of the windows from `first` on, as many as one encoder submit takes.
@@ -132,16 +147,21 @@ bool GenerationStream::next() {
   for (uint32_t ch = 0; ch < outputs; ++ch)
     for (uint32_t t = 0; t < window; ++t)
       frame_major_[size_t(t) * outputs + ch] = out[size_t(ch) * window + t];
-  if (k > 0 && options_.smooth)
+  if (k > 0 && options_.smooth) {
+    // Eq. 2: one epsilon per window, from its first frame as the network made it, spread
+    // over the first k frames.
+    std::vector<float> epsilon(outputs);
+    for (uint32_t ch = 0; ch < outputs; ++ch) epsilon[ch] = shared_[ch] - frame_major_[ch];
     for (uint32_t t = 0; t < std::min(options_.smooth_frames, window); ++t) {
-      float weight = 1.0f - float(t) / float(options_.smooth_frames);
+      const float weight = 1.0f - float(t) / float(options_.smooth_frames);
       for (uint32_t ch = 0; ch < outputs; ++ch)
-        frame_major_[size_t(t) * outputs + ch] += weight * (shared_[ch] - frame_major_[ch]);
+        frame_major_[size_t(t) * outputs + ch] += weight * epsilon[ch];
     }
+  }
   // Later windows replace earlier ones from their first frame on.
   uint32_t keep = std::min(window, result_.frames - starts_[k]);
   std::copy_n(frame_major_.begin(), size_t(keep) * outputs,
-              result_.values.begin() + size_t(starts_[k]) * outputs);
+              assembled_.begin() + size_t(starts_[k]) * outputs);
   if (k + 1 < starts_.size()) {
     uint32_t at = starts_[k + 1] - starts_[k];
     shared_.assign(frame_major_.begin() + size_t(at) * outputs,
@@ -149,6 +169,7 @@ bool GenerationStream::next() {
     pose_.assign(shared_.begin() + face, shared_.end());  // P = body ‖ hands
   }
   ++decoded_;
+  publish();
   return true;
 }
 

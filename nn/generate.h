@@ -8,12 +8,15 @@
 // the previous window's value at the shared frame minus this window's first value and t
 // counted from 0, so a window starts exactly where the previous one was. Smoothing applies
 // to all outputs (face as well as pose). Clips shorter than a window are padded with their
-// last feature frame and cut back.
+// last feature frame and cut back. Then, as the authors' inference does, a Savitzky-Golay
+// filter (window 11, degree 5: savitzky_golay.h) over the assembled frames takes out the
+// frame-to-frame flicker the windows leave; clips shorter than its window are not filtered.
 // Streaming: a window changes only frames from its own first one on, so once window k is
-// decoded the frames before window k+1's start are final (after the last window, all of
-// them). GenerationStream decodes one window per next() and encodes the audio of a batch of
-// windows only when the batch's first window is due, so the first frames do not wait for the
-// whole speech's encoding.
+// decoded the frames before window k+1's start are assembled for good, and those more than
+// the filter's half window before it are final (after the last window, all of them).
+// GenerationStream decodes one window per next() and encodes the audio of a batch of windows only
+// when the batch's first window is due, so the first frames do not wait for the whole speech's
+// encoding.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "nn/audio2gestures.h"
+#include "nn/savitzky_golay.h"
 
 namespace vkg::nn {
 
@@ -28,6 +32,7 @@ struct GenerateOptions {
   uint32_t stride = 127;
   bool smooth = true;
   uint32_t smooth_frames = 10;  // k of Eq. 2
+  bool filter = true;           // the Savitzky-Golay post-filter
   uint32_t encoder_batch = 16;  // windows per audio-encoder submit
 };
 
@@ -53,8 +58,8 @@ class GenerationStream {
   uint32_t windows_decoded() const { return uint32_t(decoded_); }
   // Frames [0, final_frames()) of generated().values are final: later windows do not change
   // them.
-  uint32_t final_frames() const;
-  // frames x channels; frames from final_frames() on are provisional or still zero.
+  uint32_t final_frames() const { return published_; }
+  // frames x channels; frames from final_frames() on are still zero.
   const Generated& generated() const { return result_; }
   // The finished generation (every window decoded first).
   Generated take();
@@ -64,6 +69,8 @@ class GenerationStream {
   GenerationStream(Generator& generator, std::span<const float> features, uint32_t frames,
                    std::span<const float> initial_pose);
   void encode_batch(size_t first);
+  // Filters (or copies) the frames that have become final into result_.
+  void publish();
 
   Generator& generator_;
   GenerateOptions options_;  // the generator's when the stream began
@@ -74,6 +81,9 @@ class GenerationStream {
   size_t batch_first_ = 0, encoded_ = 0;
   size_t decoded_ = 0;
   std::vector<float> pose_, shared_, frame_major_;
+  std::vector<float> assembled_;  // frames x channels: the windows with Eq. 2, unfiltered
+  SavitzkyGolay filter_;
+  uint32_t published_ = 0;
   Generated result_;
 };
 
@@ -91,8 +101,9 @@ class Generator {
   // The same generation window by window; run() is this stream run to its end.
   GenerationStream stream(std::span<const float> features, uint32_t frames,
                           std::span<const float> initial_pose);
-  // Eq. 2 on or off for later runs (the recordings do not depend on it).
+  // Eq. 2 or the post-filter on or off for later runs (the recordings do not depend on them).
   void set_smoothing(bool on) { options_.smooth = on; }
+  void set_filter(bool on) { options_.filter = on; }
 
  private:
   friend class GenerationStream;

@@ -114,23 +114,25 @@ std::vector<float> GestureModel::network_features(const audio::FeatureTrack& tra
 }
 
 Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
-                                            std::span<const float> pose, bool smooth) {
+                                            std::span<const float> pose, GenerationFinish finish) {
   const std::vector<float> features = network_features(track, pose);
-  generator_->set_smoothing(smooth);
+  generator_->set_smoothing(finish.smooth);
+  generator_->set_filter(finish.filter);
   Generated g = generator_->run(features, uint32_t(track.frames()), pose);
   io::require_finite(g.values, generated_where(where_));
   return g;
 }
 
 body::Motion GestureModel::generate(const audio::FeatureTrack& track, std::span<const float> pose,
-                                    bool smooth) {
-  return stream(track, pose, smooth).take();
+                                    GenerationFinish finish) {
+  return stream(track, pose, finish).take();
 }
 
 MotionStream GestureModel::stream(const audio::FeatureTrack& track, std::span<const float> pose,
-                                  bool smooth) {
+                                  GenerationFinish finish) {
   const std::vector<float> features = network_features(track, pose);
-  generator_->set_smoothing(smooth);
+  generator_->set_smoothing(finish.smooth);
+  generator_->set_filter(finish.filter);
   return MotionStream(speaker_, where_,
                       generator_->stream(features, uint32_t(track.frames()), pose));
 }

@@ -45,6 +45,12 @@ class MotionStream {
   body::Motion motion_;
 };
 
+// What is done to the windows' outputs: seed Eq. 2 at the seams, the post-filter
+// (generate.h).
+struct GenerationFinish {
+  bool smooth = true, filter = true;
+};
+
 class GestureModel {
  public:
   // Reads and validates `weights` (a checkpoint from train); errors are vkg::InputError
@@ -68,13 +74,13 @@ class GestureModel {
   // Speech features at 30 fps (raw, as audio::speech_features gives them) to normalised
   // outputs, one frame per feature frame; `pose` as initial_pose() gives it.
   Generated generate_normalised(const audio::FeatureTrack& track, std::span<const float> pose,
-                                bool smooth = true);
+                                GenerationFinish finish = {});
   // The same, decoded to SMPL-X parameters (AMASS/BEAT2 layout, 30 fps).
   body::Motion generate(const audio::FeatureTrack& track, std::span<const float> pose,
-                        bool smooth = true);
+                        GenerationFinish finish = {});
   // generate() window by window: the same motion, handed out as its frames become final.
   MotionStream stream(const audio::FeatureTrack& track, std::span<const float> pose,
-                      bool smooth = true);
+                      GenerationFinish finish = {});
 
  private:
   // Features normalised for the network, after checking the track and the pose.

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <stdexcept>
 
 #include "io/error.h"
+#include "nn/savitzky_golay.h"
 #include "nn/weights.h"
 
 namespace vkg::nn {
@@ -18,19 +18,42 @@ constexpr uint32_t kValidationBatch = 16;
 constexpr size_t kInitialPoses = 16;
 
 // Sums of |y - target| per part (face, body, hands) over whole windows.
+// Over one channel of one window: sum |x_t - mean x| and sum |x_{t+1} - 2 x_t + x_{t-1}|.
+std::pair<double, double> spread_and_acceleration(const float* x, uint32_t frames) {
+  double mean = 0, spread = 0, acceleration = 0;
+  for (uint32_t t = 0; t < frames; ++t) mean += x[t];
+  mean /= frames;
+  for (uint32_t t = 0; t < frames; ++t) spread += std::abs(x[t] - mean);
+  for (uint32_t t = 1; t + 1 < frames; ++t)
+    acceleration += std::abs(double(x[t + 1]) - 2.0 * x[t] + x[t - 1]);
+  return {spread, acceleration};
+}
+
 struct PartSums {
   const Audio2GesturesConfig& c;
   double sums[3] = {0, 0, 0};
+  // Over the pose channels (body and hands): generated and target spread and acceleration.
+  double spread[2] = {0, 0}, acceleration[2] = {0, 0};
   size_t windows = 0;
   // One window's outputs x frames values of y against `target` (y may be all zeros).
   void add(std::span<const float> y, std::span<const float> target) {
     const uint32_t face = c.face(), body_end = face + c.body();
-    for (uint32_t ch = 0; ch < c.outputs(); ++ch)
+    for (uint32_t ch = 0; ch < c.outputs(); ++ch) {
       for (uint32_t t = 0; t < c.frames; ++t) {
         size_t at = size_t(ch) * c.frames + t;
         double y_value = y.empty() ? 0.0 : double(y[at]);
         sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(y_value - target[at]);
       }
+      if (ch < face) continue;
+      const size_t row = size_t(ch) * c.frames;
+      const auto [s_target, a_target] = spread_and_acceleration(target.data() + row, c.frames);
+      spread[1] += s_target;
+      acceleration[1] += a_target;
+      if (y.empty()) continue;
+      const auto [s_y, a_y] = spread_and_acceleration(y.data() + row, c.frames);
+      spread[0] += s_y;
+      acceleration[0] += a_y;
+    }
     ++windows;
   }
   ValidationL1 mean() const {
@@ -41,16 +64,23 @@ struct PartSums {
     v.face = sums[0] / (w * c.face());
     v.body = sums[1] / (w * c.body());
     v.hands = sums[2] / (w * c.hands());
+    v.liveliness = spread[1] > 0 ? spread[0] / spread[1] : 0;
+    v.jitter = acceleration[1] > 0 ? acceleration[0] / acceleration[1] : 0;
     return v;
   }
 };
 
-// A stream of its own for every (seed, step): splitmix64 of the pair.
-std::mt19937_64 step_rng(uint64_t seed, int64_t step) {
-  uint64_t z = seed + 0x9e3779b97f4a7c15ull * uint64_t(step + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return std::mt19937_64(z ^ (z >> 31));
+// The post-filter generation applies (generate.h), on one window of outputs x frames.
+void post_filter(std::span<float> window, uint32_t outputs, uint32_t frames) {
+  static const SavitzkyGolay filter;
+  std::vector<float> frame_major(window.size());
+  for (uint32_t ch = 0; ch < outputs; ++ch)
+    for (uint32_t t = 0; t < frames; ++t)
+      frame_major[size_t(t) * outputs + ch] = window[size_t(ch) * frames + t];
+  const std::vector<float> filtered = filter(frame_major, frames, outputs);
+  for (uint32_t ch = 0; ch < outputs; ++ch)
+    for (uint32_t t = 0; t < frames; ++t)
+      window[size_t(ch) * frames + t] = filtered[size_t(t) * outputs + ch];
 }
 
 }  // namespace
@@ -59,6 +89,7 @@ std::string TrainOptions::to_json() const {
   nlohmann::json j = {{"batch", batch},
                       {"sigma", sigma},
                       {"noise_frames", noise_frames},
+                      {"window_starts", window_starts},
                       {"gan", gan},
                       {"lr", lr},
                       {"seed", seed},
@@ -112,47 +143,19 @@ Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOption
 
 Trainer::~Trainer() = default;
 
-void Trainer::draw_batch(int64_t step, HostBatch& batch) const {
-  const uint32_t n = options_.batch, frames = config_.frames, face = config_.face();
-  const uint32_t outputs = config_.outputs(), pose = config_.pose();
-  const auto& windows = data_.training_windows();
-  std::mt19937_64 rng = step_rng(options_.seed, step);
-  std::uniform_int_distribution<size_t> pick(0, windows.size() - 1);
-  std::vector<WindowStart> x(n), y(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    x[i] = windows[pick(rng)];
-    y[i] = windows[pick(rng)];
-  }
-  batch.features.resize(size_t(n) * frames * config_.features);
-  batch.params_x.resize(size_t(n) * outputs * frames);
-  batch.params_y.resize(batch.params_x.size());
-  std::vector<float> unused(batch.features.size());
-  data_.fill_batch(x, batch.features, batch.params_x);
-  data_.fill_batch(y, unused, batch.params_y);
-
-  std::normal_distribution<double> standard(0.0, 1.0);
-  batch.target = batch.params_x;
-  batch.pose_x.resize(size_t(n) * pose);
-  batch.pose_y.resize(size_t(n) * pose);
-  for (uint32_t i = 0; i < n; ++i)
-    for (uint32_t c = 0; c < pose; ++c) {
-      size_t row = (size_t(i) * outputs + face + c) * frames;
-      double xi_x = options_.sigma * standard(rng);
-      double xi_y = options_.sigma * standard(rng);
-      batch.pose_x[size_t(i) * pose + c] = float(batch.params_x[row] + xi_x);
-      batch.pose_y[size_t(i) * pose + c] = float(batch.params_y[row] + xi_y);
-      for (uint32_t t = 0; t < std::min(options_.noise_frames, frames); ++t)
-        batch.target[row + t] += float((1.0 - double(t) / options_.noise_frames) * xi_x);
-    }
+void Trainer::draw(int64_t step, TrainingBatch& batch) const {
+  draw_training_batch(data_, config_, options_.batch,
+                      {options_.sigma, options_.noise_frames, options_.window_starts == "any"},
+                      options_.seed, step, batch);
 }
 
 Dr2Losses Trainer::step() {
-  HostBatch& now = batches_[steps_ % 2];
-  if (prepared_ != steps_) draw_batch(steps_, now);
+  TrainingBatch& now = batches_[steps_ % 2];
+  if (prepared_ != steps_) draw(steps_, now);
   const Ticket ticket =
-      step_->start({now.features, now.pose_x, now.target, now.pose_y, now.params_x});
+      step_->start({now.features, now.pose_x, now.target_x, now.pose_y, now.real_y});
   // The next batch is drawn while the device runs this step.
-  draw_batch(steps_ + 1, batches_[(steps_ + 1) % 2]);
+  draw(steps_ + 1, batches_[(steps_ + 1) % 2]);
   prepared_ = steps_ + 1;
   Dr2Losses losses = step_->finish(ticket);
   ++steps_;
@@ -184,9 +187,11 @@ ValidationL1 Trainer::validate() {
     val.graph.upload(val.pose.tensor, pose);
     val.rec.submit();
     std::vector<float> out = val.graph.download(val.out.tensor);
-    for (size_t i = 0; i < real; ++i)
-      parts.add(std::span<const float>(out).subspan(i * window_floats, window_floats),
-                std::span<const float>(params).subspan(i * window_floats, window_floats));
+    for (size_t i = 0; i < real; ++i) {
+      const std::span<float> y = std::span<float>(out).subspan(i * window_floats, window_floats);
+      post_filter(y, outputs, frames);
+      parts.add(y, std::span<const float>(params).subspan(i * window_floats, window_floats));
+    }
   }
   return parts.mean();
 }
@@ -257,6 +262,17 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
   } catch (const std::exception&) {
     throw InputError(where + ": __metadata__ 'vkgesture.step' is not a number: " + step);
   }
+}
+
+bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {
+  if (v.windows == 0) return false;
+  const double l1 = v.mean();
+  const bool wanted = v.wanted();
+  if (step_ >= 0 && (wanted_ > wanted || (wanted_ == wanted && l1 >= l1_))) return false;
+  step_ = step;
+  l1_ = l1;
+  wanted_ = wanted;
+  return true;
 }
 
 uint64_t Trainer::device_bytes() const {

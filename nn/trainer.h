@@ -1,9 +1,8 @@
 #pragma once
 // Training the audio2gestures network on one speaker's dataset (DESIGN.md "Training"):
-// each step draws N windows x and N other windows y of the training clips, adds the
-// sequence-level noise of seed Eq. 1 (xi ~ N(0, sigma) per window, to the initial pose and
-// to the target's pose channels as max(0, 1 - t/10) * xi, t from 0), and runs the recorded
-// DR² step. What a step draws depends only on (seed, step), so a run resumed from a
+// each step draws N windows x and N other windows y of the training clips with the
+// sequence-level noise of seed Eq. 1 on both (training_batch.h) and runs the recorded DR²
+// step. What a step draws depends only on (seed, step), so a run resumed from a
 // checkpoint continues exactly as an uninterrupted one.
 #include <cstdint>
 #include <filesystem>
@@ -14,14 +13,16 @@
 #include "nn/checkpoint.h"
 #include "nn/discriminator.h"
 #include "nn/dr2_step.h"
+#include "nn/training_batch.h"
 #include "speaker/dataset.h"
 
 namespace vkg::nn {
 
 struct TrainOptions {
   uint32_t batch = 16;
-  double sigma = 0.2;          // noise of Eq. 1, normalised units
-  uint32_t noise_frames = 10;  // m of Eq. 1
+  double sigma = 0.2;                     // noise of Eq. 1, normalised units
+  uint32_t noise_frames = 10;             // m of Eq. 1
+  std::string window_starts = "strided";  // or "any" (training_batch.h)
   bool gan = true;
   double lr = 1e-4;
   uint64_t seed = 0;
@@ -32,9 +33,35 @@ struct TrainOptions {
   std::string to_json() const;
 };
 
+// Eval-mode outputs on the validation windows (post-filtered as generation is) against them.
 struct ValidationL1 {
   double face = 0, body = 0, hands = 0;  // mean |y - target| in normalised units
+  // Over the pose channels: sum |y_t - mean y| against the target's (1: as lively as the
+  // motion), and sum |second difference of y| against the target's (1: as smooth).
+  double liveliness = 0, jitter = 0;
   size_t windows = 0;
+  double mean() const { return (face + body + hands) / 3; }
+  // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): at least 0.7
+  // of the motion's liveliness and at most 1.5 times its jitter.
+  bool wanted() const { return liveliness >= 0.7 && jitter <= 1.5; }
+};
+
+// The checkpoint to keep (train --best): one that is lively and smooth enough (wanted())
+// before one that is not, then the lowest mean L1. L1 alone keeps the stillest early
+// checkpoint on a speaker whose strokes vary from beat to beat.
+class BestCheckpoint {
+ public:
+  // True when the validation of step `step` is the best so far (the caller saves that
+  // checkpoint).
+  bool offer(const ValidationL1& v, int64_t step);
+  int64_t step() const { return step_; }  // -1 before the first
+  double l1() const { return l1_; }
+  bool wanted() const { return wanted_; }
+
+ private:
+  int64_t step_ = -1;
+  double l1_ = 0;
+  bool wanted_ = false;
 };
 
 class Trainer {
@@ -58,11 +85,7 @@ class Trainer {
 
  private:
   struct Validation;
-  // One step's windows and noise, on the host, in the Dr2Batch layout.
-  struct HostBatch {
-    std::vector<float> features, params_x, params_y, pose_x, pose_y, target;
-  };
-  void draw_batch(int64_t step, HostBatch& batch) const;
+  void draw(int64_t step, TrainingBatch& batch) const;
 
   Device& device_;
   const speaker::Dataset& data_;
@@ -75,7 +98,7 @@ class Trainer {
   std::unique_ptr<Validation> validation_;
   int64_t steps_ = 0;
   // Two host batches: the step being run and the next one, drawn meanwhile.
-  HostBatch batches_[2];
+  TrainingBatch batches_[2];
   int64_t prepared_ = -1;  // the step whose batch batches_[step % 2] holds, if any
 };
 

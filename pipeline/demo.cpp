@@ -142,44 +142,10 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-double best_validation(const DemoResult& r) {
-  double best = std::numeric_limits<double>::infinity();
+double validation_at(const DemoResult& r, int64_t step) {
   for (const TrainingPoint& p : r.curve)
-    if (p.validation_l1 >= 0) best = std::min(best, p.validation_l1);
-  return best;
-}
-
-double mean_l1(const nn::ValidationL1& v) {
-  return (v.face + v.body + v.hands) / 3;
-}
-
-// The value of row `key` in column `column` (NaN when absent).
-double table_value(const speaker::EvaluationTable& t, const std::string& key,
-                   const std::string& column) {
-  const auto c = std::find(t.columns.begin(), t.columns.end(), column);
-  for (const auto& r : t.rows)
-    if (r.key == key && c != t.columns.end()) return r.values[size_t(c - t.columns.begin())];
+    if (p.step == step) return p.validation_l1;
   return std::nan("");
-}
-
-// The check the demo's test makes: generated motion beats holding the mean pose still on
-// the mean L1 of the three parts and on every synchrony row (evaluation.h: a generated
-// motion is only good when it does).
-void judge(DemoResult& r) {
-  const auto& t = r.evaluation;
-  auto l1 = [&](const std::string& column) {
-    return (table_value(t, "l1_face", column) + table_value(t, "l1_body", column) +
-            table_value(t, "l1_hands", column)) /
-           3;
-  };
-  bool ok = l1("generated") < l1("mean pose");
-  r.beats_detail = format("mean L1 %.4f vs mean pose %.4f", l1("generated"), l1("mean pose"));
-  for (const char* key : {"beat_consistency", "beat_hits", "jaw_loudness"}) {
-    const double g = table_value(t, key, "generated"), m = table_value(t, key, "mean pose");
-    ok = ok && g > m;
-    r.beats_detail += format("; %s %.3f vs %.3f", key, g, m);
-  }
-  r.beats_mean_pose = ok;
 }
 
 }  // namespace
@@ -342,15 +308,15 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   const speaker::Dataset data = speaker::Dataset::load(l.fitted, model, data_options);
   Device device;
   {
-    // The checkpoint kept is the one of the lowest validation L1: a few minutes of speech
-    // overfit within a few hundred steps.
+    // The checkpoint kept is the one train --best keeps (nn::BestCheckpoint): a few minutes
+    // of speech overfit within a few hundred steps.
     nn::Trainer trainer(device, data, s.train);
-    r.mean_pose_validation_l1 = mean_l1(trainer.mean_pose_baseline());
-    double best = std::numeric_limits<double>::infinity();
+    r.mean_pose_validation_l1 = trainer.mean_pose_baseline().mean();
+    nn::BestCheckpoint best;
     auto validate = [&](TrainingPoint& p) {
-      p.validation_l1 = mean_l1(trainer.validate());
-      if (p.validation_l1 < best) {
-        best = p.validation_l1;
+      const nn::ValidationL1 v = trainer.validate();
+      p.validation_l1 = v.mean();
+      if (best.offer(v, p.step)) {
         r.best_step = p.step;
         trainer.save(out / "model.safetensors");
       }
@@ -381,7 +347,7 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
         format("%s; %lld steps of %u windows, validation L1 %.4f at the end, %.4f at step %lld "
                "(kept; mean pose %.4f)",
                data.summary().c_str(), static_cast<long long>(r.curve.back().step), s.train.batch,
-               r.curve.back().validation_l1, best_validation(r),
+               r.curve.back().validation_l1, validation_at(r, r.best_step),
                static_cast<long long>(r.best_step), r.mean_pose_validation_l1),
         t);
 
@@ -407,11 +373,9 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   r.evaluation_truth =
       speaker::evaluate(speaker::read_evaluation_clips({l.held_out, {l.generated}, l.held_out}),
                         model, &gesture.speaker());
-  judge(r);
-  stage("evaluate",
-        format("generated %s the mean pose: %s", r.beats_mean_pose ? "beats" : "does not beat",
-               r.beats_detail.c_str()),
-        t);
+  r.verdict = speaker::verdict(r.evaluation_truth);
+  stage("evaluate", speaker::verdict_summary(r.verdict), t);
+  for (const speaker::VerdictLine& line : r.verdict) progress("    " + line.text());
 
   // 7. Videos and pictures of the first held-out clip.
   const fs::path speech = l.held_out / (r.held_out[0].name + ".wav");

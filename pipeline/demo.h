@@ -17,6 +17,7 @@
 #include "speaker/dataset.h"
 #include "speaker/evaluation.h"
 #include "speaker/synthetic.h"
+#include "speaker/verdict.h"
 
 namespace vkg::pipeline {
 
@@ -68,15 +69,15 @@ struct DemoResult {
   std::vector<StageTime> stages;
   FitAccuracy fit;  // every clip, held-out ones included
   std::vector<TrainingPoint> curve;
-  int64_t best_step = 0;  // the step of the checkpoint kept: the lowest validation L1
+  int64_t best_step = 0;  // the step of the checkpoint kept (nn::BestCheckpoint)
   double mean_pose_validation_l1 = 0;
   // The held-out clips as vkgesture evaluate gives them: against their fitted motion (the
   // paper's protocol, its test motion is fitted from video too; the check uses this one) and
   // against the synthetic ground truth.
   speaker::EvaluationTable evaluation, evaluation_truth;
   std::vector<speaker::ClipSummary> held_out;
-  bool beats_mean_pose = false;
-  std::string beats_detail;
+  // What a viewer wants (speaker/verdict.h), judged against the synthetic ground truth.
+  std::vector<speaker::VerdictLine> verdict;
   std::vector<std::filesystem::path> files;  // what a user opens, in order
   double total_seconds = 0;
 };

@@ -133,8 +133,14 @@ constexpr const char* kGenerated =
 
 constexpr const char* kAgainstFitted =
     "Against the held-out clips' fitted motion (the paper's protocol: its test motion is fitted "
-    "from video as its training motion is; the model learnt fitted motion). The check against "
-    "the mean pose uses this table.";
+    "from video as its training motion is; the model learnt fitted motion).";
+constexpr const char* kVerdict =
+    "The held-out clips against their synthetic ground truth (the second table): lively = L1div "
+    "at least 0.7 of the truth's; in sync = beat consistency on waveform onsets above another "
+    "clip's real motion and at least 0.9 of the truth's; accurate = L1 on body and hands below "
+    "another clip's real motion; face = L1 face below the mean pose's and jaw-loudness at least "
+    "0.7; smooth = jitter at most 1.5 times the truth's and no seam beyond the within-window "
+    "99th percentile.";
 constexpr const char* kAgainstTruth =
     "Against the synthetic ground truth of the same clips. Global orientation and translation "
     "carry the fit's depth ambiguity, and the parameter space is normalised by the truth's own "
@@ -142,9 +148,8 @@ constexpr const char* kAgainstTruth =
 
 }  // namespace
 
-std::string mean_pose_verdict(const DemoResult& r) {
-  return std::string("generated beats the mean-pose baseline: ") +
-         (r.beats_mean_pose ? "yes" : "no") + " (" + r.beats_detail + ")";
+std::string verdict_line(const DemoResult& r) {
+  return "verdict against the ground truth: " + speaker::verdict_summary(r.verdict);
 }
 
 std::string report_markdown(const DemoSettings& s, const DemoResult& r) {
@@ -175,7 +180,9 @@ std::string report_markdown(const DemoSettings& s, const DemoResult& r) {
      << evaluation_table(r.evaluation).markdown();
   md << kAgainstTruth << "\n\n" << evaluation_table(r.evaluation_truth).markdown();
   for (const auto& n : r.evaluation.notes) md << "- " << n << "\n";
-  md << "\n**" << mean_pose_verdict(r) << "**\n\n";
+  md << "\n## Verdict\n\n" << kVerdict << "\n\n**" << verdict_line(r) << "**\n\n";
+  for (const auto& line : r.verdict) md << "- " << line.text() << "\n";
+  md << "\n";
   md << "## Time of every stage\n\n" << stage_table(r).markdown();
   return md.str();
 }
@@ -208,7 +215,10 @@ std::string index_html(const DemoSettings& s, const DemoResult& r) {
     << evaluation_table(r.evaluation).html() << "<p>" << escape(kAgainstTruth) << "</p>"
     << evaluation_table(r.evaluation_truth).html() << "<ul>";
   for (const auto& n : r.evaluation.notes) h << "<li>" << escape(n) << "</li>";
-  h << "</ul><p><b>" << escape(mean_pose_verdict(r)) << "</b></p>\n";
+  h << "</ul><h2>Verdict</h2><p>" << escape(kVerdict) << "</p><p><b>" << escape(verdict_line(r))
+    << "</b></p><ul>";
+  for (const auto& line : r.verdict) h << "<li>" << escape(line.text()) << "</li>";
+  h << "</ul>\n";
   h << "<h2>Time of every stage</h2>" << stage_table(r).html();
   h << "<h2>Settings</h2><pre>" << escape(s.describe()) << "</pre>\n</body></html>\n";
   return h.str();

@@ -10,11 +10,13 @@
 #include "audio/clock.h"
 #include "audio/decode.h"
 #include "audio/features.h"
+#include "audio/onsets.h"
 #include "audio/prosody.h"
 #include "audio/resample.h"
 #include "io/error.h"
 #include "speaker/clip_reader.h"
 #include "speaker/dataset.h"
+#include "speaker/face_vertices.h"
 #include "speaker/metrics.h"
 #include "speaker/motion_resample.h"
 #include "speaker/parameters.h"
@@ -73,9 +75,13 @@ body::Motion tiled(const body::Motion& m, int frames, int offset) {
 
 // Sums over clips of one column's metrics.
 struct Accumulator {
-  double face = 0, body = 0, hands = 0, joint = 0, velocity = 0, jitter = 0, variance = 0;
-  double seam_sum = 0, within_sum = 0, unsmoothed_seam_sum = 0;
-  long long seams = 0, within = 0, frames = 0, unsmoothed_seams = 0;
+  double face = 0, body = 0, hands = 0, pose = 0, joint = 0, velocity = 0, jitter = 0;
+  double variance = 0, l1div = 0;
+  double onset_bc = 0;
+  long long onsets = 0;
+  FaceErrorSums face_vertices;
+  SeamSamples seams, unsmoothed_seams;
+  long long frames = 0;
   double bc = 0;
   long long beats = 0, hits = 0;
   std::vector<double> frechet_rows, jaw, loudness;
@@ -145,8 +151,11 @@ EvaluationClip make_evaluation_clip(std::string name, body::Motion reference,
   if (!audio.empty()) {
     try {
       const audio::Audio a = audio::decode(audio);
-      const audio::Prosody p =
-          audio::analyze_prosody(audio::resample(a.samples, a.sample_rate, audio::kSpeechRate));
+      const std::vector<float> speech =
+          audio::resample(a.samples, a.sample_rate, audio::kSpeechRate);
+      const audio::Prosody p = audio::analyze_prosody(speech);
+      c.onsets = audio::waveform_onsets(speech);
+      c.duration = double(a.samples.size()) / a.sample_rate;
       const audio::Clock clock(kFrameRate, a.sample_rate, int64_t(a.samples.size()));
       require_length(c.name, audio.string(), int(clock.frames()), c.reference.frames);
       c.beats = audio::event_times(p.stressed);
@@ -188,12 +197,23 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   double pairwise = 0;
   long long pairwise_frames = 0;
 
+  // The reference's joints first: every column's joint beats are found on speeds normalised
+  // by the reference's mean speed per joint (EMAGE's "dataset mean").
+  std::vector<JointTrack> ref_tracks;
+  SpeedSums reference_speed;
+  for (const EvaluationClip& c : clips) {
+    ref_tracks.push_back(joint_track(model, subset, c.reference, upper_body_joints()));
+    reference_speed.add(joint_speed_sums(select_joints(ref_tracks.back(), beat_joints())));
+  }
+  const std::vector<double> mean_speed = reference_speed.means();
+
   for (size_t i = 0; i < clips.size(); ++i) {
     const EvaluationClip& c = clips[i];
     const int T = c.reference.frames;
     table.frames += T;
     const std::vector<float> ref_params = normalise_parameters(s, encode_motion(s, c.reference));
-    const JointTrack ref_track = joint_track(model, subset, c.reference, upper_body_joints());
+    const JointTrack& ref_track = ref_tracks[i];
+    const std::vector<double> onsets = inner_onsets(c.onsets, c.duration);
     const std::vector<double> ref_rows =
         frechet_features(select_joints(ref_track, frechet_joints()));
     reference_rows.insert(reference_rows.end(), ref_rows.begin(), ref_rows.end());
@@ -206,6 +226,7 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
         c.generated.front(), c.reference, decode_parameters(s, mean_raw),
         tiled(other_source, T, clips.size() == 1 ? T / 2 : 0)};
     const std::vector<int> seams = inference_seams(T);
+    const FaceModel face(model, c.reference.betas);
 
     for (size_t k = 0; k < columns.size(); ++k) {
       Accumulator& a = acc[k];
@@ -216,25 +237,24 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       a.face += l1.face * T;
       a.body += l1.body * T;
       a.hands += l1.hands * T;
+      a.pose += l1.pose * T;
       a.joint += joint_error_mm(ref_track, track) * T;
       a.velocity += velocity_error_mm_s(ref_track, track) * T;
       a.jitter += jitter(track) * T;
       a.variance += l1_variance(params, D) * T;
+      a.l1div += l1_div(track) * T;
+      if (k != 1) a.face_vertices.add(face_error_sums(face, c.reference, columns[k]));
       a.frames += T;
       const std::vector<double> rows = frechet_features(select_joints(track, frechet_joints()));
       a.frechet_rows.insert(a.frechet_rows.end(), rows.begin(), rows.end());
-      const BoundaryJump jump = boundary_jump(params, D, seams);
-      a.seam_sum += jump.at_seams * jump.seams;
-      a.seams += jump.seams;
-      a.within_sum += jump.within * (T - 1 - jump.seams);
-      a.within += T - 1 - jump.seams;
-      if (k == 0 && c.unsmoothed) {
-        const BoundaryJump raw =
-            boundary_jump(normalise_parameters(s, encode_motion(s, *c.unsmoothed)), D, seams);
-        a.unsmoothed_seam_sum += raw.at_seams * raw.seams;
-        a.unsmoothed_seams += raw.seams;
-      }
+      a.seams.append(seam_samples(params, D, seams));
+      if (k == 0 && c.unsmoothed)
+        a.unsmoothed_seams.append(
+            seam_samples(normalise_parameters(s, encode_motion(s, *c.unsmoothed)), D, seams));
       if (audio) {
+        a.onset_bc += onset_beat_consistency_sum(
+            onsets, joint_beats(select_joints(track, beat_joints()), mean_speed));
+        a.onsets += (long long)onsets.size();
         const std::vector<double> beats = motion_beats(track);
         a.bc += beat_consistency_sum(c.beats, beats);
         a.hits += beat_hits(c.beats, beats);
@@ -269,6 +289,15 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       vs_reference([](const Accumulator& a) { return a.body / a.frames; }));
   row("l1_hands", "L1 hands (normalised)",
       vs_reference([](const Accumulator& a) { return a.hands / a.frames; }));
+  row("l1_pose", "L1 body + hands (normalised)",
+      vs_reference([](const Accumulator& a) { return a.pose / a.frames; }));
+  row("face_mse_mm2", "face vertex MSE (mm^2)", vs_reference([](const Accumulator& a) {
+        return a.face_vertices.vertex_frames ? 1e6 * a.face_vertices.mse() : kNone;
+      }));
+  row("face_lvd_mm", "face vertex velocity difference (mm/frame)",
+      vs_reference([](const Accumulator& a) {
+        return a.face_vertices.vertex_steps ? 1e3 * a.face_vertices.lvd() : kNone;
+      }));
   row("joint_error_mm", "upper-body joint error (mm)",
       vs_reference([](const Accumulator& a) { return a.joint / a.frames; }));
   row("velocity_error_mm_s", "velocity error (mm/s)",
@@ -278,7 +307,9 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
                    ? kNone
                    : frechet_distance(reference_rows, a.frechet_rows, F);
       }));
-  row("l1_variance", "diversity: L1 variance",
+  row("l1div", "diversity: L1div of the joints (m)",
+      [](const Accumulator& a) { return a.l1div / a.frames; });
+  row("l1_variance", "diversity: L1 variance of the parameters",
       [](const Accumulator& a) { return a.variance / a.frames; });
   if (pairwise_frames > 0) {
     table.rows.push_back({"pairwise_l1",
@@ -286,18 +317,39 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
                           {pairwise / double(pairwise_frames), kNone, kNone, kNone}});
   }
   row("jitter_m_s2", "jitter (m/s^2)", [](const Accumulator& a) { return a.jitter / a.frames; });
-  row("seam_jump", "boundary jump at seams",
-      [](const Accumulator& a) { return a.seams ? a.seam_sum / double(a.seams) : kNone; });
-  if (acc[0].unsmoothed_seams > 0)
-    row("seam_jump_unsmoothed", "boundary jump at seams without Eq. 2", [](const Accumulator& a) {
-      return a.unsmoothed_seams ? a.unsmoothed_seam_sum / double(a.unsmoothed_seams) : kNone;
-    });
-  row("within_jump", "frame-to-frame change within windows",
-      [](const Accumulator& a) { return a.within ? a.within_sum / double(a.within) : kNone; });
+  const bool unsmoothed = !acc[0].unsmoothed_seams.seam_change.empty();
+  for (const bool raw : {false, true}) {
+    if (raw && !unsmoothed) continue;
+    auto seam = [raw](auto statistic) {
+      return [raw, statistic](const Accumulator& a) {
+        const SeamSamples& samples = raw ? a.unsmoothed_seams : a.seams;
+        if (samples.seam_change.empty()) return kNone;
+        return statistic(seam_continuity(samples));
+      };
+    };
+    const std::string key = raw ? "_unsmoothed" : "", label = raw ? " without Eq. 2" : "";
+    row("seam_change" + key, "seams: largest change in the joint" + label,
+        seam([](const SeamContinuity& c) { return c.seam_change; }));
+    row("seam_acceleration" + key, "seams: largest acceleration in the joint" + label,
+        seam([](const SeamContinuity& c) { return c.seam_acceleration; }));
+    row("seams_visible" + key, "seams beyond the within-window p99" + label,
+        seam([](const SeamContinuity& c) { return double(c.visible) / c.seams; }));
+  }
+  auto stretches = [](auto statistic) {
+    return [statistic](const Accumulator& a) {
+      return a.seams.stretch_change.empty() ? kNone : statistic(seam_continuity(a.seams));
+    };
+  };
+  row("within_change", "within windows: largest change in as many frames",
+      stretches([](const SeamContinuity& c) { return c.within_change; }));
+  row("within_acceleration", "within windows: largest acceleration in as many frames",
+      stretches([](const SeamContinuity& c) { return c.within_acceleration; }));
   if (audio) {
-    row("beat_consistency", "beat consistency (sigma 0.3 s)",
+    row("beat_consistency", "beat consistency: waveform onsets (EMAGE)",
+        [](const Accumulator& a) { return a.onsets ? a.onset_bc / double(a.onsets) : kNone; });
+    row("beat_consistency_stressed", "beat consistency: stressed onsets",
         [](const Accumulator& a) { return a.beats ? a.bc / double(a.beats) : kNone; });
-    row("beat_hits", "audio beats with a stroke within 100 ms",
+    row("beat_hits", "stressed onsets with a stroke within 100 ms",
         [](const Accumulator& a) { return a.beats ? double(a.hits) / double(a.beats) : kNone; });
     row("jaw_loudness", "jaw-loudness correlation", [](const Accumulator& a) {
       return a.jaw.size() >= 2 ? pearson(a.jaw, a.loudness) : kNone;
@@ -312,7 +364,13 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       "* Frechet distance between Gaussians of upper-body joint positions and velocities over "
       "8-frame windows: no learned encoder, so not comparable with published FGD values",
       kept,
-      "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md)",
+      "face vertex MSE / LVD: the vertices expressions and the jaw move, posed by them alone "
+      "with the reference's shape; mean over frames and face vertices of the squared distance, "
+      "and of the L1 norm of the difference of frame-to-frame velocities (EMAGE divides by 3 x "
+      "all mesh vertices instead: multiply by face vertices / (3 x mesh vertices) to compare)",
+      "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md); a seam's joint "
+      "is frames s-1 .. s+10 (what Eq. 2 moves), its largest per-frame change and acceleration "
+      "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows",
       clips.size() == 1
           ? "other clip: only one clip, so its own motion shifted by half its length"
           : "other clip: each clip's reference against the next clip's real motion, tiled to "
@@ -320,8 +378,11 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   };
   if (audio)
     table.notes.push_back(
-        "beats: stressed syllable onsets (audio/prosody.h) against stops of the upper-body "
-        "joints (speed minima rising 0.05 m/s within 10 frames each side)");
+        "beat consistency (EMAGE): waveform onsets (spectral flux, peak picking; not within "
+        "2 s of either end) against each spine and arm joint's speed minima of order 7 above "
+        "0.3 of the reference's mean speed, sigma 0.3 s, averaged over joints; stressed: "
+        "syllable onsets of audio/prosody.h (what the synthetic speaker's strokes follow) "
+        "against stops of the mean upper-body speed (minima rising 0.05 m/s within 10 frames)");
   return table;
 }
 

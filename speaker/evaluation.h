@@ -12,8 +12,12 @@
 // The parameter space (for L1, diversity and seams) is a speaker model fitted on the reference
 // clips (dataset.h fit_motion_model), so values are in normalised units of the reference, or
 // the one a checkpoint was trained in (evaluate --weights), so L1 is the trainer's.
-// Beats: the audio's stressed syllable onsets (audio/prosody.h) against motion beats of the
-// upper-body joints; the jaw correlates with the prosody loudness envelope on the video clock.
+// Beats, two ways: as BEAT/EMAGE compute beat consistency, the waveform's onsets
+// (audio/onsets.h, spectral flux with peak picking; the first and last 2 s left out) against
+// each arm and spine joint's own beats (metrics.h joint beats, speeds normalised by the
+// reference's); and the stressed syllable onsets of audio/prosody.h against the mean
+// upper-body speed's stops (the synthetic speaker places its strokes on those onsets, so that
+// row is circular for it). The jaw correlates with the prosody loudness on the video clock.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -39,7 +43,9 @@ struct EvaluationClip {
   // table then has the seam jump both ways.
   std::optional<body::Motion> unsmoothed;
   bool has_audio = false;
-  std::vector<double> beats;     // seconds
+  double duration = 0;           // of the speech, seconds
+  std::vector<double> onsets;    // waveform onsets, seconds
+  std::vector<double> beats;     // stressed syllable onsets, seconds
   std::vector<double> loudness;  // per frame, [0, 1]
 };
 

@@ -42,6 +42,22 @@ Eigen::MatrixXd psd_sqrt(const Eigen::MatrixXd& m) {
   return solver.eigenvectors() * root.asDiagonal() * solver.eigenvectors().transpose();
 }
 
+double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / double(v.size());
+}
+
+// The q-quantile with linear interpolation between order statistics (numpy's default).
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double at = q * double(v.size() - 1);
+  const size_t below = size_t(std::floor(at));
+  const size_t above = std::min(v.size() - 1, below + 1);
+  return v[below] + (at - double(below)) * (v[above] - v[below]);
+}
+
 }  // namespace
 
 PartL1 part_l1(const ParameterLayout& layout, std::span<const float> ref,
@@ -58,7 +74,7 @@ PartL1 part_l1(const ParameterLayout& layout, std::span<const float> ref,
   };
   return {range(size_t(layout.face()), size_t(layout.body())),
           range(size_t(layout.body()), size_t(layout.left_hand())),
-          range(size_t(layout.left_hand()), D)};
+          range(size_t(layout.left_hand()), D), range(size_t(layout.body()), D)};
 }
 
 double joint_error_mm(const JointTrack& ref, const JointTrack& gen) {
@@ -137,6 +153,101 @@ int beat_hits(std::span<const double> audio_beats, std::span<const double> motio
   return hits;
 }
 
+const std::vector<int>& beat_joints() {
+  static const std::vector<int> joints = {3, 6, 9, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21};
+  return joints;
+}
+
+void SpeedSums::add(const SpeedSums& other) {
+  if (sums.empty()) sums.assign(other.sums.size(), 0.0);
+  if (other.sums.size() != sums.size())
+    throw std::invalid_argument("SpeedSums: tracks of different joints");
+  for (size_t j = 0; j < sums.size(); ++j) sums[j] += other.sums[j];
+  frames += other.frames;
+}
+
+std::vector<double> SpeedSums::means() const {
+  std::vector<double> m(sums.size(), 0.0);
+  if (frames > 0)
+    for (size_t j = 0; j < sums.size(); ++j) m[j] = sums[j] / double(frames);
+  return m;
+}
+
+SpeedSums joint_speed_sums(const JointTrack& track) {
+  SpeedSums s;
+  s.sums.assign(size_t(track.count()), 0.0);
+  for (int t = 1; t + 1 < track.frames; ++t)
+    for (int j = 0; j < track.count(); ++j)
+      s.sums[size_t(j)] += distance(track.at(t + 1, j), track.at(t - 1, j)) / 2;
+  s.frames = std::max(0, track.frames - 2);
+  return s;
+}
+
+std::vector<std::vector<double>> joint_beats(const JointTrack& track,
+                                             std::span<const double> mean_speed) {
+  if (mean_speed.size() != size_t(track.count()))
+    throw std::invalid_argument("joint_beats: one mean speed per joint");
+  const int T = track.frames;
+  std::vector<std::vector<double>> beats(size_t(track.count()));
+  std::vector<double> speed(size_t(std::max(T, 0)), 0.0);
+  for (int j = 0; j < track.count(); ++j) {
+    if (!(mean_speed[size_t(j)] > 0) || T < 3) continue;
+    // Speeds exist for frames 1 .. T-2; the ends repeat their neighbours, so they are never
+    // strictly below them.
+    for (int t = 1; t + 1 < T; ++t)
+      speed[size_t(t)] =
+          distance(track.at(t + 1, j), track.at(t - 1, j)) / 2 / mean_speed[size_t(j)];
+    speed[0] = speed[1];
+    speed[size_t(T - 1)] = speed[size_t(T - 2)];
+    for (int t = 1; t + 1 < T; ++t) {
+      const double v = speed[size_t(t)];
+      if (!(v > kJointBeatFloor)) continue;
+      bool minimum = true;
+      for (int k = 1; k <= kJointBeatOrder && minimum; ++k)
+        minimum =
+            v < speed[size_t(std::max(0, t - k))] && v < speed[size_t(std::min(T - 1, t + k))];
+      if (minimum) beats[size_t(j)].push_back(double(t) / track.fps);
+    }
+  }
+  return beats;
+}
+
+std::vector<double> inner_onsets(std::span<const double> onsets, double duration) {
+  std::vector<double> inner;
+  for (double a : onsets)
+    if (a >= kOnsetMargin && a <= duration - kOnsetMargin) inner.push_back(a);
+  return inner;
+}
+
+double onset_beat_consistency_sum(std::span<const double> onsets,
+                                  const std::vector<std::vector<double>>& beats, double sigma) {
+  if (beats.empty()) return 0;
+  double sum = 0;
+  for (double a : onsets) {
+    double per_joint = 0;
+    for (const std::vector<double>& joint : beats) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (double m : joint) nearest = std::min(nearest, std::abs(a - m));
+      if (std::isfinite(nearest)) per_joint += std::exp(-nearest * nearest / (2 * sigma * sigma));
+    }
+    sum += per_joint / double(beats.size());
+  }
+  return sum;
+}
+
+double l1_div(const JointTrack& track) {
+  if (track.frames == 0 || track.count() == 0) return 0;
+  const size_t values = size_t(track.count()) * 3;
+  std::vector<double> mean(values, 0.0);
+  for (int t = 0; t < track.frames; ++t)
+    for (size_t k = 0; k < values; ++k) mean[k] += track.at(t, 0)[k];
+  for (double& m : mean) m /= double(track.frames);
+  double sum = 0;
+  for (int t = 0; t < track.frames; ++t)
+    for (size_t k = 0; k < values; ++k) sum += std::abs(track.at(t, 0)[k] - mean[k]);
+  return sum / double(track.frames);
+}
+
 double l1_variance(std::span<const float> params, int channels) {
   const size_t C = size_t(channels);
   if (C == 0 || params.empty() || params.size() % C != 0)
@@ -210,31 +321,83 @@ double frechet_distance(std::span<const double> a, std::span<const double> b, in
   return std::max(0.0, d);
 }
 
-BoundaryJump boundary_jump(std::span<const float> params, int channels,
-                           std::span<const int> seams) {
+void SeamSamples::append(const SeamSamples& other) {
+  auto add = [](std::vector<double>& to, const std::vector<double>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  add(seam_change, other.seam_change);
+  add(seam_acceleration, other.seam_acceleration);
+  add(stretch_change, other.stretch_change);
+  add(stretch_acceleration, other.stretch_acceleration);
+}
+
+SeamSamples seam_samples(std::span<const float> params, int channels, std::span<const int> seams,
+                         int reach) {
   const size_t C = size_t(channels);
-  if (C == 0 || params.size() % C != 0) throw std::invalid_argument("boundary_jump: not frames");
+  if (C == 0 || params.size() % C != 0 || reach < 0)
+    throw std::invalid_argument("seam_samples: not whole frames");
   const int T = int(params.size() / C);
-  std::vector<bool> is_seam(size_t(std::max(T, 1)), false);
-  for (int s : seams)
-    if (s >= 1 && s < T) is_seam[s] = true;
-  double seam_sum = 0, within_sum = 0;
-  int seam_count = 0, within_count = 0;
+  auto value = [&](int t, size_t k) { return double(params[size_t(t) * C + k]); };
+  // change[t]: into frame t from t - 1; acceleration[t]: centred on t.
+  std::vector<double> change(size_t(std::max(T, 1)), 0.0), acceleration(change.size(), 0.0);
   for (int t = 1; t < T; ++t) {
-    double d = 0;
-    for (size_t k = 0; k < C; ++k)
-      d += std::abs(double(params[t * C + k]) - params[(t - 1) * C + k]);
-    d /= double(C);
-    if (is_seam[t]) {
-      seam_sum += d;
-      ++seam_count;
-    } else {
-      within_sum += d;
-      ++within_count;
-    }
+    for (size_t k = 0; k < C; ++k) change[t] += std::abs(value(t, k) - value(t - 1, k));
+    change[t] /= double(C);
   }
-  return {seam_count ? seam_sum / seam_count : 0.0, within_count ? within_sum / within_count : 0.0,
-          seam_count};
+  for (int t = 1; t + 1 < T; ++t) {
+    for (size_t k = 0; k < C; ++k)
+      acceleration[t] += std::abs(value(t + 1, k) - 2 * value(t, k) + value(t - 1, k));
+    acceleration[t] /= double(C);
+  }
+  // A stretch of frames [first, last] (the joint's length): its largest change between two of
+  // its frames and its largest acceleration centred on one of them.
+  auto largest = [&](int first, int last, double& c, double& a) {
+    c = a = 0;
+    for (int t = first + 1; t <= last; ++t) c = std::max(c, change[t]);
+    for (int t = first; t <= last; ++t) a = std::max(a, acceleration[t]);
+  };
+  const int length = reach + 2;  // frames s-1 .. s+reach
+  std::vector<bool> near_seam(size_t(std::max(T, 1)), false);
+  SeamSamples out;
+  for (int s : seams) {
+    if (s < 1 || s >= T) continue;
+    // The joint and the frames whose acceleration reaches into it.
+    for (int t = std::max(0, s - 2); t <= std::min(T - 1, s + reach + 1); ++t) near_seam[t] = true;
+    if (s - 2 < 0 || s + reach + 1 > T - 1) continue;
+    double c = 0, a = 0;
+    largest(s - 1, s + reach, c, a);
+    out.seam_change.push_back(c);
+    out.seam_acceleration.push_back(a);
+  }
+  // Every stretch whose frames and their neighbours lie inside one window.
+  for (int first = 1; first + length < T; ++first) {
+    const int last = first + length - 1;
+    bool clear = true;
+    for (int t = first - 1; t <= last + 1 && clear; ++t) clear = !near_seam[t];
+    if (!clear) continue;
+    double c = 0, a = 0;
+    largest(first, last, c, a);
+    out.stretch_change.push_back(c);
+    out.stretch_acceleration.push_back(a);
+  }
+  return out;
+}
+
+SeamContinuity seam_continuity(const SeamSamples& samples) {
+  SeamContinuity c;
+  c.seams = int(samples.seam_change.size());
+  c.stretches = int(samples.stretch_change.size());
+  c.seam_change = mean_of(samples.seam_change);
+  c.seam_acceleration = mean_of(samples.seam_acceleration);
+  c.within_change = mean_of(samples.stretch_change);
+  c.within_acceleration = mean_of(samples.stretch_acceleration);
+  c.change_p99 = quantile(samples.stretch_change, 0.99);
+  c.acceleration_p99 = quantile(samples.stretch_acceleration, 0.99);
+  if (c.stretches > 0)
+    for (int k = 0; k < c.seams; ++k)
+      c.visible += samples.seam_change[size_t(k)] > c.change_p99 ||
+                   samples.seam_acceleration[size_t(k)] > c.acceleration_p99;
+  return c;
 }
 
 std::vector<int> inference_seams(int frames, int window, int stride) {

@@ -41,7 +41,7 @@ void add_demo(CLI::App& app) {
       std::fflush(stdout);
     });
     std::printf("%s\ndemo done in %.1f s; open %s/index.html. Files:\n",
-                pipeline::mean_pose_verdict(r).c_str(), r.total_seconds, out->c_str());
+                pipeline::verdict_line(r).c_str(), r.total_seconds, out->c_str());
     for (const auto& f : r.files) std::printf("  %s\n", f.string().c_str());
   });
 }

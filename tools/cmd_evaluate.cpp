@@ -1,9 +1,11 @@
 // vkgesture evaluate: generated motion against reference motion (speaker/evaluation.h), one
 // table with the mean-pose and other-clip baselines beside it, or JSON for scripts. With
 // --weights and --data, the checkpoint generates the motion itself for the validation clips
-// of its training folder (nn/evaluate_model.h).
+// of its training folder (nn/evaluate_model.h). The verdict lines (speaker/verdict.h) follow,
+// the reference taken as the truth.
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "nn/gesture_model.h"
 #include "runtime/device.h"
 #include "speaker/evaluation.h"
+#include "speaker/verdict.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -68,7 +71,18 @@ void add_evaluate(CLI::App& app) {
       for (const std::string& m : o->motions) paths.motions.emplace_back(m);
       table = speaker::evaluate(speaker::read_evaluation_clips(paths), model);
     }
-    std::fputs((o->json ? table.json() + "\n" : table.text()).c_str(), stdout);
+    const std::vector<speaker::VerdictLine> verdict = speaker::verdict(table);
+    if (o->json) {
+      nlohmann::json j = nlohmann::json::parse(table.json());
+      for (const speaker::VerdictLine& line : verdict)
+        j["verdict"].push_back({{"axis", line.axis}, {"pass", line.pass}, {"detail", line.detail}});
+      std::fputs((j.dump(2) + "\n").c_str(), stdout);
+      return;
+    }
+    std::string text =
+        table.text() + "verdict against the reference: " + speaker::verdict_summary(verdict) + "\n";
+    for (const speaker::VerdictLine& line : verdict) text += "  " + line.text() + "\n";
+    std::fputs(text.c_str(), stdout);
   });
 }
 

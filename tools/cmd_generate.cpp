@@ -1,6 +1,7 @@
 // vkgesture generate: speech in, a motion .npz out (AMASS/BEAT2 layout, exactly the audio's
 // frame count at 30 fps): features normalised with the speaker's statistics, recurrent
-// generation with Eq. 2 smoothing, decoded through the speaker's bases and constants.
+// generation with Eq. 2 smoothing and the Savitzky-Golay post-filter, decoded through the speaker's
+// bases and constants.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +23,7 @@ namespace {
 struct GenerateArgs {
   std::filesystem::path weights, audio, out, initial_pose;
   uint64_t seed = 0;
-  bool no_smooth = false;
+  bool no_smooth = false, no_filter = false;
 };
 
 void run(const GenerateArgs& args) {
@@ -40,14 +41,15 @@ void run(const GenerateArgs& args) {
   if (track.frames() == 0)
     throw InputError(args.audio.string() + ": shorter than half a video frame");
   const uint32_t frames = uint32_t(track.frames());
-  nn::Generated g = model.generate_normalised(track, pose, !args.no_smooth);
+  nn::Generated g = model.generate_normalised(
+      track, pose, {.smooth = !args.no_smooth, .filter = !args.no_filter});
   body::Motion motion = speaker::decode_normalised(model.speaker(), g.values);
   body::write_motion(out.temp_path(), motion);
   outputs.commit();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  std::printf("%s: %u frames (%.2f s of speech at 30 fps), %zu windows%s, %.2f s\n",
+  std::printf("%s: %u frames (%.2f s of speech at 30 fps), %zu windows%s%s, %.2f s\n",
               args.out.string().c_str(), frames, frames / 30.0, g.window_starts.size(),
-              args.no_smooth ? "" : ", smoothed", seconds);
+              args.no_smooth ? "" : ", smoothed", args.no_filter ? "" : ", filtered", seconds);
 }
 
 }  // namespace
@@ -63,6 +65,9 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--initial-pose", args->initial_pose,
                   "Normalised initial pose .npy [59] (62 standing) instead of a training frame");
   cmd->add_flag("--no-smooth", args->no_smooth, "Leave the window seams unsmoothed (seed Eq. 2)");
+  cmd->add_flag(
+      "--no-filter", args->no_filter,
+      "Skip the Savitzky-Golay post-filter (window 11, degree 5) of the generated frames");
   cmd->callback([args] { run(*args); });
 }
 

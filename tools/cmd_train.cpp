@@ -179,8 +179,7 @@ void run(TrainArgs& args) {
   int64_t last_step = trainer.steps_done();
   nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
-  double best_l1 = std::numeric_limits<double>::infinity();
-  int64_t best_step = -1;
+  nn::BestCheckpoint best;
   while (trainer.steps_done() < args.steps && !g_stop_signal) {
     double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
     if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
@@ -194,18 +193,13 @@ void run(TrainArgs& args) {
     }
     if (validate) {
       nn::ValidationL1 v = trainer.validate();
-      const double mean = (v.face + v.body + v.hands) / 3;
-      if (!args.best.empty() && v.windows > 0 && mean < best_l1) {
-        best_l1 = mean;
-        best_step = trainer.steps_done();
-        trainer.save(args.best);
-      }
+      if (!args.best.empty() && best.offer(v, trainer.steps_done())) trainer.save(args.best);
       rows.push_back(csv_row(s, losses, &v, rate));
       std::printf(
           "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-          "body %.4f hands %.4f, %.1f windows/s\n",
+          "body %.4f hands %.4f, liveliness %.2f, jitter %.2f, %.1f windows/s\n",
           terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
-          v.face, v.body, v.hands, rate);
+          v.face, v.body, v.hands, v.liveliness, v.jitter, rate);
       std::fflush(stdout);  // a log file follows the run, not its end
       last = Clock::now();
       last_step = s;
@@ -232,9 +226,11 @@ void run(TrainArgs& args) {
       terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
       args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
       args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
-  if (best_step >= 0)
-    std::printf("lowest validation L1 %.4f (mean of parts) at step %lld: %s\n", best_l1,
-                static_cast<long long>(best_step), args.best.string().c_str());
+  if (best.step() >= 0)
+    std::printf("best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; %s)\n",
+                static_cast<long long>(best.step()), args.best.string().c_str(), best.l1(),
+                best.wanted() ? "lively and smooth enough"
+                              : "no validation was lively and smooth enough: the lowest L1");
 }
 
 }  // namespace
@@ -258,6 +254,11 @@ void add_train(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--lr", args->options.lr, "Adam learning rate")
       ->check(CLI::Range(1e-8, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--window-starts", args->options.window_starts,
+                  "Where training windows start: 'any' frame of a training clip, or the "
+                  "dataset's 'strided' starts (every 32 frames)")
+      ->check(CLI::IsMember({"any", "strided"}))
       ->capture_default_str();
   cmd->add_option("--width", args->options.width, "Network width (256: DESIGN.md's table)")
       ->check(CLI::Range(8, 1024))

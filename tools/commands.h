@@ -24,5 +24,6 @@ void add_contact_sheet(CLI::App& app);
 void add_trace(CLI::App& app);
 void add_speak(CLI::App& app);
 void add_demo(CLI::App& app);
+void add_chart(CLI::App& app);
 
 }  // namespace vkg::cli

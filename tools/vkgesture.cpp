@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   vkg::cli::add_trace(app);
   vkg::cli::add_speak(app);
   vkg::cli::add_demo(app);
+  vkg::cli::add_chart(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

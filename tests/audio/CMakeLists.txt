@@ -3,8 +3,8 @@ vkg_target_defaults(vkg_audio_test_signals)
 target_link_libraries(vkg_audio_test_signals PUBLIC PkgConfig::SNDFILE)
 
 vkg_add_test(audio_test
-  SOURCES clock_test.cpp decode_test.cpp features_test.cpp import_test.cpp prosody_test.cpp
-          resample_test.cpp speech_test.cpp write_wav_test.cpp
+  SOURCES clock_test.cpp decode_test.cpp features_test.cpp import_test.cpp onsets_test.cpp
+          prosody_test.cpp resample_test.cpp speech_test.cpp write_wav_test.cpp
   LIBS vkg_audio vkg_audio_test_signals)
 
 add_test(NAME audio_cli_features

@@ -19,3 +19,13 @@ set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"baseline\": [0-9.e+-]+,\n *\"baseline_label\": \"gemm/eigen/256\\^3\",\n *\"baseline_note\": \"[^\"]*\",\n *\"ratio\": [0-9.e+-]+,\n *\"row\": \"gemm 256\\^3\"")
 vkg_add_cli_failure_test(cli_bench_quick_and_filter CODE 2 REGEX "--filter or --quick"
   ARGS bench --quick --filter gemm)
+
+# chart: CSV columns to a PNG; a missing column or a non-number is a clear error.
+add_test(NAME cli_chart_scatter COMMAND vkgesture chart --csv ${CMAKE_CURRENT_SOURCE_DIR}/data/sigma.csv
+  --x seams --y pairwise --series start --markers --title "noise study" --out chart_scatter.png)
+set_tests_properties(cli_chart_scatter PROPERTIES PASS_REGULAR_EXPRESSION
+  "chart_scatter.png: 2 series from .*sigma.csv")
+vkg_add_cli_failure_test(cli_chart_no_column CODE 2 REGEX "sigma.csv: no column 'diversity' in its header"
+  ARGS chart --csv ${CMAKE_CURRENT_SOURCE_DIR}/data/sigma.csv --x sigma --y diversity --out chart_bad.png)
+vkg_add_cli_failure_test(cli_chart_not_a_number CODE 2 REGEX "not_a_number.csv: line 2: 'abc' is not a finite number"
+  ARGS chart --csv ${CMAKE_CURRENT_SOURCE_DIR}/data/not_a_number.csv --x sigma --y pairwise --out chart_bad.png)

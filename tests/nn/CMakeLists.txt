@@ -10,7 +10,8 @@ foreach(name ${network_tests})
   list(REMOVE_ITEM nn_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   list(APPEND network_test_sources ${name}.cpp)
 endforeach()
-vkg_add_test(nn_test SOURCES ${nn_test_sources} LIBS vkg_nn vkg_conformance vkg_test_common)
+vkg_add_test(nn_test SOURCES ${nn_test_sources}
+  LIBS vkg_nn vkg_conformance vkg_test_common vkg_body_test_common vkg_speaker_test_clips)
 vkg_add_test(network_test SOURCES ${network_test_sources}
   LIBS vkg_nn vkg_conformance vkg_test_common)
 

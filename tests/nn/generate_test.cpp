@@ -55,7 +55,7 @@ TEST(Generator, EveryLengthGetsExactlyItsFrames) {
 TEST(Generator, FirstWindowIsTheWholeNetworkOnTheGivenPose) {
   Net n;
   auto features = random_floats(128 * 29, 4), pose = random_floats(59, 5);
-  Generator gen(device(), n.net, n.store);
+  Generator gen(device(), n.net, n.store, {.filter = false});
   Generated g = gen.run(features, 128, pose);
 
   Recording rec(device());
@@ -85,9 +85,10 @@ TEST(Generator, SmoothedSeamsAreNoLargerThanStepsWithinWindows) {
   Net n;
   const uint32_t frames = 600;
   auto features = random_floats(size_t(frames) * 29, 6), pose = random_floats(59, 7);
-  Generator smooth(device(), n.net, n.store);
+  Generator smooth(device(), n.net, n.store, {.filter = false});
   GenerateOptions raw_options;
   raw_options.smooth = false;
+  raw_options.filter = false;
   Generator raw(device(), n.net, n.store, raw_options);
   Generated a = smooth.run(features, frames, pose), b = raw.run(features, frames, pose);
   ASSERT_GT(a.window_starts.size(), 2u);
@@ -108,6 +109,56 @@ TEST(Generator, SmoothedSeamsAreNoLargerThanStepsWithinWindows) {
   EXPECT_LT(smooth_jump, raw_jump);
 }
 
+// Seed Eq. 2 moves a window's first k frames by (1 - t/k) epsilon, one epsilon per window:
+// smoothed minus unsmoothed output is that ramp after every seam and zero everywhere else.
+// (600 frames: windows at 0, 127, 254, 381, 472, each handing on a frame the ramp does not
+// touch, so both runs decode every window from the same pose.)
+TEST(Generator, Eq2AddsOneRampPerWindowAndNothingElse) {
+  Net n;
+  const uint32_t frames = 600, k = GenerateOptions{}.smooth_frames;
+  auto features = random_floats(size_t(frames) * 29, 8), pose = random_floats(59, 9);
+  Generator smooth(device(), n.net, n.store, {.filter = false});
+  GenerateOptions raw_options;
+  raw_options.smooth = false;
+  raw_options.filter = false;
+  Generator raw(device(), n.net, n.store, raw_options);
+  const Generated a = smooth.run(features, frames, pose), b = raw.run(features, frames, pose);
+  ASSERT_EQ(a.window_starts, (std::vector<uint32_t>{0, 127, 254, 381, 472}));
+  std::vector<int> ramp_step(frames, -1);  // t within a ramp, -1 outside
+  for (size_t w = 1; w < a.window_starts.size(); ++w)
+    for (uint32_t t = 0; t < k; ++t) ramp_step[a.window_starts[w] + t] = int(t);
+  double largest_epsilon = 0;
+  for (uint32_t f = 0; f < frames; ++f)
+    for (uint32_t c = 0; c < a.channels; ++c) {
+      const size_t at = size_t(f) * a.channels + c;
+      const double moved = double(a.values[at]) - b.values[at];
+      if (ramp_step[f] < 0) {
+        ASSERT_EQ(moved, 0.0) << "frame " << f << " channel " << c;
+        continue;
+      }
+      const size_t seam = size_t(f - uint32_t(ramp_step[f])) * a.channels + c;
+      const double epsilon = double(a.values[seam]) - b.values[seam];
+      largest_epsilon = std::max(largest_epsilon, std::abs(epsilon));
+      const double want = (1.0 - double(ramp_step[f]) / k) * epsilon;
+      ASSERT_NEAR(moved, want, 1e-6 * (1 + std::abs(b.values[at])))
+          << "frame " << f << " (t = " << ramp_step[f] << ") channel " << c;
+    }
+  EXPECT_GT(largest_epsilon, 1e-3);  // the windows did disagree, so the ramps were tested
+}
+
+TEST(Generator, PostFilterIsSavitzkyGolayOverTheAssembledFrames) {
+  Net n;
+  for (uint32_t frames : {5u, 11u, 300u}) {
+    auto features = random_floats(size_t(frames) * 29, 10), pose = random_floats(59, 11);
+    Generator filtered(device(), n.net, n.store), raw(device(), n.net, n.store, {.filter = false});
+    const Generated a = filtered.run(features, frames, pose), b = raw.run(features, frames, pose);
+    EXPECT_EQ(a.values, SavitzkyGolay(11, 5)(b.values, frames, 69)) << frames;
+    if (frames >= 11) {
+      EXPECT_NE(a.values, b.values) << frames;
+    }
+  }
+}
+
 TEST(Generator, SameInputsSameOutputs) {
   Net n;
   auto features = random_floats(300 * 29, 8), pose = random_floats(59, 9);
@@ -117,8 +168,9 @@ TEST(Generator, SameInputsSameOutputs) {
 }
 
 // Streamed window by window, the values handed out as final are run()'s, and are never
-// changed by later windows.
-void expect_stream_equals_run(Generator& gen, uint32_t frames, uint64_t seed) {
+// changed by later windows. A window makes final the frames up to the next window's start,
+// less the post-filter's half window when it filters (`reach`).
+void expect_stream_equals_run(Generator& gen, uint32_t frames, uint64_t seed, uint32_t reach) {
   SCOPED_TRACE(std::to_string(frames) + " frames");
   auto features = random_floats(size_t(frames) * 29, seed), pose = random_floats(59, seed + 1);
   const Generated whole = gen.run(features, frames, pose);
@@ -131,9 +183,11 @@ void expect_stream_equals_run(Generator& gen, uint32_t frames, uint64_t seed) {
     ++windows;
     EXPECT_EQ(stream.windows_decoded(), windows);
     const uint32_t now = stream.final_frames();
-    EXPECT_GT(now, final_frames) << "window " << windows << " made no frame final";
     if (windows < stream.windows()) {
-      EXPECT_EQ(now, whole.window_starts[windows]);
+      const uint32_t start = whole.window_starts[windows];
+      EXPECT_EQ(now, std::max(final_frames, start > reach ? start - reach : 0)) << windows;
+    } else {
+      EXPECT_GT(now, final_frames) << "the last window made no frame final";
     }
     const std::vector<float>& v = stream.generated().values;
     handed.insert(handed.end(), v.begin() + size_t(final_frames) * 69,
@@ -154,15 +208,18 @@ void expect_stream_equals_run(Generator& gen, uint32_t frames, uint64_t seed) {
 
 TEST(GenerationStream, HandsOutRunsValuesWindowByWindowWithAndWithoutSmoothing) {
   Net n;
-  for (bool smooth : {true, false}) {
-    SCOPED_TRACE(smooth ? "smoothed" : "not smoothed");
-    GenerateOptions options;
-    options.smooth = smooth;
-    Generator gen(device(), n.net, n.store, options);
-    // 2200 frames: 18 windows, more than one encoder batch of 16.
-    for (uint32_t frames : {1u, 127u, 128u, 129u, 1000u, 2200u})
-      expect_stream_equals_run(gen, frames, frames);
-  }
+  for (bool smooth : {true, false})
+    for (bool filter : {true, false}) {
+      SCOPED_TRACE(std::string(smooth ? "smoothed" : "not smoothed") +
+                   (filter ? ", filtered" : ", not filtered"));
+      GenerateOptions options;
+      options.smooth = smooth;
+      options.filter = filter;
+      Generator gen(device(), n.net, n.store, options);
+      // 2200 frames: 18 windows, more than one encoder batch of 16.
+      for (uint32_t frames : {1u, 127u, 128u, 129u, 1000u, 2200u})
+        expect_stream_equals_run(gen, frames, frames, filter && frames >= 11 ? 5 : 0);
+    }
 }
 
 TEST(GenerationStream, EncoderBatchesSmallerThanTheSpeechGiveTheSameAsOneBatch) {
@@ -177,7 +234,7 @@ TEST(GenerationStream, EncoderBatchesSmallerThanTheSpeechGiveTheSameAsOneBatch) 
   for (size_t i = 0; i < a.values.size(); ++i)
     ASSERT_NEAR(a.values[i], b.values[i], 1e-4 * (1 + std::abs(b.values[i]))) << i;
   Generator again(device(), n.net, n.store, small);
-  expect_stream_equals_run(again, frames, 33);
+  expect_stream_equals_run(again, frames, 33, 5);
 }
 
 TEST(GenerationStream, KeepsTheSmoothingItBeganWith) {

@@ -116,15 +116,19 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
   const nlohmann::json table = nlohmann::json::parse(io::read_file(dir() / "eval.json"));
   EXPECT_GE(table.at("clips").get<int>(), 1);
   const nlohmann::json& metrics = table.at("metrics");
-  for (const char* key : {"l1_body", "beat_consistency", "jaw_loudness", "seam_jump",
-                          "seam_jump_unsmoothed", "pairwise_l1"}) {
+  for (const char* key :
+       {"l1_body", "l1_pose", "l1div", "beat_consistency", "beat_consistency_stressed",
+        "jaw_loudness", "seam_change", "seam_change_unsmoothed", "seams_visible", "pairwise_l1"}) {
     ASSERT_TRUE(metrics.contains(key)) << key;
     EXPECT_TRUE(metrics.at(key).at("generated").is_number()) << key;
   }
   EXPECT_TRUE(metrics.at("l1_body").at("mean pose").is_number());
-  // Eq. 2 moves each window onto the previous one, so smoothing can only shrink the seams.
-  EXPECT_LT(metrics.at("seam_jump").at("generated").get<double>(),
-            metrics.at("seam_jump_unsmoothed").at("generated").get<double>());
+  // Eq. 2 spreads each window's jump onto the previous one over its first ten frames, so the
+  // largest change in a seam's joint shrinks.
+  EXPECT_LT(metrics.at("seam_change").at("generated").get<double>(),
+            metrics.at("seam_change_unsmoothed").at("generated").get<double>());
+  ASSERT_TRUE(table.contains("verdict"));
+  EXPECT_EQ(table.at("verdict").size(), 5u);
 
   r = run("evaluate --weights e.safetensors");
   EXPECT_NE(r.status, 0);
@@ -133,22 +137,27 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
   EXPECT_NE(r.status, 0);
 }
 
-TEST_F(TrainingCommand, KeepsTheCheckpointOfTheLowestValidationL1) {
+TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
   Result r = run(kTrain + "--steps 6 --out last.safetensors --best best.safetensors", "best.log");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string log = io::read_file(dir() / "best.log");
-  // Validation after steps 3 and 6; the best is whichever had the lower mean L1.
+  // Validation after steps 3 and 6; the best is the lively and smooth one (liveliness >= 0.7,
+  // jitter <= 1.5) if only one is, else whichever had the lower mean L1.
   std::vector<double> means;
+  std::vector<bool> wanted;
   for (size_t at = log.find(", validation L1"); at != std::string::npos;
        at = log.find(", validation L1", at + 1)) {
-    double face = 0, body = 0, hands = 0;
-    ASSERT_EQ(std::sscanf(log.c_str() + at, ", validation L1 face %lf body %lf hands %lf", &face,
-                          &body, &hands),
-              3);
+    double face = 0, body = 0, hands = 0, liveliness = 0, jitter = 0;
+    ASSERT_EQ(std::sscanf(log.c_str() + at,
+                          ", validation L1 face %lf body %lf hands %lf, liveliness %lf, jitter %lf",
+                          &face, &body, &hands, &liveliness, &jitter),
+              5);
     means.push_back((face + body + hands) / 3);
+    wanted.push_back(liveliness >= 0.7 && jitter <= 1.5);
   }
   ASSERT_EQ(means.size(), 2u) << log;
-  const std::string best_step = means[0] <= means[1] ? "3" : "6";
+  const bool first = wanted[0] != wanted[1] ? bool(wanted[0]) : means[0] <= means[1];
+  const std::string best_step = first ? "3" : "6";
   const io::SafeTensors best = io::read_safetensors(dir() / "best.safetensors");
   EXPECT_EQ(best.metadata.at("vkgesture.step"), best_step);
   EXPECT_THAT(log, HasSubstr("at step " + best_step + ": best.safetensors"));

@@ -72,6 +72,7 @@ TEST(Metrics, PartL1ByHand) {
   EXPECT_DOUBLE_EQ(l1.face, 1);
   EXPECT_DOUBLE_EQ(l1.body, 2);
   EXPECT_DOUBLE_EQ(l1.hands, 1);
+  EXPECT_DOUBLE_EQ(l1.pose, (35 * 2 + 24) / 59.0);
 }
 
 TEST(Metrics, BeatsAtStopsAndConsistency) {
@@ -105,6 +106,59 @@ TEST(Metrics, BeatsAtStopsAndConsistency) {
   EXPECT_TRUE(motion_beats(one_joint(100, [](double) { return 0.3; })).empty());
 }
 
+// A joint moving along x at speed 0.4 + depth cos(2 pi (t - shift) / 0.6) m/s: its slowest
+// frames are at shift + 0.3 + 0.6 k s (whole frames: 9 + 18 k at shift 0); mean speed 0.4.
+JointTrack pulsing(double depth, double shift) {
+  const double w = 2 * kPi / 0.6;
+  return one_joint(300, [=](double t) { return 0.4 * t + depth / w * std::sin(w * (t - shift)); });
+}
+
+TEST(Metrics, JointBeatsAreTheSlowestFramesAboveTheFloor) {
+  const JointTrack slowing = pulsing(0.2, 0);
+  const std::vector<double> mean = joint_speed_sums(slowing).means();
+  ASSERT_EQ(mean.size(), 1u);
+  EXPECT_NEAR(mean[0], 0.4 / 30, 0.005 / 30);
+  // Slowest at 0.2 / 0.4 = 0.5 of the mean, above the floor: 17 beats, 0.3 .. 9.9 s.
+  const std::vector<double> beats = joint_beats(slowing, mean)[0];
+  ASSERT_EQ(beats.size(), 17u);
+  for (size_t i = 0; i < beats.size(); ++i) EXPECT_NEAR(beats[i], 0.3 + 0.6 * i, 1e-9);
+  // Shifted by 0.2 s (6 frames), the beats move with it.
+  const std::vector<double> later = joint_beats(pulsing(0.2, 0.2), mean)[0];
+  ASSERT_FALSE(later.empty());
+  EXPECT_NEAR(later.front(), 0.5, 1e-9);
+  // Slowing to 0.02 / 0.4 of the mean (below the floor of 0.1) has no beat: rest is no stroke.
+  EXPECT_TRUE(joint_beats(pulsing(0.38, 0), mean)[0].empty());
+  // A still joint has none.
+  EXPECT_TRUE(joint_beats(one_joint(100, [](double) { return 0.3; }), mean)[0].empty());
+}
+
+TEST(Metrics, OnsetBeatConsistencyByHand) {
+  // Two joints: one with beats on the onsets, one 0.3 s late; the first 2 s and the last 2 s
+  // of a 10 s clip are left out.
+  const double all[] = {1.0, 2.5, 5.0, 9.0};
+  const std::vector<double> onsets = inner_onsets(all, 10.0);
+  EXPECT_EQ(onsets, (std::vector<double>{2.5, 5.0}));
+  const std::vector<std::vector<double>> beats = {{2.5, 5.0}, {2.8, 5.3}};
+  const double late = std::exp(-0.09 / (2 * kBeatSigma * kBeatSigma));
+  EXPECT_NEAR(onset_beat_consistency_sum(onsets, beats), 2 * (1 + late) / 2, 1e-12);
+  // A joint without beats scores 0 for every onset.
+  EXPECT_NEAR(onset_beat_consistency_sum(onsets, {{2.5, 5.0}, {}}), 1.0, 1e-12);
+}
+
+TEST(Metrics, L1DivIsTheSummedDeviationFromTheMeanPosition) {
+  // A joint at x = +-0.2 m on alternate frames: |x - mean| = 0.2 on its one moving coordinate.
+  EXPECT_NEAR(
+      l1_div(one_joint(60, [](double t) { return int(std::round(t * 30)) % 2 ? 0.2 : -0.2; })), 0.2,
+      1e-12);
+  EXPECT_EQ(l1_div(one_joint(60, [](double) { return 0.5; })), 0);
+  // Two joints each 0.1 off in y and z: the per-frame sum adds their coordinates.
+  JointTrack two;
+  two.frames = 2;
+  two.joints = {20, 21};
+  two.positions = {0, 0.1, 0.1, 0, 0.1, 0.1, 0, -0.1, -0.1, 0, -0.1, -0.1};
+  EXPECT_NEAR(l1_div(two), 4 * 0.1, 1e-12);
+}
+
 TEST(Metrics, DiversityOfAConstantMotionIsZero) {
   std::vector<float> still(50 * 4, 0.7f), moving(50 * 4);
   for (size_t i = 0; i < moving.size(); ++i) moving[i] = (i / 4) % 2 ? 1.0f : -1.0f;
@@ -130,23 +184,66 @@ TEST(Metrics, JitterIsTheAcceleration) {
   EXPECT_NEAR(jitter(one_joint(60, [](double t) { return 0.4 * t; })), 0.0, 1e-9);
 }
 
-TEST(Metrics, BoundaryJumpSeesSeams) {
+TEST(Metrics, InferenceSeamsAreWhereWindowsBegin) {
   EXPECT_EQ(inference_seams(300), std::vector<int>({127, 172}));
   EXPECT_EQ(inference_seams(128), std::vector<int>());
   EXPECT_EQ(inference_seams(254), std::vector<int>({126}));
   EXPECT_EQ(inference_seams(255), std::vector<int>({127}));
-  // A ramp of 0.01 per frame with a jump of 0.5 at each seam.
-  std::vector<float> p(300);
-  double x = 0;
-  for (int t = 0; t < 300; ++t) {
-    x += 0.01 + ((t == 127 || t == 172) ? 0.5 : 0.0);
-    p[t] = float(x);
+}
+
+// A smooth one-channel motion (a slow sine) over 600 frames with seams at 127, 254, 381, 472,
+// each given a planted defect by `plant` (frame, seam) -> added offset.
+template <class Plant>
+SeamContinuity planted(Plant plant) {
+  const std::vector<int> seams = inference_seams(600);
+  std::vector<float> p(600);
+  for (int t = 0; t < 600; ++t) {
+    double x = 0.3 * std::sin(t / 15.0);
+    for (int s : seams) x += plant(t, s);
+    p[size_t(t)] = float(x);
   }
-  const std::vector<int> seams = inference_seams(300);
-  BoundaryJump j = boundary_jump(p, 1, seams);
-  EXPECT_EQ(j.seams, 2);
-  EXPECT_NEAR(j.at_seams, 0.51, 1e-5);
-  EXPECT_NEAR(j.within, 0.01, 1e-5);
+  return seam_continuity(seam_samples(p, 1, seams));
+}
+
+TEST(Metrics, SeamContinuitySeesAJumpWhereverItLands) {
+  const SeamContinuity clean = planted([](int, int) { return 0.0; });
+  EXPECT_EQ(clean.seams, 4);
+  EXPECT_GT(clean.stretches, 400);
+  EXPECT_LE(clean.visible, 1);
+  // The same statistic on the same smooth motion: seams are stretches like any other.
+  EXPECT_LE(clean.seam_change, clean.change_p99);
+  EXPECT_LE(clean.seam_acceleration, clean.acceleration_p99);
+  // A step of 0.1 into the seam frame.
+  const SeamContinuity step = planted([](int t, int s) { return t >= s ? 0.1 : 0.0; });
+  EXPECT_EQ(step.visible, 4);
+  EXPECT_GT(step.seam_change, 0.1);
+  // The same step one frame later (what an Eq. 2 that corrected only the seam frame left):
+  // a measure of the seam frame alone would call it smooth; the joint still shows it.
+  const SeamContinuity moved = planted([](int t, int s) { return t >= s + 1 ? 0.1 : 0.0; });
+  EXPECT_EQ(moved.visible, 4);
+  EXPECT_GT(moved.seam_change, 0.1);
+  // The step spread over the joint as Eq. 2's ramp, 0.1 (1 - t/10) before the seam's frame t:
+  // per-frame changes of 0.01, far smaller than the step, and only a small kink.
+  const SeamContinuity ramped = planted([](int t, int s) {
+    if (t < s) return 0.0;
+    return 0.1 - 0.1 * std::max(0.0, 1.0 - double(t - s) / kSeamReach);
+  });
+  EXPECT_LT(ramped.seam_change, 0.3 * step.seam_change);
+  EXPECT_LT(ramped.seam_acceleration, 0.3 * step.seam_acceleration);
+}
+
+TEST(Metrics, SeamContinuityPoolsClipsAndSkipsSeamsAtTheEnds) {
+  std::vector<float> p(40, 0.0f);
+  for (int t = 20; t < 40; ++t) p[size_t(t)] = 1.0f;
+  const std::vector<int> at_end = {35};  // its joint runs past the last frame
+  EXPECT_TRUE(seam_samples(p, 1, at_end).seam_change.empty());
+  const std::vector<int> inside = {20};
+  SeamSamples a = seam_samples(p, 1, inside), b = a;
+  a.append(b);
+  ASSERT_EQ(a.seam_change.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.seam_change[0], 1.0);
+  EXPECT_DOUBLE_EQ(a.seam_acceleration[0], 1.0);
+  EXPECT_EQ(seam_continuity(a).visible, 2);
 }
 
 TEST(Metrics, CorrelationAndJawOpening) {
