@@ -94,6 +94,7 @@ Reprojection summarize(std::vector<double> d) {
 VideoFitter::VideoFitter(const body::Model& model, FitOptions options)
     : model_(model),
       options_(options),
+      prior_(body_pose_prior(options.posture)),
       jacobian_(model),
       data_weight_(kDataWeightPixels / options.camera.height) {}
 
@@ -168,11 +169,10 @@ void VideoFitter::solve(const PersonKeypoints& kp, const StageWeights& w, FrameV
       nullptr, std::vector<double*>(blocks.begin(), blocks.end()));
   const size_t B = v.betas.size(), E = v.expression.size();
   {
-    static const BodyPosePrior prior = body_pose_prior();
     std::vector<double> scale(body::kBodyPose);
-    for (int i = 0; i < body::kBodyPose; ++i) scale[i] = w.body_pose / prior.sigma[i];
+    for (int i = 0; i < body::kBodyPose; ++i) scale[i] = w.body_pose / prior_.sigma[i];
     problem.AddResidualBlock(
-        LinearPrior::diagonal({prior.mean.begin(), prior.mean.end()}, std::move(scale)), nullptr,
+        LinearPrior::diagonal({prior_.mean.begin(), prior_.mean.end()}, std::move(scale)), nullptr,
         v.body_pose.data());
   }
   problem.AddResidualBlock(new BendingPrior(kBendingScale * w.body_pose), nullptr,
@@ -226,8 +226,7 @@ std::optional<FrameVariables> VideoFitter::fit_from_scratch(const PersonKeypoint
   // Facing the camera: SMPL-X's y-up body turned 180 degrees about x into OpenCV axes.
   FrameVariables v = FrameVariables::zero(model_);
   v.global_orient = {std::numbers::pi, 0, 0};
-  const BodyPosePrior prior = body_pose_prior();
-  std::copy(prior.mean.begin(), prior.mean.end(), v.body_pose.begin());
+  std::copy(prior_.mean.begin(), prior_.mean.end(), v.body_pose.begin());
   FrameVariables best = v;
   double best_cost = place_camera(kp, best);
   if (best_cost < 0) return std::nullopt;

@@ -25,6 +25,9 @@ struct FitOptions {
   Camera camera;
   bool temporal = true;  // false: every frame from scratch, no motion terms (plain SMPLify-X)
   bool feet = true;      // foot contact terms where the foot keypoints are still
+  // The body-pose prior's legs (priors.h), which hold wherever the keypoints do not show
+  // the legs: a speaker framed from the hips up keeps this posture.
+  Posture posture = Posture::Standing;
   double motion_weight = kMotionWeight;
   double feet_weight = 1000.0;  // residual per metre of toe/heel displacement
   int feet_window = 5;          // frames a foot's points must have been still
@@ -76,6 +79,7 @@ class VideoFitter {
 
   const body::Model& model_;
   FitOptions options_;
+  BodyPosePrior prior_;
   JointJacobian jacobian_;
   double data_weight_;
   std::optional<FrameFit> previous_;

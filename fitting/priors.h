@@ -12,7 +12,17 @@
 // 0.15, legs 0.1, since a speaker's gestures live in the arms (and a looser knee lets the
 // bending prior, which favours bent knees, tilt the whole body to keep the feet in place). A
 // zero-mean prior would pull the arms towards the T-pose.
+//
+// Legs the keypoints do not show (a speaker framed from the hips up) stay at the prior's
+// mean, so the mean follows the speaker's posture: standing (straight legs) or seated, with
+// the synthetic speaker's seated legs (speaker/gesture_rules.cpp): hips R_z(+-0.08) R_x(-1.5),
+// thighs forward and a little apart, and knees 1.5 rad about x. The other terms agree with a
+// seated mean: the knees' bending prior only penalises bending backwards (its pull at
+// 1.5 rad moves the knee some 0.3 degrees), and foot contact only holds feet whose
+// keypoints are seen and still, as a seated speaker's planted feet are.
 #include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cmath>
@@ -40,7 +50,13 @@ struct BodyPosePrior {
   std::array<double, 63> sigma{};
 };
 
-inline BodyPosePrior body_pose_prior() {
+enum class Posture { Standing, Seated };
+
+inline constexpr double kSeatedHipFlexion = -1.5;  // about x: the thigh forward
+inline constexpr double kSeatedHipSpread = 0.08;   // about z: the left thigh out to +x
+inline constexpr double kSeatedKnee = 1.5;         // about x: the shin back under the seat
+
+inline BodyPosePrior body_pose_prior(Posture posture = Posture::Standing) {
   BodyPosePrior p;
   p.sigma.fill(0.15);
   auto joint = [&p](int j, double sigma) {
@@ -53,6 +69,16 @@ inline BodyPosePrior body_pose_prior() {
   p.mean[3 * 16 + 2] = 1.2;   // right shoulder (17)
   p.mean[3 * 17 + 1] = -0.4;  // left elbow (18), y
   p.mean[3 * 18 + 1] = 0.4;   // right elbow (19)
+  if (posture == Posture::Seated) {
+    for (int side = 0; side < 2; ++side) {
+      const double spread = side == 0 ? kSeatedHipSpread : -kSeatedHipSpread;
+      const Eigen::AngleAxisd hip(Eigen::AngleAxisd(spread, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(kSeatedHipFlexion, Eigen::Vector3d::UnitX()));
+      const Eigen::Vector3d v = hip.angle() * hip.axis();
+      for (int a = 0; a < 3; ++a) p.mean[3 * side + a] = v[a];  // hips: joints 1, 2
+      p.mean[3 * (3 + side)] = kSeatedKnee;                     // knees: joints 4, 5
+    }
+  }
   return p;
 }
 

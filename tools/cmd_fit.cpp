@@ -25,6 +25,7 @@ struct Options {
   double frame_rate = 30.0;
   fitting::FitOptions fit;
   bool no_temporal = false;
+  std::string posture = "standing";
 };
 
 void write_report(const std::string& path, const std::vector<fitting::KeypointFrame>& frames,
@@ -44,6 +45,7 @@ void write_report(const std::string& path, const std::vector<fitting::KeypointFr
 
 void run(Options o) {
   o.fit.temporal = !o.no_temporal;
+  o.fit.posture = o.posture == "seated" ? fitting::Posture::Seated : fitting::Posture::Standing;
   const auto frames = fitting::read_keypoint_folder(o.keypoints);
   const auto track = fitting::track_person(frames, o.person);
   const body::Model model = body::load_model(o.model);
@@ -79,11 +81,13 @@ void run(Options o) {
       sorted[sorted.size() / 2], p95, medians[worst], worst, frames[worst].file.filename().c_str());
   if (unfitted)
     std::printf("%d frames had too few torso keypoints to place the camera\n", unfitted);
-  std::printf("fitted %zu frames (%s%s) in %.2f s (first %.0f ms, then %.1f ms/frame) -> %s%s%s\n",
-              fits.size(), o.fit.temporal ? "temporal" : "--no-temporal",
-              o.fit.feet ? ", foot contact" : "", seconds, 1e3 * fits[0].seconds,
-              fits.size() > 1 ? 1e3 * (seconds - fits[0].seconds) / double(fits.size() - 1) : 0.0,
-              o.out.c_str(), o.report.empty() ? "" : ", ", o.report.c_str());
+  std::printf(
+      "fitted %zu frames (%s%s%s) in %.2f s (first %.0f ms, then %.1f ms/frame) -> %s%s%s\n",
+      fits.size(), o.fit.temporal ? "temporal" : "--no-temporal",
+      o.fit.feet ? ", foot contact" : "",
+      o.fit.posture == fitting::Posture::Seated ? ", seated" : "", seconds, 1e3 * fits[0].seconds,
+      fits.size() > 1 ? 1e3 * (seconds - fits[0].seconds) / double(fits.size() - 1) : 0.0,
+      o.out.c_str(), o.report.empty() ? "" : ", ", o.report.c_str());
 }
 
 }  // namespace
@@ -112,6 +116,11 @@ void add_fit(CLI::App& app) {
   cmd->add_flag("--feet,!--no-feet", o->fit.feet,
                 "Foot contact: hold toe and heel joints where their keypoints are still (default "
                 "on; a no-op where the feet are not seen)");
+  cmd->add_option("--posture", o->posture,
+                  "standing | seated: the legs' prior, which holds where the keypoints do not "
+                  "show the legs")
+      ->check(CLI::IsMember({"standing", "seated"}))
+      ->capture_default_str();
   cmd->add_option("--frame-rate", o->frame_rate, "Frames per second of the video")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

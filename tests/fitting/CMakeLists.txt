@@ -21,5 +21,7 @@ vkg_add_cli_failure_test(cli_fit_empty_folder REGEX "empty_kp: no \\*_keypoints.
   ARGS fit --model body.npz --keypoints empty_kp --out m.npz)
 vkg_add_cli_failure_test(cli_make_keypoints_no_motion REGEX "exactly one of --motion and --scripted"
   ARGS make-keypoints --model body.npz --out kp)
+vkg_add_cli_failure_test(cli_fit_bad_posture CODE 2 REGEX "--posture: kneeling not in"
+  ARGS fit --model body.npz --keypoints empty_kp --out m.npz --posture kneeling)
 set_tests_properties(cli_fit_wrong_length cli_fit_empty_folder cli_make_keypoints_no_motion
                      PROPERTIES FIXTURES_REQUIRED fit_body_model)

@@ -1,12 +1,14 @@
 // The fitter on scripted speaking motions through synthetic keypoints: accuracy (reprojection,
 // Procrustes-aligned 3D joints), the seed's held shape and orientation, temporal against
-// per-frame fitting on dropouts and glitches, and foot contact on a standing clip.
+// per-frame fitting on dropouts and glitches, foot contact on a standing clip, and the
+// posture option on a seated one whose legs are out of view.
 #include "fitting/fitter.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cstdio>
+#include <numbers>
 
 #include "body/lbs_joints.h"
 #include "fitting/synthetic_keypoints.h"
@@ -194,6 +196,69 @@ TEST(Fitter, FootContactDoesNotPinFeetThatMove) {
   EXPECT_LT(std::abs(foot_sliding(fitted_joints(feet)) - truth),
             std::abs(foot_sliding(fitted_joints(free)) - truth));
   EXPECT_LE(median_true_reprojection(feet), median_true_reprojection(free) + 0.05);
+}
+
+// The synthetic speaker's seated legs (speaker/gesture_rules.cpp): hips R_z(+-0.08) R_x(-1.5),
+// knees 1.5 rad about x, on a scripted upper body.
+body::Motion seated(body::Motion m) {
+  for (int t = 0; t < m.frames; ++t) {
+    double* pose = m.poses.data() + size_t(t) * body::kFullPose;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::AngleAxisd hip(
+          Eigen::AngleAxisd(side == 0 ? 0.08 : -0.08, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(-1.5, Eigen::Vector3d::UnitX()));
+      const Eigen::Vector3d v = hip.angle() * hip.axis();
+      for (int c = 0; c < 3; ++c) {
+        pose[3 * (1 + side) + c] = v[c];
+        pose[3 * (4 + side) + c] = c == 0 ? 1.5 : 0.0;
+      }
+    }
+  }
+  return m;
+}
+
+Eigen::Matrix3d rotation(const double* axis_angle) {
+  const Eigen::Vector3d v(axis_angle[0], axis_angle[1], axis_angle[2]);
+  return v.norm() < 1e-12 ? Eigen::Matrix3d::Identity()
+                          : Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+}
+
+// The largest angle (radians) between the fitted and the true rotation of the hips and knees
+// (joints 1, 2, 4, 5) over the frames.
+double leg_error(const std::vector<FrameFit>& fits, const body::Motion& truth) {
+  double worst = 0;
+  for (size_t t = 0; t < fits.size(); ++t)
+    for (int j : {1, 2, 4, 5}) {
+      const Eigen::Matrix3d fit = rotation(fits[t].variables.body_pose.data() + 3 * (j - 1));
+      const Eigen::Matrix3d real = rotation(truth.poses.data() + t * body::kFullPose + 3 * j);
+      worst = std::max(worst, Eigen::AngleAxisd(fit.transpose() * real).angle());
+    }
+  return worst;
+}
+
+// A speaker framed from the hips up: the keypoints show nothing of the legs (knees, ankles,
+// feet), so the fitted legs are the prior's and follow FitOptions::posture.
+TEST(Fitter, UnseenLegsKeepTheSeatedPosture) {
+  const body::Model& m = procedural_model();
+  const body::Motion motion = seated(speaking_motion(m, 20, 15));
+  auto keypoints = synthetic_keypoints(m, motion, kCamera, {.noise_px = 2.0, .seed = 7});
+  for (auto& k : keypoints)
+    for (int i : {10, 11, 13, 14, 19, 20, 21, 22, 23, 24})
+      for (int c = 0; c < 3; ++c) k.body[3 * i + c] = 0;
+  auto fit_all = [&](Posture posture) {
+    VideoFitter fitter(m, {.camera = kCamera, .posture = posture});
+    std::vector<FrameFit> fits;
+    for (const auto& k : keypoints) fits.push_back(fitter.fit(k));
+    return fits;
+  };
+  const std::vector<FrameFit> sitting = fit_all(Posture::Seated);
+  const std::vector<FrameFit> standing = fit_all(Posture::Standing);
+  const double degrees = 180 / std::numbers::pi;
+  std::printf("unseen seated legs: worst hip/knee error %.1f degrees seated, %.1f standing\n",
+              degrees * leg_error(sitting, motion), degrees * leg_error(standing, motion));
+  EXPECT_LT(degrees * leg_error(sitting, motion), 3.0);
+  for (const FrameFit& f : standing)  // the default keeps its straight legs
+    for (int knee : {9, 12}) EXPECT_LT(std::abs(f.variables.body_pose[knee]), 0.2);
 }
 
 TEST(Fitter, FramesWithoutPeopleNeitherCrashNorPlaceTheCamera) {
