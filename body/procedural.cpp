@@ -103,6 +103,24 @@ void blend_towards(double* w, double amount, const std::vector<std::pair<int, do
   for (auto [joint, weight] : target) w[joint] += amount * weight;
 }
 
+// The palm's edge past the knuckles bends with the fingers (at its end nine tenths as far),
+// as the skin between them does, so that a curled finger stays joined to the palm instead of
+// leaving the palm's end jutting out as a shelf: towards the first joints of the two fingers
+// either side of the vertex (across the hand, z), from 1 cm before the knuckles to 1.2 cm
+// past them.
+void knuckle_weights(const Shape& s, const Vector3d& p, int side, double* w) {
+  // Index, middle, ring, pinky: SMPL-X fingers 0, 1, 3, 2, in decreasing z.
+  const int first = side == 0 ? 25 : 40;
+  const std::array<int, 4> joint = {first, first + 3, first + 9, first + 6};
+  int k = 0;
+  while (k + 2 < 4 && p.z() < s.joints[joint[k + 1]].z()) ++k;
+  const Vector3d &a = s.joints[joint[k]], &b = s.joints[joint[k + 1]];
+  const double t = std::clamp((p.z() - a.z()) / (b.z() - a.z()), 0.0, 1.0);
+  const double knuckle = std::abs(a.x() + t * (b.x() - a.x()));
+  blend_towards(w, 0.9 * smoothstep(knuckle - 0.010, knuckle + 0.012, std::abs(p.x())),
+                {{joint[k], 1 - t}, {joint[k + 1], t}});
+}
+
 std::vector<double> skinning_weights(const Shape& s) {
   std::vector<double> weights(size_t(V) * kJoints, 0.0);
   for (int v = 0; v < V; ++v) {
@@ -119,6 +137,8 @@ std::vector<double> skinning_weights(const Shape& s) {
       double q = smoothstep(0.13, 0.19, ax);
       blend_towards(w, smoothstep(0.05, 0.13, p.y()) * smoothstep(0.05, 0.13, ax),
                     {{13 + o, 1 - q}, {16 + o, q}});
+    } else if (c.part == Part::Palm) {
+      knuckle_weights(s, p, o, w);
     } else if (c.part == Part::Head) {
       blend_towards(
           w, smoothstep(0.345, 0.31, p.y()) * smoothstep(-0.02, 0.03, p.z() - s.head_center.z()),

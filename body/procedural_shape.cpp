@@ -46,7 +46,14 @@ double keyed(const std::vector<std::pair<double, double>>& keys, double s) {
 struct Section {
   double a, b;                // half-widths along n1 and n2
   double off1 = 0, off2 = 0;  // centre offset along n1 and n2
+  double power = 2;           // the ring |u/a|^power + |v/b|^power = 1: 2 an ellipse, 3 a slab
 };
+
+// The point at angle phi on the ring of that power with unit half-widths (power 2: cos, sin).
+std::pair<double, double> ring_point(double phi, double power) {
+  const double c = std::cos(phi), s = std::sin(phi), e = 2 / power;
+  return {std::copysign(std::pow(std::abs(c), e), c), std::copysign(std::pow(std::abs(s), e), s)};
+}
 
 struct TubeSpec {
   Vector3d start, end;  // the poles
@@ -78,8 +85,8 @@ class Builder {
       Section sec = t.section(s);
       Vector3d centre = t.start + s * (t.end - t.start) + sec.off1 * n1 + sec.off2 * n2;
       for (int k = 0; k < t.segments; ++k) {
-        double phi = 2 * kPi * k / t.segments;
-        shape.vertices.push_back(centre + sec.a * std::cos(phi) * n1 + sec.b * std::sin(phi) * n2);
+        const auto [u1, u2] = ring_point(2 * kPi * k / t.segments, sec.power);
+        shape.vertices.push_back(centre + sec.a * u1 * n1 + sec.b * u2 * n2);
       }
     }
     Section s0 = t.section(0), s1 = t.section(1);
@@ -136,23 +143,28 @@ std::array<Vector3d, kJoints> rest_skeleton() {
 }
 
 struct FingerLayout {
-  Vector3d knuckle, direction;
+  Vector3d knuckle, direction;    // the first joint; the finger runs straight from it
   std::array<double, 4> lengths;  // three segments and the tip beyond the last joint
   double radius;
 };
 
-// Left hand, SMPL-X finger order (index, middle, pinky, ring, thumb); the thumb points
-// forward and out.
+constexpr int kThumb = 4;
+
+// Left hand, SMPL-X finger order (index, middle, pinky, ring, thumb). The fingers' first
+// joints are the knuckles at the end of the palm. The thumb's first joint is its base (as
+// OpenPose's hand point 1, the carpometacarpal joint): inside the palm near the wrist, on
+// the front (+z) side, a little towards the palm (-y); its first segment, the metacarpal,
+// runs inside the palm's edge, and it points out forward at some 35 degrees to the fingers.
 std::array<FingerLayout, 5> left_fingers() {
   const Vector3d along(1, 0, 0);
   return {{{{0.795, 0.155, 0.026}, along, {0.040, 0.025, 0.020, 0.018}, 0.0088},
            {{0.798, 0.155, 0.006}, along, {0.044, 0.028, 0.022, 0.019}, 0.0093},
-           {{0.785, 0.153, -0.032}, along, {0.032, 0.020, 0.017, 0.015}, 0.0076},
-           {{0.793, 0.154, -0.013}, along, {0.041, 0.026, 0.020, 0.017}, 0.0085},
-           {{0.725, 0.145, 0.030},
-            Vector3d(0.55, -0.12, 0.82).normalized(),
-            {0.035, 0.030, 0.024, 0.020},
-            0.0105}}};
+           {{0.785, 0.155, -0.032}, along, {0.032, 0.020, 0.017, 0.015}, 0.0080},
+           {{0.793, 0.155, -0.013}, along, {0.041, 0.026, 0.020, 0.017}, 0.0085},
+           {{0.714, 0.150, 0.006},
+            Vector3d(0.82, -0.12, 0.56).normalized(),
+            {0.042, 0.031, 0.024, 0.020},
+            0.0102}}};
 }
 
 void add_hand_joints(std::array<Vector3d, kJoints>& J) {
@@ -245,6 +257,65 @@ void add_neck_and_eyes(Builder& b, const std::array<Vector3d, kJoints>& J) {
   }
 }
 
+// The palm: a slab with rounded edges from inside the forearm's end to just past the
+// knuckles, as thick as the fingers where they leave it and as wide as the four of them, so
+// that they continue its surface rather than stick out of it; its centre moves from the
+// forearm's axis at the wrist to the middle of the knuckles.
+void add_palm(Builder& b, Side side) {
+  const double x0 = 0.682, x1 = 0.812, y = 0.155;
+  // Keys along x (left hand): half-thickness (y), half-width (z) and the centre's z.
+  const std::vector<std::pair<double, double>> thickness = {
+      {0.682, 0.015}, {0.725, 0.0155}, {0.760, 0.0135}, {0.785, 0.0095}, {0.812, 0.009}};
+  const std::vector<std::pair<double, double>> width = {
+      {0.682, 0.030}, {0.705, 0.033}, {0.745, 0.0365}, {0.780, 0.038}};
+  const std::vector<std::pair<double, double>> centre = {
+      {0.682, -0.028}, {0.705, -0.024}, {0.755, -0.006}, {0.785, -0.0025}};
+  TubeSpec palm{
+      mirror({x0, y, 0}, side), mirror({x1, y, 0}, side), {0, 1, 0}, 18, 20, 0.6, nullptr};
+  // n2 = axis x n1 is +z on the left and -z on the right (the axis is mirrored).
+  const double z_sign = side == Side::Left ? 1 : -1;
+  palm.section = [=](double s) {
+    const double x = x0 + s * (x1 - x0), e = capsule(s, 0.09);
+    return Section{keyed(thickness, x) * e, keyed(width, x) * e, 0, z_sign * keyed(centre, x), 3};
+  };
+  auto& c = b.add(palm, Part::Palm, side);
+  c.chain = {{-1.0, side == Side::Left ? 20 : 21}};
+}
+
+// A finger from inside the palm to its tip: the fingers start 2 cm behind the knuckle, so
+// their roots stay buried in the palm as they bend; the thumb starts just behind its base
+// joint, its root thick where it fills the palm's edge (the ball of the thumb).
+void add_finger(Builder& b, Side side, int f, const FingerLayout& L) {
+  const double inside = f == kThumb ? 0.016 : 0.022;
+  const Vector3d start = L.knuckle - inside * L.direction;
+  double length = inside;
+  for (double l : L.lengths) length += l;
+  TubeSpec finger{mirror(start, side),
+                  mirror(start + length * L.direction, side),
+                  {0, 1, 0},
+                  16,
+                  10,
+                  0.85,
+                  nullptr};
+  const double r = L.radius, cap = std::min(0.45, 1.2 * r / length);
+  // The thumb's radius over its length: full at the ball, past the base joint (s ~ 0.12),
+  // slim from the second joint (s ~ 0.44) on.
+  const std::vector<std::pair<double, double>> thumb = {
+      {0.0, 1.2}, {0.17, 1.6}, {0.32, 1.35}, {0.44, 1.1}, {1.0, 1.0}};
+  finger.section = [=](double s) {
+    double e = capsule(s, cap) * (1 - 0.2 * s) * (f == kThumb ? keyed(thumb, s) : 1.0);
+    return Section{r * 0.92 * e, r * e};
+  };
+  auto& c = b.add(finger, Part::Finger, side, f);
+  const int first = (side == Side::Left ? 25 : 40) + 3 * f;
+  double at = inside;
+  c.chain = {{-1.0, side == Side::Left ? 20 : 21}};
+  for (int k = 0; k < 3; ++k) {
+    c.chain.push_back({at, first + k});
+    at += L.lengths[k];
+  }
+}
+
 void add_limbs(Builder& b, Side side) {
   const int o = side == Side::Left ? 0 : 1;
   {  // Arm from inside the chest to inside the palm; n1 vertical, n2 forward or back.
@@ -267,54 +338,15 @@ void add_limbs(Builder& b, Side side) {
     double x0 = 0.06;
     c.chain = {{-1.0, 13 + o}, {0.17 - x0, 16 + o}, {0.44 - x0, 18 + o}, {0.70 - x0, 20 + o}};
   }
-  {  // Palm: a flat rounded slab from the wrist to the knuckles.
-    TubeSpec palm{mirror({0.675, 0.155, -0.004}, side),
-                  mirror({0.815, 0.155, -0.004}, side),
-                  {0, 1, 0},
-                  12,
-                  16,
-                  0.8,
-                  nullptr};
-    palm.section = [](double s) {
-      double e = capsule(s, 0.2);
-      return Section{0.017 * e, (0.040 + 0.008 * smoothstep(0.1, 0.7, s)) * e};
-    };
-    auto& c = b.add(palm, Part::Palm, side);
-    c.chain = {{-1.0, 20 + o}};
-  }
+  add_palm(b, side);
   auto fingers = left_fingers();
-  for (int f = 0; f < 5; ++f) {
-    const FingerLayout& L = fingers[f];
-    const double inside = 0.014;  // the finger starts inside the palm
-    const Vector3d start = L.knuckle - inside * L.direction;
-    double length = inside;
-    for (double l : L.lengths) length += l;
-    TubeSpec finger{mirror(start, side),
-                    mirror(start + length * L.direction, side),
-                    {0, 1, 0},
-                    16,
-                    10,
-                    0.85,
-                    nullptr};
-    const double r = L.radius, cap = std::min(0.45, 1.2 * r / length);
-    finger.section = [=](double s) {
-      double e = capsule(s, cap) * (1 - 0.2 * s);
-      return Section{r * 0.92 * e, r * e};
-    };
-    auto& c = b.add(finger, Part::Finger, side, f);
-    int first = (side == Side::Left ? 25 : 40) + 3 * f;
-    double at = inside;
-    c.chain = {{-1.0, 20 + o}};
-    for (int k = 0; k < 3; ++k) {
-      c.chain.push_back({at, first + k});
-      at += L.lengths[k];
-    }
-  }
-  {  // Leg from inside the hip to just below the ankle; n1 forward.
+  for (int f = 0; f < 5; ++f) add_finger(b, side, f, fingers[f]);
+  {  // Leg from inside the hip to just below the ankle; n1 forward. 33 rings: the palms
+     // have the vertices that keep the body at SMPL-X's count.
     TubeSpec leg{mirror({0.08, -0.36, -0.005}, side),
                  mirror({0.10, -1.25, -0.04}, side),
                  {0, 0, 1},
-                 40,
+                 33,
                  24,
                  0.85,
                  nullptr};

@@ -1,7 +1,8 @@
 #pragma once
 // Geometry of the procedural body: a rest skeleton with SMPL-X joint numbering and a closed
 // surface per body part (torso, neck, head, eyes, arms, palms, fingers, legs, feet), each a
-// swept ellipse ("tube") whose rings follow a radius profile and close in two pole vertices.
+// swept ellipse ("tube"; a rounded slab for the palms) whose rings follow a radius profile and
+// close in two pole vertices.
 // Units are metres; y up, z forward, +x the body's left (the SMPL-X frame).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
