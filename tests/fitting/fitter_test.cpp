@@ -237,7 +237,8 @@ double leg_error(const std::vector<FrameFit>& fits, const body::Motion& truth) {
 }
 
 // A speaker framed from the hips up: the keypoints show nothing of the legs (knees, ankles,
-// feet), so the fitted legs are the prior's and follow FitOptions::posture.
+// feet; the demo's 1080 x 1080, f = 5000 camera leaves them outside the image), so the fitted
+// legs are the prior's and follow FitOptions::posture.
 TEST(Fitter, UnseenLegsKeepTheSeatedPosture) {
   const body::Model& m = procedural_model();
   const body::Motion motion = seated(speaking_motion(m, 20, 15));
