@@ -102,6 +102,10 @@ ClipFit fit_clip(const body::Model& model, const Layout& l, const FitJob& job,
   const body::Motion truth =
       body::read_motion(job.truth / (name + ".npz"), model.num_betas, model.num_expression);
   fitting::FitOptions options;
+  // The keypoints show nothing below the hips: the fit keeps the legs in the speaker's
+  // posture (fit --posture).
+  options.posture = s.posture == speaker::Posture::Standing ? fitting::Posture::Standing
+                                                            : fitting::Posture::Seated;
   fitting::KeypointNoise noise = s.keypoints;
   noise.seed = seed;
   const fs::path folder = l.keypoints / name;
@@ -149,13 +153,6 @@ double validation_at(const DemoResult& r, int64_t step) {
 }
 
 }  // namespace
-
-nn::TrainOptions short_run_options() {
-  nn::TrainOptions o;
-  o.lr = 1e-3;
-  o.losses.w_velocity = 5;
-  return o;
-}
 
 DemoSettings DemoSettings::full() {
   DemoSettings s;

@@ -21,8 +21,6 @@
 
 namespace vkg::pipeline {
 
-nn::TrainOptions short_run_options();
-
 struct DemoSettings {
   std::string name;            // "full" or "quick"
   double speaker_minutes = 0;  // speech of the whole synthetic speaker, held-out clips included
@@ -34,10 +32,9 @@ struct DemoSettings {
   // The synthetic speaker sits: its fitted translation moves only by the fit's jitter, which
   // would otherwise read as a standing speaker's weight shifts.
   speaker::Posture posture = speaker::Posture::Seated;
-  // A short time box on minutes of speech: Adam at 1e-3 rather than DESIGN.md's 1e-4 (which
-  // needs hours), and velocity weighted 5 so the first hundred steps learn smooth motion
-  // (at 1 the early network's frame-to-frame flicker reads as jitter and as false beats).
-  nn::TrainOptions train = short_run_options();
+  // The train command's defaults (README "Defaults for minutes of speech"): what a user who
+  // runs `train --minutes 5` gets is what the demo shows.
+  nn::TrainOptions train;
   uint32_t video_size = 0, side_size = 0, msaa = 4;  // speech.mp4, each half of side-by-side
 
   static DemoSettings full();    // <= 10 minutes on 2 cores with lavapipe

@@ -380,7 +380,7 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
     table.notes.push_back(
         "beat consistency (EMAGE): waveform onsets (spectral flux, peak picking; not within "
         "2 s of either end) against each spine and arm joint's speed minima of order 7 above "
-        "0.3 of the reference's mean speed, sigma 0.3 s, averaged over joints; stressed: "
+        "0.1 of the reference's mean speed, sigma 0.3 s, averaged over joints; stressed: "
         "syllable onsets of audio/prosody.h (what the synthetic speaker's strokes follow) "
         "against stops of the mean upper-body speed (minima rising 0.05 m/s within 10 frames)");
   return table;

@@ -274,8 +274,11 @@ TEST(Rasterizer, CoveredPixelsHoldTheSilhouette) {
   EXPECT_LE(int(r.y), b[1]);
   EXPECT_GE(int(r.x + r.width) - 1, b[2]);
   EXPECT_GE(int(r.y + r.height) - 1, b[3]);
-  EXPECT_LE(b[0] - int(r.x), 6);  // 2 pixels of slack + corners short of pixel centres
-  EXPECT_LE(int(r.x + r.width) - 1 - b[2], 6);
+  // 2 pixels of slack + corners short of pixel centres; at 25 m a pixel is 2.1 cm, wider than
+  // the fingers and the palm's end, so the drawn silhouette may stop a few pixels short of
+  // the fingertip vertices.
+  EXPECT_LE(b[0] - int(r.x), 8);
+  EXPECT_LE(int(r.x + r.width) - 1 - b[2], 8);
   EXPECT_LT(r.width, kSize * 3 / 4);
 
   std::vector<float> behind = points;

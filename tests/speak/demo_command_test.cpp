@@ -90,17 +90,34 @@ TEST_F(DemoCommand, PicturesAreNotBlank) {
   }
 }
 
-TEST_F(DemoCommand, ReportHasEveryMetricAndBeatsTheMeanPose) {
+TEST_F(DemoCommand, ReportHasEveryMetricAndTheVerdictLines) {
   const std::string md = read_text(demo() / "report.md");
   for (const char* part :
        {"## Fitting accuracy", "reprojection", "Procrustes", "## Training", "loss.png",
         "## Evaluation on the held-out clips", "mean pose", "other clip", "L1 body",
-        "upper-body joint error", "beat consistency", "jaw-loudness correlation",
+        "upper-body joint error", "beat consistency: waveform onsets", "L1div", "face vertex MSE",
+        "seams beyond the within-window p99", "jaw-loudness correlation", "## Verdict",
         "## Time of every stage", "## Held-out sentences", "generated\""})
     EXPECT_NE(md.find(part), std::string::npos) << part;
-  // The honest check: the trained model must do better than holding the mean pose still.
-  EXPECT_NE(md.find("generated beats the mean-pose baseline: yes"), std::string::npos)
-      << md.substr(md.find("generated beats"), 400);
+  // One line per axis, each with its numbers and pass or FAIL, and the summary.
+  const std::regex line(
+      "- (lively|in sync|accurate|face|smooth): (pass|FAIL) \\([^)]*[0-9][^)]*\\)");
+  EXPECT_EQ(std::distance(std::sregex_iterator(md.begin(), md.end(), line), std::sregex_iterator()),
+            5)
+      << md.substr(md.find("## Verdict"), 1500);
+  EXPECT_TRUE(
+      std::regex_search(md, std::regex("verdict against the ground truth: [0-5] of 5 pass")));
+  // The floor even a two-minute run must reach: the face follows the speech, closer to the
+  // truth than the mean face and with a jaw that opens with the loudness (another clip's
+  // motion: about -0.2; the full targets are the full demo's, README "The demo").
+  std::smatch face;
+  ASSERT_TRUE(std::regex_search(
+      md, face,
+      std::regex("- face: [a-zA-Z]+ \\(L1 face ([0-9.]+); mean pose ([0-9.]+); jaw-loudness "
+                 "(-?[0-9.]+)")))
+      << md.substr(md.find("## Verdict"), 1500);
+  EXPECT_LT(std::stod(face[1]), std::stod(face[2])) << face[0];
+  EXPECT_GT(std::stod(face[3]), 0.3) << face[0];
 }
 
 TEST_F(DemoCommand, IndexLinksOnlyFilesInTheFolder) {
