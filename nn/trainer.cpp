@@ -264,14 +264,25 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
   }
 }
 
+namespace {
+
+// 2: lively and smooth enough, 1: smooth enough, 0: neither.
+int rank(const ValidationL1& v) {
+  return v.wanted() ? 2 : v.jitter <= ValidationL1::kWantedJitter ? 1 : 0;
+}
+
+// Within a rank: lower L1 among the wanted and among the rest, the livelier among the smooth.
+bool better(const ValidationL1& a, const ValidationL1& b) {
+  if (rank(a) != rank(b)) return rank(a) > rank(b);
+  return rank(a) == 1 ? a.liveliness > b.liveliness : a.mean() < b.mean();
+}
+
+}  // namespace
+
 bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {
-  if (v.windows == 0) return false;
-  const double l1 = v.mean();
-  const bool wanted = v.wanted();
-  if (step_ >= 0 && (wanted_ > wanted || (wanted_ == wanted && l1 >= l1_))) return false;
+  if (v.windows == 0 || (step_ >= 0 && !better(v, best_))) return false;
   step_ = step;
-  l1_ = l1;
-  wanted_ = wanted;
+  best_ = v;
   return true;
 }
 

@@ -47,25 +47,25 @@ struct ValidationL1 {
   double mean() const { return (face + body + hands) / 3; }
   // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): at least 0.7
   // of the motion's liveliness and at most 1.5 times its jitter.
-  bool wanted() const { return liveliness >= 0.7 && jitter <= 1.5; }
+  bool wanted() const { return liveliness >= kWantedLiveliness && jitter <= kWantedJitter; }
+  static constexpr double kWantedLiveliness = 0.7, kWantedJitter = 1.5;
 };
 
-// The checkpoint to keep (train --best): one that is lively and smooth enough (wanted())
-// before one that is not, then the lowest mean L1. L1 alone keeps the stillest early
-// checkpoint on a speaker whose strokes vary from beat to beat.
+// The checkpoint to keep (train --best): the lowest mean L1 of those lively and smooth enough
+// (wanted()); failing that, the liveliest of those smooth enough; failing that, the lowest L1.
+// L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from beat to
+// beat.
 class BestCheckpoint {
  public:
   // True when the validation of step `step` is the best so far (the caller saves that
   // checkpoint).
   bool offer(const ValidationL1& v, int64_t step);
   int64_t step() const { return step_; }  // -1 before the first
-  double l1() const { return l1_; }
-  bool wanted() const { return wanted_; }
+  const ValidationL1& validation() const { return best_; }
 
  private:
   int64_t step_ = -1;
-  double l1_ = 0;
-  bool wanted_ = false;
+  ValidationL1 best_;
 };
 
 class Trainer {

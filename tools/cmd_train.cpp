@@ -226,11 +226,14 @@ void run(TrainArgs& args) {
       terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
       args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
       args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
-  if (best.step() >= 0)
-    std::printf("best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; %s)\n",
-                static_cast<long long>(best.step()), args.best.string().c_str(), best.l1(),
-                best.wanted() ? "lively and smooth enough"
-                              : "no validation was lively and smooth enough: the lowest L1");
+  if (best.step() >= 0) {
+    const nn::ValidationL1& v = best.validation();
+    std::printf(
+        "best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; liveliness %.2f, "
+        "jitter %.2f%s)\n",
+        static_cast<long long>(best.step()), args.best.string().c_str(), v.mean(), v.liveliness,
+        v.jitter, v.wanted() ? "" : "; no validation was both lively and smooth enough");
+  }
 }
 
 }  // namespace

@@ -146,10 +146,11 @@ TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
   Result r = run(kTrain + "--steps 6 --out last.safetensors --best best.safetensors", "best.log");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string log = io::read_file(dir() / "best.log");
-  // Validation after steps 3 and 6; the best is the lively and smooth one (liveliness >= 0.7,
-  // jitter <= 1.5) if only one is, else whichever had the lower mean L1.
-  std::vector<double> means;
-  std::vector<bool> wanted;
+  // Validation after steps 3 and 6; nn::BestCheckpoint's order: lively (>= 0.7) and smooth
+  // (jitter <= 1.5) by the lower mean L1, then smooth by the higher liveliness, then the
+  // lower mean L1; a tie keeps the first.
+  std::vector<double> means, lively;
+  std::vector<int> rank;
   for (size_t at = log.find(", validation L1"); at != std::string::npos;
        at = log.find(", validation L1", at + 1)) {
     double face = 0, body = 0, hands = 0, liveliness = 0, jitter = 0;
@@ -158,10 +159,13 @@ TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
                           &face, &body, &hands, &liveliness, &jitter),
               5);
     means.push_back((face + body + hands) / 3);
-    wanted.push_back(liveliness >= 0.7 && jitter <= 1.5);
+    lively.push_back(liveliness);
+    rank.push_back(jitter > 1.5 ? 0 : liveliness >= 0.7 ? 2 : 1);
   }
   ASSERT_EQ(means.size(), 2u) << log;
-  const bool first = wanted[0] != wanted[1] ? bool(wanted[0]) : means[0] <= means[1];
+  const bool first = rank[0] != rank[1] ? rank[0] > rank[1]
+                     : rank[0] == 1     ? lively[0] >= lively[1]
+                                        : means[0] <= means[1];
   const std::string best_step = first ? "3" : "6";
   const io::SafeTensors best = io::read_safetensors(dir() / "best.safetensors");
   EXPECT_EQ(best.metadata.at("vkgesture.step"), best_step);

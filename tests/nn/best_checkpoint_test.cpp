@@ -1,0 +1,42 @@
+// Which validated checkpoint train --best and the demo keep.
+#include <gtest/gtest.h>
+
+#include "nn/trainer.h"
+
+namespace vkg::nn {
+namespace {
+
+ValidationL1 validation(double l1, double liveliness, double jitter) {
+  ValidationL1 v;
+  v.face = v.body = v.hands = l1;
+  v.liveliness = liveliness;
+  v.jitter = jitter;
+  v.windows = 4;
+  return v;
+}
+
+TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
+  BestCheckpoint best;
+  EXPECT_TRUE(best.offer(validation(0.5, 0.2, 3.0), 10));    // the first is the best so far
+  EXPECT_TRUE(best.offer(validation(0.9, 0.3, 1.2), 20));    // smooth beats jittery, L1 aside
+  EXPECT_FALSE(best.offer(validation(0.4, 0.25, 1.0), 30));  // smooth but stiller
+  EXPECT_TRUE(best.offer(validation(0.95, 0.6, 1.4), 40));   // smooth and livelier
+  EXPECT_TRUE(best.offer(validation(0.99, 0.7, 1.5), 50));   // lively and smooth: the edge
+  EXPECT_FALSE(best.offer(validation(0.3, 0.69, 0.5), 60));  // not lively enough, whatever L1
+  EXPECT_TRUE(best.offer(validation(0.8, 1.1, 0.9), 70));    // both, lower L1
+  EXPECT_FALSE(best.offer(validation(0.8, 1.2, 0.9), 80));   // a tie keeps the first
+  EXPECT_EQ(best.step(), 70);
+  EXPECT_DOUBLE_EQ(best.validation().mean(), 0.8);
+  EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no windows: nothing validated
+}
+
+TEST(BestCheckpoint, JitteryOnlyByL1) {
+  BestCheckpoint best;
+  EXPECT_TRUE(best.offer(validation(0.7, 0.9, 2.0), 1));
+  EXPECT_FALSE(best.offer(validation(0.8, 1.0, 1.6), 2));
+  EXPECT_TRUE(best.offer(validation(0.6, 0.1, 4.0), 3));
+  EXPECT_EQ(best.step(), 3);
+}
+
+}  // namespace
+}  // namespace vkg::nn
