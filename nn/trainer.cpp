@@ -1,7 +1,9 @@
 #include "nn/trainer.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
@@ -16,6 +18,9 @@ using speaker::WindowStart;
 
 constexpr uint32_t kValidationBatch = 16;
 constexpr size_t kInitialPoses = 16;
+// More steps than any run makes (a step takes milliseconds at least), small enough that the
+// BatchNorm counters (3 per step) stay far from overflowing int64.
+constexpr int64_t kMaxSteps = 1'000'000'000'000;
 
 // Sums of |y - target| per part (face, body, hands) over whole windows.
 struct PartSums {
@@ -69,6 +74,53 @@ std::string TrainOptions::to_json() const {
                       {"w_first", losses.w_first},
                       {"w_gan", losses.w_gan}};
   return j.dump();
+}
+
+TrainOptions TrainOptions::from_json(const std::string& text, const std::string& where) {
+  const std::string key = where + ": __metadata__ 'vkgesture.config'";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(key + " is not JSON: " + e.what());
+  }
+  if (!j.is_object()) throw InputError(key + " is not a JSON object");
+  auto field = [&](const char* name) -> const nlohmann::json& {
+    if (!j.contains(name)) throw InputError(key + " has no '" + name + "'");
+    return j.at(name);
+  };
+  auto number = [&](const char* name, double low, double high) {
+    const nlohmann::json& v = field(name);
+    const double x = v.is_number() ? v.get<double>() : std::nan("");
+    if (!(x >= low && x <= high))
+      throw InputError(key + " '" + name + "' is " + v.dump() + "; expected a number in [" +
+                       std::to_string(low) + ", " + std::to_string(high) + "]");
+    return x;
+  };
+  auto count = [&](const char* name, uint64_t low, uint64_t high) {
+    const nlohmann::json& v = field(name);
+    if (!v.is_number_unsigned() || v.get<uint64_t>() < low || v.get<uint64_t>() > high)
+      throw InputError(key + " '" + name + "' is " + v.dump() + "; expected a count from " +
+                       std::to_string(low) + " to " + std::to_string(high));
+    return v.get<uint64_t>();
+  };
+  TrainOptions o;
+  // The ranges of train's options (tools/cmd_train.cpp).
+  o.batch = uint32_t(count("batch", 1, 256));
+  o.sigma = number("sigma", 0.0, 2.0);
+  o.noise_frames = uint32_t(count("noise_frames", 1, 1u << 20));
+  if (!field("gan").is_boolean()) throw InputError(key + " 'gan' is not true or false");
+  o.gan = field("gan").get<bool>();
+  o.lr = number("lr", 1e-8, 1.0);
+  o.seed = count("seed", 0, std::numeric_limits<uint64_t>::max());
+  o.width = uint32_t(count("width", 8, 1024));
+  o.validation_fraction = number("validation_fraction", 0.0, 0.9);
+  const double big = std::numeric_limits<double>::max();
+  o.losses.w_l1 = number("w_l1", 0.0, big);
+  o.losses.w_velocity = number("w_velocity", 0.0, big);
+  o.losses.w_first = number("w_first", 0.0, big);
+  o.losses.w_gan = number("w_gan", 0.0, big);
+  return o;
 }
 
 // Eval-mode generator on a batch of validation windows, recorded once.
@@ -249,14 +301,22 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
                               where))
       throw InputError(where + ": no discriminator optimizer state (optim.discriminator.*)");
   }
-  step_->restore(g, d);
+  // The step picks the batch buffer (steps_ % 2) and the batches drawn next, and is counted
+  // three times a step into BatchNorm's num_batches_tracked: a crafted one must not index
+  // out of bounds or overflow, so it is a plain count that agrees with Adam's.
   const std::string& step = metadata(file, "vkgesture.step", where);
-  try {
-    steps_ = std::stoll(step);
-    prepared_ = -1;
-  } catch (const std::exception&) {
-    throw InputError(where + ": __metadata__ 'vkgesture.step' is not a number: " + step);
-  }
+  int64_t value = -1;
+  const auto [end, error] = std::from_chars(step.data(), step.data() + step.size(), value);
+  if (error != std::errc() || end != step.data() + step.size() || value < 0 || value > kMaxSteps)
+    throw InputError(where + ": __metadata__ 'vkgesture.step' is '" + step +
+                     "'; expected a step count from 0 to " + std::to_string(kMaxSteps));
+  if (value != g.step)
+    throw InputError(where + ": __metadata__ 'vkgesture.step' is " + step +
+                     " but optim.generator.step is " + std::to_string(g.step) +
+                     "; expected the same step count");
+  step_->restore(g, d);
+  steps_ = value;
+  prepared_ = -1;
 }
 
 uint64_t Trainer::device_bytes() const {

@@ -30,6 +30,9 @@ struct TrainOptions {
   double validation_fraction = speaker::DatasetOptions{}.validation_fraction;
   Dr2Options losses;  // weights; the optimizers' settings are filled from lr and gan
   std::string to_json() const;
+  // A checkpoint's "vkgesture.config"; every value range-checked as the command line checks
+  // it. Throws vkg::InputError naming `where` and the field.
+  static TrainOptions from_json(const std::string& text, const std::string& where);
 };
 
 struct ValidationL1 {
