@@ -35,6 +35,7 @@ AtomicFile::AtomicFile(std::filesystem::path destination)
   auto folder = destination_.parent_path();
   if (!folder.empty() && !std::filesystem::is_directory(folder))
     throw InputError(destination_.string() + ": folder " + folder.string() + " does not exist");
+  on_signal_ = RemoveOnSignal(temp_, false);
 }
 
 AtomicFile::~AtomicFile() {
@@ -52,6 +53,7 @@ void AtomicFile::commit() {
   std::filesystem::rename(temp_, destination_, ec);
   if (ec)
     throw std::runtime_error(destination_.string() + ": cannot rename into place: " + ec.message());
+  on_signal_.release();
   committed_ = true;
 }
 

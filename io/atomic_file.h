@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/input_file.h"  // read_file, for the callers that found it here
+#include "io/remove_on_signal.h"
 
 namespace vkg::io {
 
@@ -27,6 +28,7 @@ class AtomicFile {
  private:
   std::filesystem::path destination_;
   std::filesystem::path temp_;
+  RemoveOnSignal on_signal_;  // an interrupted command leaves no temporary file
   bool committed_ = false;
 };
 

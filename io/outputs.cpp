@@ -42,14 +42,43 @@ void check_output_path(const std::filesystem::path& path, const std::string& opt
                      "replace it");
 }
 
+void check_output_folder(const std::filesystem::path& path, const std::string& option,
+                         const std::vector<std::filesystem::path>& others) {
+  const std::string name = named(path, option);
+  if (path.empty()) throw InputError((option.empty() ? "output" : option) + ": empty path");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw InputError(name + ": exists and is not a folder; refusing to replace it");
+  const auto folder = path.has_filename() ? path : path.parent_path();  // "kp/" is kp
+  for (const auto& other : others) {
+    if (other.empty()) continue;
+    if (same_file(folder, other))
+      throw InputError(name + ": is also an input or another output of this command");
+    const auto parent =
+        other.parent_path().empty() ? std::filesystem::path(".") : other.parent_path();
+    if (same_file(parent, folder))
+      throw InputError(name + ": holds " + other.string() +
+                       ", an input or another output of this command; fill another folder");
+  }
+}
+
 Outputs::Outputs(std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
 
 AtomicFile& Outputs::add(const std::filesystem::path& path, const std::string& option) {
   check_output_path(path, option);
   const std::string name = named(path, option);
-  for (const auto& input : inputs_)
+  const auto folder = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  for (const auto& input : inputs_) {
     if (same_file(path, input))
       throw InputError(name + ": is also an input of this command; refusing to overwrite it");
+    // A folder input is read file by file (train --data, fit --keypoints): an output among
+    // them could replace one of its files, or be read back as one.
+    std::error_code ec;
+    if (!input.empty() && std::filesystem::is_directory(input, ec) && same_file(folder, input))
+      throw InputError(name + ": is inside " + input.string() +
+                       ", a folder this command reads; write outputs elsewhere");
+  }
   for (const auto& [other, file] : files_)
     if (same_file(path, file->destination()))
       throw InputError(name + ": is also the output of " + other +

@@ -5,4 +5,4 @@ add_library(vkg_render camera.cpp chart.cpp keypoints.cpp pictures.cpp raster.cp
 vkg_target_defaults(vkg_render)
 target_include_directories(vkg_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # keypoints.h draws fitting/openpose.h's PersonKeypoints (a plain struct): no link to vkg_fitting.
-target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body PRIVATE ${OpenCV_LIBS})
+target_link_libraries(vkg_render PUBLIC vkg_runtime vkg_body vkg_io PRIVATE ${OpenCV_LIBS})

@@ -85,6 +85,8 @@ VideoWriter::VideoWriter(std::filesystem::path destination, VideoSettings settin
                            "+faststart", "-metadata", "comment=" + settings_.tag, "-metadata",
                            "description=" + settings_.tag, "-f", "mp4", temp_.string()});
 
+  temp_on_signal_ = io::RemoveOnSignal(temp_, false);
+  log_on_signal_ = io::RemoveOnSignal(log_, false);
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
     throw std::runtime_error(std::string("socketpair for ffmpeg: ") + std::strerror(errno));
@@ -99,6 +101,7 @@ VideoWriter::VideoWriter(std::filesystem::path destination, VideoSettings settin
   }
   close(fds[1]);
   socket_ = fds[0];
+  kill_on_signal_ = io::RemoveOnSignal(pid_);
 }
 
 VideoWriter::~VideoWriter() {
@@ -131,6 +134,7 @@ int VideoWriter::wait_for_exit() {
   if (pid_ > 0) {
     while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
+    kill_on_signal_.release();  // reaped: the number may be another process's next
     pid_ = -1;
   }
   return status;
@@ -170,6 +174,7 @@ void VideoWriter::finish() {
                              (detail.empty() ? "" : ": " + detail));
   }
   std::filesystem::rename(temp_, destination_);
+  temp_on_signal_.release();
   finished_ = true;
 }
 

@@ -11,6 +11,8 @@
 #include <span>
 #include <string>
 
+#include "io/remove_on_signal.h"
+
 namespace vkg::render {
 
 struct VideoSettings {
@@ -50,6 +52,8 @@ class VideoWriter {
   int socket_ = -1;
   int64_t frames_ = 0;
   bool finished_ = false;
+  // An interrupted command kills ffmpeg and removes its partial file and its log.
+  io::RemoveOnSignal kill_on_signal_, temp_on_signal_, log_on_signal_;
 };
 
 }  // namespace vkg::render

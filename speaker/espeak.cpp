@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/remove_on_signal.h"
+
 extern char** environ;
 
 namespace vkg::speaker {
@@ -36,8 +38,11 @@ int run(const std::vector<std::string>& args) {
   if (started != 0)
     throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(started));
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error("waiting for " + args[0] + " failed");
+  {
+    const io::RemoveOnSignal kill_on_signal(pid);  // it writes into a folder removed then
+    while (waitpid(pid, &status, 0) < 0)
+      if (errno != EINTR) throw std::runtime_error("waiting for " + args[0] + " failed");
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 

@@ -1,0 +1,139 @@
+#include "io/remove_on_signal.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <climits>
+#include <cstring>
+
+namespace vkg::io {
+namespace {
+
+enum class Kind { File, Folder, Process };
+enum State : int { kFree, kWriting, kArmed };
+
+struct Slot {
+  std::atomic<int> state{kFree};
+  Kind kind = Kind::File;
+  pid_t pid = -1;
+  char path[PATH_MAX] = {};
+};
+
+// Fixed storage: the handler may neither allocate nor lock. More than a command ever holds
+// at once (a few outputs, a scratch folder, one encoder); beyond it, registering is a no-op.
+constexpr int kSlots = 64;
+Slot g_slots[kSlots];
+
+int claim() {
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = kFree;
+    if (g_slots[i].state.compare_exchange_strong(expected, kWriting)) return i;
+  }
+  return -1;
+}
+
+// A flat folder's entries, removed with raw system calls only (opendir allocates).
+void empty_folder(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+  if (fd < 0) return;
+  alignas(8) char buffer[4096];
+  for (;;) {
+    const long n = ::syscall(SYS_getdents64, fd, buffer, sizeof buffer);
+    if (n <= 0) break;
+    for (long at = 0; at < n;) {
+      struct Entry {
+        ino64_t inode;
+        off64_t offset;
+        unsigned short length;
+        unsigned char type;
+        char name[1];
+      };
+      const auto* e = reinterpret_cast<const Entry*>(buffer + at);
+      if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0)
+        ::unlinkat(fd, e->name, 0);
+      at += e->length;
+    }
+  }
+  ::close(fd);
+}
+
+void run_cleanup() {
+  for (Kind kind : {Kind::Process, Kind::File, Kind::Folder})
+    for (Slot& s : g_slots) {
+      if (s.state.load() != kArmed || s.kind != kind) continue;
+      if (kind == Kind::Process) ::kill(s.pid, SIGKILL);
+      if (kind == Kind::File) ::unlink(s.path);
+      if (kind == Kind::Folder) {
+        empty_folder(s.path);
+        ::rmdir(s.path);
+      }
+    }
+}
+
+extern "C" void on_signal(int signal) {
+  cleanup_and_die(signal);
+}
+
+}  // namespace
+
+void install_signal_cleanup() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signal, &action, nullptr);
+}
+
+void cleanup_and_die(int signal) {
+  run_cleanup();
+  ::signal(signal, SIG_DFL);
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, signal);
+  ::sigprocmask(SIG_UNBLOCK, &set, nullptr);  // a handler runs with its signal blocked
+  ::raise(signal);
+  ::_exit(128 + signal);  // only if the signal is ignored by default (it is not)
+}
+
+RemoveOnSignal::RemoveOnSignal(const std::filesystem::path& path, bool folder) {
+  const std::string text = std::filesystem::absolute(path).string();
+  if (text.size() >= PATH_MAX || (slot_ = claim()) < 0) return;
+  Slot& s = g_slots[slot_];
+  s.kind = folder ? Kind::Folder : Kind::File;
+  std::memcpy(s.path, text.c_str(), text.size() + 1);
+  s.state.store(kArmed);
+}
+
+RemoveOnSignal::RemoveOnSignal(pid_t child) {
+  if ((slot_ = claim()) < 0) return;
+  g_slots[slot_].kind = Kind::Process;
+  g_slots[slot_].pid = child;
+  g_slots[slot_].state.store(kArmed);
+}
+
+RemoveOnSignal::~RemoveOnSignal() {
+  release();
+}
+
+RemoveOnSignal::RemoveOnSignal(RemoveOnSignal&& other) noexcept : slot_(other.slot_) {
+  other.slot_ = -1;
+}
+
+RemoveOnSignal& RemoveOnSignal::operator=(RemoveOnSignal&& other) noexcept {
+  if (this != &other) {
+    release();
+    slot_ = other.slot_;
+    other.slot_ = -1;
+  }
+  return *this;
+}
+
+void RemoveOnSignal::release() {
+  if (slot_ >= 0) g_slots[slot_].state.store(kFree);
+  slot_ = -1;
+}
+
+}  // namespace vkg::io
