@@ -4,7 +4,9 @@
 #include <string>
 
 #include "io/error.h"
+#include "io/remove_on_signal.h"
 #include "runtime/profile.h"
+#include "tools/app.h"
 #include "tools/commands.h"
 
 namespace {
@@ -19,33 +21,17 @@ void print_error(std::string message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vkg::io::install_signal_cleanup();
   CLI::App app{"vkgesture: speech-driven gesture video synthesis on Vulkan compute"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vkgesture 0.1");
   bool profile = false;
   app.add_flag("--profile", profile, "Print GPU time per dispatch label at exit");
-  app.parse_complete_callback([&profile] {
+  vkg::cli::add_commands(app);
+  app.parse_complete_callback([&app, &profile] {
     if (profile) vkg::Profile::global().enable();
+    vkg::cli::check_command(app);
   });
-  vkg::cli::add_devices(app);
-  vkg::cli::add_conformance(app);
-  vkg::cli::add_bench(app);
-  vkg::cli::add_features(app);
-  vkg::cli::add_make_model(app);
-  vkg::cli::add_make_speaker(app);
-  vkg::cli::add_skin(app);
-  vkg::cli::add_forward(app);
-  vkg::cli::add_train_step(app);
-  vkg::cli::add_train(app);
-  vkg::cli::add_generate(app);
-  vkg::cli::add_fit(app);
-  vkg::cli::add_make_keypoints(app);
-  vkg::cli::add_evaluate(app);
-  vkg::cli::add_render(app);
-  vkg::cli::add_contact_sheet(app);
-  vkg::cli::add_trace(app);
-  vkg::cli::add_speak(app);
-  vkg::cli::add_demo(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,6 +41,9 @@ int main(int argc, char** argv) {
   } catch (const vkg::InputError& e) {
     print_error(e.what());
     return 2;
+  } catch (const vkg::cli::Interrupted& e) {
+    print_error(e.what());
+    return 128 + e.signal;  // as a shell reports a command killed by the signal
   } catch (const std::exception& e) {
     print_error(e.what());
     return 1;

@@ -19,3 +19,9 @@ set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"baseline\": [0-9.e+-]+,\n *\"baseline_label\": \"gemm/eigen/256\\^3\",\n *\"baseline_note\": \"[^\"]*\",\n *\"ratio\": [0-9.e+-]+,\n *\"row\": \"gemm 256\\^3\"")
 vkg_add_cli_failure_test(cli_bench_quick_and_filter CODE 2 REGEX "--filter or --quick"
   ARGS bench --quick --filter gemm)
+
+# The command line walked as it is built: file roles, output checks and finite floats for every
+# command and option (tools/app.h, tools/file_options.h).
+vkg_add_test(command_line_test SOURCES command_line_test.cpp LIBS vkg_cli)
+target_compile_definitions(command_line_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(command_line_test vkgesture)
