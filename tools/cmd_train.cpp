@@ -13,15 +13,19 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "body/model.h"
 #include "body/procedural.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "io/outputs.h"
+#include "io/remove_on_signal.h"
 #include "nn/trainer.h"
+#include "nn/weights.h"
 #include "render/chart.h"
 #include "runtime/device.h"
 #include "speaker/dataset.h"
@@ -32,7 +36,10 @@ namespace {
 
 std::atomic<int> g_stop_signal{0};
 
+// The first signal stops training after the step in flight (the checkpoint is written); a
+// second one ends the process at once, removing the partial files (io/remove_on_signal.h).
 extern "C" void request_stop(int signal) {
+  if (g_stop_signal) io::cleanup_and_die(signal);
   g_stop_signal = signal;
 }
 
@@ -134,15 +141,101 @@ void write_plot(const std::filesystem::path& path, const std::vector<std::string
   render::write_chart(path, chart);
 }
 
-void run(TrainArgs& args) {
-  io::check_output_path(args.out, "--out");
+// The shortest text that reads back as `v` (2e-4, not 0.00020000000000000001).
+std::string shown(double v) {
+  char text[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  return text;
+}
+std::string shown(uint64_t v) {
+  return std::to_string(v);
+}
+
+// --resume continues the run exactly, so its options are the checkpoint's: one given on this
+// command line that differs is refused, one not given is taken from the checkpoint (and said).
+template <class T>
+void take_saved(const CLI::App& cmd, const char* option, T& value, T saved,
+                const std::string& where, std::vector<std::string>& taken) {
+  if (value == saved) return;
+  if (cmd.count(option) > 0)
+    throw InputError(std::string(option) + " " + shown(value) + ": the run in " + where +
+                     " was trained with " + option + " " + shown(saved) +
+                     "; --resume continues a run with its own options");
+  value = saved;
+  taken.push_back(std::string(option) + " " + shown(saved));
+}
+
+void take_saved_flag(const CLI::App& cmd, const char* flag, bool& given, bool saved,
+                     const std::string& where, std::vector<std::string>& taken) {
+  if (given == saved) return;
+  if (given && cmd.count(flag) > 0)
+    throw InputError(std::string(flag) + ": the run in " + where + " was trained without " + flag +
+                     "; --resume continues a run with its own options");
+  given = saved;
+  if (saved) taken.push_back(flag);
+}
+
+void take_saved_options(const CLI::App& cmd, const io::SafeTensors& checkpoint,
+                        const std::string& where, TrainArgs& args) {
+  const nn::TrainOptions saved =
+      nn::TrainOptions::from_json(nn::metadata(checkpoint, "vkgesture.config", where), where);
+  nn::TrainOptions& o = args.options;
+  std::vector<std::string> taken;
+  uint64_t batch = o.batch, width = o.width;
+  take_saved(cmd, "--batch", batch, uint64_t(saved.batch), where, taken);
+  take_saved(cmd, "--width", width, uint64_t(saved.width), where, taken);
+  o.batch = uint32_t(batch);
+  o.width = uint32_t(width);
+  take_saved(cmd, "--seed", o.seed, saved.seed, where, taken);
+  take_saved(cmd, "--sigma", o.sigma, saved.sigma, where, taken);
+  take_saved(cmd, "--lr", o.lr, saved.lr, where, taken);
+  take_saved(cmd, "--validation-fraction", o.validation_fraction, saved.validation_fraction, where,
+             taken);
+  take_saved(cmd, "--w-l1", o.losses.w_l1, saved.losses.w_l1, where, taken);
+  take_saved(cmd, "--w-velocity", o.losses.w_velocity, saved.losses.w_velocity, where, taken);
+  take_saved(cmd, "--w-first", o.losses.w_first, saved.losses.w_first, where, taken);
+  take_saved(cmd, "--w-gan", o.losses.w_gan, saved.losses.w_gan, where, taken);
+  take_saved_flag(cmd, "--no-gan", args.no_gan, !saved.gan, where, taken);
+  o.noise_frames = saved.noise_frames;  // not an option: always the checkpoint's
+  // The posture: the network's outputs say whether the run predicted translation.
+  const bool standing = nn::weights_config(checkpoint, where).translation;
+  if (standing ? args.no_translation : args.translation)
+    throw InputError(std::string(standing ? "--no-translation" : "--translation") +
+                     ": the run in " + where + " was trained " + (standing ? "with" : "without") +
+                     " translation");
+  args.translation = standing;
+  args.no_translation = !standing;
+  if (!taken.empty()) {
+    std::string list;
+    for (const auto& t : taken) list += (list.empty() ? "" : ", ") + t;
+    std::printf("resuming with the checkpoint's %s\n", list.c_str());
+  }
+}
+
+void run(const CLI::App& cmd, TrainArgs& args) {
   if (args.log.empty()) args.log = std::filesystem::path(args.out).replace_extension(".loss.csv");
-  io::check_output_path(args.log, "--log");
   if (args.plot.empty()) args.plot = std::filesystem::path(args.log).replace_extension(".png");
-  io::check_output_path(args.plot, "--plot");
-  if (!args.best.empty()) io::check_output_path(args.best, "--best");
+  {
+    // Every output against every input (the data folder's files included) and each other,
+    // with the defaults derived above.
+    std::vector<std::filesystem::path> inputs{args.data};
+    if (!args.model.empty()) inputs.push_back(args.model);
+    io::Outputs outputs(inputs);
+    outputs.add(args.out, "--out");
+    outputs.add(args.log, "--log");
+    outputs.add(args.plot, "--plot");
+    if (!args.best.empty()) outputs.add(args.best, "--best");
+  }
   if (args.resume && !std::filesystem::exists(args.out))
     throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
+  std::optional<io::SafeTensors> checkpoint;
+  if (args.resume) {
+    checkpoint = io::read_safetensors(args.out);
+    take_saved_options(cmd, *checkpoint, args.out.string(), args);
+  }
   args.options.gan = !args.no_gan;
   // From the start: a signal while the data loads still ends with a checkpoint.
   std::signal(SIGINT, request_stop);
@@ -158,12 +251,20 @@ void run(TrainArgs& args) {
   speaker::Dataset data = speaker::Dataset::load(args.data, model, data_options);
   std::printf("dataset: %s\n", data.summary().c_str());
   std::fflush(stdout);
+  // The normalisation, body basis and constants come from the training clips; a resumed run
+  // on other data (or other clips) would silently train another speaker.
+  if (checkpoint &&
+      data.speaker().to_json() != nn::metadata(*checkpoint, "vkgesture.speaker", args.out.string()))
+    throw InputError("--data " + args.data.string() + ": not the speaker data of the run in " +
+                     args.out.string() +
+                     " (its normalisation statistics and body basis differ); --resume needs the "
+                     "run's own --data and --model");
 
   Device device;
   nn::Trainer trainer(device, data, args.options);
   std::vector<std::string> rows;
-  if (args.resume) {
-    trainer.resume(io::read_safetensors(args.out), args.out.string());
+  if (checkpoint) {
+    trainer.resume(*checkpoint, args.out.string());
     rows = earlier_rows(args.log, trainer.steps_done());
     std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
   }
@@ -218,13 +319,15 @@ void run(TrainArgs& args) {
         std::fflush(stdout);
       }
     }
+    // The log first: a kill between the two leaves rows past the checkpoint, which a resumed
+    // run drops (earlier_rows), rather than a gap before it.
     if (s % args.checkpoint_every == 0) {
-      trainer.save(args.out);
       write_log(args.log, rows);
+      trainer.save(args.out);
     }
   }
-  trainer.save(args.out);
   write_log(args.log, rows);
+  trainer.save(args.out);
   write_plot(args.plot, rows, baseline);
   double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   std::printf(
@@ -235,6 +338,12 @@ void run(TrainArgs& args) {
   if (best_step >= 0)
     std::printf("lowest validation L1 %.4f (mean of parts) at step %lld: %s\n", best_l1,
                 static_cast<long long>(best_step), args.best.string().c_str());
+  if (const int signal = g_stop_signal)
+    throw Interrupted(signal, std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
+                                  ": training stopped at step " +
+                                  std::to_string(trainer.steps_done()) + " of " +
+                                  std::to_string(args.steps) + "; checkpoint " + args.out.string() +
+                                  " written (--resume continues it)");
 }
 
 }  // namespace
@@ -301,7 +410,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--best", args->best,
                   "Also keep the checkpoint of the lowest validation L1 here (early stopping for "
                   "small speakers)");
-  cmd->callback([args] { run(*args); });
+  cmd->callback([cmd, args] { run(*cmd, *args); });
 }
 
 }  // namespace vkg::cli

@@ -193,10 +193,89 @@ TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {
       "kill -TERM $pid; wait $pid)";
   int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << "train died of the signal instead of handling it";
-  EXPECT_EQ(WEXITSTATUS(status), 0) << io::read_file(dir() / "stopped.log");
+  // 128 + SIGTERM, as if killed, so that `train && speak` does not go on with a half-trained
+  // model; the checkpoint is written all the same.
+  EXPECT_EQ(WEXITSTATUS(status), 143) << io::read_file(dir() / "stopped.log");
   EXPECT_THAT(io::read_file(dir() / "stopped.log"), HasSubstr("interrupted: checkpoint written"));
+  EXPECT_THAT(io::read_file(dir() / "stopped.log"), HasSubstr("error: SIGTERM: training stopped"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir()))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   Result r = run("generate --weights stopped.safetensors --audio speaker/clip_001.wav --out s.npz");
   EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// A crafted step count once indexed the batch buffers with step % 2 < 0 (SIGSEGV at -5).
+TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
+  ASSERT_EQ(run(kTrain + "--steps 1 --out step_source.safetensors").status, 0);
+  io::SafeTensors f = io::read_safetensors(dir() / "step_source.safetensors");
+  for (const char* step : {"-5", "-1", "2", "1e3", "99999999999999999999"}) {
+    f.metadata["vkgesture.step"] = step;
+    io::write_safetensors(dir() / "crafted_step.safetensors", f);
+    Result r = run(kTrain + "--steps 3 --out crafted_step.safetensors --resume");
+    EXPECT_EQ(r.status, 2) << step << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("crafted_step.safetensors: __metadata__ 'vkgesture.step' is "))
+        << step;
+  }
+  f.metadata["vkgesture.config"] = R"({"batch": -3})";
+  io::write_safetensors(dir() / "crafted_step.safetensors", f);
+  Result r = run(kTrain + "--steps 3 --out crafted_step.safetensors --resume");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("'vkgesture.config' 'batch' is -3; expected a count from 1"));
+}
+
+// --resume continues one run: an option given that differs from the checkpoint's is refused
+// by name, one not given is the checkpoint's, and other speaker data is refused.
+TEST_F(TrainingCommand, ResumingTakesOnlyItsOwnRun) {
+  ASSERT_EQ(run(kTrain + "--steps 4 --lr 2e-4 --seed 7 --out own_straight.safetensors").status, 0);
+  ASSERT_EQ(run(kTrain + "--steps 2 --lr 2e-4 --seed 7 --out own.safetensors").status, 0);
+  const std::string before = io::read_file(dir() / "own.safetensors");
+  for (const char* option : {"--seed 8", "--lr 1e-4", "--batch 3", "--w-l1 2", "--no-gan"}) {
+    Result r =
+        run(kTrain + "--steps 4 --lr 2e-4 --seed 7 --out own.safetensors --resume " + option);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.err;
+    const std::string name = std::string(option).substr(0, std::string(option).find(' '));
+    EXPECT_THAT(r.err, HasSubstr("error: " + name)) << option;
+    EXPECT_THAT(r.err, HasSubstr("--resume continues a run with its own options")) << option;
+  }
+  EXPECT_EQ(io::read_file(dir() / "own.safetensors"), before);
+
+  ASSERT_EQ(run("make-speaker --out other_speaker --minutes 0.4 --seed 6").status, 0);
+  Result r =
+      run("train --data other_speaker --batch 2 --width 16 --validate-every 3 --steps 4 "
+          "--out own.safetensors --resume");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--data other_speaker: not the speaker data of the run"));
+
+  // Without --lr and --seed: the checkpoint's, said, and the run continues exactly.
+  const std::string log = (dir() / "own_resume.txt").string();
+  r = run(kTrain + "--steps 4 --out own.safetensors --resume", log);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(io::read_file(log),
+              HasSubstr("resuming with the checkpoint's --seed 7, --lr 0.0002"));
+  EXPECT_EQ(io::read_file(dir() / "own.safetensors"),
+            io::read_file(dir() / "own_straight.safetensors"));
+}
+
+// train's outputs, the defaults derived from --out included, against its data and each other.
+TEST_F(TrainingCommand, OutputsNeverReplaceTheDataOrEachOther) {
+  const std::string clip = io::read_file(dir() / "speaker" / "clip_000.npz");
+  struct Case {
+    std::string args, error;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--out o.safetensors --log speaker/clip_000.npz",
+            "--log speaker/clip_000.npz: is inside speaker"},
+           {"--out speaker/clip_000.npz", "--out speaker/clip_000.npz: is inside speaker"},
+           {"--out o.safetensors --plot o.safetensors",
+            "--plot o.safetensors: is also the output of --out"},
+           {"--out o.safetensors --log o.loss.png",
+            "--plot o.loss.png: is also the output of --log"}}) {
+    Result r = run(kTrain + "--steps 1 " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.error)) << c.args;
+  }
+  EXPECT_EQ(io::read_file(dir() / "speaker" / "clip_000.npz"), clip);
+  EXPECT_FALSE(std::filesystem::exists(dir() / "o.safetensors"));
 }
 
 TEST_F(TrainingCommand, CheckpointsWithoutTrainingStateAreNamed) {
