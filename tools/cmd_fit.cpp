@@ -14,6 +14,7 @@
 #include "fitting/openpose.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
+#include "io/outputs.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -27,7 +28,7 @@ struct Options {
   bool no_temporal = false;
 };
 
-void write_report(const std::string& path, const std::vector<fitting::KeypointFrame>& frames,
+void write_report(io::AtomicFile& file, const std::vector<fitting::KeypointFrame>& frames,
                   const std::vector<fitting::FrameFit>& fits) {
   std::ostringstream csv;
   csv << "frame,file_number,fitted,points,median_px,mean_px,max_px,left_foot_planted,"
@@ -39,12 +40,19 @@ void write_report(const std::string& path, const std::vector<fitting::KeypointFr
         << f.planted[0] << ',' << f.planted[1] << ',' << 1e3 * f.seconds << '\n';
   }
   const std::string text = csv.str();
-  io::write_file_atomic(path, [&text](std::ostream& out) { out << text; });
+  io::write_to(file, [&text](std::ostream& out) { out << text; });
 }
 
 void run(Options o) {
   o.fit.temporal = !o.no_temporal;
+  // Both outputs appear together or not at all.
+  io::Outputs outputs({o.model, o.keypoints});
+  io::AtomicFile& motion_file = outputs.add(o.out, "--out");
+  io::AtomicFile* report_file = o.report.empty() ? nullptr : &outputs.add(o.report, "--report");
   const auto frames = fitting::read_keypoint_folder(o.keypoints);
+  if (std::all_of(frames.begin(), frames.end(), [](const auto& f) { return f.people.empty(); }))
+    throw InputError("--keypoints " + o.keypoints + ": no person in any of its " +
+                     std::to_string(frames.size()) + " frames; nothing to fit");
   const auto track = fitting::track_person(frames, o.person);
   const body::Model model = body::load_model(o.model);
   fitting::VideoFitter fitter(model, o.fit);
@@ -59,8 +67,9 @@ void run(Options o) {
                    fits.back().reprojection.median);
   }
   if (terminal) std::fprintf(stderr, "\n");
-  body::write_motion(o.out, fitting::to_motion(model, fits, o.frame_rate));
-  if (!o.report.empty()) write_report(o.report, frames, fits);
+  body::write_motion(motion_file.temp_path(), fitting::to_motion(model, fits, o.frame_rate));
+  if (report_file) write_report(*report_file, frames, fits);
+  outputs.commit();
 
   std::vector<double> medians;
   size_t worst = 0;

@@ -8,7 +8,9 @@
 #include "body/model.h"
 #include "body/motion.h"
 #include "fitting/synthetic_keypoints.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
+#include "io/outputs.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -28,15 +30,20 @@ void run(const Options& o) {
   const body::Motion motion =
       o.scripted ? fitting::speaking_motion(model, o.scripted, o.noise.seed)
                  : body::read_motion(o.motion, model.num_betas, model.num_expression);
-  if (!o.save_motion.empty()) body::write_motion(o.save_motion, motion);
   const auto frames = fitting::synthetic_keypoints(model, motion, o.camera, o.noise);
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (!std::filesystem::is_directory(o.out))
-    throw InputError(o.out + ": cannot create the keypoint folder");
+  // The folder and --save-motion appear together, complete, or not at all: fit would take a
+  // partial folder for a shorter video.
+  io::AtomicFolder folder(o.out);
+  io::Outputs outputs({o.model, o.motion});
+  io::AtomicFile* saved =
+      o.save_motion.empty() ? nullptr : &outputs.add(o.save_motion, "--save-motion");
   for (size_t t = 0; t < frames.size(); ++t)
-    fitting::write_keypoint_file(fitting::keypoint_file_name(o.out, o.stem, (long long)t),
-                                 {frames[t]});
+    fitting::write_keypoint_file(
+        fitting::keypoint_file_name(folder.temp_path().string(), o.stem, (long long)t),
+        {frames[t]});
+  if (saved) body::write_motion(saved->temp_path(), motion);
+  folder.commit();
+  outputs.commit();
   std::printf(
       "wrote %zu keypoint files (%.0fx%.0f, focal %.0f px, noise %.1f px, dropout %.3f, "
       "glitch %.3f, seed %u) -> %s\n",

@@ -19,6 +19,7 @@
 #include "body/model.h"
 #include "body/motion.h"
 #include "fitting/openpose.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
 #include "render/keypoints.h"
 #include "render/pictures.h"
@@ -140,8 +141,10 @@ void run(const Options& o) {
 
   Device device;
   std::unique_ptr<render::VideoWriter> video;
+  // A PNG sequence appears whole or not at all (a full disk once left a partial folder).
+  std::unique_ptr<io::AtomicFolder> pictures;
   if (folder) {
-    fs::create_directories(o.out);
+    pictures = std::make_unique<io::AtomicFolder>(o.out);
   } else {
     render::VideoSettings settings;
     settings.width = width;
@@ -168,7 +171,7 @@ void run(const Options& o) {
     if (job.raster.pass != render::Pass::Shaded) {
       char name[32];
       std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
-      write_pass_png(job.raster.pass, fs::path(o.out) / name, width, height, px);
+      write_pass_png(job.raster.pass, pictures->temp_path() / name, width, height, px);
       return;
     }
     if (direct) {
@@ -185,11 +188,12 @@ void run(const Options& o) {
     } else {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%06lld.png", static_cast<long long>(t));
-      render::write_png(fs::path(o.out) / name, frame);
+      render::write_png(pictures->temp_path() / name, frame);
     }
   });
   if (progress) std::fprintf(stderr, "\n");
   if (video) video->finish();
+  if (pictures) pictures->commit();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "rendered %lld frames of %ux%u (%s pass, %s camera) in %.2f s (%.1f frames/s) -> %s\n",

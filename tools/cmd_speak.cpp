@@ -6,18 +6,16 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
-
-#include <unistd.h>
 
 #include "audio/write_wav.h"
 #include "body/model.h"
 #include "body/motion.h"
 #include "body/procedural.h"
+#include "io/atomic_file.h"
 #include "io/error.h"
-#include "io/outputs.h"
+#include "io/scratch_folder.h"
 #include "nn/gesture_model.h"
 #include "pipeline/speech_video.h"
 #include "runtime/device.h"
@@ -40,22 +38,6 @@ struct SpeakArgs {
   bool no_mark = false;
 };
 
-// A folder of this process's own for the synthesised speech, removed on the way out.
-class Scratch {
- public:
-  Scratch() : path_(fs::temp_directory_path() / ("vkgesture-speak-" + std::to_string(getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~Scratch() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 void run(const SpeakArgs& a) {
   if (a.audio.empty() == a.text.empty())
     throw InputError("speak: give exactly one of --audio IN.wav and --text \"...\"");
@@ -72,31 +54,19 @@ void run(const SpeakArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  // Checked before any work: each in an existing folder, none an input or another output.
-  std::vector<std::pair<fs::path, std::string>> outs{{a.out, "--out"}};
-  if (!a.save_speech.empty()) outs.emplace_back(a.save_speech, "--save-speech");
-  if (!a.save_motion.empty()) outs.emplace_back(a.save_motion, "--save-motion");
-  for (size_t i = 0; i < outs.size(); ++i) {
-    io::check_output_path(outs[i].first, outs[i].second);
-    for (const fs::path& in : {a.weights, a.audio, a.model})
-      if (!in.empty() && io::same_file(in, outs[i].first))
-        throw InputError(outs[i].first.string() + " (" + outs[i].second + ") is also an input");
-    for (size_t j = 0; j < i; ++j)
-      if (io::same_file(outs[j].first, outs[i].first))
-        throw InputError(outs[i].first.string() + " (" + outs[i].second +
-                         ") is also the output of " + outs[j].second);
-  }
+  // The outputs were checked against the inputs and each other before this ran (main).
   if (!fs::is_regular_file(a.weights))
     throw InputError(a.weights.string() + ": no such checkpoint (--weights; train writes one)");
 
   const body::Model body =
       a.model.empty() ? body::load_procedural_model() : body::load_model(a.model);
-  Scratch scratch;
+  // The speech espeak-ng makes stays in a private folder until the video is done.
+  io::ScratchFolder scratch("vkgesture-speak-");
   fs::path speech = a.audio;
   if (!a.text.empty()) {
     speaker::Utterance u{a.text, a.voice, a.words_per_minute, 50};
     const audio::Audio spoken = speaker::speak(u, scratch.path());
-    speech = a.save_speech.empty() ? scratch.path() / "speech.wav" : a.save_speech;
+    speech = scratch.path() / "speech.wav";
     audio::write_wav(speech, spoken.samples, spoken.sample_rate);
   }
 
@@ -106,6 +76,11 @@ void run(const SpeakArgs& a) {
   const pipeline::SpeechVideoTimes times = pipeline::make_speech_video(
       device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);
   if (!a.save_motion.empty()) body::write_motion(a.save_motion, motion);
+  if (!a.save_speech.empty() && !a.text.empty()) {
+    io::AtomicFile kept(a.save_speech);
+    fs::copy_file(speech, kept.temp_path());
+    kept.commit();
+  }
   std::printf(
       "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; features after %.2f s, first "
       "frame encoding after %.2f s (%u of %u windows generated), generation done after %.2f s, "

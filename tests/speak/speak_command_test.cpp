@@ -207,6 +207,47 @@ TEST_F(SpeakCommand, WeightsThatOverflowStopTheStreamWithTheGenerationError) {
   EXPECT_FALSE(fs::exists(dir() / "overflow.mp4"));
 }
 
+// The speech of --text once went to /tmp/vkgesture-speak-<pid>, reused when it existed and
+// followed when it was a symbolic link: anyone could choose where the speech was written.
+TEST_F(SpeakCommand, TheScratchFolderIsPrivate) {
+  const fs::path tmp = dir() / "tmp_private", planted = dir() / "planted";
+  fs::create_directories(tmp);
+  fs::create_directories(planted);
+  // exec keeps the shell's process number, so $$ is the number vkgesture runs as.
+  const test::Result r =
+      shell("cd " + dir().string() + " && TMPDIR=" + tmp.string() + " sh -c 'ln -s " +
+            planted.string() + " \"$TMPDIR/vkgesture-speak-$$\" && exec " + vkgesture() +
+            " speak --weights w.safetensors --text hello --out private.mp4 "
+            "--size 64x64 --msaa 1'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::is_empty(planted)) << "speak wrote through a planted link";
+  // Nothing else is left in the temporary folder.
+  size_t left = 0;
+  for (const auto& entry : fs::directory_iterator(tmp)) left += !fs::is_symlink(entry.path());
+  EXPECT_EQ(left, 0u);
+}
+
+// SIGTERM while the video encodes: no scratch folder, partial video or ffmpeg log is left.
+TEST_F(SpeakCommand, ASignalLeavesNothingBehind) {
+  const fs::path tmp = dir() / "tmp_signal", out = dir() / "signal";
+  fs::create_directories(tmp);
+  fs::create_directories(out);
+  std::string text;
+  for (int i = 0; i < 20; ++i) text += "This sentence is here to make the speech long. ";
+  const test::Result r =
+      shell("cd " + out.string() + " && (TMPDIR=" + tmp.string() + " " + vkgesture() +
+            " speak --weights ../w.safetensors --text '" + text +
+            "' --out v.mp4 --size 256x256 --msaa 1 > log.txt 2>&1 & pid=$!; "
+            "for i in $(seq 1200); do ls -a | grep -q '^\.v\.mp4\.tmp' && break; sleep 0.05; done; "
+            "kill -TERM $pid; wait $pid; echo status $?)");
+  EXPECT_NE(r.output.find("status 143"), std::string::npos) << r.output;
+  std::vector<std::string> left;
+  for (const fs::path& folder : {tmp, out})
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (entry.path().filename() != "log.txt") left.push_back(entry.path().string());
+  EXPECT_TRUE(left.empty()) << left.front();
+}
+
 TEST_F(SpeakCommand, WithoutEspeakNamesThePackage) {
   // The binary is run by its full path; with no espeak-ng on PATH the text cannot be spoken.
   const test::Result r = shell("cd " + dir().string() + " && env PATH=/nonexistent " + vkgesture() +
