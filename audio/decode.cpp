@@ -140,4 +140,12 @@ bool is_silent(const Audio& audio) {
   return true;
 }
 
+void require_speech_sample_rate(const std::filesystem::path& path) {
+  const int rate = probe(path).sample_rate;
+  if (rate < kMinSpeechSampleRate || rate > kMaxSpeechSampleRate)
+    throw InputError(path.string() + ": sample rate " + std::to_string(rate) +
+                     " Hz; speech needs " + std::to_string(kMinSpeechSampleRate) + " to " +
+                     std::to_string(kMaxSpeechSampleRate) + " Hz");
+}
+
 }  // namespace vkg::audio

@@ -16,6 +16,11 @@ struct Audio {
 };
 
 // What the header says, without decoding: for cheap checks before the work.
+// Speech needs the 300-3400 Hz band, so below 4 kHz there is nothing to analyse or hear;
+// the upper bound is past any audio format's (a header gone wrong).
+inline constexpr int kMinSpeechSampleRate = 4000;
+inline constexpr int kMaxSpeechSampleRate = 1000000;
+
 struct AudioInfo {
   int sample_rate = 0;
   int channels = 0;
@@ -23,6 +28,10 @@ struct AudioInfo {
 };
 // Throws naming the file when it is missing, not a regular file, empty or not audio.
 AudioInfo probe(const std::filesystem::path& path);
+
+// From the header: a sample rate outside the two bounds above is a vkg::InputError naming the
+// file (a 1 Hz file of 100 samples would otherwise be 100 s of video).
+void require_speech_sample_rate(const std::filesystem::path& path);
 
 // Samples beyond this many times full scale are refused: they are not speech but a broken
 // float file, and their squares overflow float32 in the analysis.

@@ -134,6 +134,13 @@ void ParameterRegistry::from_safetensors(const io::SafeTensors& file, const std:
                                 " floats, the registry lays out " + std::to_string(end_));
   for (const auto& p : params_) {
     std::vector<float> values = io::read_f32(file.at(prefix + p.name, where), wide(p.shape), where);
+    // A variance below zero would make BatchNorm's 1/sqrt(var + eps) NaN in eval mode.
+    if (p.name.ends_with(".running_var"))
+      for (size_t i = 0; i < values.size(); ++i)
+        if (values[i] < 0)
+          throw InputError(where + ": tensor '" + prefix + p.name + "' element " +
+                           std::to_string(i) + " = " + std::to_string(values[i]) +
+                           "; a variance is never negative");
     std::copy(values.begin(), values.end(), flat.begin() + std::ptrdiff_t(p.offset));
   }
   for (const auto& c : counters_) {

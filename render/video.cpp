@@ -1,11 +1,13 @@
 #include "render/video.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +33,45 @@ std::string last_line(const std::filesystem::path& log) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+// How long ffmpeg may read nothing before it is taken for hung: VKG_FFMPEG_STALL_SECONDS, or
+// a minute (an encoder keeps reading its input; even an 8K frame takes seconds, not minutes).
+int stall_milliseconds() {
+  const char* text = std::getenv("VKG_FFMPEG_STALL_SECONDS");
+  const double seconds = text && *text ? std::atof(text) : 60.0;
+  return int(std::clamp(seconds, 0.001, 86400.0) * 1000);
+}
+
+// ffmpeg's exit status alone is not trusted: an MP4 it finished has ftyp, moov and mdat boxes
+// at the top level (the box sizes chain through the whole file).
+bool is_complete_mp4(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  if (!in || ec) return false;
+  bool ftyp = false, moov = false, mdat = false;
+  for (uint64_t at = 0; at < size;) {
+    unsigned char header[16];
+    in.seekg(std::streamoff(at));
+    if (!in.read(reinterpret_cast<char*>(header), 8)) return false;
+    uint64_t box = uint64_t(header[0]) << 24 | uint64_t(header[1]) << 16 |
+                   uint64_t(header[2]) << 8 | header[3];
+    const std::string type(reinterpret_cast<const char*>(header + 4), 4);
+    if (box == 1) {  // a 64-bit size follows
+      if (!in.read(reinterpret_cast<char*>(header + 8), 8)) return false;
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = box << 8 | header[i];
+    } else if (box == 0) {
+      box = size - at;  // to the end of the file
+    }
+    if (box < 8 || box > size - at) return false;
+    ftyp |= type == "ftyp";
+    moov |= type == "moov";
+    mdat |= type == "mdat";
+    at += box;
+  }
+  return ftyp && moov && mdat;
 }
 
 std::string format_fps(double fps) {
@@ -150,7 +191,18 @@ void VideoWriter::write(std::span<const std::byte> rgba) {
   const std::byte* p = rgba.data();
   size_t left = rgba.size();
   while (left > 0) {
-    ssize_t n = send(socket_, p, left, MSG_NOSIGNAL);
+    pollfd ready{socket_, POLLOUT, 0};
+    const int polled = poll(&ready, 1, stall_milliseconds());
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) {
+      kill(pid_, SIGKILL);  // hung: it would never exit on its own
+      char waited[32];
+      std::snprintf(waited, sizeof waited, "%g", stall_milliseconds() / 1000.0);
+      fail(std::string("(it read nothing for ") + waited + " s: hung) after " +
+           std::to_string(frames_) + " frames");
+    }
+    ssize_t n = send(socket_, p, left, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) fail("after " + std::to_string(frames_) + " frames");
     p += n;
@@ -172,6 +224,14 @@ void VideoWriter::finish() {
     throw std::runtime_error("ffmpeg failed at the end of " + std::to_string(frames_) +
                              " frames writing " + destination_.string() + " (no file written)" +
                              (detail.empty() ? "" : ": " + detail));
+  }
+  if (!is_complete_mp4(temp_)) {
+    std::error_code ignored;
+    std::filesystem::remove(temp_, ignored);
+    throw std::runtime_error(
+        "ffmpeg exited cleanly but wrote no complete MP4 (no ftyp, moov and "
+        "mdat boxes) for " +
+        destination_.string() + " (no file written)");
   }
   std::filesystem::rename(temp_, destination_);
   temp_on_signal_.release();

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/error.h"
 #include "io/remove_on_signal.h"
 
 extern char** environ;
@@ -18,8 +19,8 @@ extern char** environ;
 namespace vkg::speaker {
 namespace {
 
-// Runs argv[0] found on PATH with its output discarded; returns the exit status, or throws
-// when it cannot be started.
+// Runs argv[0] found on PATH with its output and errors discarded; returns the exit status, or
+// throws when it cannot be started.
 int run(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
@@ -28,6 +29,8 @@ int run(const std::vector<std::string>& args) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  // Its errors would be a second line beside ours (the caller names the cause).
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
   const int started = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -64,8 +67,10 @@ audio::Audio speak(const Utterance& u, const std::filesystem::path& scratch,
   std::filesystem::remove(text_path);
   if (status != 0) {
     std::filesystem::remove(wav_path);
-    throw std::runtime_error(program + " failed (exit status " + std::to_string(status) +
-                             ") for voice " + u.voice + " on: " + u.text);
+    // espeak-ng exits 1 for a voice it does not have: say which, not the whole text.
+    throw InputError("--voice " + u.voice + ": " + program + " failed (exit status " +
+                     std::to_string(status) + "); `" + program +
+                     " --voices` lists the voices it has");
   }
   audio::Audio speech = audio::decode(wav_path);
   std::filesystem::remove(wav_path);

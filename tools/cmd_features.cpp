@@ -34,9 +34,8 @@ bool is_npy(const std::filesystem::path& path) {
   return extension == ".npy";
 }
 
-// Speech analysis needs the 300-3400 Hz band, so below this there is nothing to analyse.
-constexpr int kMinSampleRate = 4000;
-constexpr int kMaxSampleRate = 1000000;
+constexpr int kMinSampleRate = audio::kMinSpeechSampleRate;
+constexpr int kMaxSampleRate = audio::kMaxSpeechSampleRate;
 // Longer than any speech recording (about four days at 30 fps): a rate or length gone wrong.
 constexpr double kMaxVideoFrames = 1e7;
 

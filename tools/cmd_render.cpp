@@ -114,6 +114,7 @@ void run(const Options& o) {
   body::Model model = body::load_model(o.model);
   body::Motion motion = body::read_motion(o.motion, model.num_betas, model.num_expression);
   if (!o.audio.empty()) {
+    audio::require_speech_sample_rate(o.audio);
     audio::Audio speech = audio::decode(o.audio);
     audio::Clock clock(o.fps, speech.sample_rate, int64_t(speech.samples.size()));
     job.frames = clock.frames();  // the audio is the clock: the video covers it to the frame

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "audio/decode.h"
 #include "audio/write_wav.h"
 #include "body/model.h"
 #include "body/motion.h"
@@ -55,6 +56,7 @@ void run(const SpeakArgs& a) {
     throw InputError(e.what());
   }
   // The outputs were checked against the inputs and each other before this ran (main).
+  if (!a.audio.empty()) audio::require_speech_sample_rate(a.audio);
   if (!fs::is_regular_file(a.weights))
     throw InputError(a.weights.string() + ": no such checkpoint (--weights; train writes one)");
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "body/motion.h"
+#include "io/input_file.h"
 
 namespace vkg {
 namespace {
@@ -378,6 +380,53 @@ TEST(RenderCommand, FfmpegDyingMidStreamLeavesNoFile) {
   EXPECT_NE(r.output.find("ffmpeg exited with status 3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("simulated encoder crash"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(dir)) << "neither the video nor a temporary file is left";
+}
+
+// An ffmpeg that reads nothing once blocked render forever; one that exits 0 without writing
+// an MP4 once gave exit 0 and a broken file.
+TEST(RenderCommand, AHungOrLyingFfmpegIsAFailure) {
+  const Inputs& in = inputs();
+  fs::path dir = scratch() / "hung";
+  fs::create_directories(dir);
+  fs::path hung = scratch() / "hung_ffmpeg.sh", lying = scratch() / "lying_ffmpeg.sh";
+  std::ofstream(hung) << "#!/bin/sh\nexec sleep 600\n";
+  // The output is its last argument; it reads everything and writes garbage there.
+  std::ofstream(lying) << "#!/bin/sh\ncat > /dev/null\nfor a; do out=$a; done\n"
+                          "echo garbage > \"$out\"\nexit 0\n";
+  fs::permissions(hung, fs::perms::owner_all);
+  fs::permissions(lying, fs::perms::owner_all);
+  const fs::path out = dir / "video.mp4";
+  const auto start = std::chrono::steady_clock::now();
+  Result r = shell("VKG_FFMPEG_STALL_SECONDS=1 VKG_FFMPEG=" + hung.string() + " " + in.args() +
+                   " --size 256x256 --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("it read nothing for 1 s: hung"), std::string::npos) << r.output;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  r = shell("VKG_FFMPEG=" + lying.string() + " " + in.args() + " --size 64x64 --out " +
+            out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("wrote no complete MP4"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir)) << "neither the video nor a temporary file is left";
+}
+
+// Speech below 4 kHz has nothing to hear: a 1 Hz header once made 3000 frames of video.
+TEST(RenderCommand, AudioBelowSpeechRatesIsRefused) {
+  const Inputs& in = inputs();
+  fs::path slow = scratch() / "one_hz.wav";
+  ASSERT_EQ(
+      shell("ffmpeg -v error -y -f lavfi -i sine=duration=1 -ar 16000 " + slow.string()).status, 0);
+  // The rate fields of the canonical 44-byte header: 1 sample and 2 bytes a second.
+  std::string wav = io::read_file(slow);
+  const uint32_t rate = 1, bytes = 2;
+  wav.replace(24, 4, reinterpret_cast<const char*>(&rate), 4);
+  wav.replace(28, 4, reinterpret_cast<const char*>(&bytes), 4);
+  std::ofstream(slow, std::ios::binary) << wav;
+  fs::path out = scratch() / "one_hz.mp4";
+  Result r = shell(in.args() + " --audio " + slow.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("one_hz.wav: sample rate 1 Hz; speech needs 4000"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(RenderCommand, BadOptionsAreInputErrors) {
