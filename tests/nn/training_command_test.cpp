@@ -223,6 +223,23 @@ TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
   EXPECT_THAT(r.err, HasSubstr("'vkgesture.config' 'batch' is -3; expected a count from 1"));
 }
 
+TEST_F(TrainingCommand, ANegativeRunningVarianceIsRefused) {
+  ASSERT_EQ(run(kTrain + "--steps 1 --out var_source.safetensors").status, 0);
+  io::SafeTensors f = io::read_safetensors(dir() / "var_source.safetensors");
+  for (io::SafeTensor& t : f.tensors)
+    if (t.name == "audio.c1.bn.running_var") {
+      const float minus_one = -1;
+      std::memcpy(t.data.data() + 4, &minus_one, 4);
+    }
+  io::write_safetensors(dir() / "negative_var.safetensors", f);
+  Result r = run("generate --weights negative_var.safetensors --audio speaker/clip_000.wav --out "
+                 "var.npz");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("negative_var.safetensors: tensor 'audio.c1.bn.running_var' "
+                               "element 1 = -1"));
+  EXPECT_FALSE(std::filesystem::exists(dir() / "var.npz"));
+}
+
 // --resume continues one run: an option given that differs from the checkpoint's is refused
 // by name, one not given is the checkpoint's, and other speaker data is refused.
 TEST_F(TrainingCommand, ResumingTakesOnlyItsOwnRun) {

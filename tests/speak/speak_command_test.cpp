@@ -272,12 +272,16 @@ TEST_F(SpeakCommand, BadInputsGetOneClearError) {
       {"--text hi --out a.mp4 --camera sideways", "sideways"},
       {"--audio speaker/clip_000.wav --out speaker/clip_000.wav", "is also an input"},
       {"--text hi --out no/such/folder/a.mp4", "folder"},
+      {"--text 'a secret text' --voice nosuch --out a.mp4", "--voice nosuch: espeak-ng failed"},
+      {"--audio speaker/clip_000.wav --fps nan --out a.mp4", "--fps: value nan is not a finite"},
   };
   for (const Case& c : cases) {
     const test::Result r = shell(speak(c.weights) + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_FALSE(fs::exists(dir() / "a.mp4")) << c.args;
+    EXPECT_EQ(r.output.find("secret"), std::string::npos) << "the text was echoed: " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }
 }
 
