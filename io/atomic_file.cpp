@@ -1,7 +1,11 @@
 #include "io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <fstream>
 #include <random>
@@ -14,10 +18,15 @@
 namespace vkg::io {
 namespace {
 
+// ".NAME.tmp-PID-RANDOM": the process number tells a later run whose file it was.
+std::string temp_prefix(const std::filesystem::path& destination) {
+  return "." + destination.filename().string() + ".tmp-";
+}
+
 std::filesystem::path temp_name_for(const std::filesystem::path& destination) {
   std::random_device rd;
   std::ostringstream name;
-  name << "." << destination.filename().string() << ".tmp" << std::hex << rd() << rd();
+  name << temp_prefix(destination) << ::getpid() << "-" << std::hex << rd() << rd();
   return destination.parent_path() / name.str();
 }
 
@@ -55,6 +64,21 @@ void AtomicFile::commit() {
     throw std::runtime_error(destination_.string() + ": cannot rename into place: " + ec.message());
   on_signal_.release();
   committed_ = true;
+}
+
+void remove_stale_temps(const std::filesystem::path& destination) {
+  const std::string prefix = temp_prefix(destination);
+  auto folder =
+      destination.parent_path().empty() ? std::filesystem::path(".") : destination.parent_path();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with(prefix) || !entry.is_regular_file(ec)) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    // Only a writer that is gone: kill(pid, 0) fails with ESRCH for no such process.
+    if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(entry.path(), ec);
+  }
 }
 
 void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write) {

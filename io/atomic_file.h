@@ -32,6 +32,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Removes the temporary files of `destination` left by a process that no longer runs (one
+// killed by SIGKILL mid-write; the signals it can handle clean up themselves).
+void remove_stale_temps(const std::filesystem::path& destination);
+
 // Streams `write` into the temporary file of `file` without committing it (for a set of
 // outputs committed together, io/outputs.h); throws naming the destination.
 void write_to(AtomicFile& file, const std::function<void(std::ostream&)>& write);

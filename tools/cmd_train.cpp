@@ -229,6 +229,9 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     outputs.add(args.plot, "--plot");
     if (!args.best.empty()) outputs.add(args.best, "--best");
   }
+  // A checkpoint is megabytes: what a killed run was writing is not left to pile up.
+  for (const auto* path : {&args.out, &args.log, &args.plot, &args.best})
+    if (!path->empty()) io::remove_stale_temps(*path);
   if (args.resume && !std::filesystem::exists(args.out))
     throw InputError(args.out.string() + ": --resume needs the checkpoint of the run to continue");
   std::optional<io::SafeTensors> checkpoint;

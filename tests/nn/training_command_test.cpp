@@ -232,8 +232,9 @@ TEST_F(TrainingCommand, ANegativeRunningVarianceIsRefused) {
       std::memcpy(t.data.data() + 4, &minus_one, 4);
     }
   io::write_safetensors(dir() / "negative_var.safetensors", f);
-  Result r = run("generate --weights negative_var.safetensors --audio speaker/clip_000.wav --out "
-                 "var.npz");
+  Result r =
+      run("generate --weights negative_var.safetensors --audio speaker/clip_000.wav --out "
+          "var.npz");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("negative_var.safetensors: tensor 'audio.c1.bn.running_var' "
                                "element 1 = -1"));
@@ -293,6 +294,19 @@ TEST_F(TrainingCommand, OutputsNeverReplaceTheDataOrEachOther) {
   }
   EXPECT_EQ(io::read_file(dir() / "speaker" / "clip_000.npz"), clip);
   EXPECT_FALSE(std::filesystem::exists(dir() / "o.safetensors"));
+}
+
+// A run killed by SIGKILL mid-write leaves its temporary checkpoint; the next run removes it,
+// and never one of a writer still running.
+TEST_F(TrainingCommand, TheTemporaryFilesOfAKilledRunAreRemoved) {
+  const auto gone = dir() / ".stale.safetensors.tmp-999999999-5eed";
+  const auto alive = dir() / (".stale.safetensors.tmp-" + std::to_string(::getpid()) + "-5eed");
+  std::ofstream(gone) << "partial";
+  std::ofstream(alive) << "being written";
+  ASSERT_EQ(run(kTrain + "--steps 1 --out stale.safetensors").status, 0);
+  EXPECT_FALSE(std::filesystem::exists(gone));
+  EXPECT_TRUE(std::filesystem::exists(alive));
+  std::filesystem::remove(alive);
 }
 
 TEST_F(TrainingCommand, CheckpointsWithoutTrainingStateAreNamed) {
