@@ -1,5 +1,7 @@
 #include "io/outputs.h"
 
+#include <unistd.h>
+
 #include "io/error.h"
 
 namespace vkg::io {
@@ -31,6 +33,9 @@ void check_output_path(const std::filesystem::path& path, const std::string& opt
     throw InputError(name + ": folder " + folder.string() + " does not exist");
   if (!std::filesystem::is_directory(folder_status))
     throw InputError(name + ": " + folder.string() + " is not a folder");
+  // Found now rather than after an hour of training (the temporary file goes there too).
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw InputError(name + ": folder " + folder.string() + " is not writable");
   auto status = std::filesystem::symlink_status(path, ec);
   if (std::filesystem::is_symlink(status)) status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) return;

@@ -196,6 +196,16 @@ TEST(OutputSafety, EveryOutputLocationIsCheckedBeforeTheWork) {
                      "nowhere does not exist");
 }
 
+TEST(OutputSafety, AReadOnlyFolderIsRefusedBeforeTheWork) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root may write into any folder";
+  auto motion = write_motion("readonly.npz", 2);
+  auto folder = scratch() / "read_only";
+  fs::create_directories(folder);
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec);
+  expect_input_error(run(skin(motion) + " --cpu --out " + q(folder / "v.npy")), "is not writable");
+  fs::permissions(folder, fs::perms::owner_all);
+}
+
 TEST(OutputSafety, SkinWritesBothOutputsWhenAllSucceeded) {
   auto motion = write_motion("ok.npz", 3);
   auto v = scratch() / "ok_v.npy", j = scratch() / "ok_j.npy";
