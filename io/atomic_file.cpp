@@ -20,7 +20,10 @@ namespace {
 
 // ".NAME.tmp-PID-RANDOM": the process number tells a later run whose file it was.
 std::string temp_prefix(const std::filesystem::path& destination) {
-  return "." + destination.filename().string() + ".tmp-";
+  std::string prefix(1, '.');  // appended: GCC 12 warns falsely (-Wrestrict) on "." + name
+  prefix += destination.filename().string();
+  prefix += ".tmp-";
+  return prefix;
 }
 
 std::filesystem::path temp_name_for(const std::filesystem::path& destination) {

@@ -26,8 +26,10 @@ AtomicFolder::AtomicFolder(std::filesystem::path destination)
   std::filesystem::create_directories(parent, ec);  // as mkdir -p would
   if (!std::filesystem::is_directory(parent, ec))
     throw InputError(name + ": cannot make its folder " + parent.string());
-  const std::string pattern =
-      (parent / ("." + destination_.filename().string() + ".tmp-XXXXXX")).string();
+  std::string hidden(1, '.');  // appended: GCC 12 warns falsely (-Wrestrict) on "." + name
+  hidden += destination_.filename().string();
+  hidden += ".tmp-XXXXXX";
+  const std::string pattern = (parent / hidden).string();
   std::vector<char> made(pattern.begin(), pattern.end());
   made.push_back('\0');
   if (!::mkdtemp(made.data()))

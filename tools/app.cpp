@@ -45,7 +45,9 @@ void add_commands(CLI::App& app) {
   add_demo(app);
   for (CLI::App* command : app.get_subcommands({}))
     for (CLI::Option* option : command->get_options())
-      if (option->get_type_name().starts_with("FLOAT")) option->check(kFinite);
+      // First (transform() puts it before the option's own checks): their messages for inf
+      // print DBL_MAX in full.
+      if (option->get_type_name().starts_with("FLOAT")) option->transform(kFinite);
 }
 
 void check_command(const CLI::App& app) {

@@ -230,8 +230,7 @@ TEST(CommandLine, EveryFloatingOptionRefusesNanAndInfinity) {
       for (const char* value : {"nan", "inf", "-inf", "1e999"}) {
         Line line(*c);
         line.set(*o, value);
-        // "value nan is not a finite number", or the option's own range check saying so.
-        expect_refused(line.args(), o->get_name() + ": ", std::string(value) + " ");
+        expect_refused(line.args(), o->get_name() + ": value " + value, "is not a finite number");
       }
     }
   EXPECT_GE(options, 15u);  // the walk found them
