@@ -238,7 +238,7 @@ TEST_F(SpeakCommand, ASignalLeavesNothingBehind) {
       shell("cd " + out.string() + " && (TMPDIR=" + tmp.string() + " " + vkgesture() +
             " speak --weights ../w.safetensors --text '" + text +
             "' --out v.mp4 --size 256x256 --msaa 1 > log.txt 2>&1 & pid=$!; "
-            "for i in $(seq 1200); do ls -a | grep -q '^\.v\.mp4\.tmp' && break; sleep 0.05; done; "
+            "for i in $(seq 1200); do ls -a | grep -q '^[.]v[.]mp4[.]tmp' && break; sleep 0.05; done; "
             "kill -TERM $pid; wait $pid; echo status $?)");
   EXPECT_NE(r.output.find("status 143"), std::string::npos) << r.output;
   std::vector<std::string> left;
