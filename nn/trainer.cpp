@@ -94,7 +94,7 @@ TrainOptions TrainOptions::from_json(const std::string& text, const std::string&
     const double x = v.is_number() ? v.get<double>() : std::nan("");
     if (!(x >= low && x <= high))
       throw InputError(key + " '" + name + "' is " + v.dump() + "; expected a number in [" +
-                       std::to_string(low) + ", " + std::to_string(high) + "]");
+                       nlohmann::json(low).dump() + ", " + nlohmann::json(high).dump() + "]");
     return x;
   };
   auto count = [&](const char* name, uint64_t low, uint64_t high) {
