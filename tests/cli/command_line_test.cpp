@@ -67,7 +67,7 @@ bool is_output(const CLI::App& command, const CLI::Option& option) {
 }
 
 bool is_flag(const CLI::Option& option) {
-  return option.get_type_size() == 0;
+  return option.get_expected_max() == 0 || option.get_type_name().empty();
 }
 
 bool is_number(const CLI::Option& option) {
@@ -190,7 +190,9 @@ TEST(CommandLine, NoOutputMayBeAnInput) {
         Line line(*c);
         line.set(*in, input.string());
         line.set(*out, input.string());
-        expect_refused(line.args(), out->get_name(), "also an input");
+        // A folder output named as an existing file is refused as that.
+        expect_refused(line.args(), out->get_name(),
+                       role(*c, *out) == FileRole::Folder ? "is not a folder" : "also an input");
         EXPECT_EQ(io::read_file(input), "precious") << c->get_name() << " " << out->get_name();
       }
     }
