@@ -38,7 +38,7 @@ void encode_video(Device& device, const body::Model& body, const body::Motion& m
   job.fps = options.fps;
   job.mark = options.mark;
   // Converted on the GPU where the size allows: 1.5 bytes a pixel to pipe, not 4.
-  job.yuv420 = render::gpu_yuv420_size(options.width, options.height);
+  job.yuv420 = render::gpu_yuv420_size(device.info(), options.width, options.height);
   // The speech is the clock: the video covers it to the frame.
   job.frames =
       audio::Clock(options.fps, samples.sample_rate, int64_t(samples.samples.size())).frames();

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "render/camera.h"
+#include "runtime/device.h"
 #include "runtime/recorder.h"
 
 namespace vkg::render {
@@ -13,6 +14,13 @@ namespace vkg::render {
 // whole 32-bit words) and an even height. Others go to the encoder as RGBA.
 inline bool gpu_yuv420_size(uint32_t width, uint32_t height) {
   return width > 0 && height > 0 && width % 8 == 0 && height % 2 == 0;
+}
+
+// The sizes above whose RGBA frame `device` can bind whole (its storage buffer range: 128 MiB
+// on lavapipe, so 8192x8192 goes as RGBA instead of failing mid-render).
+inline bool gpu_yuv420_size(const DeviceInfo& device, uint32_t width, uint32_t height) {
+  return gpu_yuv420_size(width, height) &&
+         uint64_t(width) * height * 4 <= device.max_storage_buffer_range;
 }
 
 // Records the conversion of the pixels of `area` of the width x height RGBA8 frame `src`

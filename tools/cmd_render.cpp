@@ -135,12 +135,12 @@ void run(const Options& o) {
 
   // A plain video (nothing composited on the host) takes the frames as the GPU converts them
   // to yuv420p, marked by render_motion (sizes the GPU converts; others go as RGBA).
-  const bool direct =
-      !folder && !still && !footage && keypoints.empty() && render::gpu_yuv420_size(width, height);
+  Device device;
+  const bool direct = !folder && !still && !footage && keypoints.empty() &&
+                      render::gpu_yuv420_size(device.info(), width, height);
   job.yuv420 = direct;
   job.mark = direct && !o.no_mark;
 
-  Device device;
   std::unique_ptr<render::VideoWriter> video;
   // A PNG sequence appears whole or not at all (a full disk once left a partial folder).
   std::unique_ptr<io::AtomicFolder> pictures;

@@ -432,8 +432,8 @@ TEST(RenderCommand, AudioBelowSpeechRatesIsRefused) {
 TEST(RenderCommand, BadOptionsAreInputErrors) {
   const Inputs& in = inputs();
   fs::path out = scratch() / "bad.mp4";
-  for (std::string bad : {" --size 65x64", " --size 0x10", " --size big", " --pass depth",
-                          " --camera sideways", " --color 2,0,0"}) {
+  for (std::string bad : {" --size 65x64", " --size 0x10", " --size 4x4", " --size 16x15",
+                          " --size big", " --pass depth", " --camera sideways", " --color 2,0,0"}) {
     Result r = shell(in.args() + bad + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
     EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
