@@ -2,6 +2,7 @@
 // documented keys and shapes, and the joints `skin` poses from it project through the camera
 // onto the keypoints (trans is the body's translation in camera coordinates).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -66,6 +67,36 @@ TEST(FitCommand, MakeKeypointsFitSkinRoundTrip) {
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 20);
+  fs::remove_all(dir);
+}
+
+// Frames with nobody in them once fitted a default motion and reported "0.00 px"; a --report
+// in a missing folder once failed after --out was written. Both are refused before any work.
+TEST(FitCommand, NothingToFitAndOutputsThatCannotAllBeWrittenAreRefused) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("vkg_fit_refused_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "empty");
+  const std::string d = dir.string();
+  ASSERT_EQ(run("make-model --out " + d + "/body.npz"), 0);
+  for (int i = 0; i < 3; ++i)
+    std::ofstream(dir / "empty" / ("f_00000000000" + std::to_string(i) + "_keypoints.json"))
+        << R"({"version":1.3,"people":[]})";
+  const std::string fit = "fit --model " + d + "/body.npz --keypoints " + d + "/empty --out " + d +
+                          "/m.npz 2> " + d + "/err.txt";
+  int status = run(fit);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  std::ifstream err(dir / "err.txt");
+  std::string line;
+  std::getline(err, line);
+  EXPECT_NE(line.find("no person in any of its 3 frames"), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(dir / "m.npz"));
+
+  ASSERT_EQ(run("make-keypoints --model " + d + "/body.npz --scripted 3 --out " + d + "/kp"), 0);
+  status = run("fit --model " + d + "/body.npz --keypoints " + d + "/kp --out " + d +
+               "/m.npz --report " + d + "/nowhere/r.csv 2> /dev/null");
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  EXPECT_FALSE(fs::exists(dir / "m.npz"));
   fs::remove_all(dir);
 }
 
