@@ -114,7 +114,9 @@ TrainOptions TrainOptions::from_json(const std::string& text, const std::string&
   o.lr = number("lr", 1e-8, 1.0);
   o.seed = count("seed", 0, std::numeric_limits<uint64_t>::max());
   o.width = uint32_t(count("width", 8, 1024));
-  o.validation_fraction = number("validation_fraction", 0.0, 0.9);
+  // Checkpoints written before the split was recorded used the default.
+  if (j.contains("validation_fraction"))
+    o.validation_fraction = number("validation_fraction", 0.0, 0.9);
   const double big = std::numeric_limits<double>::max();
   o.losses.w_l1 = number("w_l1", 0.0, big);
   o.losses.w_velocity = number("w_velocity", 0.0, big);
