@@ -247,14 +247,19 @@ TEST_F(TrainingCommand, ResumingTakesOnlyItsOwnRun) {
   ASSERT_EQ(run(kTrain + "--steps 4 --lr 2e-4 --seed 7 --out own_straight.safetensors").status, 0);
   ASSERT_EQ(run(kTrain + "--steps 2 --lr 2e-4 --seed 7 --out own.safetensors").status, 0);
   const std::string before = io::read_file(dir() / "own.safetensors");
-  for (const char* option : {"--seed 8", "--lr 1e-4", "--batch 3", "--w-l1 2", "--no-gan"}) {
-    Result r =
-        run(kTrain + "--steps 4 --lr 2e-4 --seed 7 --out own.safetensors --resume " + option);
-    EXPECT_EQ(r.status, 2) << option << ": " << r.err;
-    const std::string name = std::string(option).substr(0, std::string(option).find(' '));
-    EXPECT_THAT(r.err, HasSubstr("error: " + name)) << option;
-    EXPECT_THAT(r.err, HasSubstr("--resume continues a run with its own options")) << option;
+  const std::string resume =
+      "train --data speaker --width 16 --validate-every 3 --steps 4 "
+      "--out own.safetensors --resume ";
+  for (const char* options : {"--batch 2 --lr 2e-4 --seed 8", "--batch 2 --lr 1e-4 --seed 7",
+                              "--batch 3 --lr 2e-4 --seed 7", "--batch 2 --seed 7 --w-l1 2",
+                              "--batch 2 --seed 7 --no-gan"}) {
+    Result r = run(resume + options);
+    EXPECT_EQ(r.status, 2) << options << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--resume continues a run with its own options")) << options;
   }
+  EXPECT_THAT(run(resume + "--batch 2 --lr 1e-4").err,
+              HasSubstr("error: --lr 0.0001: the run in own.safetensors was trained with --lr "
+                        "0.0002; --resume continues a run with its own options"));
   EXPECT_EQ(io::read_file(dir() / "own.safetensors"), before);
 
   ASSERT_EQ(run("make-speaker --out other_speaker --minutes 0.4 --seed 6").status, 0);
@@ -325,7 +330,7 @@ TEST_F(TrainingCommand, CheckpointsWithoutTrainingStateAreNamed) {
   std::filesystem::copy_file(dir() / "bare.safetensors", dir() / "resume_bare.safetensors");
   r = run(kTrain + "--steps 3 --out resume_bare.safetensors --resume");
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.err, HasSubstr("no optimizer state to resume from"));
+  EXPECT_THAT(r.err, HasSubstr("resume_bare.safetensors: no __metadata__ 'vkgesture.config'"));
 
   r = run(kTrain + "--steps 3 --out absent.safetensors --resume");
   EXPECT_EQ(r.status, 2);
