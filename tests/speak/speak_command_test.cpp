@@ -234,18 +234,29 @@ TEST_F(SpeakCommand, ASignalLeavesNothingBehind) {
   fs::create_directories(out);
   std::string text;
   for (int i = 0; i < 20; ++i) text += "This sentence is here to make the speech long. ";
-  const test::Result r =
-      shell("cd " + out.string() + " && (TMPDIR=" + tmp.string() + " " + vkgesture() +
-            " speak --weights ../w.safetensors --text '" + text +
-            "' --out v.mp4 --size 256x256 --msaa 1 > log.txt 2>&1 & pid=$!; "
-            "for i in $(seq 1200); do ls -a | grep -q '^[.]v[.]mp4[.]tmp' && break; sleep 0.05; done; "
-            "kill -TERM $pid; wait $pid; echo status $?)");
+  const test::Result r = shell(
+      "cd " + out.string() + " && (TMPDIR=" + tmp.string() + " " + vkgesture() +
+      " speak --weights ../w.safetensors --text '" + text +
+      "' --out v.mp4 --size 256x256 --msaa 1 > log.txt 2>&1 & pid=$!; "
+      "for i in $(seq 1200); do ls -a | grep -q '^[.]v[.]mp4[.]tmp' && break; sleep 0.05; done; "
+      "kill -TERM $pid; wait $pid; echo status $?)");
   EXPECT_NE(r.output.find("status 143"), std::string::npos) << r.output;
   std::vector<std::string> left;
   for (const fs::path& folder : {tmp, out})
     for (const auto& entry : fs::directory_iterator(folder))
       if (entry.path().filename() != "log.txt") left.push_back(entry.path().string());
   EXPECT_TRUE(left.empty()) << left.front();
+}
+
+// --save-speech once appeared although the video failed.
+TEST_F(SpeakCommand, TheSpeechIsKeptOnlyWithTheVideo) {
+  const test::Result r =
+      shell("cd " + dir().string() + " && VKG_FFMPEG=/nonexistent/ffmpeg " + vkgesture() +
+            " speak --weights w.safetensors --text hello --out failed.mp4 "
+            "--save-speech failed.wav --size 64x64 --msaa 1");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir() / "failed.wav"));
+  EXPECT_FALSE(fs::exists(dir() / "failed.mp4"));
 }
 
 TEST_F(SpeakCommand, WithoutEspeakNamesThePackage) {
