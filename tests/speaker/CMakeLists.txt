@@ -19,7 +19,7 @@ vkg_add_cli_failure_test(speaker_cli_bad_minutes REGEX "--minutes must be in .0,
 vkg_add_cli_failure_test(speaker_cli_missing_model REGEX "nowhere\\.npz"
                          ARGS make-speaker --out bad_speaker --minutes 0.1
                               --model ${CMAKE_CURRENT_SOURCE_DIR}/nowhere.npz)
-vkg_add_cli_failure_test(speaker_cli_out_is_a_file REGEX "CMakeLists\\.txt: cannot create the output folder"
+vkg_add_cli_failure_test(speaker_cli_out_is_a_file REGEX "CMakeLists\\.txt: exists and is not a folder"
                          ARGS make-speaker --out ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
 vkg_add_cli_failure_test(speaker_cli_no_espeak REGEX "needs the Debian package espeak-ng"
                          ARGS make-speaker --out no_espeak_speaker --minutes 0.1
