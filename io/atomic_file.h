@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/input_file.h"  // read_file, for the callers that found it here
+#include "io/remove_on_signal.h"
 
 namespace vkg::io {
 
@@ -27,8 +28,13 @@ class AtomicFile {
  private:
   std::filesystem::path destination_;
   std::filesystem::path temp_;
+  RemoveOnSignal on_signal_;  // an interrupted command leaves no temporary file
   bool committed_ = false;
 };
+
+// Removes the temporary files of `destination` left by a process that no longer runs (one
+// killed by SIGKILL mid-write; the signals it can handle clean up themselves).
+void remove_stale_temps(const std::filesystem::path& destination);
 
 // Streams `write` into the temporary file of `file` without committing it (for a set of
 // outputs committed together, io/outputs.h); throws naming the destination.

@@ -35,6 +35,9 @@ struct TrainOptions {
   double validation_fraction = speaker::DatasetOptions{}.validation_fraction;
   Dr2Options losses{.w_velocity = 5};  // weights; the optimizers' settings come from lr and gan
   std::string to_json() const;
+  // A checkpoint's "vkgesture.config"; every value range-checked as the command line checks
+  // it. Throws vkg::InputError naming `where` and the field.
+  static TrainOptions from_json(const std::string& text, const std::string& where);
 };
 
 // Eval-mode outputs on the validation windows (post-filtered as generation is) against them.

@@ -19,6 +19,7 @@
 #include "body/model.h"
 #include "body/motion.h"
 #include "fitting/openpose.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
 #include "render/keypoints.h"
 #include "render/pictures.h"
@@ -113,6 +114,7 @@ void run(const Options& o) {
   body::Model model = body::load_model(o.model);
   body::Motion motion = body::read_motion(o.motion, model.num_betas, model.num_expression);
   if (!o.audio.empty()) {
+    audio::require_speech_sample_rate(o.audio);
     audio::Audio speech = audio::decode(o.audio);
     audio::Clock clock(o.fps, speech.sample_rate, int64_t(speech.samples.size()));
     job.frames = clock.frames();  // the audio is the clock: the video covers it to the frame
@@ -133,15 +135,17 @@ void run(const Options& o) {
 
   // A plain video (nothing composited on the host) takes the frames as the GPU converts them
   // to yuv420p, marked by render_motion (sizes the GPU converts; others go as RGBA).
-  const bool direct =
-      !folder && !still && !footage && keypoints.empty() && render::gpu_yuv420_size(width, height);
+  Device device;
+  const bool direct = !folder && !still && !footage && keypoints.empty() &&
+                      render::gpu_yuv420_size(device.info(), width, height);
   job.yuv420 = direct;
   job.mark = direct && !o.no_mark;
 
-  Device device;
   std::unique_ptr<render::VideoWriter> video;
+  // A PNG sequence appears whole or not at all (a full disk once left a partial folder).
+  std::unique_ptr<io::AtomicFolder> pictures;
   if (folder) {
-    fs::create_directories(o.out);
+    pictures = std::make_unique<io::AtomicFolder>(o.out);
   } else {
     render::VideoSettings settings;
     settings.width = width;
@@ -168,7 +172,7 @@ void run(const Options& o) {
     if (job.raster.pass != render::Pass::Shaded) {
       char name[32];
       std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
-      write_pass_png(job.raster.pass, fs::path(o.out) / name, width, height, px);
+      write_pass_png(job.raster.pass, pictures->temp_path() / name, width, height, px);
       return;
     }
     if (direct) {
@@ -185,11 +189,12 @@ void run(const Options& o) {
     } else {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%06lld.png", static_cast<long long>(t));
-      render::write_png(fs::path(o.out) / name, frame);
+      render::write_png(pictures->temp_path() / name, frame);
     }
   });
   if (progress) std::fprintf(stderr, "\n");
   if (video) video->finish();
+  if (pictures) pictures->commit();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "rendered %lld frames of %ux%u (%s pass, %s camera) in %.2f s (%.1f frames/s) -> %s\n",

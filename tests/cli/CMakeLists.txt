@@ -29,3 +29,9 @@ vkg_add_cli_failure_test(cli_chart_no_column CODE 2 REGEX "sigma.csv: no column 
   ARGS chart --csv ${CMAKE_CURRENT_SOURCE_DIR}/data/sigma.csv --x sigma --y diversity --out chart_bad.png)
 vkg_add_cli_failure_test(cli_chart_not_a_number CODE 2 REGEX "not_a_number.csv: line 2: 'abc' is not a finite number"
   ARGS chart --csv ${CMAKE_CURRENT_SOURCE_DIR}/data/not_a_number.csv --x sigma --y pairwise --out chart_bad.png)
+
+# The command line walked as it is built: file roles, output checks and finite floats for every
+# command and option (tools/app.h, tools/file_options.h).
+vkg_add_test(command_line_test SOURCES command_line_test.cpp LIBS vkg_cli)
+target_compile_definitions(command_line_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(command_line_test vkgesture)
