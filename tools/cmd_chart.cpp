@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "io/error.h"
-#include "io/outputs.h"
 #include "render/chart.h"
 #include "tools/commands.h"
 
@@ -52,8 +51,6 @@ double number(const std::string& field, const std::string& csv, size_t line) {
 }
 
 void run(const Options& o) {
-  io::check_output_path(o.out, "--out");
-  if (io::same_file(o.csv, o.out)) throw InputError("--out would overwrite the --csv " + o.csv);
   std::ifstream in(o.csv);
   if (!in) throw InputError(o.csv + ": cannot be read");
   std::string line;
