@@ -76,8 +76,9 @@ void run(const Options& o) {
       throw InputError(o.csv + ": line " + std::to_string(n) + " has " + std::to_string(f.size()) +
                        " fields, the header " + std::to_string(header.size()));
     for (size_t k = 0; k < ys.size(); ++k) {
-      std::string name = o.y[k];
-      if (grouped) name = (ys.size() > 1 ? name + ", " : "") + o.series + " " + f[group];
+      std::string name = grouped && ys.size() == 1 ? std::string() : o.y[k];
+      if (grouped)
+        name.append(name.empty() ? "" : ", ").append(o.series).append(" ").append(f[group]);
       auto [it, added] = index.emplace(name, chart.series.size());
       if (added) {
         const auto rgb = kColours[chart.series.size() % kColours.size()];
