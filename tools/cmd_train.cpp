@@ -306,7 +306,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
       rows.push_back(csv_row(s, losses, &v, rate));
       std::printf(
           "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-          "body %.4f hands %.4f, liveliness %.2f, jitter %.2f, %.1f windows/s\n",
+          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, %.1f windows/s\n",
           terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
           v.face, v.body, v.hands, v.liveliness, v.jitter, rate);
       std::fflush(stdout);  // a log file follows the run, not its end

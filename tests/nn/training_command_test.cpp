@@ -163,9 +163,14 @@ TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
     rank.push_back(jitter > 1.5 ? 0 : liveliness >= 0.7 ? 2 : 1);
   }
   ASSERT_EQ(means.size(), 2u) << log;
+  // The log prints 4 digits; the choice is made on the full values, so equal printed values
+  // only say the two were within rounding.
+  const bool tie =
+      rank[0] == rank[1] && (rank[0] == 1 ? lively[0] == lively[1] : means[0] == means[1]);
+  if (tie) GTEST_SKIP() << "the two validations are equal as printed: " << log;
   const bool first = rank[0] != rank[1] ? rank[0] > rank[1]
-                     : rank[0] == 1     ? lively[0] >= lively[1]
-                                        : means[0] <= means[1];
+                     : rank[0] == 1     ? lively[0] > lively[1]
+                                        : means[0] < means[1];
   const std::string best_step = first ? "3" : "6";
   const io::SafeTensors best = io::read_safetensors(dir() / "best.safetensors");
   EXPECT_EQ(best.metadata.at("vkgesture.step"), best_step);
