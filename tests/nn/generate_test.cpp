@@ -81,16 +81,18 @@ double step_at(const Generated& g, uint32_t f) {
   return worst;
 }
 
+// The same speech through the same network with Eq. 2 and without (neither post-filtered).
+std::pair<Generated, Generated> smoothed_and_raw(const Net& n, uint32_t frames, uint64_t seed) {
+  auto features = random_floats(size_t(frames) * 29, seed), pose = random_floats(59, seed + 1);
+  Generator smooth(device(), n.net, n.store, {.smooth = true, .filter = false});
+  Generator raw(device(), n.net, n.store, {.smooth = false, .filter = false});
+  return {smooth.run(features, frames, pose), raw.run(features, frames, pose)};
+}
+
 TEST(Generator, SmoothedSeamsAreNoLargerThanStepsWithinWindows) {
   Net n;
   const uint32_t frames = 600;
-  auto features = random_floats(size_t(frames) * 29, 6), pose = random_floats(59, 7);
-  Generator smooth(device(), n.net, n.store, {.filter = false});
-  GenerateOptions raw_options;
-  raw_options.smooth = false;
-  raw_options.filter = false;
-  Generator raw(device(), n.net, n.store, raw_options);
-  Generated a = smooth.run(features, frames, pose), b = raw.run(features, frames, pose);
+  const auto [a, b] = smoothed_and_raw(n, frames, 6);
   ASSERT_GT(a.window_starts.size(), 2u);
   double within = 0;
   for (uint32_t f = 1; f < frames; ++f) within += step_at(a, f) / (frames - 1);
@@ -116,13 +118,7 @@ TEST(Generator, SmoothedSeamsAreNoLargerThanStepsWithinWindows) {
 TEST(Generator, Eq2AddsOneRampPerWindowAndNothingElse) {
   Net n;
   const uint32_t frames = 600, k = GenerateOptions{}.smooth_frames;
-  auto features = random_floats(size_t(frames) * 29, 8), pose = random_floats(59, 9);
-  Generator smooth(device(), n.net, n.store, {.filter = false});
-  GenerateOptions raw_options;
-  raw_options.smooth = false;
-  raw_options.filter = false;
-  Generator raw(device(), n.net, n.store, raw_options);
-  const Generated a = smooth.run(features, frames, pose), b = raw.run(features, frames, pose);
+  const auto [a, b] = smoothed_and_raw(n, frames, 8);
   ASSERT_EQ(a.window_starts, (std::vector<uint32_t>{0, 127, 254, 381, 472}));
   std::vector<int> ramp_step(frames, -1);  // t within a ramp, -1 outside
   for (size_t w = 1; w < a.window_starts.size(); ++w)
