@@ -341,10 +341,16 @@ int rank(const ValidationL1& v) {
   return v.wanted() ? 2 : v.jitter <= ValidationL1::kWantedJitter ? 1 : 0;
 }
 
-// Within a rank: lower L1 among the wanted and among the rest, the livelier among the smooth.
+// How far a liveliness is from the motion's own (1), by ratio.
+double off_liveliness(const ValidationL1& v) {
+  return v.liveliness > 0 ? std::abs(std::log(v.liveliness)) : HUGE_VAL;
+}
+
+// Within a rank: lower L1 among the wanted and among the rest; among the smooth, liveliness
+// nearer the motion's.
 bool better(const ValidationL1& a, const ValidationL1& b) {
   if (rank(a) != rank(b)) return rank(a) > rank(b);
-  return rank(a) == 1 ? a.liveliness > b.liveliness : a.mean() < b.mean();
+  return rank(a) == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
 }
 
 }  // namespace

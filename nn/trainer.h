@@ -48,16 +48,21 @@ struct ValidationL1 {
   double liveliness = 0, jitter = 0;
   size_t windows = 0;
   double mean() const { return (face + body + hands) / 3; }
-  // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): at least 0.7
-  // of the motion's liveliness and at most 1.5 times its jitter.
-  bool wanted() const { return liveliness >= kWantedLiveliness && jitter <= kWantedJitter; }
+  // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): moving about
+  // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more)
+  // and at most 1.5 times its jitter.
+  bool wanted() const {
+    return liveliness >= kWantedLiveliness && liveliness <= 1 / kWantedLiveliness &&
+           jitter <= kWantedJitter;
+  }
   static constexpr double kWantedLiveliness = 0.7, kWantedJitter = 1.5;
 };
 
-// The checkpoint to keep (train --best): the lowest mean L1 of those lively and smooth enough
-// (wanted()); failing that, the liveliest of those smooth enough; failing that, the lowest L1.
-// L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from beat to
-// beat.
+// The checkpoint to keep (train --best): the lowest mean L1 of those that move as the motion
+// does and are smooth enough (wanted()); failing that, of those smooth enough the one whose
+// liveliness is nearest the motion's (by ratio: 0.5 and 2 are as far); failing that, the
+// lowest L1. L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from
+// beat to beat; liveliness alone would keep a diverging step.
 class BestCheckpoint {
  public:
   // True when the validation of step `step` is the best so far (the caller saves that

@@ -30,6 +30,21 @@ TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
   EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no windows: nothing validated
 }
 
+TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
+  // A diverging step (validation L1 0.85 against 0.53, moving 4 times as much) is not kept
+  // for its motion: among the smooth, 0.5 of the motion's liveliness is as far from it as 2.
+  BestCheckpoint best;
+  EXPECT_TRUE(best.offer(validation(0.53, 0.45, 0.8), 180));
+  EXPECT_FALSE(best.offer(validation(0.85, 4.0, 1.2), 190));
+  EXPECT_TRUE(best.offer(validation(0.54, 0.6, 0.9), 200));
+  EXPECT_FALSE(best.offer(validation(0.50, 1.0 / 0.6 + 0.01, 0.9), 210));
+  EXPECT_EQ(best.step(), 200);
+  // Lively and smooth, but moving 1.5 times as much: not among the wanted.
+  EXPECT_TRUE(best.offer(validation(0.9, 1.0, 1.0), 220));
+  EXPECT_FALSE(best.offer(validation(0.1, 1.5, 0.9), 230));
+  EXPECT_EQ(best.step(), 220);
+}
+
 TEST(BestCheckpoint, JitteryOnlyByL1) {
   BestCheckpoint best;
   EXPECT_TRUE(best.offer(validation(0.7, 0.9, 2.0), 1));
