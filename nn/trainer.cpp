@@ -336,24 +336,26 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
 
 namespace {
 
-// 2: lively and smooth enough, 1: smooth enough, 0: neither.
-int rank(const ValidationL1& v) {
-  return v.wanted() ? 2 : v.jitter <= ValidationL1::kWantedJitter ? 1 : 0;
-}
-
 // How far a liveliness is from the motion's own (1), by ratio.
 double off_liveliness(const ValidationL1& v) {
   return v.liveliness > 0 ? std::abs(std::log(v.liveliness)) : HUGE_VAL;
 }
 
+}  // namespace
+
+// 2: moving as the motion does and smooth enough, 1: smooth enough, 0: neither (or worse
+// than the mean pose).
+int BestCheckpoint::rank(const ValidationL1& v) const {
+  if (v.mean() > baseline_) return 0;
+  return v.wanted() ? 2 : v.jitter <= ValidationL1::kWantedJitter ? 1 : 0;
+}
+
 // Within a rank: lower L1 among the wanted and among the rest; among the smooth, liveliness
 // nearer the motion's.
-bool better(const ValidationL1& a, const ValidationL1& b) {
+bool BestCheckpoint::better(const ValidationL1& a, const ValidationL1& b) const {
   if (rank(a) != rank(b)) return rank(a) > rank(b);
   return rank(a) == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
 }
-
-}  // namespace
 
 bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {
   if (v.windows == 0 || (step_ >= 0 && !better(v, best_))) return false;

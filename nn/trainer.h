@@ -4,6 +4,7 @@
 // sequence-level noise of seed Eq. 1 on both (training_batch.h) and runs the recorded DR²
 // step. What a step draws depends only on (seed, step), so a run resumed from a
 // checkpoint continues exactly as an uninterrupted one.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -65,6 +66,9 @@ struct ValidationL1 {
 // beat to beat; liveliness alone would keep a diverging step.
 class BestCheckpoint {
  public:
+  // `mean_pose_l1`: the validation L1 of holding the mean pose (Trainer::mean_pose_baseline);
+  // a checkpoint worse than that is neither wanted nor smooth enough, whatever it moves like.
+  explicit BestCheckpoint(double mean_pose_l1 = HUGE_VAL) : baseline_(mean_pose_l1) {}
   // True when the validation of step `step` is the best so far (the caller saves that
   // checkpoint).
   bool offer(const ValidationL1& v, int64_t step);
@@ -72,6 +76,10 @@ class BestCheckpoint {
   const ValidationL1& validation() const { return best_; }
 
  private:
+  int rank(const ValidationL1& v) const;
+  bool better(const ValidationL1& a, const ValidationL1& b) const;
+
+  double baseline_;
   int64_t step_ = -1;
   ValidationL1 best_;
 };

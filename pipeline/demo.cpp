@@ -309,7 +309,7 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
     // of speech overfit within a few hundred steps.
     nn::Trainer trainer(device, data, s.train);
     r.mean_pose_validation_l1 = trainer.mean_pose_baseline().mean();
-    nn::BestCheckpoint best;
+    nn::BestCheckpoint best(r.mean_pose_validation_l1 > 0 ? r.mean_pose_validation_l1 : HUGE_VAL);
     auto validate = [&](TrainingPoint& p) {
       const nn::ValidationL1 v = trainer.validate();
       p.validation_l1 = v.mean();

@@ -288,7 +288,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   int64_t last_step = trainer.steps_done();
   nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
-  nn::BestCheckpoint best;
+  nn::BestCheckpoint best(baseline.windows > 0 ? baseline.mean() : HUGE_VAL);
   while (trainer.steps_done() < args.steps && !g_stop_signal) {
     double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
     if (args.minutes > 0 && elapsed > 60 * args.minutes) break;

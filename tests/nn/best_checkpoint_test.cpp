@@ -45,6 +45,16 @@ TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
   EXPECT_EQ(best.step(), 220);
 }
 
+TEST(BestCheckpoint, NeverWorseThanHoldingTheMeanPose) {
+  // The full demo's step 190: its validation windows moved like the truth, but its L1 (0.849)
+  // was far worse than the mean pose's (0.551); it generated 10 times the truth's jitter.
+  BestCheckpoint best(0.551);
+  EXPECT_TRUE(best.offer(validation(0.53, 0.45, 0.8), 180));
+  EXPECT_FALSE(best.offer(validation(0.849, 1.0, 1.0), 190));
+  EXPECT_TRUE(best.offer(validation(0.55, 0.8, 1.0), 200));
+  EXPECT_EQ(best.step(), 200);
+}
+
 TEST(BestCheckpoint, JitteryOnlyByL1) {
   BestCheckpoint best;
   EXPECT_TRUE(best.offer(validation(0.7, 0.9, 2.0), 1));
