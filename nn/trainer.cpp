@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "io/error.h"
-#include "nn/savitzky_golay.h"
+#include "nn/generate.h"
 #include "nn/weights.h"
 
 namespace vkg::nn {
@@ -16,77 +16,64 @@ namespace {
 
 using speaker::WindowStart;
 
-constexpr uint32_t kValidationBatch = 16;
 constexpr size_t kInitialPoses = 16;
 // More steps than any run makes (a step takes milliseconds at least), small enough that the
 // BatchNorm counters (3 per step) stay far from overflowing int64.
 constexpr int64_t kMaxSteps = 1'000'000'000'000;
 
-// Sums of |y - target| per part (face, body, hands) over whole windows.
-// Over one channel of one window: sum |x_t - mean x| and sum |x_{t+1} - 2 x_t + x_{t-1}|.
-std::pair<double, double> spread_and_acceleration(const float* x, uint32_t frames) {
+// One channel of a frame-major sequence (`stride` values a frame): sum |x_t - mean x| and
+// sum |x_{t+1} - 2 x_t + x_{t-1}|.
+std::pair<double, double> spread_and_acceleration(const float* x, size_t frames, size_t stride) {
+  auto at = [&](size_t t) { return double(x[t * stride]); };
   double mean = 0, spread = 0, acceleration = 0;
-  for (uint32_t t = 0; t < frames; ++t) mean += x[t];
-  mean /= frames;
-  for (uint32_t t = 0; t < frames; ++t) spread += std::abs(x[t] - mean);
-  for (uint32_t t = 1; t + 1 < frames; ++t)
-    acceleration += std::abs(double(x[t + 1]) - 2.0 * x[t] + x[t - 1]);
+  for (size_t t = 0; t < frames; ++t) mean += at(t);
+  mean /= double(frames);
+  for (size_t t = 0; t < frames; ++t) spread += std::abs(at(t) - mean);
+  for (size_t t = 1; t + 1 < frames; ++t) acceleration += std::abs(at(t + 1) - 2.0 * at(t) + at(t - 1));
   return {spread, acceleration};
 }
 
+// Sums of |y - target| per part (face, body, hands) over whole validation clips, and the pose
+// channels' spread and acceleration, generated and target.
 struct PartSums {
   const Audio2GesturesConfig& c;
   double sums[3] = {0, 0, 0};
-  // Over the pose channels (body and hands): generated and target spread and acceleration.
   double spread[2] = {0, 0}, acceleration[2] = {0, 0};
-  size_t windows = 0;
-  // One window's outputs x frames values of y against `target` (y may be all zeros).
-  void add(std::span<const float> y, std::span<const float> target) {
-    const uint32_t face = c.face(), body_end = face + c.body();
-    for (uint32_t ch = 0; ch < c.outputs(); ++ch) {
-      for (uint32_t t = 0; t < c.frames; ++t) {
-        size_t at = size_t(ch) * c.frames + t;
-        double y_value = y.empty() ? 0.0 : double(y[at]);
+  size_t clips = 0, frames = 0;
+  // One clip of `frames` x outputs values (frame-major); y empty stands for all zeros (the
+  // mean pose).
+  void add(std::span<const float> y, std::span<const float> target, size_t clip_frames) {
+    const uint32_t outputs = c.outputs(), face = c.face(), body_end = face + c.body();
+    for (uint32_t ch = 0; ch < outputs; ++ch) {
+      for (size_t t = 0; t < clip_frames; ++t) {
+        const size_t at = t * outputs + ch;
+        const double y_value = y.empty() ? 0.0 : double(y[at]);
         sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(y_value - target[at]);
       }
       if (ch < face) continue;
-      const size_t row = size_t(ch) * c.frames;
-      const auto [s_target, a_target] = spread_and_acceleration(target.data() + row, c.frames);
+      const auto [s_target, a_target] = spread_and_acceleration(&target[ch], clip_frames, outputs);
       spread[1] += s_target;
       acceleration[1] += a_target;
       if (y.empty()) continue;
-      const auto [s_y, a_y] = spread_and_acceleration(y.data() + row, c.frames);
+      const auto [s_y, a_y] = spread_and_acceleration(&y[ch], clip_frames, outputs);
       spread[0] += s_y;
       acceleration[0] += a_y;
     }
-    ++windows;
+    ++clips;
+    frames += clip_frames;
   }
   ValidationL1 mean() const {
     ValidationL1 v;
-    v.windows = windows;
-    if (windows == 0) return v;
-    const double w = double(windows) * c.frames;
-    v.face = sums[0] / (w * c.face());
-    v.body = sums[1] / (w * c.body());
-    v.hands = sums[2] / (w * c.hands());
+    v.clips = clips;
+    if (frames == 0) return v;
+    v.face = sums[0] / (double(frames) * c.face());
+    v.body = sums[1] / (double(frames) * c.body());
+    v.hands = sums[2] / (double(frames) * c.hands());
     v.liveliness = spread[1] > 0 ? spread[0] / spread[1] : 0;
     v.jitter = acceleration[1] > 0 ? acceleration[0] / acceleration[1] : 0;
     return v;
   }
 };
-
-// The post-filter generation applies (generate.h), on one window of outputs x frames.
-void post_filter(std::span<float> window, uint32_t outputs, uint32_t frames) {
-  static const SavitzkyGolay filter;
-  std::vector<float> frame_major(window.size());
-  for (uint32_t ch = 0; ch < outputs; ++ch)
-    for (uint32_t t = 0; t < frames; ++t)
-      frame_major[size_t(t) * outputs + ch] = window[size_t(ch) * frames + t];
-  const std::vector<float> filtered = filter(frame_major, frames, outputs);
-  for (uint32_t ch = 0; ch < outputs; ++ch)
-    for (uint32_t t = 0; t < frames; ++t)
-      window[size_t(ch) * frames + t] = filtered[size_t(t) * outputs + ch];
-}
 
 }  // namespace
 
@@ -164,21 +151,6 @@ TrainOptions TrainOptions::from_json(const std::string& text, const std::string&
   return o;
 }
 
-// Eval-mode generator on a batch of validation windows, recorded once.
-struct Trainer::Validation {
-  Recording rec;
-  Graph graph;
-  Value features, pose, out;
-  Validation(Device& device, const Audio2Gestures& net, uint32_t batch)
-      : rec(device), graph(rec, Pass::Eval) {
-    const auto& c = net.config();
-    features = graph.input({batch, c.frames, c.features});
-    pose = graph.input({batch, c.pose()});
-    auto o = net(graph, features, pose);
-    out = concat(graph, {o.face, o.body, o.hands});
-  }
-};
-
 Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOptions& options)
     : device_(device), data_(data), options_(options) {
   if (data.training_windows().empty())
@@ -225,47 +197,23 @@ Dr2Losses Trainer::step() {
 }
 
 ValidationL1 Trainer::validate() {
-  const auto& windows = data_.validation_windows();
   PartSums parts{config_};
-  if (windows.empty()) return parts.mean();
-  const uint32_t batch = uint32_t(std::min<size_t>(kValidationBatch, windows.size()));
-  if (!validation_) validation_ = std::make_unique<Validation>(device_, *generator_, batch);
-  Validation& val = *validation_;
-  const uint32_t frames = config_.frames, outputs = config_.outputs(), face = config_.face();
-  const size_t window_floats = size_t(outputs) * frames;
-  std::vector<float> features(size_t(batch) * frames * config_.features);
-  std::vector<float> params(batch * window_floats), pose(size_t(batch) * config_.pose());
-  for (size_t first = 0; first < windows.size(); first += batch) {
-    // The last batch repeats its last window to fill the recording; repeats are not counted.
-    size_t real = std::min<size_t>(batch, windows.size() - first);
-    std::vector<WindowStart> chunk(batch);
-    for (uint32_t i = 0; i < batch; ++i) chunk[i] = windows[first + std::min<size_t>(i, real - 1)];
-    data_.fill_batch(chunk, features, params);
-    for (uint32_t i = 0; i < batch; ++i)
-      for (uint32_t c = 0; c < config_.pose(); ++c)
-        pose[size_t(i) * config_.pose() + c] =
-            params[i * window_floats + size_t(face + c) * frames];
-    val.graph.upload(val.features.tensor, features);
-    val.graph.upload(val.pose.tensor, pose);
-    val.rec.submit();
-    std::vector<float> out = val.graph.download(val.out.tensor);
-    for (size_t i = 0; i < real; ++i) {
-      const std::span<float> y = std::span<float>(out).subspan(i * window_floats, window_floats);
-      post_filter(y, outputs, frames);
-      parts.add(y, std::span<const float>(params).subspan(i * window_floats, window_floats));
-    }
+  if (!validator_) validator_ = std::make_unique<Generator>(device_, *generator_, g_store_);
+  const uint32_t face = config_.face(), outputs = config_.outputs();
+  for (const speaker::Clip& clip : data_.clips()) {
+    if (!clip.validation || clip.frames == 0) continue;
+    const std::span<const float> initial_pose(clip.params.data() + face, config_.pose());
+    const Generated g = validator_->run(clip.features, uint32_t(clip.frames), initial_pose);
+    if (g.channels != outputs) throw std::logic_error("validation: generated channels differ");
+    parts.add(g.values, clip.params, size_t(clip.frames));
   }
   return parts.mean();
 }
 
 ValidationL1 Trainer::mean_pose_baseline() const {
   PartSums parts{config_};
-  std::vector<float> features(size_t(config_.frames) * config_.features);
-  std::vector<float> params(size_t(config_.outputs()) * config_.frames);
-  for (const WindowStart& w : data_.validation_windows()) {
-    data_.fill_batch(std::span<const WindowStart>(&w, 1), features, params);
-    parts.add({}, params);
-  }
+  for (const speaker::Clip& clip : data_.clips())
+    if (clip.validation && clip.frames > 0) parts.add({}, clip.params, size_t(clip.frames));
   return parts.mean();
 }
 
@@ -358,7 +306,7 @@ bool BestCheckpoint::better(const ValidationL1& a, const ValidationL1& b) const 
 }
 
 bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {
-  if (v.windows == 0 || (step_ >= 0 && !better(v, best_))) return false;
+  if (v.clips == 0 || (step_ >= 0 && !better(v, best_))) return false;
   step_ = step;
   best_ = v;
   return true;

@@ -13,6 +13,7 @@
 #include "nn/audio2gestures.h"
 #include "nn/checkpoint.h"
 #include "nn/discriminator.h"
+#include "nn/generate.h"
 #include "nn/dr2_step.h"
 #include "nn/training_batch.h"
 #include "speaker/dataset.h"
@@ -41,13 +42,17 @@ struct TrainOptions {
   static TrainOptions from_json(const std::string& text, const std::string& where);
 };
 
-// Eval-mode outputs on the validation windows (post-filtered as generation is) against them.
+// Recurrent generation (generate.h, as `generate` runs it: Eq. 2 and the post-filter) for each
+// validation clip from its first frame's pose, against the clip. Windows decoded from their
+// own clean first frames would hide what users see: a model whose windows look fine alone can
+// still drift or flicker once each window starts from its predecessor's output.
 struct ValidationL1 {
   double face = 0, body = 0, hands = 0;  // mean |y - target| in normalised units
-  // Over the pose channels: sum |y_t - mean y| against the target's (1: as lively as the
-  // motion), and sum |second difference of y| against the target's (1: as smooth).
+  // Over the pose channels of whole clips: sum |y_t - mean y| against the target's (1: as
+  // lively as the motion), and sum |second difference of y| against the target's (1: as
+  // smooth).
   double liveliness = 0, jitter = 0;
-  size_t windows = 0;
+  size_t clips = 0;
   double mean() const { return (face + body + hands) / 3; }
   // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): moving about
   // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more)
@@ -94,9 +99,9 @@ class Trainer {
 
   Dr2Losses step();
   int64_t steps_done() const { return steps_; }
-  // Eval-mode outputs on every validation window from its clean first frame.
+  // Eval-mode generation of every validation clip (ValidationL1).
   ValidationL1 validate();
-  // The mean-pose baseline on the same windows: |0 - target| in normalised units.
+  // The mean-pose baseline on the same clips: |0 - target| in normalised units.
   ValidationL1 mean_pose_baseline() const;
 
   void save(const std::filesystem::path& path) const;
@@ -104,7 +109,6 @@ class Trainer {
   uint64_t device_bytes() const;
 
  private:
-  struct Validation;
   void draw(int64_t step, TrainingBatch& batch) const;
 
   Device& device_;
@@ -115,7 +119,7 @@ class Trainer {
   std::unique_ptr<Audio2Gestures> generator_;
   std::unique_ptr<PatchDiscriminator> discriminator_;
   std::unique_ptr<Dr2Step> step_;
-  std::unique_ptr<Validation> validation_;
+  std::unique_ptr<Generator> validator_;  // on the training weights, made at the first validate()
   int64_t steps_ = 0;
   // Two host batches: the step being run and the next one, drawn meanwhile.
   TrainingBatch batches_[2];

@@ -277,8 +277,8 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
   }
   nn::ValidationL1 baseline = trainer.mean_pose_baseline();
-  std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu windows)\n",
-              baseline.face, baseline.body, baseline.hands, baseline.windows);
+  std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu clips)\n",
+              baseline.face, baseline.body, baseline.hands, baseline.clips);
   std::fflush(stdout);
 
   const bool terminal = ::isatty(STDOUT_FILENO);
@@ -288,7 +288,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   int64_t last_step = trainer.steps_done();
   nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
-  nn::BestCheckpoint best(baseline.windows > 0 ? baseline.mean() : HUGE_VAL);
+  nn::BestCheckpoint best(baseline.clips > 0 ? baseline.mean() : HUGE_VAL);
   while (trainer.steps_done() < args.steps && !g_stop_signal) {
     double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
     if (args.minutes > 0 && elapsed > 60 * args.minutes) break;

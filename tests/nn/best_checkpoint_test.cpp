@@ -11,7 +11,7 @@ ValidationL1 validation(double l1, double liveliness, double jitter) {
   v.face = v.body = v.hands = l1;
   v.liveliness = liveliness;
   v.jitter = jitter;
-  v.windows = 4;
+  v.clips = 2;
   return v;
 }
 
@@ -27,7 +27,7 @@ TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
   EXPECT_FALSE(best.offer(validation(0.8, 1.2, 0.9), 80));   // a tie keeps the first
   EXPECT_EQ(best.step(), 70);
   EXPECT_DOUBLE_EQ(best.validation().mean(), 0.8);
-  EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no windows: nothing validated
+  EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no clips: nothing validated
 }
 
 TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {

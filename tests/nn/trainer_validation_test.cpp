@@ -1,0 +1,129 @@
+// Trainer::validate measures what `generate` gives a user: each validation clip generated
+// recurrently from its first frame (Eq. 2 and the post-filter included), against the clip.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/safetensors.h"
+#include "nn/generate.h"
+#include "nn/trainer.h"
+#include "nn/weights.h"
+#include "tests/body/procedural_fixture.h"
+#include "tests/common/test_device.h"
+#include "tests/speaker/clip_maker.h"
+
+namespace vkg::nn {
+namespace {
+
+using testing_support::procedural_model;
+
+// Four clips, two of them (of 200 and 300 frames: not whole windows) for validation.
+const speaker::Dataset& dataset() {
+  static const speaker::Dataset data = [] {
+    auto dir = speaker::testing::fresh_dir("trainer_validation");
+    for (uint32_t i = 0; i < 4; ++i) {
+      speaker::testing::ClipSpec spec;
+      spec.seed = 70 + i;
+      spec.frames = 200 + 100 * int(i % 2);
+      speaker::testing::write_clip(dir, "clip" + std::to_string(i), procedural_model(), spec);
+    }
+    return speaker::Dataset::load(dir, procedural_model(), {.validation_fraction = 0.5});
+  }();
+  return data;
+}
+
+struct Expected {
+  double face = 0, body = 0, hands = 0, liveliness = 0, jitter = 0;
+};
+
+// The same figures computed here from whole generated clips (or the mean pose: zeros).
+Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
+                  Generator* generator) {
+  double sums[3] = {0, 0, 0}, spread[2] = {0, 0}, acceleration[2] = {0, 0};
+  size_t frames = 0;
+  const uint32_t outputs = c.outputs();
+  for (const speaker::Clip& clip : data.clips()) {
+    if (!clip.validation) continue;
+    std::vector<float> y(clip.params.size(), 0.0f);
+    if (generator)
+      y = generator->run(clip.features, uint32_t(clip.frames),
+                         std::span<const float>(clip.params.data() + c.face(), c.pose()))
+              .values;
+    const size_t n = size_t(clip.frames);
+    for (uint32_t ch = 0; ch < outputs; ++ch) {
+      const int part = ch < c.face() ? 0 : ch < c.face() + c.body() ? 1 : 2;
+      double mean_y = 0, mean_x = 0;
+      for (size_t t = 0; t < n; ++t) {
+        sums[part] += std::abs(double(y[t * outputs + ch]) - clip.params[t * outputs + ch]);
+        mean_y += y[t * outputs + ch] / double(n);
+        mean_x += clip.params[t * outputs + ch] / double(n);
+      }
+      if (part == 0) continue;
+      for (size_t t = 0; t < n; ++t) {
+        spread[0] += std::abs(y[t * outputs + ch] - mean_y);
+        spread[1] += std::abs(clip.params[t * outputs + ch] - mean_x);
+      }
+      for (size_t t = 1; t + 1 < n; ++t) {
+        auto second = [&](const float* v) {
+          return std::abs(double(v[(t + 1) * outputs + ch]) - 2.0 * v[t * outputs + ch] +
+                          v[(t - 1) * outputs + ch]);
+        };
+        acceleration[0] += second(y.data());
+        acceleration[1] += second(clip.params.data());
+      }
+    }
+    frames += n;
+  }
+  return {sums[0] / (double(frames) * c.face()), sums[1] / (double(frames) * c.body()),
+          sums[2] / (double(frames) * c.hands()), spread[0] / spread[1],
+          acceleration[0] / acceleration[1]};
+}
+
+void expect_near(const ValidationL1& v, const Expected& e) {
+  constexpr double kRelative = 1e-5;
+  EXPECT_NEAR(v.face, e.face, kRelative * e.face);
+  EXPECT_NEAR(v.body, e.body, kRelative * e.body);
+  EXPECT_NEAR(v.hands, e.hands, kRelative * e.hands);
+  EXPECT_NEAR(v.liveliness, e.liveliness, kRelative * e.liveliness + 1e-12);
+  EXPECT_NEAR(v.jitter, e.jitter, kRelative * e.jitter + 1e-12);
+}
+
+TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
+  const speaker::Dataset& data = dataset();
+  ASSERT_EQ(std::count_if(data.clips().begin(), data.clips().end(),
+                          [](const speaker::Clip& c) { return c.validation; }),
+            2);
+  Device& device = testing_support::device();
+  TrainOptions options;
+  options.width = 16;
+  options.batch = 4;
+  options.gan = false;
+  Trainer trainer(device, data, options);
+  for (int i = 0; i < 3; ++i) trainer.step();
+  const ValidationL1 v = trainer.validate();
+  EXPECT_EQ(v.clips, 2u);
+
+  // The same weights through the path `generate` takes: a checkpoint read back.
+  const auto path = speaker::testing::fresh_dir("trainer_validation_weights") / "m.safetensors";
+  trainer.save(path);
+  const io::SafeTensors file = io::read_safetensors(path);
+  ParameterStore store;
+  Audio2Gestures net(store, weights_config(file, path.string()));
+  store.allocate(device, 0);
+  load_generator_weights(file, store, path.string());
+  Generator generator(device, net, store);
+  const Expected e = expected(data, net.config(), &generator);
+  expect_near(v, e);
+  EXPECT_GT(v.liveliness, 0.0);
+
+  const ValidationL1 mean_pose = trainer.mean_pose_baseline();
+  const Expected zero = expected(data, net.config(), nullptr);
+  EXPECT_NEAR(mean_pose.face, zero.face, 1e-9);
+  EXPECT_NEAR(mean_pose.body, zero.body, 1e-9);
+  EXPECT_NEAR(mean_pose.hands, zero.hands, 1e-9);
+  EXPECT_EQ(mean_pose.clips, 2u);
+}
+
+}  // namespace
+}  // namespace vkg::nn
