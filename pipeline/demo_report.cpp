@@ -138,7 +138,8 @@ constexpr const char* kVerdict =
     "The held-out clips against their synthetic ground truth (the second table): lively = L1div "
     "at least 0.7 of the truth's; in sync = beat consistency on waveform onsets above another "
     "clip's real motion and at least 0.9 of the truth's; accurate = L1 on body and hands below "
-    "another clip's real motion; face = L1 face below the mean pose's and jaw-loudness at least "
+    "another clip's motion as fitted (the generated motion learnt fitted motion, so it carries "
+    "the fit's error, which another clip's truth does not); face = L1 face below the mean pose's and jaw-loudness at least "
     "0.7; smooth = jitter at most 1.5 times the truth's and no seam beyond the within-window "
     "99th percentile.";
 constexpr const char* kAgainstTruth =

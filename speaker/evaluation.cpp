@@ -210,6 +210,13 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   for (size_t i = 0; i < clips.size(); ++i) {
     const EvaluationClip& c = clips[i];
     const int T = c.reference.frames;
+    if (c.other && (c.other->frames <= 0 ||
+                    c.other->expression_count() != c.reference.expression_count()))
+      throw InputError("clip '" + c.name + "': the motion given as another clip's has " +
+                       std::to_string(c.other->frames) + " frames of " +
+                       std::to_string(c.other->expression_count()) +
+                       " expressions; expected frames with the reference's " +
+                       std::to_string(c.reference.expression_count()));
     table.frames += T;
     const std::vector<float> ref_params = normalise_parameters(s, encode_motion(s, c.reference));
     const JointTrack& ref_track = ref_tracks[i];
@@ -221,7 +228,7 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
     std::vector<double> mean_raw;
     for (int t = 0; t < T; ++t)
       mean_raw.insert(mean_raw.end(), s.params.mean.begin(), s.params.mean.end());
-    const body::Motion& other_source = clips[(i + 1) % clips.size()].reference;
+    const body::Motion& other_source = c.other ? *c.other : clips[(i + 1) % clips.size()].reference;
     const std::vector<body::Motion> columns = {
         c.generated.front(), c.reference, decode_parameters(s, mean_raw),
         tiled(other_source, T, clips.size() == 1 ? T / 2 : 0)};
@@ -371,10 +378,12 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md); a seam's joint "
       "is frames s-1 .. s+10 (what Eq. 2 moves), its largest per-frame change and acceleration "
       "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows",
-      clips.size() == 1
-          ? "other clip: only one clip, so its own motion shifted by half its length"
-          : "other clip: each clip's reference against the next clip's real motion, tiled to "
-            "length",
+      std::string("other clip: ") +
+          (clips.size() == 1 ? "only one clip, so its own " : "each clip's reference against ") +
+          (clips.front().other ? "the motion given as another clip's (the demo: fitted motion)"
+           : clips.size() == 1 ? "motion"
+                               : "the next clip's real motion") +
+          (clips.size() == 1 ? ", shifted by half its length" : ", tiled to length"),
   };
   if (audio)
     table.notes.push_back(
