@@ -29,7 +29,8 @@ std::pair<double, double> spread_and_acceleration(const float* x, size_t frames,
   for (size_t t = 0; t < frames; ++t) mean += at(t);
   mean /= double(frames);
   for (size_t t = 0; t < frames; ++t) spread += std::abs(at(t) - mean);
-  for (size_t t = 1; t + 1 < frames; ++t) acceleration += std::abs(at(t + 1) - 2.0 * at(t) + at(t - 1));
+  for (size_t t = 1; t + 1 < frames; ++t)
+    acceleration += std::abs(at(t + 1) - 2.0 * at(t) + at(t - 1));
   return {spread, acceleration};
 }
 

@@ -13,8 +13,8 @@
 #include "nn/audio2gestures.h"
 #include "nn/checkpoint.h"
 #include "nn/discriminator.h"
-#include "nn/generate.h"
 #include "nn/dr2_step.h"
+#include "nn/generate.h"
 #include "nn/training_batch.h"
 #include "speaker/dataset.h"
 

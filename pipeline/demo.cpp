@@ -367,15 +367,15 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   r.evaluation = speaker::evaluate(
       speaker::read_evaluation_clips({l.held_out_fitted, {l.generated}, l.held_out}), model,
       &gesture.speaker());
-  // Against the truth, the other clip is the next clip's fitted motion (evaluation.h): the
+  // Against the truth, the next clip's fitted motion is a column too (evaluation.h): the
   // generated motion learnt fitted motion and carries the fit's error (depth, hands), which
-  // another clip's truth does not.
+  // another clip's truth does not, so "accurate" is judged against it (verdict.h).
   std::vector<speaker::EvaluationClip> truth_clips =
       speaker::read_evaluation_clips({l.held_out, {l.generated}, l.held_out});
   const std::vector<speaker::EvaluationClip> fitted_clips =
       speaker::read_evaluation_clips({l.held_out_fitted, {l.held_out_fitted}, {}});
   for (size_t i = 0; i < truth_clips.size(); ++i)
-    truth_clips[i].other = fitted_clips[(i + 1) % fitted_clips.size()].reference;
+    truth_clips[i].captured_other = fitted_clips[(i + 1) % fitted_clips.size()].reference;
   r.evaluation_truth = speaker::evaluate(truth_clips, model, &gesture.speaker());
   r.verdict = speaker::verdict(r.evaluation_truth);
   stage("evaluate", speaker::verdict_summary(r.verdict), t);

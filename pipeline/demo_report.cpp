@@ -138,14 +138,17 @@ constexpr const char* kVerdict =
     "The held-out clips against their synthetic ground truth (the second table): lively = L1div "
     "at least 0.7 of the truth's; in sync = beat consistency on waveform onsets above another "
     "clip's real motion and at least 0.9 of the truth's; accurate = L1 on body and hands below "
-    "another clip's motion as fitted (the generated motion learnt fitted motion, so it carries "
-    "the fit's error, which another clip's truth does not); face = L1 face below the mean pose's and jaw-loudness at least "
-    "0.7; smooth = jitter at most 1.5 times the truth's and no seam beyond the within-window "
+    "another clip's captured (fitted) motion (the generated motion learnt fitted motion, so it "
+    "carries the fit's error, which another clip's truth does not); face = face vertex MSE below "
+    "the mean pose's (the L1 over expression coefficients, shown beside it, weighs the idle ones "
+    "no speech predicts as much as the loudness-driven ones) and jaw-loudness at least 0.7; smooth "
+    "= jitter at most 1.5 times the truth's and no seam beyond the within-window "
     "99th percentile.";
 constexpr const char* kAgainstTruth =
     "Against the synthetic ground truth of the same clips. Global orientation and translation "
-    "carry the fit's depth ambiguity, and the parameter space is normalised by the truth's own "
-    "nearly constant channels, so offsets there weigh heavily in the L1 rows.";
+    "carry the fit's depth ambiguity, and the parameter space is the checkpoint's (normalised by "
+    "the fitted training clips), so the fit's offsets in nearly constant channels weigh heavily "
+    "in the L1 rows; the column \"other clip, captured\" carries the same offsets.";
 
 }  // namespace
 

@@ -188,7 +188,9 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   const bool audio = clips.front().has_audio;
 
   EvaluationTable table;
+  const bool captured = bool(clips.front().captured_other);
   table.columns = {"generated", "reference", "mean pose", "other clip"};
+  if (captured) table.columns.push_back("other clip, captured");
   table.clips = int(clips.size());
   table.variance_kept = s.body.variance_kept();
   std::vector<Accumulator> acc(table.columns.size());
@@ -210,11 +212,15 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   for (size_t i = 0; i < clips.size(); ++i) {
     const EvaluationClip& c = clips[i];
     const int T = c.reference.frames;
-    if (c.other && (c.other->frames <= 0 ||
-                    c.other->expression_count() != c.reference.expression_count()))
-      throw InputError("clip '" + c.name + "': the motion given as another clip's has " +
-                       std::to_string(c.other->frames) + " frames of " +
-                       std::to_string(c.other->expression_count()) +
+    if (bool(c.captured_other) != captured)
+      throw InputError("clip '" + c.name + "': " +
+                       (captured ? "no captured motion of another clip, as the first clip has"
+                                 : "a captured motion of another clip, which the first lacks"));
+    if (captured && (c.captured_other->frames <= 0 ||
+                     c.captured_other->expression_count() != c.reference.expression_count()))
+      throw InputError("clip '" + c.name + "': another clip's captured motion has " +
+                       std::to_string(c.captured_other->frames) + " frames of " +
+                       std::to_string(c.captured_other->expression_count()) +
                        " expressions; expected frames with the reference's " +
                        std::to_string(c.reference.expression_count()));
     table.frames += T;
@@ -228,10 +234,11 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
     std::vector<double> mean_raw;
     for (int t = 0; t < T; ++t)
       mean_raw.insert(mean_raw.end(), s.params.mean.begin(), s.params.mean.end());
-    const body::Motion& other_source = c.other ? *c.other : clips[(i + 1) % clips.size()].reference;
-    const std::vector<body::Motion> columns = {
+    const int other_offset = clips.size() == 1 ? T / 2 : 0;
+    std::vector<body::Motion> columns = {
         c.generated.front(), c.reference, decode_parameters(s, mean_raw),
-        tiled(other_source, T, clips.size() == 1 ? T / 2 : 0)};
+        tiled(clips[(i + 1) % clips.size()].reference, T, other_offset)};
+    if (captured) columns.push_back(tiled(*c.captured_other, T, other_offset));
     const std::vector<int> seams = inference_seams(T);
     const FaceModel face(model, c.reference.betas);
 
@@ -319,9 +326,10 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
   row("l1_variance", "diversity: L1 variance of the parameters",
       [](const Accumulator& a) { return a.variance / a.frames; });
   if (pairwise_frames > 0) {
-    table.rows.push_back({"pairwise_l1",
-                          "diversity: pairwise L1 of the --motion sets",
-                          {pairwise / double(pairwise_frames), kNone, kNone, kNone}});
+    std::vector<double> values(table.columns.size(), kNone);
+    values[0] = pairwise / double(pairwise_frames);
+    table.rows.push_back(
+        {"pairwise_l1", "diversity: pairwise L1 of the --motion sets", std::move(values)});
   }
   row("jitter_m_s2", "jitter (m/s^2)", [](const Accumulator& a) { return a.jitter / a.frames; });
   const bool unsmoothed = !acc[0].unsmoothed_seams.seam_change.empty();
@@ -378,13 +386,15 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md); a seam's joint "
       "is frames s-1 .. s+10 (what Eq. 2 moves), its largest per-frame change and acceleration "
       "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows",
-      std::string("other clip: ") +
-          (clips.size() == 1 ? "only one clip, so its own " : "each clip's reference against ") +
-          (clips.front().other ? "the motion given as another clip's (the demo: fitted motion)"
-           : clips.size() == 1 ? "motion"
-                               : "the next clip's real motion") +
-          (clips.size() == 1 ? ", shifted by half its length" : ", tiled to length"),
+      clips.size() == 1
+          ? "other clip: only one clip, so its own motion shifted by half its length"
+          : "other clip: each clip's reference against the next clip's real motion, tiled to "
+            "length",
   };
+  if (captured)
+    table.notes.push_back(
+        "other clip, captured: the same with another clip's motion as the capture (fitting) gave "
+        "it, which carries the capture's error as a model trained on captured motion does");
   if (audio)
     table.notes.push_back(
         "beat consistency (EMAGE): waveform onsets (spectral flux, peak picking; not within "

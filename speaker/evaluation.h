@@ -6,9 +6,9 @@
 //   mean pose   the reference's mean parameter vector held still;
 //   other clip  real motion of another clip of the same speaker: each clip against the next
 //               clip's reference (in name order, tiled to length), or the clip itself shifted
-//               by half its length when there is only one; the clip's own `other` motion in
-//               place of that reference when the caller gives one: realistic but
-//               unsynchronised.
+//               by half its length when there is only one: realistic but unsynchronised;
+//   other clip, captured   (when the clips have captured_other) the same with another clip's
+//               captured motion, tiled or shifted alike.
 // A generated motion is only good when it beats both baselines on the synchrony rows.
 //
 // The parameter space (for L1, diversity and seams) is a speaker model fitted on the reference
@@ -44,11 +44,12 @@ struct EvaluationClip {
   // The first generated motion without seed Eq. 2's smoothing, when the caller has it: the
   // table then has the seam jump both ways.
   std::optional<body::Motion> unsmoothed;
-  // The other clip column's motion when the caller has a fairer one than the next clip's
-  // reference (30 fps, the clip's own expression count): the demo, scoring a model trained on
-  // fitted motion against the truth, gives the next clip's fitted motion (with one clip, the
-  // clip's own), which carries the capture's error as the generated motion does.
-  std::optional<body::Motion> other;
+  // Scoring a model trained on captured (fitted) motion against the truth: another clip's
+  // motion as the capture gave it (30 fps, the reference's expression count; the demo gives
+  // the next clip's fitted motion, with one clip the clip's own), for the "other clip,
+  // captured" column. It carries the capture's error as the generated motion does, which the
+  // truth of another clip does not. All clips or none.
+  std::optional<body::Motion> captured_other;
   bool has_audio = false;
   double duration = 0;           // of the speech, seconds
   std::vector<double> onsets;    // waveform onsets, seconds

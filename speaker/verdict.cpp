@@ -9,6 +9,13 @@ namespace {
 
 constexpr size_t kGenerated = 0, kReference = 1, kMeanPose = 2, kOtherClip = 3;
 
+// The column "other clip, captured" where the table has it, else "other clip".
+size_t captured_other(const EvaluationTable& t) {
+  for (size_t k = 0; k < t.columns.size(); ++k)
+    if (t.columns[k] == "other clip, captured") return k;
+  return kOtherClip;
+}
+
 std::optional<double> value(const EvaluationTable& t, const std::string& key, size_t column) {
   for (const EvaluationTable::Row& r : t.rows)
     if (r.key == key && column < r.values.size() && std::isfinite(r.values[column]))
@@ -55,23 +62,31 @@ std::vector<VerdictLine> verdict(const EvaluationTable& t) {
                        *g > *o && *g >= kInSync * *r});
   }
   {
-    const auto g = value(t, "l1_pose", kGenerated), o = value(t, "l1_pose", kOtherClip);
+    const size_t other = captured_other(t);
+    const auto g = value(t, "l1_pose", kGenerated), o = value(t, "l1_pose", other);
     if (!g || !o)
       lines.push_back(missing("accurate", "L1 body + hands"));
     else
-      lines.push_back({"accurate",
-                       format("L1 body + hands %.4f; another clip's motion %.4f", *g, *o),
-                       *g < *o});
+      lines.push_back(
+          {"accurate",
+           format(other == kOtherClip ? "L1 body + hands %.4f; another clip's motion %.4f"
+                                      : "L1 body + hands %.4f; another clip's captured motion %.4f",
+                  *g, *o),
+           *g < *o});
   }
   {
-    const auto g = value(t, "l1_face", kGenerated), m = value(t, "l1_face", kMeanPose);
+    const auto g = value(t, "face_mse_mm2", kGenerated), m = value(t, "face_mse_mm2", kMeanPose);
+    const auto l1 = value(t, "l1_face", kGenerated), l1_mean = value(t, "l1_face", kMeanPose);
     const auto jaw = value(t, "jaw_loudness", kGenerated);
     if (!g || !m || !jaw)
-      lines.push_back(missing("face", "face L1 or jaw-loudness correlation"));
+      lines.push_back(missing("face", "face vertex MSE or jaw-loudness correlation"));
     else
       lines.push_back({"face",
-                       format("L1 face %.4f; mean pose %.4f; jaw-loudness %.3f, target >= %.2f", *g,
-                              *m, *jaw, kJaw),
+                       format("face vertex MSE %.3g mm^2; mean pose %.3g; jaw-loudness %.3f, "
+                              "target >= %.2f",
+                              *g, *m, *jaw, kJaw) +
+                           (l1 && l1_mean ? format("; L1 face %.4f, mean pose %.4f", *l1, *l1_mean)
+                                          : std::string()),
                        *g < *m && *jaw >= kJaw});
   }
   {

@@ -4,8 +4,14 @@
 //   lively    L1div of the joints at least kLively of the truth's;
 //   in sync   beat consistency (waveform onsets) above another clip's real motion and at
 //             least kInSync of the truth's;
-//   accurate  L1 on body + hands below another clip's real motion on the same audio;
-//   face      L1 face below the mean pose's, and jaw-loudness correlation at least kJaw;
+//   accurate  L1 on body + hands below another clip's real motion on the same audio (its
+//             captured motion where the table has that column: a model trained on captured
+//             motion carries the capture's error, which another clip's truth does not);
+//   face      face vertex MSE below the mean pose's, and jaw-loudness correlation at least
+//             kJaw. Not the L1 over normalised expression coefficients (shown beside it): that
+//             gives every coefficient the same weight however little it moves the face, and a
+//             speaker's idle expressions, which no speech predicts, then outweigh the ones the
+//             speech drives;
 //   smooth    jitter at most kJitter of the truth's, and no seam beyond the within-window
 //             99th percentile (seam continuity, metrics.h).
 // Each alone can be gamed (a jittery motion has many beats, a still one no jitter), so the

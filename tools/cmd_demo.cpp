@@ -28,12 +28,18 @@ void add_demo(CLI::App& app) {
   cmd->add_option("--train-minutes", *train_minutes, "The training's time box")
       ->check(CLI::Range(0.05, 600.0));
   cmd->add_option("--width", *width, "Network width")->check(CLI::Range(8, 1024));
+  auto seed = std::make_shared<int64_t>(-1);
+  cmd->add_option("--seed", *seed,
+                  "Another synthetic speaker and training run: the speaker's seed and the "
+                  "training seed (default: speaker 3, training 0)")
+      ->check(CLI::Range(int64_t(0), int64_t(1) << 31));
   cmd->callback([=] {
     pipeline::DemoSettings settings =
         *quick ? pipeline::DemoSettings::quick() : pipeline::DemoSettings::full();
     if (*speaker_minutes > 0) settings.speaker_minutes = *speaker_minutes;
     if (*train_minutes > 0) settings.train_minutes = *train_minutes;
     if (*width > 0) settings.train.width = *width;
+    if (*seed >= 0) settings.speaker_seed = settings.train.seed = uint64_t(*seed);
     std::printf("%s", settings.describe().c_str());
     std::fflush(stdout);
     const pipeline::DemoResult r = pipeline::run_demo(*out, settings, [](const std::string& line) {

@@ -420,8 +420,8 @@ void add_train(CLI::App& app) {
   cmd->add_option("--log", args->log, "Loss curve CSV (default: OUT with .loss.csv)");
   cmd->add_option("--plot", args->plot, "Loss curve PNG (default: the CSV with .png)");
   cmd->add_option("--best", args->best,
-                  "Also keep the checkpoint of the lowest validation L1 here (early stopping for "
-                  "small speakers)");
+                  "Also keep here the checkpoint whose generated validation clips move as the "
+                  "motion does, smoothly, with the lowest L1 (nn::BestCheckpoint)");
   cmd->callback([cmd, args] { run(*cmd, *args); });
 }
 

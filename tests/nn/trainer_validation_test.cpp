@@ -47,8 +47,9 @@ Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
     if (!clip.validation) continue;
     std::vector<float> y(clip.params.size(), 0.0f);
     if (generator)
-      y = generator->run(clip.features, uint32_t(clip.frames),
-                         std::span<const float>(clip.params.data() + c.face(), c.pose()))
+      y = generator
+              ->run(clip.features, uint32_t(clip.frames),
+                    std::span<const float>(clip.params.data() + c.face(), c.pose()))
               .values;
     const size_t n = size_t(clip.frames);
     for (uint32_t ch = 0; ch < outputs; ++ch) {

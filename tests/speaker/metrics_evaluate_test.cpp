@@ -71,34 +71,40 @@ TEST(Evaluate, ReferenceAgainstItselfAndBaselines) {
   EXPECT_NE(t.json().find("\"frechet_kinematic\""), std::string::npos);
 }
 
-// The demo's other clip against the truth is another clip's fitted motion: given, it replaces
-// the next clip's reference in that column and nowhere else.
-TEST(Evaluate, AGivenOtherClipMotionIsTheOtherClipColumn) {
-  auto dir = folder("eval_given_other", 2, 150);
+// The demo scores against the truth a model trained on fitted motion: another clip's captured
+// motion is a column of its own, beside (not instead of) another clip's real motion.
+TEST(Evaluate, AnotherClipsCapturedMotionIsAColumnOfItsOwn) {
+  auto dir = folder("eval_captured_other", 2, 150);
   std::vector<EvaluationClip> clips = read_evaluation_clips({dir, {dir}, dir});
   const EvaluationTable plain = evaluate(clips, procedural_model());
-  // Each clip's "other" motion is the previous clip's reference: with two clips, the next one's
-  // again, so nothing changes; then its own reference, so the column scores as the reference.
-  clips[0].other = clips[1].reference;
-  clips[1].other = clips[0].reference;
-  const EvaluationTable same = evaluate(clips, procedural_model());
-  EXPECT_DOUBLE_EQ(value(same, "l1_pose", "other clip"), value(plain, "l1_pose", "other clip"));
-  clips[0].other = clips[0].reference;
-  clips[1].other = clips[1].reference;
-  const EvaluationTable own = evaluate(clips, procedural_model());
-  EXPECT_GT(value(plain, "l1_pose", "other clip"), 0.01);
-  EXPECT_NEAR(value(own, "l1_pose", "other clip"), 0.0, 1e-9);
-  EXPECT_NEAR(value(own, "joint_error_mm", "other clip"), 0.0, 1e-6);
-  EXPECT_DOUBLE_EQ(value(own, "l1_pose", "mean pose"), value(plain, "l1_pose", "mean pose"));
-  EXPECT_NE(own.text().find("the motion given as another clip's"), std::string::npos);
+  EXPECT_EQ(plain.columns.size(), 4u);
+  // As captured, each clip's own motion: that column then scores as the reference does.
+  clips[0].captured_other = clips[0].reference;
+  clips[1].captured_other = clips[1].reference;
+  const EvaluationTable t = evaluate(clips, procedural_model());
+  ASSERT_EQ(t.columns.size(), 5u);
+  EXPECT_EQ(t.columns[4], "other clip, captured");
+  EXPECT_NEAR(value(t, "l1_pose", "other clip, captured"), 0.0, 1e-9);
+  EXPECT_NEAR(value(t, "joint_error_mm", "other clip, captured"), 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(value(t, "l1_pose", "other clip"), value(plain, "l1_pose", "other clip"));
+  EXPECT_GT(value(t, "l1_pose", "other clip"), 0.01);
+  EXPECT_NE(t.text().find("other clip, captured: the same with another clip's"), std::string::npos);
 
-  clips[1].other->expressions.resize(clips[1].other->expressions.size() / 2);
-  try {
-    evaluate(clips, procedural_model());
-    ADD_FAILURE() << "a given other motion with half the expressions was taken";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("clip 'c1'"), std::string::npos) << e.what();
-  }
+  auto error = [&] {
+    try {
+      evaluate(clips, procedural_model());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  clips[1].captured_other->expressions.resize(clips[1].captured_other->expressions.size() / 2);
+  EXPECT_NE(error().find("clip 'c1': another clip's captured motion has 150 frames of 5"),
+            std::string::npos)
+      << error();
+  clips[1].captured_other.reset();
+  EXPECT_NE(error().find("clip 'c1': no captured motion of another clip"), std::string::npos)
+      << error();
 }
 
 TEST(Evaluate, SeveralMotionSetsGivePairwiseDiversity) {
