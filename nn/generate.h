@@ -23,8 +23,8 @@
 #include <span>
 #include <vector>
 
+#include "body/savitzky_golay.h"
 #include "nn/audio2gestures.h"
-#include "nn/savitzky_golay.h"
 
 namespace vkg::nn {
 
@@ -82,7 +82,7 @@ class GenerationStream {
   size_t decoded_ = 0;
   std::vector<float> pose_, shared_, frame_major_;
   std::vector<float> assembled_;  // frames x channels: the windows with Eq. 2, unfiltered
-  SavitzkyGolay filter_;
+  body::SavitzkyGolay filter_;
   uint32_t published_ = 0;
   Generated result_;
 };

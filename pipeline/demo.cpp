@@ -18,6 +18,7 @@
 #include "body/procedural.h"
 #include "fitting/fitter.h"
 #include "fitting/openpose.h"
+#include "fitting/smooth_motion.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "nn/gesture_model.h"
@@ -133,8 +134,10 @@ ClipFit fit_clip(const body::Model& model, const Layout& l, const FitJob& job,
     result.aligned_sum += (aligned - ideal).colwise().norm().sum();
     result.joints += kBodyJoints;
   }
+  // As `fit` writes it: smoothed over time (fit --smooth's default).
   body::write_motion(job.fitted / (name + ".npz"),
-                     fitting::to_motion(model, fits, truth.frame_rate));
+                     fitting::smooth_motion(fitting::to_motion(model, fits, truth.frame_rate),
+                                            fitting::MotionSmoothing{}));
   fs::copy_file(job.truth / (name + ".wav"), job.fitted / (name + ".wav"),
                 fs::copy_options::overwrite_existing);
   return result;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "body/motion.h"
 #include "fitting/fitter.h"
 #include "fitting/openpose.h"
+#include "fitting/smooth_motion.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "io/outputs.h"
@@ -25,6 +27,7 @@ struct Options {
   int person = -1;
   double frame_rate = 30.0;
   fitting::FitOptions fit;
+  fitting::MotionSmoothing smoothing;
   bool no_temporal = false;
   std::string posture = "standing";
 };
@@ -46,6 +49,9 @@ void write_report(io::AtomicFile& file, const std::vector<fitting::KeypointFrame
 
 void run(Options o) {
   o.fit.temporal = !o.no_temporal;
+  if (o.smoothing.window != 0 && o.smoothing.order >= o.smoothing.window)
+    throw InputError("--smooth-order " + std::to_string(o.smoothing.order) +
+                     " must be below the --smooth window " + std::to_string(o.smoothing.window));
   o.fit.posture = o.posture == "seated" ? fitting::Posture::Seated : fitting::Posture::Standing;
   // Both outputs appear together or not at all.
   io::Outputs outputs({o.model, o.keypoints});
@@ -69,7 +75,9 @@ void run(Options o) {
                    fits.back().reprojection.median);
   }
   if (terminal) std::fprintf(stderr, "\n");
-  body::write_motion(motion_file.temp_path(), fitting::to_motion(model, fits, o.frame_rate));
+  body::write_motion(
+      motion_file.temp_path(),
+      fitting::smooth_motion(fitting::to_motion(model, fits, o.frame_rate), o.smoothing));
   if (report_file) write_report(*report_file, frames, fits);
   outputs.commit();
 
@@ -133,7 +141,24 @@ void add_fit(CLI::App& app) {
   cmd->add_option("--frame-rate", o->frame_rate, "Frames per second of the video")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--report", o->report, "Per-frame reprojection statistics, .csv");
+  cmd->add_option("--smooth", o->smoothing.window,
+                  "Savitzky-Golay window (odd frames) over the fitted motion, which takes out "
+                  "the keypoints' frame-to-frame noise; 0: none")
+      ->check([](const std::string& text) {
+        int w = -1;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), w);
+        const bool whole = error == std::errc() && end == text.data() + text.size();
+        return whole && (w == 0 || (w >= 5 && w % 2 == 1))
+                   ? std::string()
+                   : "--smooth " + text + ": expected an odd window of 5 or more, or 0";
+      })
+      ->capture_default_str();
+  cmd->add_option("--smooth-order", o->smoothing.order, "Its polynomial degree (below the window)")
+      ->check(CLI::Range(1, 7))
+      ->capture_default_str();
+  cmd->add_option(
+      "--report", o->report,
+      "Per-frame reprojection statistics of the per-frame fits (before --smooth), .csv");
   cmd->callback([o] { run(*o); });
 }
 

@@ -1,5 +1,6 @@
 vkg_add_test(fitting_test
   SOURCES joint_jacobian_test.cpp openpose_test.cpp synthetic_keypoints_test.cpp
+    smooth_motion_test.cpp
   LIBS vkg_fitting vkg_body_test_common)
 vkg_add_test(fitter_test SOURCES fitter_test.cpp LIBS vkg_fitting vkg_body_test_common)
 vkg_add_test(fit_command_test SOURCES fit_command_test.cpp LIBS vkg_fitting)

@@ -148,7 +148,7 @@ TEST(Generator, PostFilterIsSavitzkyGolayOverTheAssembledFrames) {
     auto features = random_floats(size_t(frames) * 29, 10), pose = random_floats(59, 11);
     Generator filtered(device(), n.net, n.store), raw(device(), n.net, n.store, {.filter = false});
     const Generated a = filtered.run(features, frames, pose), b = raw.run(features, frames, pose);
-    EXPECT_EQ(a.values, SavitzkyGolay(11, 5)(b.values, frames, 69)) << frames;
+    EXPECT_EQ(a.values, body::SavitzkyGolay(11, 5)(b.values, frames, 69)) << frames;
     if (frames >= 11) {
       EXPECT_NE(a.values, b.values) << frames;
     }

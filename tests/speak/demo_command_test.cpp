@@ -94,7 +94,7 @@ TEST_F(DemoCommand, ReportHasEveryMetricAndTheVerdictLines) {
   const std::string md = read_text(demo() / "report.md");
   for (const char* part :
        {"## Fitting accuracy", "reprojection", "Procrustes", "## Training", "loss.png",
-        "## Evaluation on the held-out clips", "mean pose", "other clip", "L1 body",
+        "## Evaluation on the held-out clips", "mean pose", "other clip", "other clip, captured", "L1 body",
         "upper-body joint error", "beat consistency: waveform onsets", "L1div", "face vertex MSE",
         "seams beyond the within-window p99", "jaw-loudness correlation", "## Verdict",
         "## Time of every stage", "## Held-out sentences", "generated\""})

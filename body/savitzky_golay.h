@@ -1,6 +1,7 @@
 #pragma once
 // The Savitzky-Golay filter the DR² authors' inference applies to the generated parameters
-// after the recurrent windows (REFERENCES.md): each value becomes the value at its frame of
+// after the recurrent windows (REFERENCES.md), and fitting to the captured motion
+// (fitting/smooth_motion.h): each value becomes the value at its frame of
 // the least-squares polynomial of degree `order` through the `window` frames centred on it.
 // Near the ends, where the window would run out, the polynomial through the first (last)
 // `window` frames is evaluated at the frame instead (scipy.signal.savgol_filter's "interp"
@@ -9,7 +10,7 @@
 #include <span>
 #include <vector>
 
-namespace vkg::nn {
+namespace vkg::body {
 
 class SavitzkyGolay {
  public:
@@ -32,4 +33,4 @@ class SavitzkyGolay {
   std::vector<double> weights_;
 };
 
-}  // namespace vkg::nn
+}  // namespace vkg::body

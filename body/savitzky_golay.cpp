@@ -1,10 +1,10 @@
-#include "nn/savitzky_golay.h"
+#include "body/savitzky_golay.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 
-namespace vkg::nn {
+namespace vkg::body {
 
 SavitzkyGolay::SavitzkyGolay(int window, int order) : window_(window) {
   if (window < 1 || window % 2 == 0 || order < 0 || order >= window)
@@ -47,4 +47,4 @@ std::vector<float> SavitzkyGolay::operator()(std::span<const float> in, uint32_t
   return out;
 }
 
-}  // namespace vkg::nn
+}  // namespace vkg::body

@@ -1,13 +1,13 @@
 // The Savitzky-Golay post-filter: its weights by hand, polynomials kept exactly at the centre
 // and at both ends, noise reduced.
-#include "nn/savitzky_golay.h"
+#include "body/savitzky_golay.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-namespace vkg::nn {
+namespace vkg::body {
 namespace {
 
 TEST(SavitzkyGolay, Window5Degree2IsTheTextbookKernel) {
@@ -63,4 +63,4 @@ TEST(SavitzkyGolay, ShortArraysAndBadShapes) {
 }
 
 }  // namespace
-}  // namespace vkg::nn
+}  // namespace vkg::body
