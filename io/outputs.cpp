@@ -68,7 +68,12 @@ void check_output_folder(const std::filesystem::path& path, const std::string& o
   }
 }
 
-Outputs::Outputs(std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
+Outputs::Outputs(std::vector<std::filesystem::path> inputs) {
+  // An optional input left out (make-keypoints --scripted has no --motion) is an empty path,
+  // which names no file.
+  for (std::filesystem::path& input : inputs)
+    if (!input.empty()) inputs_.push_back(std::move(input));
+}
 
 AtomicFile& Outputs::add(const std::filesystem::path& path, const std::string& option) {
   check_output_path(path, option);

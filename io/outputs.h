@@ -32,7 +32,7 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 class Outputs {
  public:
-  // `inputs`: every file the command reads.
+  // `inputs`: every file the command reads; empty paths (options not given) are skipped.
   explicit Outputs(std::vector<std::filesystem::path> inputs = {});
   // Checks `path` and reserves its temporary file; the reference stays valid.
   AtomicFile& add(const std::filesystem::path& path, const std::string& option);

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,52 @@ TEST(FitCommand, NothingToFitAndOutputsThatCannotAllBeWrittenAreRefused) {
   status = run("fit --model " + d + "/body.npz --keypoints " + d + "/kp --out " + d +
                "/m.npz --report " + d + "/nowhere/r.csv 2> /dev/null");
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  EXPECT_FALSE(fs::exists(dir / "m.npz"));
+  fs::remove_all(dir);
+}
+
+// Mean |second difference| over frames of every skinned joint coordinate, metres per frame^2.
+double joint_jitter(const fs::path& joints_npy) {
+  const io::Array a = io::read_npy(joints_npy);
+  const std::vector<double> j = io::to_double(a, joints_npy.string());
+  const size_t frames = a.shape[0], values = a.shape[1] * a.shape[2];
+  double sum = 0;
+  for (size_t t = 1; t + 1 < frames; ++t)
+    for (size_t k = 0; k < values; ++k)
+      sum += std::abs(j[(t + 1) * values + k] - 2 * j[t * values + k] + j[(t - 1) * values + k]);
+  return sum / double((frames - 2) * values);
+}
+
+// --smooth (on by default) takes out the keypoints' frame-to-frame noise that the per-frame
+// fits keep; --smooth 0 writes them as they are; a window the filter cannot have is refused.
+TEST(FitCommand, SmoothingTakesOutTheKeypointNoise) {
+  const fs::path dir = fs::temp_directory_path() / ("vkg_fit_smooth_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("make-model --out " + d + "/body.npz"), 0);
+  ASSERT_EQ(run("make-keypoints --model " + d + "/body.npz --scripted 45 --out " + d +
+                "/kp --noise-px 3 --dropout 0 --glitch 0 --save-motion " + d + "/truth.npz"),
+            0);
+  for (const std::string name : {"smooth", "raw"})
+    ASSERT_EQ(run("fit --model " + d + "/body.npz --keypoints " + d + "/kp --out " + d + "/" +
+                  name + ".npz" + (name == "raw" ? " --smooth 0" : "")),
+              0);
+  for (const std::string name : {"smooth", "raw", "truth"})
+    ASSERT_EQ(run("skin --cpu --model " + d + "/body.npz --motion " + d + "/" + name +
+                  ".npz --out " + d + "/v.npy --joints " + d + "/" + name + ".npy"),
+              0);
+  const double raw = joint_jitter(dir / "raw.npy"), smooth = joint_jitter(dir / "smooth.npy");
+  const double truth = joint_jitter(dir / "truth.npy");
+  EXPECT_LT(smooth, 0.6 * raw) << "truth " << truth;
+  EXPECT_GT(smooth, 0.5 * truth) << "raw " << raw;  // the motion itself is kept
+
+  const int status = run("fit --model " + d + "/body.npz --keypoints " + d + "/kp --out " + d +
+                         "/m.npz --smooth 4 2> " + d + "/err.txt");
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0);
+  std::ifstream err(dir / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("odd window of 5 or more"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(dir / "m.npz"));
   fs::remove_all(dir);
 }
