@@ -10,6 +10,7 @@
 #include "io/error.h"
 #include "nn/generate.h"
 #include "nn/weights.h"
+#include "speaker/metrics.h"
 
 namespace vkg::nn {
 namespace {
@@ -199,6 +200,7 @@ Dr2Losses Trainer::step() {
 
 ValidationL1 Trainer::validate() {
   PartSums parts{config_};
+  speaker::SeamSamples seams;
   if (!validator_) validator_ = std::make_unique<Generator>(device_, *generator_, g_store_);
   const uint32_t face = config_.face(), outputs = config_.outputs();
   for (const speaker::Clip& clip : data_.clips()) {
@@ -207,8 +209,16 @@ ValidationL1 Trainer::validate() {
     const Generated g = validator_->run(clip.features, uint32_t(clip.frames), initial_pose);
     if (g.channels != outputs) throw std::logic_error("validation: generated channels differ");
     parts.add(g.values, clip.params, size_t(clip.frames));
+    seams.append(
+        speaker::seam_samples(g.values, int(outputs), speaker::inference_seams(clip.frames)));
   }
-  return parts.mean();
+  ValidationL1 v = parts.mean();
+  if (!seams.seam_change.empty()) {
+    const speaker::SeamContinuity c = speaker::seam_continuity(seams);
+    v.seams = c.seams;
+    v.seams_visible = c.visible;
+  }
+  return v;
 }
 
 ValidationL1 Trainer::mean_pose_baseline() const {
@@ -296,7 +306,7 @@ double off_liveliness(const ValidationL1& v) {
 // than the mean pose).
 int BestCheckpoint::rank(const ValidationL1& v) const {
   if (v.mean() > baseline_) return 0;
-  return v.wanted() ? 2 : v.jitter <= ValidationL1::kWantedJitter ? 1 : 0;
+  return v.wanted() ? 2 : v.smooth() ? 1 : 0;
 }
 
 // Within a rank: lower L1 among the wanted and among the rest; among the smooth, liveliness

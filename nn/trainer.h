@@ -52,20 +52,23 @@ struct ValidationL1 {
   // lively as the motion), and sum |second difference of y| against the target's (1: as
   // smooth).
   double liveliness = 0, jitter = 0;
+  // The seams of recurrent generation, and those beyond the within-window 99th percentile
+  // (speaker::seam_continuity, as evaluate measures them).
+  int seams = 0, seams_visible = 0;
   size_t clips = 0;
   double mean() const { return (face + body + hands) / 3; }
   // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): moving about
-  // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more)
-  // and at most 1.5 times its jitter.
+  // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more),
+  // and smooth: at most 1.5 times its jitter and no visible seam.
+  bool smooth() const { return jitter <= kWantedJitter && seams_visible == 0; }
   bool wanted() const {
-    return liveliness >= kWantedLiveliness && liveliness <= 1 / kWantedLiveliness &&
-           jitter <= kWantedJitter;
+    return liveliness >= kWantedLiveliness && liveliness <= 1 / kWantedLiveliness && smooth();
   }
   static constexpr double kWantedLiveliness = 0.7, kWantedJitter = 1.5;
 };
 
 // The checkpoint to keep (train --best): the lowest mean L1 of those that move as the motion
-// does and are smooth enough (wanted()); failing that, of those smooth enough the one whose
+// does and are smooth (wanted()); failing that, of the smooth ones the one whose
 // liveliness is nearest the motion's (by ratio: 0.5 and 2 are as far); failing that, the
 // lowest L1. L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from
 // beat to beat; liveliness alone would keep a diverging step.

@@ -306,9 +306,10 @@ void run(const CLI::App& cmd, TrainArgs& args) {
       rows.push_back(csv_row(s, losses, &v, rate));
       std::printf(
           "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, %.1f windows/s\n",
+          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, seams visible %d of %d, %.1f "
+          "windows/s\n",
           terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
-          v.face, v.body, v.hands, v.liveliness, v.jitter, rate);
+          v.face, v.body, v.hands, v.liveliness, v.jitter, v.seams_visible, v.seams, rate);
       std::fflush(stdout);  // a log file follows the run, not its end
       last = Clock::now();
       last_step = s;
@@ -341,9 +342,10 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     const nn::ValidationL1& v = best.validation();
     std::printf(
         "best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; liveliness %.2f, "
-        "jitter %.2f%s)\n",
+        "jitter %.2f, seams visible %d of %d%s)\n",
         static_cast<long long>(best.step()), args.best.string().c_str(), v.mean(), v.liveliness,
-        v.jitter, v.wanted() ? "" : "; no validation was both lively and smooth enough");
+        v.jitter, v.seams_visible, v.seams,
+        v.wanted() ? "" : "; no validation was both lively and smooth enough");
   }
   if (const int signal = g_stop_signal)
     throw Interrupted(signal, std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +

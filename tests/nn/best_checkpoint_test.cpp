@@ -30,6 +30,23 @@ TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
   EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no clips: nothing validated
 }
 
+// Smooth is the verdict's: jitter and no visible seam. A seam beyond the within-window 99th
+// percentile on the validation clips makes a checkpoint as unwanted as jitter does.
+TEST(BestCheckpoint, AVisibleSeamIsNotSmooth) {
+  BestCheckpoint best;
+  ValidationL1 seamed = validation(0.5, 1.0, 0.8);
+  seamed.seams = 4;
+  seamed.seams_visible = 1;
+  EXPECT_FALSE(seamed.smooth());
+  EXPECT_FALSE(seamed.wanted());
+  EXPECT_TRUE(best.offer(seamed, 10));
+  EXPECT_TRUE(best.offer(validation(0.6, 0.4, 0.8), 20));  // smooth, if muted, beats it
+  EXPECT_TRUE(best.offer(validation(0.7, 0.9, 0.9), 30));  // wanted
+  seamed.face = seamed.body = seamed.hands = 0.3;
+  EXPECT_FALSE(best.offer(seamed, 40));  // its lower L1 does not make up for the seam
+  EXPECT_EQ(best.step(), 30);
+}
+
 TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
   // A diverging step (validation L1 0.85 against 0.53, moving 4 times as much) is not kept
   // for its motion: among the smooth, 0.5 of the motion's liveliness is as far from it as 2.

@@ -9,6 +9,7 @@
 #include "nn/generate.h"
 #include "nn/trainer.h"
 #include "nn/weights.h"
+#include "speaker/metrics.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/common/test_device.h"
 #include "tests/speaker/clip_maker.h"
@@ -35,6 +36,7 @@ const speaker::Dataset& dataset() {
 
 struct Expected {
   double face = 0, body = 0, hands = 0, liveliness = 0, jitter = 0;
+  speaker::SeamContinuity seams;
 };
 
 // The same figures computed here from whole generated clips (or the mean pose: zeros).
@@ -42,6 +44,7 @@ Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
                   Generator* generator) {
   double sums[3] = {0, 0, 0}, spread[2] = {0, 0}, acceleration[2] = {0, 0};
   size_t frames = 0;
+  speaker::SeamSamples seams;
   const uint32_t outputs = c.outputs();
   for (const speaker::Clip& clip : data.clips()) {
     if (!clip.validation) continue;
@@ -52,6 +55,7 @@ Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
                     std::span<const float>(clip.params.data() + c.face(), c.pose()))
               .values;
     const size_t n = size_t(clip.frames);
+    seams.append(speaker::seam_samples(y, int(outputs), speaker::inference_seams(clip.frames)));
     for (uint32_t ch = 0; ch < outputs; ++ch) {
       const int part = ch < c.face() ? 0 : ch < c.face() + c.body() ? 1 : 2;
       double mean_y = 0, mean_x = 0;
@@ -76,9 +80,9 @@ Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
     }
     frames += n;
   }
-  return {sums[0] / (double(frames) * c.face()), sums[1] / (double(frames) * c.body()),
+  return {sums[0] / (double(frames) * c.face()),  sums[1] / (double(frames) * c.body()),
           sums[2] / (double(frames) * c.hands()), spread[0] / spread[1],
-          acceleration[0] / acceleration[1]};
+          acceleration[0] / acceleration[1],      speaker::seam_continuity(seams)};
 }
 
 void expect_near(const ValidationL1& v, const Expected& e) {
@@ -88,6 +92,8 @@ void expect_near(const ValidationL1& v, const Expected& e) {
   EXPECT_NEAR(v.hands, e.hands, kRelative * e.hands);
   EXPECT_NEAR(v.liveliness, e.liveliness, kRelative * e.liveliness + 1e-12);
   EXPECT_NEAR(v.jitter, e.jitter, kRelative * e.jitter + 1e-12);
+  EXPECT_EQ(v.seams, e.seams.seams);
+  EXPECT_EQ(v.seams_visible, e.seams.visible);
 }
 
 TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
@@ -104,6 +110,7 @@ TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
   for (int i = 0; i < 3; ++i) trainer.step();
   const ValidationL1 v = trainer.validate();
   EXPECT_EQ(v.clips, 2u);
+  EXPECT_GT(v.seams, 0);  // clips of 200 and 300 frames are 2 and 3 windows
 
   // The same weights through the path `generate` takes: a checkpoint read back.
   const auto path = speaker::testing::fresh_dir("trainer_validation_weights") / "m.safetensors";
