@@ -1,12 +1,12 @@
 #include "io/remove_on_signal.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <climits>
 #include <cstring>
 
@@ -36,9 +36,14 @@ int claim() {
   return -1;
 }
 
-// A flat folder's entries, removed with raw system calls only (opendir allocates).
-void empty_folder(const char* path) {
-  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
+// Deep enough for any folder a command makes (demo: DIR/data/keypoints/clip/); each level
+// takes a 4 KiB buffer of the handler's stack.
+constexpr int kMaxDepth = 8;
+
+// A folder's entries and then the folder, with raw system calls only (opendir allocates);
+// links are removed, never followed.
+void remove_tree(int parent, const char* name, int depth) {
+  const int fd = ::openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW);
   if (fd < 0) return;
   alignas(8) char buffer[4096];
   for (;;) {
@@ -53,12 +58,15 @@ void empty_folder(const char* path) {
         char name[1];
       };
       const auto* e = reinterpret_cast<const Entry*>(buffer + at);
-      if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0)
-        ::unlinkat(fd, e->name, 0);
+      // Linux refuses a folder with EISDIR (d_type may be DT_UNKNOWN on some file systems).
+      if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0 &&
+          ::unlinkat(fd, e->name, 0) != 0 && errno == EISDIR && depth < kMaxDepth)
+        remove_tree(fd, e->name, depth + 1);
       at += e->length;
     }
   }
   ::close(fd);
+  ::unlinkat(parent, name, AT_REMOVEDIR);
 }
 
 void run_cleanup() {
@@ -67,10 +75,7 @@ void run_cleanup() {
       if (s.state.load() != kArmed || s.kind != kind) continue;
       if (kind == Kind::Process) ::kill(s.pid, SIGKILL);
       if (kind == Kind::File) ::unlink(s.path);
-      if (kind == Kind::Folder) {
-        empty_folder(s.path);
-        ::rmdir(s.path);
-      }
+      if (kind == Kind::Folder) remove_tree(AT_FDCWD, s.path, 0);
     }
 }
 
@@ -81,8 +86,12 @@ extern "C" void on_signal(int signal) {
 }  // namespace
 
 void install_signal_cleanup() {
+  handle_interrupts(on_signal);
+}
+
+void handle_interrupts(void (*handler)(int)) {
   struct sigaction action {};
-  action.sa_handler = on_signal;
+  action.sa_handler = handler;
   sigemptyset(&action.sa_mask);
   for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
     // One the shell made us ignore (a background job's SIGINT, nohup's SIGHUP) stays ignored.

@@ -12,14 +12,18 @@ namespace vkg::io {
 
 void install_signal_cleanup();
 
-// The cleanup above, then death by `signal`; async-signal-safe, for handlers of their own
-// (train stops gracefully on a first signal and calls this on a second).
+// `handler` for SIGINT, SIGTERM and SIGHUP instead (each one the shell made us ignore stays
+// ignored), for a command that stops gracefully: train saves its checkpoint on a first
+// signal and calls cleanup_and_die on a second.
+void handle_interrupts(void (*handler)(int));
+
+// The cleanup above, then death by `signal`; async-signal-safe, for handlers of their own.
 [[noreturn]] void cleanup_and_die(int signal);
 
 class RemoveOnSignal {
  public:
   RemoveOnSignal() = default;
-  // A file, or a folder of files (its entries are removed, then the folder; not recursive).
+  // A file, or a folder and everything in it (links inside are removed, not followed).
   RemoveOnSignal(const std::filesystem::path& path, bool folder);
   explicit RemoveOnSignal(pid_t child);  // killed (SIGKILL) first
   ~RemoveOnSignal();

@@ -2,7 +2,7 @@
 // A private scratch folder: made fresh by mkdtemp under $TMPDIR (or /tmp) with a random
 // name and mode 0700, so nobody else can have planted it or a symbolic link in its place,
 // and removed on every way out: the destructor, and SIGINT/SIGTERM/SIGHUP
-// (io/remove_on_signal.h). It holds files only (the signal cleanup is not recursive).
+// (io/remove_on_signal.h).
 #include <filesystem>
 #include <string>
 

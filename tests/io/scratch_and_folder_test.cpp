@@ -1,17 +1,22 @@
 // The private scratch folder (fresh, 0700, removed on the way out) and the folder of outputs
 // that appears whole (io/scratch_folder.h, io/atomic_folder.h).
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "io/atomic_folder.h"
 #include "io/error.h"
 #include "io/input_file.h"
+#include "io/remove_on_signal.h"
 #include "io/scratch_folder.h"
 
 namespace vkg::io {
@@ -80,6 +85,36 @@ TEST(AtomicFolder, NeverReplacesAFile) {
   std::ofstream(file) << "keep";
   EXPECT_THROW(AtomicFolder{file}, InputError);
   EXPECT_EQ(read_file(file), "keep");
+}
+
+// The demo fills a folder of folders; the signal cleanup once removed only a flat folder's
+// files, so an interrupted demo left its whole temporary tree beside the destination.
+TEST(AtomicFolder, ASignalRemovesTheWholeTreeButNothingALinkNames) {
+  const fs::path parent = scratch() / "signalled", outside = scratch() / "outside";
+  fs::create_directories(parent);
+  fs::create_directories(outside);
+  std::ofstream(outside / "keep.txt") << "keep";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    install_signal_cleanup();
+    AtomicFolder folder(parent / "demo");
+    const fs::path deep = folder.temp_path() / "data" / "keypoints" / "clip_000";
+    fs::create_directories(deep);
+    std::ofstream(deep / "frame_0.json") << "{}";
+    std::ofstream(folder.temp_path() / "report.md") << "#";
+    fs::create_directory_symlink(outside, folder.temp_path() / "data" / "link");
+    ::raise(SIGTERM);
+    ::_exit(0);  // not reached: the signal ends the process
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(parent)) left.push_back(e.path().string());
+  EXPECT_TRUE(left.empty()) << left.front();
+  EXPECT_EQ(read_file(outside / "keep.txt"), "keep");
 }
 
 }  // namespace
