@@ -1,6 +1,6 @@
 // vkgesture train: the audio2gestures network on one speaker folder (*.wav + *.npz pairs),
 // the DR² step replayed on the device; checkpoints atomically every --checkpoint-every steps,
-// at the end and on SIGINT/SIGTERM; --resume continues the run in --out exactly.
+// at the end and on SIGINT/SIGTERM/SIGHUP; --resume continues the run in --out exactly.
 #include <unistd.h>
 
 #include <array>
@@ -41,6 +41,10 @@ std::atomic<int> g_stop_signal{0};
 extern "C" void request_stop(int signal) {
   if (g_stop_signal) io::cleanup_and_die(signal);
   g_stop_signal = signal;
+}
+
+const char* signal_name(int signal) {
+  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
 }
 
 struct TrainArgs {
@@ -245,9 +249,9 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     take_saved_options(cmd, *checkpoint, args.out.string(), args);
   }
   args.options.gan = !args.no_gan;
-  // From the start: a signal while the data loads still ends with a checkpoint.
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
+  // From the start: a signal while the data loads still ends with a checkpoint. SIGHUP too
+  // (a closed terminal or ssh session), which once ended the run with no checkpoint.
+  io::handle_interrupts(request_stop);
 
   body::Model model =
       args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
@@ -346,8 +350,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
         v.jitter, v.wanted() ? "" : "; no validation was both lively and smooth enough");
   }
   if (const int signal = g_stop_signal)
-    throw Interrupted(signal, std::string(signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                                  ": training stopped at step " +
+    throw Interrupted(signal, std::string(signal_name(signal)) + ": training stopped at step " +
                                   std::to_string(trainer.steps_done()) + " of " +
                                   std::to_string(args.steps) + "; checkpoint " + args.out.string() +
                                   " written (--resume continues it)");
