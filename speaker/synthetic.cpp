@@ -15,7 +15,9 @@
 #include "body/motion.h"
 #include "body/procedural.h"
 #include "io/atomic_file.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
+#include "io/scratch_folder.h"
 #include "speaker/espeak.h"
 #include "speaker/gesture_rules.h"
 #include "speaker/grammar.h"
@@ -142,10 +144,10 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
   if (o.out.empty()) throw InputError("--out: an output folder is needed");
   const body::Model model = load(o);
   refuse_existing_speaker(o.out);
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec || !std::filesystem::is_directory(o.out))
-    throw InputError(o.out.string() + ": cannot create the output folder");
+  // The speaker appears whole or not at all (an interrupted run once left clips without
+  // speaker.json, and espeak-ng's files among them); espeak-ng works in a private folder.
+  io::AtomicFolder folder(o.out);
+  const io::ScratchFolder scratch("vkgesture-speaker-");
 
   SpeakerSummary summary;
   summary.style = draw_style(o.seed);
@@ -157,7 +159,7 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
     const double target =
         std::clamp(std::min(r.uniform(kMinClipSeconds, kMaxClipSeconds), remaining),
                    kMinClipSeconds, kMaxClipSeconds);
-    Clip clip = speak_clip(summary.style, r, target, o.out, o.espeak);
+    Clip clip = speak_clip(summary.style, r, target, scratch.path(), o.espeak);
 
     const audio::Clock clock(30, clip.rate, int64_t(clip.samples.size()));
     const std::vector<float> speech = audio::resample(clip.samples, clip.rate, audio::kSpeechRate);
@@ -169,8 +171,8 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
 
     char name[32];
     std::snprintf(name, sizeof name, "clip_%03d", index);
-    audio::write_wav(o.out / (std::string(name) + ".wav"), clip.samples, clip.rate);
-    body::write_motion(o.out / (std::string(name) + ".npz"), motion);
+    audio::write_wav(folder.temp_path() / (std::string(name) + ".wav"), clip.samples, clip.rate);
+    body::write_motion(folder.temp_path() / (std::string(name) + ".npz"), motion);
     ClipSummary c{name, clock.duration(), motion.frames, clip.sentences};
     summary.seconds += c.seconds;
     summary.clips.push_back(c);
@@ -199,7 +201,9 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
                           {"frames", c.frames},
                           {"sentences", c.sentences}});
   const std::string text = j.dump(2) + "\n";
-  io::write_file_atomic(o.out / "speaker.json", std::as_bytes(std::span(text.data(), text.size())));
+  io::write_file_atomic(folder.temp_path() / "speaker.json",
+                        std::as_bytes(std::span(text.data(), text.size())));
+  folder.commit();
   return summary;
 }
 

@@ -5,8 +5,9 @@
 //   DIR/clip_NNN.wav   16-bit PCM mono at espeak-ng's rate
 //   DIR/clip_NNN.npz   the AMASS/BEAT2 motion at 30 fps, audio::Clock(30, rate, n).frames()
 //   DIR/speaker.json   seed, style constants, the rule table, the clips and their sentences
-// Every file is written atomically and speaker.json last, so a folder without it is an
-// interrupted run; the same options give byte-identical files.
+// The files are written into a folder beside DIR and renamed in together at the end, so an
+// interrupted or failed run leaves nothing (espeak-ng works in a private scratch folder);
+// the same options give byte-identical files.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
