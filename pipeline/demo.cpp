@@ -19,6 +19,7 @@
 #include "fitting/fitter.h"
 #include "fitting/openpose.h"
 #include "io/atomic_file.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
 #include "nn/gesture_model.h"
 #include "pipeline/demo_report.h"
@@ -197,11 +198,17 @@ std::string DemoSettings::describe() const {
   return d;
 }
 
-DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& progress) {
+DemoResult run_demo(const fs::path& destination, const DemoSettings& s,
+                    const Progress& progress) {
+  if (fs::exists(destination / "data") || fs::exists(destination / "report.md"))
+    throw InputError(destination.string() +
+                     ": already holds a demo (remove it or choose another --out)");
+  // Everything is made in a folder beside the destination and renamed in at the end: an
+  // interrupted or failed demo leaves nothing (it once left a partial folder that the next
+  // run refused as "already holds a demo").
+  io::AtomicFolder folder(destination);
+  const fs::path& out = folder.temp_path();
   const Layout l(out);
-  if (fs::exists(l.data) || fs::exists(out / "report.md"))
-    throw InputError(out.string() + ": already holds a demo (remove it or choose another --out)");
-  fs::create_directories(out);
   DemoResult r;
   const auto begin = Clock::now();
   auto stage = [&](const std::string& name, const std::string& detail, Clock::time_point t) {
@@ -424,12 +431,14 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   stage("pictures", "contact-sheet.png, trace.png, trace-truth.png, loss.png", t);
 
   r.total_seconds = since(begin);
-  r.files = {out / "speech.mp4", out / "side-by-side.mp4", out / "contact-sheet.png",
-             out / "trace.png",  out / "loss.png",         out / "report.md",
-             out / "index.html", out / "model.safetensors"};
+  const fs::path& d = destination;
+  r.files = {d / "speech.mp4", d / "side-by-side.mp4", d / "contact-sheet.png",
+             d / "trace.png",  d / "loss.png",         d / "report.md",
+             d / "index.html", d / "model.safetensors"};
   const std::string md = report_markdown(s, r), html = index_html(s, r);
   io::write_file_atomic(out / "report.md", [&](std::ostream& f) { f << md; });
   io::write_file_atomic(out / "index.html", [&](std::ostream& f) { f << html; });
+  folder.commit();
   return r;
 }
 

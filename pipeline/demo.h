@@ -81,7 +81,8 @@ struct DemoResult {
 
 using Progress = std::function<void(const std::string& line)>;
 
-// Writes into `out` (created; refuses a folder that already holds a demo).
+// Writes into `out` (created; refuses a folder that already holds a demo), all at once at the
+// end: until then the files are in a folder beside it, removed on failure and on a signal.
 DemoResult run_demo(const std::filesystem::path& out, const DemoSettings& settings,
                     const Progress& progress);
 
