@@ -35,3 +35,9 @@ vkg_add_cli_failure_test(cli_chart_not_a_number CODE 2 REGEX "not_a_number.csv: 
 vkg_add_test(command_line_test SOURCES command_line_test.cpp LIBS vkg_cli)
 target_compile_definitions(command_line_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(command_line_test vkgesture)
+
+# SIGINT/SIGTERM/SIGHUP in every long command: exit 128 + N, no temporary file anywhere, train
+# resumable.
+vkg_add_test(interrupt_test SOURCES interrupt_test.cpp LIBS vkg_io)
+target_compile_definitions(interrupt_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(interrupt_test vkgesture)
