@@ -7,6 +7,7 @@
 
 #include "runtime/device.h"
 #include "runtime/error.h"
+#include "runtime/fault.h"
 
 namespace vkg {
 namespace {
@@ -76,7 +77,7 @@ Allocator::Block Allocator::new_block(uint32_t type, VkDeviceSize size) {
   VkResult result = vkAllocateMemory(device_.handle(), &info, nullptr, &block.memory);
   if (result != VK_SUCCESS)
     throw std::runtime_error("vkAllocateMemory of " + mib(size) +
-                             " failed: " + vk_result_name(result));
+                             " failed: " + vk_result_name(result) + vk_result_hint(result));
   if (memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
     VKG_VK(vkMapMemory, device_.handle(), block.memory, 0, VK_WHOLE_SIZE, 0, &block.mapped);
   block.free[0] = size;
@@ -84,6 +85,8 @@ Allocator::Block Allocator::new_block(uint32_t type, VkDeviceSize size) {
 }
 
 Allocation Allocator::allocate(const VkMemoryRequirements& req, MemoryUse use) {
+  if (VkResult fault = injected_fault(Fault::Allocation); fault != VK_SUCCESS)
+    throw VulkanError("device memory allocation", fault);
   uint32_t type = choose_type(req.memoryTypeBits, use);
   auto& per_type = blocks_[type];
   VkDeviceSize size = align_up(req.size, 16);

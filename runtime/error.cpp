@@ -37,4 +37,15 @@ const char* vk_result_name(VkResult result) {
   }
 }
 
+const char* vk_result_hint(VkResult result) {
+  switch (result) {
+    case VK_ERROR_DEVICE_LOST:
+      return " (the GPU stopped working: a driver crash, reset or hang)";
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+      return " (the GPU's memory is full: smaller sizes need less)";
+    default:
+      return "";
+  }
+}
+
 }  // namespace vkg

@@ -8,11 +8,14 @@
 namespace vkg {
 
 const char* vk_result_name(VkResult result);
+// What the result means to a user, " (...)", or "" for the others.
+const char* vk_result_hint(VkResult result);
 
 class VulkanError : public std::runtime_error {
  public:
   VulkanError(const char* call, VkResult result)
-      : std::runtime_error(std::string(call) + " failed: " + vk_result_name(result)),
+      : std::runtime_error(std::string(call) + " failed: " + vk_result_name(result) +
+                           vk_result_hint(result)),
         result_(result) {}
   VkResult result() const { return result_; }
 

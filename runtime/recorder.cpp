@@ -7,6 +7,7 @@
 
 #include "runtime/device.h"
 #include "runtime/error.h"
+#include "runtime/fault.h"
 #include "runtime/profile.h"
 #include "runtime/submit.h"
 
@@ -547,6 +548,7 @@ Ticket Recording::start() {
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
+  vk_check(injected_fault(Fault::Submit), "vkQueueSubmit");
   VKG_VK(vkQueueSubmit, device_.queue(), 1, &submit, fence_);
   return Ticket(*this, ++submitted_);
 }

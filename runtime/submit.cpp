@@ -6,6 +6,7 @@
 
 #include "runtime/device.h"
 #include "runtime/error.h"
+#include "runtime/fault.h"
 
 namespace vkg {
 
@@ -23,7 +24,8 @@ void submit_and_wait(Device& device, VkCommandBuffer cmd, const char* what) {
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd;
-  VkResult result = vkQueueSubmit(device.queue(), 1, &submit, fence);
+  VkResult result = injected_fault(Fault::Submit);
+  if (result == VK_SUCCESS) result = vkQueueSubmit(device.queue(), 1, &submit, fence);
   if (result == VK_SUCCESS) {
     auto timeout = gpu_timeout();
     result = vkWaitForFences(device.handle(), 1, &fence, VK_TRUE,
