@@ -93,16 +93,19 @@ std::vector<std::string> earlier_rows(const std::filesystem::path& log, int64_t 
   return rows;
 }
 
+void write_rows(std::ostream& out, const std::vector<std::string>& rows) {
+  out << kCsvHeader << "\n";
+  for (const auto& r : rows) out << r << "\n";
+}
+
 void write_log(const std::filesystem::path& log, const std::vector<std::string>& rows) {
-  io::write_file_atomic(log, [&](std::ostream& out) {
-    out << kCsvHeader << "\n";
-    for (const auto& r : rows) out << r << "\n";
-  });
+  io::write_file_atomic(log, [&](std::ostream& out) { write_rows(out, rows); });
 }
 
 // The loss curve as a picture: the training L1 (averaged over the three parts, with a moving
-// average over 20 steps), the validation L1 per part and the mean-pose baseline of each.
-void write_plot(const std::filesystem::path& path, const std::vector<std::string>& rows,
+// average over 20 steps), the validation L1 per part and the mean-pose baseline of each;
+// false when there is no step to show (nothing written).
+bool write_plot(const std::filesystem::path& path, const std::vector<std::string>& rows,
                 const nn::ValidationL1& baseline) {
   render::Chart chart;
   chart.title = "training: L1 in normalised units (validation: dots; mean pose: dashed)";
@@ -130,7 +133,7 @@ void write_plot(const std::filesystem::path& path, const std::vector<std::string
         validation[p].y.push_back(v[9 + p]);
       }
   }
-  if (train.x.empty()) return;
+  if (train.x.empty()) return false;
   double sum = 0;
   for (size_t i = 0; i < train.y.size(); ++i) {
     sum += train.y[i] - (i >= 20 ? train.y[i - 20] : 0);
@@ -143,6 +146,7 @@ void write_plot(const std::filesystem::path& path, const std::vector<std::string
   for (int p = 0; p < 3; ++p)
     chart.lines.push_back({std::string("mean pose ") + parts[p], colours[p], base[p]});
   render::write_chart(path, chart);
+  return true;
 }
 
 // The shortest text that reads back as `v` (2e-4, not 0.00020000000000000001).
@@ -293,48 +297,66 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
   nn::BestCheckpoint best(baseline.clips > 0 ? baseline.mean() : HUGE_VAL);
-  while (trainer.steps_done() < args.steps && !g_stop_signal) {
-    double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
-    if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
-    losses = trainer.step();
-    int64_t s = trainer.steps_done();
-    bool validate = s % args.validate_every == 0 || s == args.steps;
-    double rate = 0;
-    if (validate || terminal) {
-      double dt = std::chrono::duration<double>(Clock::now() - last).count();
-      rate = dt > 0 ? double(s - last_step) * args.options.batch / dt : 0;
-    }
-    if (validate) {
-      nn::ValidationL1 v = trainer.validate();
-      if (!args.best.empty() && best.offer(v, trainer.steps_done())) trainer.save(args.best);
-      rows.push_back(csv_row(s, losses, &v, rate));
-      std::printf(
-          "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, %.1f windows/s\n",
-          terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
-          v.face, v.body, v.hands, v.liveliness, v.jitter, rate);
-      std::fflush(stdout);  // a log file follows the run, not its end
-      last = Clock::now();
-      last_step = s;
-    } else {
-      rows.push_back(csv_row(s, losses, nullptr, 0));
-      if (terminal) {
-        std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
-                    static_cast<long long>(s), static_cast<long long>(args.steps),
-                    (losses.face + losses.body + losses.hands) / 3, losses.velocity, rate);
-        std::fflush(stdout);
+  // The step of the checkpoint in --out, which a failure leaves for --resume.
+  int64_t saved = checkpoint ? trainer.steps_done() : -1;
+  try {
+    while (trainer.steps_done() < args.steps && !g_stop_signal) {
+      double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
+      if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
+      losses = trainer.step();
+      int64_t s = trainer.steps_done();
+      bool validate = s % args.validate_every == 0 || s == args.steps;
+      double rate = 0;
+      if (validate || terminal) {
+        double dt = std::chrono::duration<double>(Clock::now() - last).count();
+        rate = dt > 0 ? double(s - last_step) * args.options.batch / dt : 0;
+      }
+      if (validate) {
+        nn::ValidationL1 v = trainer.validate();
+        if (!args.best.empty() && best.offer(v, trainer.steps_done())) trainer.save(args.best);
+        rows.push_back(csv_row(s, losses, &v, rate));
+        std::printf(
+            "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
+            "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, %.1f windows/s\n",
+            terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
+            v.face, v.body, v.hands, v.liveliness, v.jitter, rate);
+        std::fflush(stdout);  // a log file follows the run, not its end
+        last = Clock::now();
+        last_step = s;
+      } else {
+        rows.push_back(csv_row(s, losses, nullptr, 0));
+        if (terminal) {
+          std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
+                      static_cast<long long>(s), static_cast<long long>(args.steps),
+                      (losses.face + losses.body + losses.hands) / 3, losses.velocity, rate);
+          std::fflush(stdout);
+        }
+      }
+      // The log first: a kill between the two leaves rows past the checkpoint, which a resumed
+      // run drops (earlier_rows), rather than a gap before it.
+      if (s % args.checkpoint_every == 0) {
+        write_log(args.log, rows);
+        trainer.save(args.out);
+        saved = s;
       }
     }
-    // The log first: a kill between the two leaves rows past the checkpoint, which a resumed
-    // run drops (earlier_rows), rather than a gap before it.
-    if (s % args.checkpoint_every == 0) {
-      write_log(args.log, rows);
-      trainer.save(args.out);
-    }
+    // The log, the plot and the checkpoint are one set: the log and the plot go to temporary
+    // files first, then the checkpoint (atomic itself), then the two are renamed in, so a failure
+    // writing any of them leaves the previous set as it was (a failing plot once left a new log
+    // and checkpoint beside an old plot).
+    io::AtomicFile log(args.log), plot(args.plot);
+    io::write_to(log, [&](std::ostream& out) { write_rows(out, rows); });
+    const bool plotted = write_plot(plot.temp_path(), rows, baseline);
+    trainer.save(args.out);
+    log.commit();
+    if (plotted) plot.commit();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(
+        "training failed after step " + std::to_string(trainer.steps_done()) + ": " + e.what() +
+        (saved >= 0 ? "; " + args.out.string() + " holds the checkpoint of step " +
+                          std::to_string(saved) + " (--resume continues from it)"
+                    : "; no checkpoint was written"));
   }
-  write_log(args.log, rows);
-  trainer.save(args.out);
-  write_plot(args.plot, rows, baseline);
   double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   std::printf(
       "%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s and %s; device memory %.1f MB\n",
