@@ -41,3 +41,9 @@ add_dependencies(command_line_test vkgesture)
 vkg_add_test(interrupt_test SOURCES interrupt_test.cpp LIBS vkg_io)
 target_compile_definitions(interrupt_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(interrupt_test vkgesture)
+
+# GPU faults (VKG_FAULT) and a vanished output folder while commands work: non-zero, one line,
+# the previous files intact, nothing partial.
+vkg_add_test(fault_test SOURCES fault_test.cpp LIBS vkg_io)
+target_compile_definitions(fault_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(fault_test vkgesture)

@@ -1,7 +1,6 @@
 // SIGINT, SIGTERM and SIGHUP sent to every long command once it is working: the exit status
 // says so (128 + N), nothing temporary is left in the output folder, beside the inputs or in
 // $TMPDIR, and train's checkpoint is written and resumes.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -13,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -21,12 +21,17 @@
 
 #include "io/input_file.h"
 #include "io/safetensors.h"
+#include "tests/cli/child.h"
 
 namespace vkg {
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using test::Child;
+using test::start;
+using test::tree;
+using test::wait_status;
 
 const fs::path& work() {
   static const fs::path dir = [] {
@@ -38,61 +43,11 @@ const fs::path& work() {
   return dir;
 }
 
-struct Child {
-  pid_t pid = -1;
-  fs::path log;
-};
-
-// vkgesture `args` in `cwd` with $TMPDIR `tmp`, stdout and stderr to `log`. Started directly,
-// not through a shell: a shell's background job has SIGINT ignored, and an ignored signal
-// stays ignored (io/remove_on_signal.h), so the test would not send what a user sends.
-Child start(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& tmp,
-            const fs::path& log) {
-  std::vector<std::string> all{VKGESTURE_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  Child c{::fork(), log};
-  if (c.pid == 0) {
-    for (int s : {SIGINT, SIGTERM, SIGHUP}) ::signal(s, SIG_DFL);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, STDOUT_FILENO);
-    ::dup2(fd, STDERR_FILENO);
-    if (::chdir(cwd.c_str()) != 0 || ::setenv("TMPDIR", tmp.c_str(), 1) != 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return c;
-}
-
-// The exit status as a shell reports it.
-int wait_status(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 int run(const std::vector<std::string>& args) {
   const Child c = start(args, work(), work(), work() / "setup.log");
   const int code = wait_status(c.pid);
   EXPECT_EQ(code, 0) << io::read_file(c.log);
   return code;
-}
-
-// Every path under `root`, relative to it (links not followed).
-std::set<std::string> tree(const fs::path& root, const std::set<std::string>& skip = {}) {
-  std::set<std::string> paths;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(root, ec); it != fs::end(it); it.increment(ec)) {
-    const std::string relative = fs::relative(it->path(), root).string();
-    if (skip.count(relative)) {
-      it.disable_recursion_pending();
-      continue;
-    }
-    paths.insert(relative);
-  }
-  return paths;
 }
 
 bool contains_name(const fs::path& root, const std::string& prefix) {
