@@ -47,3 +47,8 @@ add_dependencies(interrupt_test vkgesture)
 vkg_add_test(fault_test SOURCES fault_test.cpp LIBS vkg_io)
 target_compile_definitions(fault_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(fault_test vkgesture)
+
+# train, generate, render, fit and speak byte for byte run to run and across LP_NUM_THREADS.
+vkg_add_test(determinism_test SOURCES determinism_test.cpp LIBS vkg_io)
+target_compile_definitions(determinism_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(determinism_test vkgesture)
