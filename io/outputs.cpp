@@ -14,6 +14,8 @@ std::string named(const std::filesystem::path& path, const std::string& option) 
 }  // namespace
 
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  // An option not given (make-keypoints --scripted has no --motion) names no file.
+  if (a.empty() || b.empty()) return false;
   std::error_code ec;
   if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
     return std::filesystem::equivalent(a, b, ec);

@@ -100,5 +100,20 @@ TEST(FitCommand, NothingToFitAndOutputsThatCannotAllBeWrittenAreRefused) {
   fs::remove_all(dir);
 }
 
+// --scripted has no --motion: the empty input once failed the output checks with a raw
+// "filesystem error: cannot make absolute path".
+TEST(FitCommand, ScriptedKeypointsSaveTheirMotion) {
+  const fs::path dir = fs::temp_directory_path() / ("vkg_scripted_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  ASSERT_EQ(run("make-model --out " + d + "/body.npz"), 0);
+  ASSERT_EQ(run("make-keypoints --model " + d + "/body.npz --scripted 5 --save-motion " + d +
+                "/m.npz --out " + d + "/kp"),
+            0);
+  EXPECT_EQ(io::NpzReader(dir / "m.npz").read("poses").shape, (std::vector<size_t>{5, 165}));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vkg::fitting
