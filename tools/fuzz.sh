@@ -10,7 +10,7 @@ cd "$root"
 seconds=${1:-60}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(npy npz model motion audio safetensors checkpoint openpose); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(npy npz model motion audio safetensors checkpoint openpose speaker); fi
 
 build=${VKG_FUZZ_BUILD_DIR:-build-fuzz}
 launcher=()
@@ -24,9 +24,9 @@ for t in "${targets[@]}"; do
   corpus=$build/corpus/$t findings=$build/findings/$t
   mkdir -p "$corpus" "$findings"
   log=$build/fuzz_$t.log
-  # A whole (small) checkpoint seed is 106 KB; the other formats' seeds fit in 64 KB.
+  # A whole (small) checkpoint seed is 106 KB, a speaker seed 89 KB; the others fit in 64 KB.
   max_len=65536
-  if [ "$t" = checkpoint ]; then max_len=131072; fi
+  if [ "$t" = checkpoint ] || [ "$t" = speaker ]; then max_len=131072; fi
   # -rss_limit_mb: a reader that allocates what a hostile size field asks for is a finding.
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$build/tests/fuzz/fuzz_$t" "$corpus" "tests/corpus/$t" -max_total_time="$seconds" \

@@ -11,16 +11,21 @@
 
 namespace vkg::fuzz {
 
-// One scratch file per process, rewritten for each input; `suffix` picks how readers
-// that look at the extension see it.
-inline std::filesystem::path scratch_file(const uint8_t* data, size_t size,
-                                          const std::string& suffix) {
+// One scratch folder per process.
+inline const std::filesystem::path& scratch_folder() {
   static const std::filesystem::path folder = [] {
     auto dir = std::filesystem::temp_directory_path() / ("vkg_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     return dir;
   }();
-  auto path = folder / ("input" + suffix);
+  return folder;
+}
+
+// One scratch file per process, rewritten for each input; `suffix` picks how readers
+// that look at the extension see it.
+inline std::filesystem::path scratch_file(const uint8_t* data, size_t size,
+                                          const std::string& suffix) {
+  auto path = scratch_folder() / ("input" + suffix);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
