@@ -16,6 +16,7 @@
 #include "body/procedural.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
+#include "io/outputs.h"
 #include "io/scratch_folder.h"
 #include "nn/gesture_model.h"
 #include "pipeline/speech_video.h"
@@ -77,11 +78,21 @@ void run(const SpeakArgs& a) {
   body::Motion motion;
   const pipeline::SpeechVideoTimes times = pipeline::make_speech_video(
       device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);
-  if (!a.save_motion.empty()) body::write_motion(a.save_motion, motion);
-  if (!a.save_speech.empty() && !a.text.empty()) {
-    io::AtomicFile kept(a.save_speech);
-    fs::copy_file(speech, kept.temp_path());
+  // The video is in place by now; the motion and speech kept beside it are written to their
+  // temporary files and renamed in together, and if that fails the new video goes too, so the
+  // outputs never mix this run's and an earlier one's (a failing --save-motion once left the
+  // video without its motion).
+  try {
+    io::Outputs kept;
+    if (!a.save_motion.empty())
+      body::write_motion(kept.add(a.save_motion, "--save-motion").temp_path(), motion);
+    if (!a.save_speech.empty() && !a.text.empty())
+      fs::copy_file(speech, kept.add(a.save_speech, "--save-speech").temp_path());
     kept.commit();
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(a.out, ignored);
+    throw;
   }
   std::printf(
       "%s: %lld frames of %ux%u at %g fps for %.2f s of speech; features after %.2f s, first "

@@ -196,5 +196,29 @@ TEST_F(Fault, ThePlotFailingLeavesThePreviousSet) {
   EXPECT_TRUE(contents(folder) == before) << "the log or checkpoint changed without the plot";
 }
 
+// speak's --save-motion folder gone while the video encodes: the video once stayed without
+// the motion asked for beside it.
+TEST_F(Fault, ASavedMotionFailingTakesTheVideoWithIt) {
+  const fs::path folder = case_folder("speak");
+  fs::create_directories(folder / "kept");
+  const test::Child c = test::start(
+      {"speak", "--weights", in("w.safetensors"), "--audio", in("speaker/clip_000.wav"), "--out",
+       "s.mp4", "--save-motion", "kept/s.npz", "--size", "64x64", "--msaa", "1"},
+      folder, folder / "tmp", work() / "speak.log");
+  bool encoding = false;
+  for (auto until = std::chrono::steady_clock::now() + 120s;
+       !encoding && std::chrono::steady_clock::now() < until;) {
+    std::this_thread::sleep_for(20ms);
+    for (const std::string& p : test::tree(folder)) encoding |= p.starts_with(".s.mp4.tmp");
+  }
+  fs::rename(folder / "kept", folder / "kept_moved");
+  const int code = test::wait_status(c.pid);
+  const std::string log = io::read_file(c.log);
+  ASSERT_TRUE(encoding) << log;
+  EXPECT_NE(code, 0) << log;
+  expect_one_error(log, "kept/s.npz");
+  EXPECT_EQ(test::tree(folder), (std::set<std::string>{"tmp", "kept_moved"}));
+}
+
 }  // namespace
 }  // namespace vkg
