@@ -198,8 +198,7 @@ std::string DemoSettings::describe() const {
   return d;
 }
 
-DemoResult run_demo(const fs::path& destination, const DemoSettings& s,
-                    const Progress& progress) {
+DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Progress& progress) {
   if (fs::exists(destination / "data") || fs::exists(destination / "report.md"))
     throw InputError(destination.string() +
                      ": already holds a demo (remove it or choose another --out)");
