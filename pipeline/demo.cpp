@@ -231,7 +231,8 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
   speaker_options.out = l.speaker;
   speaker_options.minutes = s.speaker_minutes;
   speaker_options.seed = s.speaker_seed;
-  speaker_options.model_path = (out / "body.npz").string();
+  // body.npz is the built-in model, which gives the same speaker byte for byte: speaker.json
+  // then says "procedural" rather than naming the folder the demo is made in, renamed away.
   const speaker::SpeakerSummary summary = speaker::make_speaker(speaker_options);
   const int clips = int(summary.clips.size());
   if (clips < s.held_out_clips + 2)
