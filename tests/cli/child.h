@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace vkg::test {
@@ -43,6 +44,25 @@ inline Child start(const std::vector<std::string>& args, const std::filesystem::
     ::_exit(127);
   }
   return c;
+}
+
+// A folder for this test process under the temporary folder, with $TMPDIR "tmp" inside, made
+// afresh on first use and removed when the process exits.
+inline const std::filesystem::path& work_folder(const std::string& name) {
+  struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder{[&] {
+    auto d = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d / "tmp");
+    return d;
+  }()};
+  return folder.path;
 }
 
 // 128 + N for a child killed by signal N, as a shell reports it.

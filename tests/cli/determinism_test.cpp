@@ -18,13 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path& work() {
-  static const fs::path dir = [] {
-    auto d = fs::temp_directory_path() / ("vkg_determinism_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d / "tmp");
-    return d;
-  }();
-  return dir;
+  return test::work_folder("vkg_determinism");
 }
 
 std::string in(const char* name) {

@@ -26,13 +26,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 const fs::path& work() {
-  static const fs::path dir = [] {
-    auto d = fs::temp_directory_path() / ("vkg_fault_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d / "tmp");
-    return d;
-  }();
-  return dir;
+  return test::work_folder("vkg_fault");
 }
 
 std::string in(const char* name) {

@@ -34,13 +34,7 @@ using test::tree;
 using test::wait_status;
 
 const fs::path& work() {
-  static const fs::path dir = [] {
-    auto d = fs::temp_directory_path() / ("vkg_interrupt_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return test::work_folder("vkg_interrupt");
 }
 
 int run(const std::vector<std::string>& args) {
