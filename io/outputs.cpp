@@ -14,6 +14,8 @@ std::string named(const std::filesystem::path& path, const std::string& option) 
 }  // namespace
 
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  // An option not given (make-keypoints --scripted has no --motion) names no file.
+  if (a.empty() || b.empty()) return false;
   std::error_code ec;
   if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
     return std::filesystem::equivalent(a, b, ec);
@@ -68,12 +70,7 @@ void check_output_folder(const std::filesystem::path& path, const std::string& o
   }
 }
 
-Outputs::Outputs(std::vector<std::filesystem::path> inputs) {
-  // An optional input left out (make-keypoints --scripted has no --motion) is an empty path,
-  // which names no file.
-  for (std::filesystem::path& input : inputs)
-    if (!input.empty()) inputs_.push_back(std::move(input));
-}
+Outputs::Outputs(std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
 
 AtomicFile& Outputs::add(const std::filesystem::path& path, const std::string& option) {
   check_output_path(path, option);

@@ -20,6 +20,7 @@
 #include "fitting/openpose.h"
 #include "fitting/smooth_motion.h"
 #include "io/atomic_file.h"
+#include "io/atomic_folder.h"
 #include "io/error.h"
 #include "nn/gesture_model.h"
 #include "pipeline/demo_report.h"
@@ -200,11 +201,16 @@ std::string DemoSettings::describe() const {
   return d;
 }
 
-DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& progress) {
+DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Progress& progress) {
+  if (fs::exists(destination / "data") || fs::exists(destination / "report.md"))
+    throw InputError(destination.string() +
+                     ": already holds a demo (remove it or choose another --out)");
+  // Everything is made in a folder beside the destination and renamed in at the end: an
+  // interrupted or failed demo leaves nothing (it once left a partial folder that the next
+  // run refused as "already holds a demo").
+  io::AtomicFolder folder(destination);
+  const fs::path& out = folder.temp_path();
   const Layout l(out);
-  if (fs::exists(l.data) || fs::exists(out / "report.md"))
-    throw InputError(out.string() + ": already holds a demo (remove it or choose another --out)");
-  fs::create_directories(out);
   DemoResult r;
   const auto begin = Clock::now();
   auto stage = [&](const std::string& name, const std::string& detail, Clock::time_point t) {
@@ -228,7 +234,8 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   speaker_options.out = l.speaker;
   speaker_options.minutes = s.speaker_minutes;
   speaker_options.seed = s.speaker_seed;
-  speaker_options.model_path = (out / "body.npz").string();
+  // body.npz is the built-in model, which gives the same speaker byte for byte: speaker.json
+  // then says "procedural" rather than naming the folder the demo is made in, renamed away.
   const speaker::SpeakerSummary summary = speaker::make_speaker(speaker_options);
   const int clips = int(summary.clips.size());
   if (clips < s.held_out_clips + 2)
@@ -427,12 +434,14 @@ DemoResult run_demo(const fs::path& out, const DemoSettings& s, const Progress& 
   stage("pictures", "contact-sheet.png, trace.png, trace-truth.png, loss.png", t);
 
   r.total_seconds = since(begin);
-  r.files = {out / "speech.mp4", out / "side-by-side.mp4", out / "contact-sheet.png",
-             out / "trace.png",  out / "loss.png",         out / "report.md",
-             out / "index.html", out / "model.safetensors"};
+  const fs::path& d = destination;
+  r.files = {d / "speech.mp4", d / "side-by-side.mp4", d / "contact-sheet.png",
+             d / "trace.png",  d / "loss.png",         d / "report.md",
+             d / "index.html", d / "model.safetensors"};
   const std::string md = report_markdown(s, r), html = index_html(s, r);
   io::write_file_atomic(out / "report.md", [&](std::ostream& f) { f << md; });
   io::write_file_atomic(out / "index.html", [&](std::ostream& f) { f << html; });
+  folder.commit();
   return r;
 }
 

@@ -35,3 +35,20 @@ vkg_add_cli_failure_test(cli_chart_not_a_number CODE 2 REGEX "not_a_number.csv: 
 vkg_add_test(command_line_test SOURCES command_line_test.cpp LIBS vkg_cli)
 target_compile_definitions(command_line_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(command_line_test vkgesture)
+
+# SIGINT/SIGTERM/SIGHUP in every long command: exit 128 + N, no temporary file anywhere, train
+# resumable.
+vkg_add_test(interrupt_test SOURCES interrupt_test.cpp LIBS vkg_io)
+target_compile_definitions(interrupt_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(interrupt_test vkgesture)
+
+# GPU faults (VKG_FAULT) and a vanished output folder while commands work: non-zero, one line,
+# the previous files intact, nothing partial.
+vkg_add_test(fault_test SOURCES fault_test.cpp LIBS vkg_io)
+target_compile_definitions(fault_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(fault_test vkgesture)
+
+# train, generate, render, fit and speak byte for byte run to run and across LP_NUM_THREADS.
+vkg_add_test(determinism_test SOURCES determinism_test.cpp LIBS vkg_io)
+target_compile_definitions(determinism_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
+add_dependencies(determinism_test vkgesture)
