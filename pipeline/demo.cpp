@@ -269,6 +269,7 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
   fs::create_directories(l.fitted);
   fs::create_directories(l.held_out_fitted);
   std::vector<FitJob> jobs;
+  jobs.reserve(training.size() + r.held_out.size());
   for (const auto& name : training) jobs.push_back({name, l.speaker, l.fitted});
   for (const auto& clip : r.held_out) jobs.push_back({clip.name, l.held_out, l.held_out_fitted});
   std::vector<ClipFit> fits(jobs.size());

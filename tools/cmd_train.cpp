@@ -117,6 +117,7 @@ bool write_plot(const std::filesystem::path& path, const std::vector<std::string
       {{214, 96, 40}, {40, 110, 200}, {40, 160, 80}}};
   const char* parts[] = {"face", "body", "hands"};
   std::vector<render::ChartSeries> validation;
+  validation.reserve(3);
   for (int p = 0; p < 3; ++p)
     validation.push_back({std::string("validation ") + parts[p], colours[p], {}, {}, true, 2});
   for (const std::string& row : rows) {
