@@ -209,8 +209,9 @@ ValidationL1 Trainer::validate() {
     const Generated g = validator_->run(clip.features, uint32_t(clip.frames), initial_pose);
     if (g.channels != outputs) throw std::logic_error("validation: generated channels differ");
     parts.add(g.values, clip.params, size_t(clip.frames));
-    seams.append(
-        speaker::seam_samples(g.values, int(outputs), speaker::inference_seams(clip.frames)));
+    // The seams are where the generator began its windows after the first.
+    const std::vector<int> starts(g.window_starts.begin() + 1, g.window_starts.end());
+    seams.append(speaker::seam_samples(g.values, int(outputs), starts));
   }
   ValidationL1 v = parts.mean();
   if (!seams.seam_change.empty()) {

@@ -375,16 +375,14 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
   t = Clock::now();
   // In the checkpoint's parameter space: a PCA fitted on a few seconds of held-out motion
   // would blow its barely varying components up.
-  r.evaluation = speaker::evaluate(
-      speaker::read_evaluation_clips({l.held_out_fitted, {l.generated}, l.held_out}), model,
-      &gesture.speaker());
+  const std::vector<speaker::EvaluationClip> fitted_clips =
+      speaker::read_evaluation_clips({l.held_out_fitted, {l.generated}, l.held_out});
+  r.evaluation = speaker::evaluate(fitted_clips, model, &gesture.speaker());
   // Against the truth, the next clip's fitted motion is a column too (evaluation.h): the
   // generated motion learnt fitted motion and carries the fit's error (depth, hands), which
   // another clip's truth does not, so "accurate" is judged against it (verdict.h).
   std::vector<speaker::EvaluationClip> truth_clips =
       speaker::read_evaluation_clips({l.held_out, {l.generated}, l.held_out});
-  const std::vector<speaker::EvaluationClip> fitted_clips =
-      speaker::read_evaluation_clips({l.held_out_fitted, {l.held_out_fitted}, {}});
   for (size_t i = 0; i < truth_clips.size(); ++i)
     truth_clips[i].captured_other = fitted_clips[(i + 1) % fitted_clips.size()].reference;
   r.evaluation_truth = speaker::evaluate(truth_clips, model, &gesture.speaker());
