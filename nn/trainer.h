@@ -26,16 +26,18 @@ struct TrainOptions {
   uint32_t noise_frames = 10;             // m of Eq. 1
   std::string window_starts = "strided";  // or "any" (training_batch.h)
   bool gan = true;
-  // Adam at 1e-3 and velocity weighted 5, not DESIGN.md's (the seed's) 1e-4 and 1: those are
-  // for hours of a real speaker on a GPU; on minutes of speech trained for minutes, 1e-4
-  // barely leaves the mean pose and velocity 1 leaves frame-to-frame flicker (README
-  // "Defaults for minutes of speech" has the measurements).
+  // Adam at 1e-3, velocity weighted 5 and the first frame 1, not DESIGN.md's (the seed's)
+  // 1e-4, 1 and 10: those are for hours of a real speaker on a GPU; on minutes of speech
+  // trained for minutes, 1e-4 barely leaves the mean pose, velocity 1 leaves frame-to-frame
+  // flicker, and a first-frame weight of 10 is cheapest met by pulling the whole window toward
+  // its initial pose (the pose feature is constant over a window), which mutes the motion
+  // (README "Defaults for minutes of speech" has the measurements).
   double lr = 1e-3;
   uint64_t seed = 0;
   uint32_t width = 256;
   // The dataset's validation split (recorded in checkpoints so evaluate finds the same clips).
   double validation_fraction = speaker::DatasetOptions{}.validation_fraction;
-  Dr2Options losses{.w_velocity = 5};  // weights; the optimizers' settings come from lr and gan
+  Dr2Options losses{.w_velocity = 5, .w_first = 1};  // the optimizers' settings: lr and gan
   std::string to_json() const;
   // A checkpoint's "vkgesture.config"; every value range-checked as the command line checks
   // it. Throws vkg::InputError naming `where` and the field.

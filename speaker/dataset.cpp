@@ -49,7 +49,22 @@ class RotationMean {
   long long count_ = 0;
 };
 
+// Mean over frames of the two knees' rotation angles (joints 4 and 5 of the body pose).
+double mean_knee_flexion(const body::Motion& m) {
+  double sum = 0;
+  for (int t = 0; t < m.frames; ++t)
+    for (int joint : {4, 5}) {
+      const double* r = m.poses.data() + size_t(t) * body::kFullPose + 3 * size_t(joint);
+      sum += std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    }
+  return m.frames > 0 ? sum / (2.0 * m.frames) : 0.0;
+}
+
+// Bent knees say seated whatever the translation does: a fit from upper-body keypoints
+// (`fit --posture seated`) leaves the depth wandering by centimetres, and predicting that
+// wander would move the whole seated figure toward and away from the camera.
 bool moves_like_standing(const body::Motion& m) {
+  if (mean_knee_flexion(m) > kSeatedKneeFlexion) return false;
   for (int c = 0; c < 3; ++c) {
     double lo = m.translation[c], hi = lo;
     for (int t = 1; t < m.frames; ++t) {

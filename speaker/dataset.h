@@ -11,7 +11,8 @@
 //   3. on the training clips only: the body latent basis (PCA, 32 of 63), the speaker
 //      constants (mean betas, mean global orientation and eye rotations, mean translation), the
 //      standing/seated choice (standing when the translation of a training clip ranges over
-//      more than kStandingRange on some axis, unless fixed by the options), and the per-channel
+//      more than kStandingRange on some axis and its knees are not bent as a seated person's,
+//      more than kSeatedKneeFlexion on average; unless fixed by the options), and the per-channel
 //      statistics of parameters and features;
 //   4. every clip is encoded and normalised into float arrays the training loop reads directly.
 //
@@ -29,7 +30,8 @@
 
 namespace vkg::speaker {
 
-inline constexpr double kStandingRange = 0.02;  // metres
+inline constexpr double kStandingRange = 0.02;      // metres
+inline constexpr double kSeatedKneeFlexion = 0.8;  // radians, about 45 degrees
 
 enum class Posture { Auto, Seated, Standing };
 

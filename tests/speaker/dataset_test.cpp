@@ -303,6 +303,23 @@ TEST(Dataset, StandingSpeakerGetsTranslationChannels) {
   EXPECT_EQ(seated.parameters(), 69);
 }
 
+// A seated fit (`fit --posture seated`: knees at the seated prior's right angle) whose depth
+// wanders by centimetres, as a fit from upper-body keypoints does, is a seated speaker.
+TEST(Dataset, BentKneesAreSeatedWhateverTheTranslationDoes) {
+  ClipSpec spec;
+  spec.standing = true;
+  std::vector<RawClip> clips = read_folder(speaker_folder("seated-fit", 2, spec));
+  for (RawClip& c : clips)
+    for (int t = 0; t < c.motion.frames; ++t)
+      for (int joint : {4, 5}) {
+        double* knee = c.motion.poses.data() + size_t(t) * body::kFullPose + 3 * size_t(joint);
+        knee[0] = 1.5, knee[1] = 0, knee[2] = 0;
+      }
+  Dataset d = Dataset::build(clips, procedural_model(), {.validation_fraction = 0});
+  EXPECT_FALSE(d.speaker().layout.standing);
+  EXPECT_EQ(d.parameters(), 69);
+}
+
 TEST(Dataset, FeatureFileIsUsedWhenPresent) {
   auto dir = speaker_folder("npy", 1, ClipSpec{});
   std::vector<float> values(200 * 29);
