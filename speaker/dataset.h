@@ -30,7 +30,7 @@
 
 namespace vkg::speaker {
 
-inline constexpr double kStandingRange = 0.02;      // metres
+inline constexpr double kStandingRange = 0.02;     // metres
 inline constexpr double kSeatedKneeFlexion = 0.8;  // radians, about 45 degrees
 
 enum class Posture { Auto, Seated, Standing };
