@@ -98,6 +98,7 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
     for (int u = left; u < W - right; u += 14)
       cv::line(image, {u, v}, {std::min(u + 7, W - right), v}, bgr(l.rgb), 1, cv::LINE_AA);
   }
+  std::vector<cv::Point> drawn;
   for (const ChartSeries& s : chart.series) {
     std::vector<cv::Point> points;
     for (size_t i = 0; i < s.x.size(); ++i)
@@ -107,17 +108,38 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
     if (s.markers)
       for (const cv::Point& p : points)
         cv::circle(image, p, 4, bgr(s.rgb), cv::FILLED, cv::LINE_AA);
+    // The curve as well as its points: every 4 pixels along each segment.
+    for (size_t i = 0; i < points.size(); ++i) {
+      const cv::Point from = points[i], to = i + 1 < points.size() ? points[i + 1] : from;
+      const int steps = std::max(std::abs(to.x - from.x), std::abs(to.y - from.y)) / 4 + 1;
+      for (int k = 0; k < steps; ++k)
+        drawn.emplace_back(from.x + (to.x - from.x) * k / steps,
+                           from.y + (to.y - from.y) * k / steps);
+    }
   }
 
-  // Legend, bottom right (curves of losses and errors run above it): series first, then
-  // the reference lines (dashed).
-  const int key = W - right - 250;
+  // Legend: series first, then the reference lines (dashed), in the plot's corner that hides
+  // the least of the curves; bottom right on a tie, where falling loss curves leave room.
   const int entries = int(chart.series.size() + chart.lines.size());
-  const int box_top = H - bottom - 10 - 18 * entries;
-  int row = box_top + 14;
-  cv::rectangle(image, {key - 8, box_top}, {W - right - 4, H - bottom - 4},
-                cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(image, {key - 8, box_top}, {W - right - 4, H - bottom - 4}, grid, 1);
+  const int box_width = 254, box_height = 6 + 18 * entries;
+  const std::array<cv::Point, 4> corners = {{
+      {W - right - 4 - box_width, H - bottom - 4 - box_height},
+      {W - right - 4 - box_width, top + 4},
+      {left + 4, top + 4},
+      {left + 4, H - bottom - 4 - box_height},
+  }};
+  cv::Rect box;
+  size_t hidden = std::numeric_limits<size_t>::max();
+  for (const cv::Point& corner : corners) {
+    const cv::Rect candidate(corner, cv::Size(box_width, box_height));
+    const size_t n = size_t(std::count_if(
+        drawn.begin(), drawn.end(), [&](const cv::Point& p) { return candidate.contains(p); }));
+    if (n < hidden) box = candidate, hidden = n;
+  }
+  const int key = box.x + 8;
+  int row = box.y + 14;
+  cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, box, grid, 1);
   auto legend = [&](const std::string& label, const std::array<uint8_t, 3>& rgb, bool dashed) {
     if (dashed) {
       cv::line(image, {key, row - 4}, {key + 8, row - 4}, bgr(rgb), 1, cv::LINE_AA);
