@@ -77,12 +77,15 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
   const int font = cv::FONT_HERSHEY_SIMPLEX;
 
   const double ys = tick_step(yr.hi - yr.lo, 6), xs = tick_step(xr.hi - xr.lo, 8);
-  for (double y = std::ceil(yr.lo / ys) * ys; y <= yr.hi; y += ys) {
+  // Ticks at whole multiples of the step, counted rather than summed (no drift).
+  for (auto k = std::llround(std::ceil(yr.lo / ys)); double(k) * ys <= yr.hi; ++k) {
+    const double y = double(k) * ys;
     const int v = int(std::lround(py(y)));
     cv::line(image, {left, v}, {W - right, v}, grid, 1);
     cv::putText(image, tick_label(y, ys), {8, v + 5}, font, 0.45, ink, 1, cv::LINE_AA);
   }
-  for (double x = std::ceil(xr.lo / xs) * xs; x <= xr.hi; x += xs) {
+  for (auto k = std::llround(std::ceil(xr.lo / xs)); double(k) * xs <= xr.hi; ++k) {
+    const double x = double(k) * xs;
     const int u = int(std::lround(px(x)));
     cv::line(image, {u, top}, {u, H - bottom}, grid, 1);
     cv::putText(image, tick_label(x, xs), {u - 14, H - bottom + 20}, font, 0.45, ink, 1,
@@ -98,7 +101,7 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
     for (int u = left; u < W - right; u += 14)
       cv::line(image, {u, v}, {std::min(u + 7, W - right), v}, bgr(l.rgb), 1, cv::LINE_AA);
   }
-  std::vector<cv::Point> drawn;
+  std::vector<std::vector<cv::Point>> curves;
   for (const ChartSeries& s : chart.series) {
     std::vector<cv::Point> points;
     for (size_t i = 0; i < s.x.size(); ++i)
@@ -108,33 +111,36 @@ void write_chart(const std::filesystem::path& path, const Chart& chart) {
     if (s.markers)
       for (const cv::Point& p : points)
         cv::circle(image, p, 4, bgr(s.rgb), cv::FILLED, cv::LINE_AA);
-    // The curve as well as its points: every 4 pixels along each segment.
-    for (size_t i = 0; i < points.size(); ++i) {
-      const cv::Point from = points[i], to = i + 1 < points.size() ? points[i + 1] : from;
-      const int steps = std::max(std::abs(to.x - from.x), std::abs(to.y - from.y)) / 4 + 1;
-      for (int k = 0; k < steps; ++k)
-        drawn.emplace_back(from.x + (to.x - from.x) * k / steps,
-                           from.y + (to.y - from.y) * k / steps);
-    }
+    curves.push_back(std::move(points));
   }
 
   // Legend: series first, then the reference lines (dashed), in the plot's corner that hides
-  // the least of the curves; bottom right on a tie, where falling loss curves leave room.
+  // the least of the curves (their points inside it and their segments crossing it); bottom
+  // right on a tie, where falling loss curves leave room.
+  const auto hidden_by = [&](const cv::Rect& box) {
+    size_t hidden = 0;
+    for (const std::vector<cv::Point>& curve : curves)
+      for (size_t i = 0; i < curve.size(); ++i) {
+        hidden += box.contains(curve[i]);
+        if (i + 1 == curve.size()) continue;
+        cv::Point from = curve[i], to = curve[i + 1];  // clipLine clips them in place
+        hidden += cv::clipLine(box, from, to);
+      }
+    return hidden;
+  };
   const int entries = int(chart.series.size() + chart.lines.size());
-  const int box_width = 254, box_height = 6 + 18 * entries;
+  const cv::Size box_size(254, 6 + 18 * entries);
   const std::array<cv::Point, 4> corners = {{
-      {W - right - 4 - box_width, H - bottom - 4 - box_height},
-      {W - right - 4 - box_width, top + 4},
+      {W - right - 4 - box_size.width, H - bottom - 4 - box_size.height},
+      {W - right - 4 - box_size.width, top + 4},
       {left + 4, top + 4},
-      {left + 4, H - bottom - 4 - box_height},
+      {left + 4, H - bottom - 4 - box_size.height},
   }};
-  cv::Rect box;
-  size_t hidden = std::numeric_limits<size_t>::max();
-  for (const cv::Point& corner : corners) {
-    const cv::Rect candidate(corner, cv::Size(box_width, box_height));
-    const size_t n = size_t(std::count_if(
-        drawn.begin(), drawn.end(), [&](const cv::Point& p) { return candidate.contains(p); }));
-    if (n < hidden) box = candidate, hidden = n;
+  cv::Rect box(corners[0], box_size);
+  size_t least = hidden_by(box);
+  for (size_t c = 1; c < corners.size(); ++c) {
+    const cv::Rect candidate(corners[c], box_size);
+    if (const size_t n = hidden_by(candidate); n < least) box = candidate, least = n;
   }
   const int key = box.x + 8;
   int row = box.y + 14;

@@ -55,7 +55,7 @@ double mean_knee_flexion(const body::Motion& m) {
   for (int t = 0; t < m.frames; ++t)
     for (int joint : {4, 5}) {
       const double* r = m.poses.data() + size_t(t) * body::kFullPose + 3 * size_t(joint);
-      sum += std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+      sum += std::hypot(r[0], r[1], r[2]);
     }
   return m.frames > 0 ? sum / (2.0 * m.frames) : 0.0;
 }
