@@ -44,7 +44,7 @@ int visible_points(const Chart& chart, const std::string& name) {
   int visible = 0;
   const ChartSeries& s = chart.series.front();
   for (size_t i = 0; i < s.x.size(); ++i) {
-    const cv::Vec3b bgr = image.at<cv::Vec3b>(pixel_of(chart, s.x[i], s.y[i], 1, 1));
+    const cv::Vec3b& bgr = image.at<cv::Vec3b>(pixel_of(chart, s.x[i], s.y[i], 1, 1));
     visible += bgr[0] > 200 && bgr[1] < 60 && bgr[2] < 60;
   }
   return visible;
