@@ -177,6 +177,7 @@ void VideoFitter::solve(const PersonKeypoints& kp, const StageWeights& w, FrameV
   }
   problem.AddResidualBlock(new BendingPrior(kBendingScale * w.body_pose), nullptr,
                            v.body_pose.data());
+  problem.AddResidualBlock(new WristLimitPrior, nullptr, v.body_pose.data());
   problem.AddResidualBlock(
       LinearPrior::diagonal(std::vector<double>(E, 0.0), std::vector<double>(E, w.shape)), nullptr,
       v.expression.data());
@@ -201,6 +202,8 @@ void VideoFitter::solve(const PersonKeypoints& kp, const StageWeights& w, FrameV
     problem.AddResidualBlock(
         LinearPrior::diagonal(std::vector<double>(B, 0.0), std::vector<double>(B, w.shape)),
         nullptr, v.betas.data());
+    problem.AddResidualBlock(LeanPrior::create(w.body_pose / kLeanSigma), nullptr,
+                             v.global_orient.data());
   }
   if (previous) {
     const double s = std::sqrt(options_.motion_weight);

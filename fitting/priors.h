@@ -21,6 +21,7 @@
 // 1.5 rad moves the knee some 0.3 degrees), and foot contact only holds feet whose
 // keypoints are seen and still, as a seated speaker's planted feet are.
 #include <ceres/ceres.h>
+#include <ceres/rotation.h>
 
 #include <Eigen/Geometry>
 
@@ -30,9 +31,15 @@
 
 namespace vkg::fitting {
 
-inline constexpr double kGemanMcClureSigma = 100.0;   // pixels
-inline constexpr double kDataWeightPixels = 1000.0;   // data weight = this / image height
-inline constexpr double kMotionWeight = 1e2;          // omega of the seed's motion terms
+inline constexpr double kGemanMcClureSigma = 100.0;  // pixels
+inline constexpr double kDataWeightPixels = 1000.0;  // data weight = this / image height
+// omega of the seed's motion terms (Eq. 3 of its fitting section), one weight for the body and
+// both hands as there. The seed's 1e2 ties the body's VPoser latent in the authors' code; ours
+// ties its axis-angle values, where 1e2 lets an arm drift and flip between frames along what
+// the image does not show (the forearm toward or away from the camera, the upper arm's
+// twist). 1e3 is what refitting the synthetic speakers' keypoints against their truth
+// supports (README "Video fitting").
+inline constexpr double kMotionWeight = 1e3;
 inline constexpr double kBendingScale = 3.17;         // bending weight = this * body weight
 inline constexpr double kDepthWeight = 1e2;           // keeps the camera depth near its start
 inline constexpr double kNarrowShouldersPixels = 25;  // below it, also try the body turned
@@ -145,6 +152,59 @@ class BendingPrior : public ceres::SizedCostFunction<4, 63> {
 
  private:
   double weight_;
+};
+
+// A wrist turned past kWristLimit, which a hand reaches only at the ends of its range: the
+// hand's 2-D keypoints look much the same with the hand turned around (palm to the camera or
+// away), and the temporal fit, once carried there, keeps the turned hand (three of the nine
+// training clips of the demo's seed-3 speaker, from one frame on). Residual per wrist:
+// weight * max(0, |theta| - limit), nothing within the range.
+inline constexpr double kWristLimit = 1.0;           // radians
+inline constexpr double kWristLimitWeight = 1000.0;  // per radian beyond it
+inline constexpr std::array<int, 2> kWristJoints = {20, 21};
+
+class WristLimitPrior : public ceres::SizedCostFunction<2, 63> {
+ public:
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    if (jacobians && jacobians[0]) std::fill(jacobians[0], jacobians[0] + 2 * 63, 0.0);
+    for (int i = 0; i < 2; ++i) {
+      const int at = 3 * (kWristJoints[size_t(i)] - 1);
+      const double* w = x[0] + at;
+      const double angle = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const bool beyond = angle > kWristLimit;
+      residuals[i] = beyond ? kWristLimitWeight * (angle - kWristLimit) : 0.0;
+      if (beyond && jacobians && jacobians[0])
+        for (int a = 0; a < 3; ++a)
+          jacobians[0][i * 63 + at + a] = kWristLimitWeight * w[a] / angle;
+    }
+    return true;
+  }
+};
+
+// The body's lean toward or away from the camera, which 2-D keypoints barely show: tilting the
+// torso by a few tens of degrees shortens it in the image by a few per cent, as much as a
+// different shape or depth does. The first frame's fit decides the orientation the whole clip
+// keeps; left free, it leaned upright synthetic speakers by 18-29 degrees, and the spine and
+// neck bent back on every later frame to make up for it. Residual: weight * (the body's up
+// axis, SMPL-X +y, rotated into camera axes).z, zero for an upright body at any turn and roll;
+// the weight is the stage's body-pose weight over kLeanSigma, so the lean is held as firmly as
+// the spine.
+inline constexpr double kLeanSigma = 0.15;  // radians of lean, as the spine's sigma
+
+struct LeanPrior {
+  explicit LeanPrior(double weight) : weight(weight) {}
+  template <typename T>
+  bool operator()(const T* global_orient, T* residual) const {
+    const T up[3] = {T(0), T(1), T(0)};
+    T rotated[3];
+    ceres::AngleAxisRotatePoint(global_orient, up, rotated);
+    residual[0] = T(weight) * rotated[2];
+    return true;
+  }
+  static ceres::CostFunction* create(double weight) {
+    return new ceres::AutoDiffCostFunction<LeanPrior, 1, 3>(new LeanPrior(weight));
+  }
+  double weight;
 };
 
 }  // namespace vkg::fitting

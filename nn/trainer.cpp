@@ -229,6 +229,23 @@ ValidationL1 Trainer::mean_pose_baseline() const {
   return parts.mean();
 }
 
+ValidationL1 Trainer::other_clip_baseline() const {
+  PartSums parts{config_};
+  const std::vector<speaker::Clip>& clips = data_.clips();
+  const size_t width = config_.outputs();
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const speaker::Clip& clip = clips[i];
+    const speaker::Clip& other = clips[(i + 1) % clips.size()];
+    if (!clip.validation || clip.frames == 0 || &other == &clip || other.frames == 0) continue;
+    std::vector<float> tiled(clip.params.size());
+    for (size_t t = 0; t < size_t(clip.frames); ++t)
+      std::copy_n(other.params.begin() + long((t % size_t(other.frames)) * width), width,
+                  tiled.begin() + long(t * width));
+    parts.add(tiled, clip.params, size_t(clip.frames));
+  }
+  return parts.mean();
+}
+
 void Trainer::save(const std::filesystem::path& path) const {
   CheckpointParts parts;
   parts.generator = &g_store_;

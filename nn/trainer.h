@@ -76,9 +76,12 @@ struct ValidationL1 {
 // beat to beat; liveliness alone would keep a diverging step.
 class BestCheckpoint {
  public:
-  // `mean_pose_l1`: the validation L1 of holding the mean pose (Trainer::mean_pose_baseline);
-  // a checkpoint worse than that is neither wanted nor smooth enough, whatever it moves like.
-  explicit BestCheckpoint(double mean_pose_l1 = HUGE_VAL) : baseline_(mean_pose_l1) {}
+  // `unrelated_l1`: the validation L1 of another clip's real motion
+  // (Trainer::other_clip_baseline); a checkpoint worse than that is no closer to the speech
+  // than motion made for other speech, and neither wanted nor smooth enough, whatever it moves
+  // like. Not the mean pose's L1: where which hand strokes, and how far, varies from beat to
+  // beat, the still mean pose is the L1 optimum that lively motion cannot reach.
+  explicit BestCheckpoint(double unrelated_l1 = HUGE_VAL) : baseline_(unrelated_l1) {}
   // True when the validation of step `step` is the best so far (the caller saves that
   // checkpoint).
   bool offer(const ValidationL1& v, int64_t step);
@@ -108,6 +111,10 @@ class Trainer {
   ValidationL1 validate();
   // The mean-pose baseline on the same clips: |0 - target| in normalised units.
   ValidationL1 mean_pose_baseline() const;
+  // Another clip's real motion on the same clips: each validation clip against the next clip
+  // of the dataset (training or validation), tiled to its length. What motion as lively as
+  // the speaker's but unrelated to the speech scores; none with a single clip.
+  ValidationL1 other_clip_baseline() const;
 
   void save(const std::filesystem::path& path) const;
   const Audio2GesturesConfig& config() const { return config_; }

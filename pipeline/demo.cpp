@@ -320,7 +320,9 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
     // of speech overfit within a few hundred steps.
     nn::Trainer trainer(device, data, s.train);
     r.mean_pose_validation_l1 = trainer.mean_pose_baseline().mean();
-    nn::BestCheckpoint best(r.mean_pose_validation_l1 > 0 ? r.mean_pose_validation_l1 : HUGE_VAL);
+    const nn::ValidationL1 other = trainer.other_clip_baseline();
+    r.other_clip_validation_l1 = other.clips > 0 ? other.mean() : HUGE_VAL;
+    nn::BestCheckpoint best(r.other_clip_validation_l1);
     auto validate = [&](TrainingPoint& p) {
       const nn::ValidationL1 v = trainer.validate();
       p.validation_l1 = v.mean();
@@ -353,10 +355,11 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
   });
   stage("train",
         format("%s; %lld steps of %u windows, validation L1 %.4f at the end, %.4f at step %lld "
-               "(kept; mean pose %.4f)",
+               "(kept; mean pose %.4f, another clip's motion %.4f)",
                data.summary().c_str(), static_cast<long long>(r.curve.back().step), s.train.batch,
                r.curve.back().validation_l1, validation_at(r, r.best_step),
-               static_cast<long long>(r.best_step), r.mean_pose_validation_l1),
+               static_cast<long long>(r.best_step), r.mean_pose_validation_l1,
+               r.other_clip_validation_l1),
         t);
 
   // 5. Generation for the held-out speech.

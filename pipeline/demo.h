@@ -68,6 +68,7 @@ struct DemoResult {
   std::vector<TrainingPoint> curve;
   int64_t best_step = 0;  // the step of the checkpoint kept (nn::BestCheckpoint)
   double mean_pose_validation_l1 = 0;
+  double other_clip_validation_l1 = 0;  // another clip's real motion: nn::BestCheckpoint's gate
   // The held-out clips as vkgesture evaluate gives them: against their fitted motion (the
   // paper's protocol, its test motion is fitted from video too; the check uses this one) and
   // against the synthetic ground truth.

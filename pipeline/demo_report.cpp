@@ -114,6 +114,7 @@ Table curve_table(const DemoResult& r) {
     if (p.validation_l1 >= 0)
       out.rows.push_back({std::to_string(p.step), number(p.train_l1), number(p.validation_l1)});
   out.rows.push_back({"mean pose", "", number(r.mean_pose_validation_l1)});
+  out.rows.push_back({"another clip's motion", "", number(r.other_clip_validation_l1)});
   return out;
 }
 

@@ -286,8 +286,14 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
   }
   nn::ValidationL1 baseline = trainer.mean_pose_baseline();
+  const nn::ValidationL1 other = trainer.other_clip_baseline();
   std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu clips)\n",
               baseline.face, baseline.body, baseline.hands, baseline.clips);
+  if (other.clips > 0)
+    std::printf(
+        "validation another clip's motion L1: face %.4f, body %.4f, hands %.4f (mean %.4f; "
+        "--best keeps no checkpoint above it)\n",
+        other.face, other.body, other.hands, other.mean());
   std::fflush(stdout);
 
   const bool terminal = ::isatty(STDOUT_FILENO);
@@ -297,7 +303,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   int64_t last_step = trainer.steps_done();
   nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
-  nn::BestCheckpoint best(baseline.clips > 0 ? baseline.mean() : HUGE_VAL);
+  nn::BestCheckpoint best(other.clips > 0 ? other.mean() : HUGE_VAL);
   // The step of the checkpoint in --out, which a failure leaves for --resume.
   int64_t saved = checkpoint ? trainer.steps_done() : -1;
   try {

@@ -62,13 +62,14 @@ TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
   EXPECT_EQ(best.step(), 220);
 }
 
-TEST(BestCheckpoint, NeverWorseThanHoldingTheMeanPose) {
-  // The full demo's step 190: its validation windows moved like the truth, but its L1 (0.849)
-  // was far worse than the mean pose's (0.551); it generated 10 times the truth's jitter.
-  BestCheckpoint best(0.551);
-  EXPECT_TRUE(best.offer(validation(0.53, 0.45, 0.8), 180));
-  EXPECT_FALSE(best.offer(validation(0.849, 1.0, 1.0), 190));
-  EXPECT_TRUE(best.offer(validation(0.55, 0.8, 1.0), 200));
+TEST(BestCheckpoint, NeverWorseThanAnotherClipsMotion) {
+  // The gate is another clip's real motion (here 1.40); the mean pose's L1 (1.03 on the demo's
+  // seed-2 speaker) is no gate: which hand strokes varies from beat to beat, so motion as lively
+  // as the speaker's scores worse than holding still.
+  BestCheckpoint best(1.40);
+  EXPECT_TRUE(best.offer(validation(0.98, 0.32, 0.5), 20));
+  EXPECT_TRUE(best.offer(validation(1.05, 0.8, 0.9), 200));   // worse than the mean pose
+  EXPECT_FALSE(best.offer(validation(1.45, 1.0, 1.0), 210));  // worse than unrelated motion
   EXPECT_EQ(best.step(), 200);
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "io/safetensors.h"
 #include "nn/generate.h"
@@ -39,21 +40,20 @@ struct Expected {
   speaker::SeamContinuity seams;
 };
 
-// The same figures computed here from whole generated clips (or the mean pose: zeros).
+// What stands in for generation: the values for clip `index` of the dataset.
+using Prediction = std::function<std::vector<float>(size_t index)>;
+
+// The same figures computed here from whole predicted clips.
 Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
-                  Generator* generator) {
+                  const Prediction& predict) {
   double sums[3] = {0, 0, 0}, spread[2] = {0, 0}, acceleration[2] = {0, 0};
   size_t frames = 0;
   speaker::SeamSamples seams;
   const uint32_t outputs = c.outputs();
-  for (const speaker::Clip& clip : data.clips()) {
+  for (size_t index = 0; index < data.clips().size(); ++index) {
+    const speaker::Clip& clip = data.clips()[index];
     if (!clip.validation) continue;
-    std::vector<float> y(clip.params.size(), 0.0f);
-    if (generator)
-      y = generator
-              ->run(clip.features, uint32_t(clip.frames),
-                    std::span<const float>(clip.params.data() + c.face(), c.pose()))
-              .values;
+    const std::vector<float> y = predict(index);
     const size_t n = size_t(clip.frames);
     seams.append(speaker::seam_samples(y, int(outputs), speaker::inference_seams(clip.frames)));
     for (uint32_t ch = 0; ch < outputs; ++ch) {
@@ -121,16 +121,44 @@ TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
   store.allocate(device, 0);
   load_generator_weights(file, store, path.string());
   Generator generator(device, net, store);
-  const Expected e = expected(data, net.config(), &generator);
+  const Expected e = expected(data, net.config(), [&](size_t index) {
+    const speaker::Clip& clip = data.clips()[index];
+    return generator
+        .run(clip.features, uint32_t(clip.frames),
+             std::span<const float>(clip.params.data() + net.config().face(), net.config().pose()))
+        .values;
+  });
   expect_near(v, e);
   EXPECT_GT(v.liveliness, 0.0);
 
   const ValidationL1 mean_pose = trainer.mean_pose_baseline();
-  const Expected zero = expected(data, net.config(), nullptr);
+  const Expected zero = expected(data, net.config(), [&](size_t index) {
+    return std::vector<float>(data.clips()[index].params.size(), 0.0f);
+  });
   EXPECT_NEAR(mean_pose.face, zero.face, 1e-9);
   EXPECT_NEAR(mean_pose.body, zero.body, 1e-9);
   EXPECT_NEAR(mean_pose.hands, zero.hands, 1e-9);
   EXPECT_EQ(mean_pose.clips, 2u);
+
+  // Another clip's real motion: the next clip of the dataset, repeated to the length. The
+  // 300-frame validation clips take 200 frames of the next clip and its first 100 again.
+  const ValidationL1 other = trainer.other_clip_baseline();
+  const uint32_t width = net.config().outputs();
+  const Expected unrelated = expected(data, net.config(), [&](size_t index) {
+    const speaker::Clip& clip = data.clips()[index];
+    const speaker::Clip& next = data.clips()[(index + 1) % data.clips().size()];
+    std::vector<float> y;
+    for (size_t t = 0; t < size_t(clip.frames); ++t) {
+      const auto row = next.params.begin() + long((t % size_t(next.frames)) * width);
+      y.insert(y.end(), row, row + width);
+    }
+    return y;
+  });
+  EXPECT_NEAR(other.face, unrelated.face, 1e-9);
+  EXPECT_NEAR(other.body, unrelated.body, 1e-9);
+  EXPECT_NEAR(other.hands, unrelated.hands, 1e-9);
+  EXPECT_EQ(other.clips, 2u);
+  EXPECT_GT(other.mean(), mean_pose.mean());  // unrelated motion is further off than the mean
 }
 
 }  // namespace

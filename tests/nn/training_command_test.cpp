@@ -148,7 +148,12 @@ TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
   const std::string log = io::read_file(dir() / "best.log");
   // Validation after steps 3 and 6; nn::BestCheckpoint's order: lively (>= 0.7) and smooth
   // (jitter <= 1.5) by the lower mean L1, then smooth by the higher liveliness, then the
-  // lower mean L1; a tie keeps the first.
+  // lower mean L1; a tie keeps the first. Above another clip's motion's L1 a checkpoint is
+  // neither lively nor smooth.
+  const size_t gate_at = log.find("validation another clip's motion L1:");
+  ASSERT_NE(gate_at, std::string::npos) << log;
+  double gate = 0;
+  ASSERT_EQ(std::sscanf(log.c_str() + log.find("(mean ", gate_at), "(mean %lf", &gate), 1);
   std::vector<double> means, lively;
   std::vector<int> rank;
   for (size_t at = log.find(", validation L1"); at != std::string::npos;
@@ -160,7 +165,7 @@ TEST_F(TrainingCommand, KeepsTheCheckpointUsersWant) {
               5);
     means.push_back((face + body + hands) / 3);
     lively.push_back(liveliness);
-    rank.push_back(jitter > 1.5 ? 0 : liveliness >= 0.7 ? 2 : 1);
+    rank.push_back(means.back() > gate || jitter > 1.5 ? 0 : liveliness >= 0.7 ? 2 : 1);
   }
   ASSERT_EQ(means.size(), 2u) << log;
   // The log prints 4 digits; the choice is made on the full values, so equal printed values

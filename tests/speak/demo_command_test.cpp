@@ -92,12 +92,26 @@ TEST_F(DemoCommand, PicturesAreNotBlank) {
 
 TEST_F(DemoCommand, ReportHasEveryMetricAndTheVerdictLines) {
   const std::string md = read_text(demo() / "report.md");
-  for (const char* part :
-       {"## Fitting accuracy", "reprojection", "Procrustes", "## Training", "loss.png",
-        "## Evaluation on the held-out clips", "mean pose", "other clip", "other clip, captured", "L1 body",
-        "upper-body joint error", "beat consistency: waveform onsets", "L1div", "face vertex MSE",
-        "seams beyond the within-window p99", "jaw-loudness correlation", "## Verdict",
-        "## Time of every stage", "## Held-out sentences", "generated\""})
+  for (const char* part : {"## Fitting accuracy",
+                           "reprojection",
+                           "Procrustes",
+                           "## Training",
+                           "loss.png",
+                           "## Evaluation on the held-out clips",
+                           "mean pose",
+                           "other clip",
+                           "other clip, captured",
+                           "L1 body",
+                           "upper-body joint error",
+                           "beat consistency: waveform onsets",
+                           "L1div",
+                           "face vertex MSE",
+                           "seams beyond the within-window p99",
+                           "jaw-loudness correlation",
+                           "## Verdict",
+                           "## Time of every stage",
+                           "## Held-out sentences",
+                           "generated\""})
     EXPECT_NE(md.find(part), std::string::npos) << part;
   // One line per axis, each with its numbers and pass or FAIL, and the summary.
   const std::regex line(
@@ -107,12 +121,16 @@ TEST_F(DemoCommand, ReportHasEveryMetricAndTheVerdictLines) {
       << md.substr(md.find("## Verdict"), 1500);
   EXPECT_TRUE(
       std::regex_search(md, std::regex("verdict against the ground truth: [0-5] of 5 pass")));
-  // The floor even a two-minute run reaches (two runs here: L1div 0.92 and 1.16 of the truth's,
-  // jaw-loudness 0.51 and 0.74 against about -0.2 for another clip's motion; the L1 face sat
-  // within 1 % of the mean face's either way): the speaker moves, and its jaw opens with the
-  // loudness. The full targets are the full demo's (README "The demo").
-  EXPECT_TRUE(std::regex_search(md, std::regex("- lively: pass")))
+  // The floor even a two-minute run reaches: the speaker moves, at least half as much as the
+  // truth (0.64 of its L1div in a run with the fit of README "Video fitting"; the 0.92 and 1.16
+  // of the fit before it were its drifting arms; nearly still early checkpoints scored 0.15-0.31),
+  // and its jaw opens with the loudness (0.81 there; 0.51 and 0.74 before, against about -0.2
+  // for another clip's motion). The full targets are the full demo's (README "The demo").
+  std::smatch lively;
+  ASSERT_TRUE(std::regex_search(
+      md, lively, std::regex("- lively: [a-zA-Z]+ \\(L1div [0-9.e+-]+ m = ([0-9.]+) x")))
       << md.substr(md.find("## Verdict"), 1500);
+  EXPECT_GE(std::stod(lively[1]), 0.5) << lively[0];
   std::smatch jaw;
   ASSERT_TRUE(
       std::regex_search(md, jaw, std::regex("- face: [a-zA-Z]+ \\([^)]*jaw-loudness (-?[0-9.]+)")))
