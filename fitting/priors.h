@@ -170,7 +170,7 @@ class WristLimitPrior : public ceres::SizedCostFunction<2, 63> {
     for (int i = 0; i < 2; ++i) {
       const int at = 3 * (kWristJoints[size_t(i)] - 1);
       const double* w = x[0] + at;
-      const double angle = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      const double angle = std::hypot(w[0], w[1], w[2]);
       const bool beyond = angle > kWristLimit;
       residuals[i] = beyond ? kWristLimitWeight * (angle - kWristLimit) : 0.0;
       if (beyond && jacobians && jacobians[0])

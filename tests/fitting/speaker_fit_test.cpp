@@ -115,7 +115,7 @@ TEST(SpeakerFit, TheArmsMoveAsMuchAsTheSpeakersDo) {
 
 // The hand's keypoints look much the same with the hand turned around; the fit of speaker 3's
 // first clip turned a wrist past 3 radians from one frame on before the wrist's range limit
-// (the speaker's own wrists stay within 0.35).
+// (the speaker's own wrists stay within 0.5).
 TEST(SpeakerFit, TheHandsAreNotTurnedAround) {
   for (uint64_t seed : {1, 3}) {
     const SpeakerFit& r = speaker_fit(seed);
@@ -124,8 +124,8 @@ TEST(SpeakerFit, TheHandsAreNotTurnedAround) {
       for (int wrist : {20, 21}) {
         const double* w = r.truth.poses.data() + size_t(t) * body::kFullPose + 3 * wrist;
         const double* f = r.fits[size_t(t)].variables.body_pose.data() + 3 * (wrist - 1);
-        truth = std::max(truth, std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
-        fitted = std::max(fitted, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+        truth = std::max(truth, std::hypot(w[0], w[1], w[2]));
+        fitted = std::max(fitted, std::hypot(f[0], f[1], f[2]));
       }
     std::printf("speaker %d: wrists turned up to %.2f rad fitted, %.2f true\n", int(seed), fitted,
                 truth);
