@@ -11,6 +11,7 @@
 #include "nn/generate.h"
 #include "nn/weights.h"
 #include "speaker/metrics.h"
+#include "speaker/parameters.h"
 
 namespace vkg::nn {
 namespace {
@@ -22,47 +23,29 @@ constexpr size_t kInitialPoses = 16;
 // BatchNorm counters (3 per step) stay far from overflowing int64.
 constexpr int64_t kMaxSteps = 1'000'000'000'000;
 
-// One channel of a frame-major sequence (`stride` values a frame): sum |x_t - mean x| and
-// sum |x_{t+1} - 2 x_t + x_{t-1}|.
-std::pair<double, double> spread_and_acceleration(const float* x, size_t frames, size_t stride) {
-  auto at = [&](size_t t) { return double(x[t * stride]); };
-  double mean = 0, spread = 0, acceleration = 0;
-  for (size_t t = 0; t < frames; ++t) mean += at(t);
-  mean /= double(frames);
-  for (size_t t = 0; t < frames; ++t) spread += std::abs(at(t) - mean);
-  for (size_t t = 1; t + 1 < frames; ++t)
-    acceleration += std::abs(at(t + 1) - 2.0 * at(t) + at(t - 1));
-  return {spread, acceleration};
-}
-
-// Sums of |y - target| per part (face, body, hands) over whole validation clips, and the pose
-// channels' spread and acceleration, generated and target.
-struct PartSums {
+// Sums of |y - target| per part (face, body, hands) over whole validation clips, and the
+// upper-body joints' L1div and jitter weighted by frames (as speaker::evaluate pools them),
+// generated and target.
+struct ClipSums {
   const Audio2GesturesConfig& c;
   double sums[3] = {0, 0, 0};
-  double spread[2] = {0, 0}, acceleration[2] = {0, 0};
+  double l1div[2] = {0, 0}, jitter[2] = {0, 0};
   size_t clips = 0, frames = 0;
-  // One clip of `frames` x outputs values (frame-major); y empty stands for all zeros (the
-  // mean pose).
-  void add(std::span<const float> y, std::span<const float> target, size_t clip_frames) {
+  // One clip of `frames` x outputs values (frame-major).
+  void add(std::span<const float> y, std::span<const float> target,
+           const speaker::JointTrack& y_joints, const speaker::JointTrack& target_joints) {
     const uint32_t outputs = c.outputs(), face = c.face(), body_end = face + c.body();
-    for (uint32_t ch = 0; ch < outputs; ++ch) {
-      for (size_t t = 0; t < clip_frames; ++t) {
-        const size_t at = t * outputs + ch;
-        const double y_value = y.empty() ? 0.0 : double(y[at]);
-        sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(y_value - target[at]);
-      }
-      if (ch < face) continue;
-      const auto [s_target, a_target] = spread_and_acceleration(&target[ch], clip_frames, outputs);
-      spread[1] += s_target;
-      acceleration[1] += a_target;
-      if (y.empty()) continue;
-      const auto [s_y, a_y] = spread_and_acceleration(&y[ch], clip_frames, outputs);
-      spread[0] += s_y;
-      acceleration[0] += a_y;
+    for (size_t at = 0; at < target.size(); ++at) {
+      const uint32_t ch = uint32_t(at % outputs);
+      sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(double(y[at]) - target[at]);
     }
+    const double clip_frames = double(target.size() / outputs);
+    l1div[0] += speaker::l1_div(y_joints) * clip_frames;
+    l1div[1] += speaker::l1_div(target_joints) * clip_frames;
+    jitter[0] += speaker::jitter(y_joints) * clip_frames;
+    jitter[1] += speaker::jitter(target_joints) * clip_frames;
     ++clips;
-    frames += clip_frames;
+    frames += target.size() / outputs;
   }
   ValidationL1 mean() const {
     ValidationL1 v;
@@ -71,8 +54,8 @@ struct PartSums {
     v.face = sums[0] / (double(frames) * c.face());
     v.body = sums[1] / (double(frames) * c.body());
     v.hands = sums[2] / (double(frames) * c.hands());
-    v.liveliness = spread[1] > 0 ? spread[0] / spread[1] : 0;
-    v.jitter = acceleration[1] > 0 ? acceleration[0] / acceleration[1] : 0;
+    v.liveliness = l1div[1] > 0 ? l1div[0] / l1div[1] : 0;
+    v.jitter = jitter[1] > 0 ? jitter[0] / jitter[1] : 0;
     return v;
   }
 };
@@ -153,8 +136,13 @@ TrainOptions TrainOptions::from_json(const std::string& text, const std::string&
   return o;
 }
 
-Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOptions& options)
-    : device_(device), data_(data), options_(options) {
+Trainer::Trainer(Device& device, const speaker::Dataset& data, const body::Model& body,
+                 const TrainOptions& options)
+    : device_(device),
+      data_(data),
+      body_(body),
+      joint_subset_(body::joint_subset(body)),
+      options_(options) {
   if (data.training_windows().empty())
     throw InputError("the dataset has no training window: every training clip is shorter than " +
                      std::to_string(speaker::kWindow) + " frames");
@@ -175,6 +163,9 @@ Trainer::Trainer(Device& device, const speaker::Dataset& data, const TrainOption
   }
   step_ = std::make_unique<Dr2Step>(device, *generator_, g_store_, discriminator_.get(),
                                     options.gan ? &d_store_ : nullptr, options.batch, losses);
+  for (const speaker::Clip& clip : data.clips())
+    target_joints_.push_back(clip.validation && clip.frames > 0 ? joints(clip.params)
+                                                                : speaker::JointTrack{});
 }
 
 Trainer::~Trainer() = default;
@@ -198,22 +189,41 @@ Dr2Losses Trainer::step() {
   return losses;
 }
 
+speaker::JointTrack Trainer::joints(std::span<const float> normalised) const {
+  return speaker::joint_track(body_, joint_subset_,
+                              speaker::decode_normalised(data_.speaker(), normalised),
+                              speaker::upper_body_joints());
+}
+
+template <class Predict>
+ValidationL1 Trainer::measure(Predict predict) const {
+  ClipSums sums{config_};
+  const std::vector<speaker::Clip>& clips = data_.clips();
+  for (size_t i = 0; i < clips.size(); ++i) {
+    if (!clips[i].validation || clips[i].frames == 0) continue;
+    const std::vector<float> y = predict(i);
+    if (y.empty()) continue;
+    if (y.size() != clips[i].params.size())
+      throw std::logic_error("validation: a prediction of another size than its clip");
+    sums.add(y, clips[i].params, joints(y), target_joints_[i]);
+  }
+  return sums.mean();
+}
+
 ValidationL1 Trainer::validate() {
-  PartSums parts{config_};
   speaker::SeamSamples seams;
   if (!validator_) validator_ = std::make_unique<Generator>(device_, *generator_, g_store_);
   const uint32_t face = config_.face(), outputs = config_.outputs();
-  for (const speaker::Clip& clip : data_.clips()) {
-    if (!clip.validation || clip.frames == 0) continue;
+  ValidationL1 v = measure([&](size_t i) {
+    const speaker::Clip& clip = data_.clips()[i];
     const std::span<const float> initial_pose(clip.params.data() + face, config_.pose());
-    const Generated g = validator_->run(clip.features, uint32_t(clip.frames), initial_pose);
+    Generated g = validator_->run(clip.features, uint32_t(clip.frames), initial_pose);
     if (g.channels != outputs) throw std::logic_error("validation: generated channels differ");
-    parts.add(g.values, clip.params, size_t(clip.frames));
     // The seams are where the generator began its windows after the first.
     const std::vector<int> starts(g.window_starts.begin() + 1, g.window_starts.end());
     seams.append(speaker::seam_samples(g.values, int(outputs), starts));
-  }
-  ValidationL1 v = parts.mean();
+    return std::move(g.values);
+  });
   if (!seams.seam_change.empty()) {
     const speaker::SeamContinuity c = speaker::seam_continuity(seams);
     v.seams = c.seams;
@@ -223,27 +233,24 @@ ValidationL1 Trainer::validate() {
 }
 
 ValidationL1 Trainer::mean_pose_baseline() const {
-  PartSums parts{config_};
-  for (const speaker::Clip& clip : data_.clips())
-    if (clip.validation && clip.frames > 0) parts.add({}, clip.params, size_t(clip.frames));
-  return parts.mean();
+  return measure(
+      [&](size_t i) { return std::vector<float>(data_.clips()[i].params.size(), 0.0f); });
 }
 
 ValidationL1 Trainer::other_clip_baseline() const {
-  PartSums parts{config_};
   const std::vector<speaker::Clip>& clips = data_.clips();
+  if (clips.size() < 2) return {};
   const size_t width = config_.outputs();
-  for (size_t i = 0; i < clips.size(); ++i) {
+  return measure([&](size_t i) {
     const speaker::Clip& clip = clips[i];
     const speaker::Clip& other = clips[(i + 1) % clips.size()];
-    if (!clip.validation || clip.frames == 0 || &other == &clip || other.frames == 0) continue;
+    if (other.frames == 0) return std::vector<float>{};
     std::vector<float> tiled(clip.params.size());
     for (size_t t = 0; t < size_t(clip.frames); ++t)
       std::copy_n(other.params.begin() + long((t % size_t(other.frames)) * width), width,
                   tiled.begin() + long(t * width));
-    parts.add(tiled, clip.params, size_t(clip.frames));
-  }
-  return parts.mean();
+    return tiled;
+  });
 }
 
 void Trainer::save(const std::filesystem::path& path) const {

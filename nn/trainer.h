@@ -17,6 +17,7 @@
 #include "nn/generate.h"
 #include "nn/training_batch.h"
 #include "speaker/dataset.h"
+#include "speaker/kinematics.h"
 
 namespace vkg::nn {
 
@@ -50,9 +51,10 @@ struct TrainOptions {
 // still drift or flicker once each window starts from its predecessor's output.
 struct ValidationL1 {
   double face = 0, body = 0, hands = 0;  // mean |y - target| in normalised units
-  // Over the pose channels of whole clips: sum |y_t - mean y| against the target's (1: as
-  // lively as the motion), and sum |second difference of y| against the target's (1: as
-  // smooth).
+  // The verdict's measures on the upper-body joints (speaker/metrics.h), pooled over clips
+  // by frames: L1div against the target's (1: as lively as the motion) and jitter against the
+  // target's (1: as smooth). Over the normalised channels instead, the many that no speech
+  // drives (idle expressions, most hand coefficients) would weigh as much as the arms.
   double liveliness = 0, jitter = 0;
   // The seams of recurrent generation, and those beyond the within-window 99th percentile
   // (speaker::seam_continuity, as evaluate measures them).
@@ -99,7 +101,10 @@ class BestCheckpoint {
 
 class Trainer {
  public:
-  Trainer(Device& device, const speaker::Dataset& data, const TrainOptions& options);
+  // `body` is the model the dataset was loaded with; validation poses it, and it must outlive
+  // the trainer.
+  Trainer(Device& device, const speaker::Dataset& data, const body::Model& body,
+          const TrainOptions& options);
   ~Trainer();
 
   // Continues from a checkpoint of the same configuration (weights, optimizer state, step).
@@ -109,7 +114,7 @@ class Trainer {
   int64_t steps_done() const { return steps_; }
   // Eval-mode generation of every validation clip (ValidationL1).
   ValidationL1 validate();
-  // The mean-pose baseline on the same clips: |0 - target| in normalised units.
+  // The mean pose on the same clips: |0 - target| in normalised units.
   ValidationL1 mean_pose_baseline() const;
   // Another clip's real motion on the same clips: each validation clip against the next clip
   // of the dataset (training or validation), tiled to its length. What motion as lively as
@@ -122,9 +127,18 @@ class Trainer {
 
  private:
   void draw(int64_t step, TrainingBatch& batch) const;
+  // `predict(i)`, [frames, outputs] for data_.clips()[i], against each validation clip; an
+  // empty prediction leaves the clip out.
+  template <class Predict>
+  ValidationL1 measure(Predict predict) const;
+  // The upper-body joints of normalised parameters [frames, outputs].
+  speaker::JointTrack joints(std::span<const float> normalised) const;
 
   Device& device_;
   const speaker::Dataset& data_;
+  const body::Model& body_;
+  body::JointSubset joint_subset_;
+  std::vector<speaker::JointTrack> target_joints_;  // per clip of data_; empty for training clips
   TrainOptions options_;
   Audio2GesturesConfig config_;
   ParameterStore g_store_, d_store_;

@@ -318,7 +318,7 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
   {
     // The checkpoint kept is the one train --best keeps (nn::BestCheckpoint): a few minutes
     // of speech overfit within a few hundred steps.
-    nn::Trainer trainer(device, data, s.train);
+    nn::Trainer trainer(device, data, model, s.train);
     r.mean_pose_validation_l1 = trainer.mean_pose_baseline().mean();
     const nn::ValidationL1 other = trainer.other_clip_baseline();
     r.other_clip_validation_l1 = other.clips > 0 ? other.mean() : HUGE_VAL;

@@ -278,7 +278,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
                      "run's own --data and --model");
 
   Device device;
-  nn::Trainer trainer(device, data, args.options);
+  nn::Trainer trainer(device, data, model, args.options);
   std::vector<std::string> rows;
   if (checkpoint) {
     trainer.resume(*checkpoint, args.out.string());

@@ -11,6 +11,7 @@
 #include "nn/trainer.h"
 #include "nn/weights.h"
 #include "speaker/metrics.h"
+#include "speaker/parameters.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/common/test_device.h"
 #include "tests/speaker/clip_maker.h"
@@ -43,10 +44,19 @@ struct Expected {
 // What stands in for generation: the values for clip `index` of the dataset.
 using Prediction = std::function<std::vector<float>(size_t index)>;
 
-// The same figures computed here from whole predicted clips.
+// The upper-body joints of normalised parameters, as speaker::evaluate poses them.
+speaker::JointTrack joints(const speaker::Dataset& data, std::span<const float> normalised) {
+  static const body::JointSubset subset = body::joint_subset(procedural_model());
+  return speaker::joint_track(procedural_model(), subset,
+                              speaker::decode_normalised(data.speaker(), normalised),
+                              speaker::upper_body_joints());
+}
+
+// The same figures computed here from whole predicted clips: L1 per part over the normalised
+// channels, liveliness and jitter as the verdict's L1div and jitter of the joints.
 Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
                   const Prediction& predict) {
-  double sums[3] = {0, 0, 0}, spread[2] = {0, 0}, acceleration[2] = {0, 0};
+  double sums[3] = {0, 0, 0}, l1div[2] = {0, 0}, jitter[2] = {0, 0};
   size_t frames = 0;
   speaker::SeamSamples seams;
   const uint32_t outputs = c.outputs();
@@ -58,31 +68,22 @@ Expected expected(const speaker::Dataset& data, const Audio2GesturesConfig& c,
     seams.append(speaker::seam_samples(y, int(outputs), speaker::inference_seams(clip.frames)));
     for (uint32_t ch = 0; ch < outputs; ++ch) {
       const int part = ch < c.face() ? 0 : ch < c.face() + c.body() ? 1 : 2;
-      double mean_y = 0, mean_x = 0;
-      for (size_t t = 0; t < n; ++t) {
+      for (size_t t = 0; t < n; ++t)
         sums[part] += std::abs(double(y[t * outputs + ch]) - clip.params[t * outputs + ch]);
-        mean_y += y[t * outputs + ch] / double(n);
-        mean_x += clip.params[t * outputs + ch] / double(n);
-      }
-      if (part == 0) continue;
-      for (size_t t = 0; t < n; ++t) {
-        spread[0] += std::abs(y[t * outputs + ch] - mean_y);
-        spread[1] += std::abs(clip.params[t * outputs + ch] - mean_x);
-      }
-      for (size_t t = 1; t + 1 < n; ++t) {
-        auto second = [&](const float* v) {
-          return std::abs(double(v[(t + 1) * outputs + ch]) - 2.0 * v[t * outputs + ch] +
-                          v[(t - 1) * outputs + ch]);
-        };
-        acceleration[0] += second(y.data());
-        acceleration[1] += second(clip.params.data());
-      }
     }
+    const speaker::JointTrack y_joints = joints(data, y), x_joints = joints(data, clip.params);
+    l1div[0] += speaker::l1_div(y_joints) * double(n);
+    l1div[1] += speaker::l1_div(x_joints) * double(n);
+    jitter[0] += speaker::jitter(y_joints) * double(n);
+    jitter[1] += speaker::jitter(x_joints) * double(n);
     frames += n;
   }
-  return {sums[0] / (double(frames) * c.face()),  sums[1] / (double(frames) * c.body()),
-          sums[2] / (double(frames) * c.hands()), spread[0] / spread[1],
-          acceleration[0] / acceleration[1],      speaker::seam_continuity(seams)};
+  return {sums[0] / (double(frames) * c.face()),
+          sums[1] / (double(frames) * c.body()),
+          sums[2] / (double(frames) * c.hands()),
+          l1div[0] / l1div[1],
+          jitter[0] / jitter[1],
+          speaker::seam_continuity(seams)};
 }
 
 void expect_near(const ValidationL1& v, const Expected& e) {
@@ -106,7 +107,7 @@ TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
   options.width = 16;
   options.batch = 4;
   options.gan = false;
-  Trainer trainer(device, data, options);
+  Trainer trainer(device, data, procedural_model(), options);
   for (int i = 0; i < 3; ++i) trainer.step();
   const ValidationL1 v = trainer.validate();
   EXPECT_EQ(v.clips, 2u);
@@ -138,6 +139,7 @@ TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
   EXPECT_NEAR(mean_pose.face, zero.face, 1e-9);
   EXPECT_NEAR(mean_pose.body, zero.body, 1e-9);
   EXPECT_NEAR(mean_pose.hands, zero.hands, 1e-9);
+  EXPECT_NEAR(mean_pose.liveliness, 0.0, 1e-9);  // the mean pose holds still
   EXPECT_EQ(mean_pose.clips, 2u);
 
   // Another clip's real motion: the next clip of the dataset, repeated to the length. The
@@ -157,6 +159,7 @@ TEST(TrainerValidation, IsRecurrentGenerationOfEachValidationClip) {
   EXPECT_NEAR(other.face, unrelated.face, 1e-9);
   EXPECT_NEAR(other.body, unrelated.body, 1e-9);
   EXPECT_NEAR(other.hands, unrelated.hands, 1e-9);
+  EXPECT_NEAR(other.liveliness, unrelated.liveliness, 1e-9 * unrelated.liveliness);
   EXPECT_EQ(other.clips, 2u);
   EXPECT_GT(other.mean(), mean_pose.mean());  // unrelated motion is further off than the mean
 }

@@ -37,7 +37,7 @@ struct SpeakInputs {
     const auto summary = speaker::make_speaker(options);
     const speaker::Dataset data = speaker::Dataset::load(options.out, body);
     weights = dir / "untrained.safetensors";
-    nn::Trainer(device(), data, {}).save(weights);
+    nn::Trainer(device(), data, body, {}).save(weights);
     std::vector<float> samples;
     int rate = 0;
     while (samples.size() < size_t(60 * std::max(rate, 1)))
