@@ -21,8 +21,8 @@ struct Generator::Encoder {
   Recording rec;
   Graph graph;
   Value features, audio;
-  Encoder(Device& device, const Audio2Gestures& net, uint32_t batch)
-      : rec(device), graph(rec, Pass::Eval) {
+  Encoder(Device& device, const Audio2Gestures& net, uint32_t batch, bool batch_statistics)
+      : rec(device), graph(rec, batch_statistics ? Pass::BatchStatistics : Pass::Eval) {
     const auto& c = net.config();
     features = graph.input({batch, c.frames, c.features});
     audio = net.encode_audio(graph, features);
@@ -52,9 +52,9 @@ Generator::Generator(Device& device, const Audio2Gestures& net, const ParameterS
 
 Generator::~Generator() = default;
 
-Generator::Encoder& Generator::encoder(uint32_t batch) {
-  auto& slot = encoders_[batch];
-  if (!slot) slot = std::make_unique<Encoder>(device_, net_, batch);
+Generator::Encoder& Generator::encoder(uint32_t batch, bool batch_statistics) {
+  auto& slot = encoders_[{batch, batch_statistics}];
+  if (!slot) slot = std::make_unique<Encoder>(device_, net_, batch, batch_statistics);
   return *slot;
 }
 
@@ -110,12 +110,15 @@ void GenerationStream::publish() {
   published_ = std::max(published_, final);
 }
 
-// The audio path of the windows from `first` on, as many as one encoder submit takes.
+// The audio path of the windows from `first` on: the remaining windows in as few submits of
+// equal size as the encoder batch allows (9 and 8 of 17 windows, not 16 and 1).
 void GenerationStream::encode_batch(size_t first) {
   const Audio2GesturesConfig& c = generator_.net_.config();
   const uint32_t window = c.frames, frames = result_.frames;
-  const uint32_t batch = uint32_t(std::min<size_t>(options_.encoder_batch, starts_.size() - first));
-  Generator::Encoder& e = generator_.encoder(batch);
+  const size_t remaining = starts_.size() - first;
+  const size_t submits = (remaining + options_.encoder_batch - 1) / options_.encoder_batch;
+  const uint32_t batch = uint32_t((remaining + submits - 1) / submits);
+  Generator::Encoder& e = generator_.encoder(batch, options_.batch_statistics && frames >= window);
   std::vector<float> input(size_t(batch) * window * c.features);
   for (uint32_t b = 0; b < batch; ++b)
     for (uint32_t t = 0; t < window; ++t) {

@@ -17,10 +17,17 @@
 // GenerationStream decodes one window per next() and encodes the audio of a batch of windows only
 // when the batch's first window is due, so the first frames do not wait for the whole speech's
 // encoding.
+// BatchNorm: the audio path's BatchNorms normalise by the speech's own statistics, over the
+// windows of each encoder batch (their sizes differ by one at most, so a long speech does
+// not end with a batch of one window), as in training, where they take each batch's:
+// on speech it never heard, the running statistics left the encoder's activations smaller
+// than in training and the motion muted (README "Gesture quality"). Speech shorter than a
+// window, mostly the padding, and `batch_statistics = false` take the running statistics.
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "body/savitzky_golay.h"
@@ -31,9 +38,10 @@ namespace vkg::nn {
 struct GenerateOptions {
   uint32_t stride = 127;
   bool smooth = true;
-  uint32_t smooth_frames = 10;  // k of Eq. 2
-  bool filter = true;           // the Savitzky-Golay post-filter
-  uint32_t encoder_batch = 16;  // windows per audio-encoder submit
+  uint32_t smooth_frames = 10;   // k of Eq. 2
+  bool filter = true;            // the Savitzky-Golay post-filter
+  bool batch_statistics = true;  // the audio path's BatchNorms on the speech's statistics
+  uint32_t encoder_batch = 16;   // at most this many windows per audio-encoder submit
 };
 
 // First frames of the windows that cover `frames` frames.
@@ -101,20 +109,22 @@ class Generator {
   // The same generation window by window; run() is this stream run to its end.
   GenerationStream stream(std::span<const float> features, uint32_t frames,
                           std::span<const float> initial_pose);
-  // Eq. 2 or the post-filter on or off for later runs (the recordings do not depend on them).
+  // Eq. 2, the post-filter or batch statistics on or off for later runs (each mode's
+  // encoder is recorded once).
   void set_smoothing(bool on) { options_.smooth = on; }
   void set_filter(bool on) { options_.filter = on; }
+  void set_batch_statistics(bool on) { options_.batch_statistics = on; }
 
  private:
   friend class GenerationStream;
   struct Encoder;
   struct Decoder;
-  Encoder& encoder(uint32_t batch);
+  Encoder& encoder(uint32_t batch, bool batch_statistics);
 
   Device& device_;
   const Audio2Gestures& net_;
   GenerateOptions options_;
-  std::map<uint32_t, std::unique_ptr<Encoder>> encoders_;
+  std::map<std::pair<uint32_t, bool>, std::unique_ptr<Encoder>> encoders_;
   std::unique_ptr<Decoder> decoder_;
 };
 

@@ -118,6 +118,7 @@ Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
   const std::vector<float> features = network_features(track, pose);
   generator_->set_smoothing(finish.smooth);
   generator_->set_filter(finish.filter);
+  generator_->set_batch_statistics(finish.batch_statistics);
   Generated g = generator_->run(features, uint32_t(track.frames()), pose);
   io::require_finite(g.values, generated_where(where_));
   return g;
@@ -133,6 +134,7 @@ MotionStream GestureModel::stream(const audio::FeatureTrack& track, std::span<co
   const std::vector<float> features = network_features(track, pose);
   generator_->set_smoothing(finish.smooth);
   generator_->set_filter(finish.filter);
+  generator_->set_batch_statistics(finish.batch_statistics);
   return MotionStream(speaker_, where_,
                       generator_->stream(features, uint32_t(track.frames()), pose));
 }

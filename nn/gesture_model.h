@@ -45,10 +45,10 @@ class MotionStream {
   body::Motion motion_;
 };
 
-// What is done to the windows' outputs: seed Eq. 2 at the seams, the post-filter
-// (generate.h).
+// How a generation runs besides the weights (generate.h): seed Eq. 2 at the seams, the
+// post-filter, and the audio path's BatchNorms on the speech's own statistics.
 struct GenerationFinish {
-  bool smooth = true, filter = true;
+  bool smooth = true, filter = true, batch_statistics = true;
 };
 
 class GestureModel {

@@ -24,6 +24,9 @@ namespace vkg::nn {
 enum class Pass {
   Train,  // BatchNorm on batch statistics (updating the running ones), backward recorded
   Eval,   // BatchNorm on running statistics, forward only
+  // BatchNorm on batch statistics, the running ones untouched, forward only: generation
+  // normalising the audio path of a speech by its own statistics (nn/generate.h).
+  BatchStatistics,
 };
 
 // An activation: its tensor, and the slot of its gradient when one flows into it.

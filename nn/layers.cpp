@@ -56,18 +56,20 @@ void push_weighted_backward(Graph& g, const ParameterStore& store, const Value& 
   });
 }
 
-// The ops a Then stands for, recorded one by one (a training graph).
+// The ops a Then stands for, recorded one by one (a graph whose BatchNorms take batch
+// statistics).
 Value separately(Graph& g, const Value& y, const Then& then) {
   Value a = leaky_relu(g, y, then.slope);
   return then.bn ? (*then.bn)(g, a) : a;
 }
 
-// A layer's forward followed by what `then` stands for: the separate ops in a training
-// graph, the convolution's epilogue in an inference one. forward(nullptr) records the plain
-// op with its backward, forward(&epilogue) the fused one.
+// A layer's forward followed by what `then` stands for: the separate ops in training and
+// batch-statistics graphs, the convolution's epilogue in an eval one (running statistics
+// are constants it can fold in). forward(nullptr) records the plain op with its backward,
+// forward(&epilogue) the fused one.
 template <typename Forward>
 Value followed_by(Graph& g, const Then& then, const Forward& forward) {
-  if (g.training()) return separately(g, forward(nullptr), then);
+  if (g.pass() != Pass::Eval) return separately(g, forward(nullptr), then);
   ConvEpilogue e;
   e.slope = then.slope;
   BatchNormTensors bn;
@@ -244,11 +246,16 @@ BatchNormTensors BatchNorm::tensors() const {
 Value BatchNorm::operator()(Graph& g, const Value& x) const {
   Value y = g.make(x.shape(), true);  // gamma and beta take gradients
   BatchNormTensors bn = tensors();
-  if (!g.training()) {
+  if (g.pass() == Pass::Eval) {
     record_batchnorm_eval(g.rec(), x.tensor, y.tensor, bn);
     return y;
   }
   uint32_t channels = x.dim(1);
+  if (g.pass() == Pass::BatchStatistics) {
+    record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, g.scratch({2 * channels}),
+                           {.update_running = false});
+    return y;
+  }
   Tensor saved = g.scratch({2 * channels});
   // n updates with the same batch statistics s are one with momentum 1 - (1 - m)^n:
   // r <- (1 - m)^n r + (1 - (1 - m)^n) s.

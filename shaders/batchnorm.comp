@@ -1,8 +1,9 @@
 #version 450
 // BatchNorm over x of N x C x S (S = T for BatchNorm1d, H*W for BatchNorm2d), PyTorch
 // semantics. One workgroup per channel. TRAINING: batch mean and biased variance over
-// N*S (two passes, for accuracy), running stats updated with the unbiased variance,
-// mean and 1/sqrt(var + eps) saved for the backward pass. Otherwise: the running stats
+// N*S (two passes, for accuracy), running stats updated with the unbiased variance unless
+// not UPDATE_RUNNING (generation on the speech's own statistics), mean and
+// 1/sqrt(var + eps) saved for the backward pass. Otherwise: the running stats
 // normalise, and nothing is written but y (the saved binding is unused). When the spatial
 // size and both offsets are multiples of four, a channel's values are read and written four
 // at a time (quads.glsl; four consecutive values then share a batch item).
@@ -11,6 +12,7 @@
 
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool TRAINING = true;
+layout(constant_id = 1) const bool UPDATE_RUNNING = true;
 layout(binding = 0) readonly buffer X { float x[]; };
 layout(binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(binding = 1) writeonly buffer Y { float y[]; };
@@ -51,10 +53,12 @@ void main() {
     float var = workgroup_sum(sq) / float(count);
     invstd = 1.0 / sqrt(var + p.eps);
     if (l == 0) {
-      float unbiased = var * (float(count) / float(count - 1));
-      uint im = p.offset_mean + c, iv = p.offset_var + c;
-      running_mean[im] = (1.0 - p.momentum) * running_mean[im] + p.momentum * mean;
-      running_var[iv] = (1.0 - p.momentum) * running_var[iv] + p.momentum * unbiased;
+      if (UPDATE_RUNNING) {
+        float unbiased = var * (float(count) / float(count - 1));
+        uint im = p.offset_mean + c, iv = p.offset_var + c;
+        running_mean[im] = (1.0 - p.momentum) * running_mean[im] + p.momentum * mean;
+        running_var[iv] = (1.0 - p.momentum) * running_var[iv] + p.momentum * unbiased;
+      }
       saved[p.offset_saved + c] = mean;
       saved[p.offset_saved + p.channels + c] = invstd;
     }

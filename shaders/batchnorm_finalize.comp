@@ -4,11 +4,12 @@
 // stretches of batchnorm_stats.comp in ascending order (Chan et al.'s pairwise update, exact
 // in exact arithmetic), n_s being each stretch's length:
 //   mean = sum_s n_s mean_s / M,  M2 = sum_s (M2_s + n_s (mean_s - mean)^2),  var = M2 / M,
-// then saves mean and 1/sqrt(var + eps) and updates the running statistics with the
-// unbiased variance, as batchnorm.comp does unsplit.
+// then saves mean and 1/sqrt(var + eps) and, when UPDATE_RUNNING, updates the running
+// statistics with the unbiased variance, as batchnorm.comp does unsplit.
 #include "batchnorm_split_push.h"
 
 layout(local_size_x = 64) in;
+layout(constant_id = 0) const bool UPDATE_RUNNING = true;
 layout(binding = 0) readonly buffer Partials { float partial[]; };
 layout(binding = 1) buffer RunningMean { float running_mean[]; };
 layout(binding = 2) buffer RunningVar { float running_var[]; };
@@ -31,10 +32,12 @@ void main() {
     m2 += partial[(p.splits + s) * p.channels + c] + n * d * d;
   }
   float var = m2 / float(count);
-  float unbiased = var * (float(count) / float(count - 1));
-  uint im = p.offset_mean + c, iv = p.offset_var + c;
-  running_mean[im] = (1.0 - p.momentum) * running_mean[im] + p.momentum * mean;
-  running_var[iv] = (1.0 - p.momentum) * running_var[iv] + p.momentum * unbiased;
+  if (UPDATE_RUNNING) {
+    float unbiased = var * (float(count) / float(count - 1));
+    uint im = p.offset_mean + c, iv = p.offset_var + c;
+    running_mean[im] = (1.0 - p.momentum) * running_mean[im] + p.momentum * mean;
+    running_var[iv] = (1.0 - p.momentum) * running_var[iv] + p.momentum * unbiased;
+  }
   saved[p.offset_saved + c] = mean;
   saved[p.offset_saved + p.channels + c] = 1.0 / sqrt(var + p.eps);
 }

@@ -23,7 +23,7 @@ namespace {
 struct GenerateArgs {
   std::filesystem::path weights, audio, out, initial_pose;
   uint64_t seed = 0;
-  bool no_smooth = false, no_filter = false;
+  bool no_smooth = false, no_filter = false, running_statistics = false;
 };
 
 void run(const GenerateArgs& args) {
@@ -41,8 +41,10 @@ void run(const GenerateArgs& args) {
   if (track.frames() == 0)
     throw InputError(args.audio.string() + ": shorter than half a video frame");
   const uint32_t frames = uint32_t(track.frames());
-  nn::Generated g = model.generate_normalised(
-      track, pose, {.smooth = !args.no_smooth, .filter = !args.no_filter});
+  nn::Generated g = model.generate_normalised(track, pose,
+                                              {.smooth = !args.no_smooth,
+                                               .filter = !args.no_filter,
+                                               .batch_statistics = !args.running_statistics});
   body::Motion motion = speaker::decode_normalised(model.speaker(), g.values);
   body::write_motion(out.temp_path(), motion);
   outputs.commit();
@@ -68,6 +70,9 @@ void add_generate(CLI::App& app) {
   cmd->add_flag(
       "--no-filter", args->no_filter,
       "Skip the Savitzky-Golay post-filter (window 11, degree 5) of the generated frames");
+  cmd->add_flag("--running-statistics", args->running_statistics,
+                "Normalise the audio path's BatchNorms by their running statistics (PyTorch's "
+                "eval()) instead of the speech's own");
   cmd->callback([args] { run(*args); });
 }
 

@@ -96,7 +96,7 @@ void record_split_forward(Recording& rec, const char* op, const Layout& l, const
           {bn.running_mean, B::ReadWrite, &push.offset_mean},
           {bn.running_var, B::ReadWrite, &push.offset_var},
           {saved, B::Write, &push.offset_saved}},
-         {}, push, {(l.channels + 63) / 64}, op);
+         {options.update_running}, push, {(l.channels + 63) / 64}, op);
   launch(rec, "batchnorm_apply.comp",
          {{x, B::Read, &push.offset_x},
           {y, B::Write, &push.offset_y},
@@ -150,9 +150,9 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
   push.eps = options.eps;
   push.momentum = options.momentum;
   using B = Binding;
-  // The bindings are declared as the shader declares them, in both modes (eval only reads
-  // the running statistics, and the disjoint ranges of layers need no extra barriers); the
-  // saved-stats binding is unused in eval mode.
+  // The bindings are declared as the shader declares them, in every mode (eval mode and
+  // training without the update only read the running statistics, and the disjoint ranges of
+  // layers need no extra barriers); the saved-stats binding is unused in eval mode.
   launch(rec, "batchnorm.comp",
          {{x, B::Read, &push.offset_x},
           {y, B::Write, &push.offset_y},
@@ -161,7 +161,7 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
           {bn.running_mean, B::ReadWrite, &push.offset_mean},
           {bn.running_var, B::ReadWrite, &push.offset_var},
           {train ? *saved : Tensor(), B::Write, &push.offset_saved}},
-         {train}, push, {l.channels}, op);
+         {train, options.update_running}, push, {l.channels}, op);
 }
 
 }  // namespace

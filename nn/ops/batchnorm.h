@@ -20,6 +20,10 @@ struct BatchNormTensors {
 struct BatchNormOptions {
   float eps = 1e-5f;
   float momentum = 0.1f;
+  // False: training mode's forward on the batch's own statistics with the running ones left
+  // as they are (read-only), as PyTorch's track_running_stats=False normalises; generation
+  // normalises a speech's audio path so (nn/generate.h).
+  bool update_running = true;
 };
 
 // x and y: N x C x spatial...; saved: 2C. Throws when N * spatial == 1 (PyTorch refuses a

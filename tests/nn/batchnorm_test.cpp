@@ -93,6 +93,32 @@ TEST(BatchNorm, FourKnownNumbersInEval) {
   EXPECT_EQ(bn.running_var.read()[0], 3.0f);
 }
 
+// update_running = false (generation on a speech's own statistics): training mode's y and
+// saved statistics, and the running statistics as they were, unsplit and split.
+TEST(BatchNorm, BatchStatisticsWithoutTheUpdateLeaveTheRunningOnes) {
+  for (uint32_t splits : {1u, 3u}) {
+    SCOPED_TRACE(std::to_string(splits) + " stretches per channel");
+    ForcedReductionSplits split(splits);
+    const std::vector<uint32_t> shape{2, 3, 10};
+    const std::vector<float> x_values = random_floats(60, 11, -1.0f, 3.0f);
+    Layer updated({1.5f, 0.5f, 1.0f}, {0.1f, -0.2f, 0.3f}, {0.2f, -1.0f, 0.5f}, {1.0f, 2.0f, 0.5f});
+    Layer kept({1.5f, 0.5f, 1.0f}, {0.1f, -0.2f, 0.3f}, {0.2f, -1.0f, 0.5f}, {1.0f, 2.0f, 0.5f});
+    Placed x(device(), x_values, shape), y_updated(device(), std::vector<float>(60), shape),
+        y_kept(device(), std::vector<float>(60), shape);
+    Recording rec(device());
+    record_batchnorm_train(rec, x.tensor(), y_updated.tensor(), updated.tensors(),
+                           updated.saved.tensor());
+    record_batchnorm_train(rec, x.tensor(), y_kept.tensor(), kept.tensors(), kept.saved.tensor(),
+                           {.update_running = false});
+    rec.submit();
+    EXPECT_EQ(y_kept.read(), y_updated.read());
+    EXPECT_EQ(kept.saved.read(), updated.saved.read());
+    EXPECT_EQ(kept.running_mean.read(), (std::vector<float>{0.2f, -1.0f, 0.5f}));
+    EXPECT_EQ(kept.running_var.read(), (std::vector<float>{1.0f, 2.0f, 0.5f}));
+    EXPECT_NE(updated.running_mean.read(), kept.running_mean.read());  // the update happened
+  }
+}
+
 TEST(BatchNorm, StatisticsOverBatchAndSpatialAxesOfA2dInput) {
   // N=2, C=2, H=1, W=2: channel 0 holds {0, 2} and {4, 6} -> mean 3; channel 1 holds
   // {1, 1} and {1, 1} -> mean 1, var 0, so y = beta there.

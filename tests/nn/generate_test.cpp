@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "nn/graph.h"
 #include "speaker/metrics.h"
 #include "tests/common/test_device.h"
 #include "tests/conformance/conformance.h"
@@ -52,24 +53,60 @@ TEST(Generator, EveryLengthGetsExactlyItsFrames) {
   }
 }
 
+// One window's generation against the whole network recorded as one graph: with batch
+// statistics, BatchNorm over that window's own audio path; without, the running statistics.
 TEST(Generator, FirstWindowIsTheWholeNetworkOnTheGivenPose) {
   Net n;
   auto features = random_floats(128 * 29, 4), pose = random_floats(59, 5);
-  Generator gen(device(), n.net, n.store, {.filter = false});
-  Generated g = gen.run(features, 128, pose);
+  for (bool batch_statistics : {true, false}) {
+    SCOPED_TRACE(batch_statistics ? "batch statistics" : "running statistics");
+    Generator gen(device(), n.net, n.store,
+                  {.filter = false, .batch_statistics = batch_statistics});
+    Generated g = gen.run(features, 128, pose);
 
-  Recording rec(device());
-  Graph graph(rec, Pass::Eval);
-  Value x = graph.input({1, 128, 29}), p = graph.input({1, 59});
-  auto out = n.net(graph, x, p);
-  Value all = concat(graph, {out.face, out.body, out.hands});
-  graph.upload(x.tensor, features);
-  graph.upload(p.tensor, pose);
-  rec.submit();
-  std::vector<float> want = graph.download(all.tensor);  // 69 x 128
-  for (uint32_t t = 0; t < 128; ++t)
-    for (uint32_t c = 0; c < 69; ++c)
-      ASSERT_EQ(g.values[size_t(t) * 69 + c], want[size_t(c) * 128 + t]) << t << ", " << c;
+    Recording rec(device());
+    Graph graph(rec, batch_statistics ? Pass::BatchStatistics : Pass::Eval);
+    Value x = graph.input({1, 128, 29}), p = graph.input({1, 59});
+    auto out = n.net(graph, x, p);
+    Value all = concat(graph, {out.face, out.body, out.hands});
+    graph.upload(x.tensor, features);
+    graph.upload(p.tensor, pose);
+    rec.submit();
+    std::vector<float> want = graph.download(all.tensor);  // 69 x 128
+    for (uint32_t t = 0; t < 128; ++t)
+      for (uint32_t c = 0; c < 69; ++c)
+        ASSERT_EQ(g.values[size_t(t) * 69 + c], want[size_t(c) * 128 + t]) << t << ", " << c;
+  }
+}
+
+// Batch statistics: a speech's windows are normalised together per encoder batch, the batches
+// of 17 windows are 9 and 8 whether at most 16 or 9 go in one (not 16 and 1), one batch of all
+// 17 is another normalisation, and the running statistics stay as they were.
+TEST(Generator, BatchStatisticsOverEvenEncoderBatchesLeaveTheRunningOnes) {
+  Net n;
+  const uint32_t frames = 127 * 16 + 128;  // 17 windows
+  ASSERT_EQ(generation_windows(frames, 128, 127).size(), 17u);
+  auto features = random_floats(size_t(frames) * 29, 51), pose = random_floats(59, 52);
+  const std::vector<float> before = n.store.download();
+  auto run = [&](uint32_t encoder_batch, bool batch_statistics) {
+    Generator gen(device(), n.net, n.store,
+                  {.batch_statistics = batch_statistics, .encoder_batch = encoder_batch});
+    return gen.run(features, frames, pose).values;
+  };
+  const std::vector<float> at_most_16 = run(16, true);
+  EXPECT_TRUE(run(9, true) == at_most_16);
+  EXPECT_FALSE(run(17, true) == at_most_16);
+  EXPECT_FALSE(run(16, false) == at_most_16);
+  EXPECT_TRUE(n.store.download() == before);
+}
+
+// Speech shorter than a window is mostly its padding: it keeps the running statistics.
+TEST(Generator, SpeechShorterThanAWindowKeepsTheRunningStatistics) {
+  Net n;
+  auto features = random_floats(100 * 29, 61), pose = random_floats(59, 62);
+  Generator batch(device(), n.net, n.store),
+      running(device(), n.net, n.store, {.batch_statistics = false});
+  EXPECT_TRUE(batch.run(features, 100, pose).values == running.run(features, 100, pose).values);
 }
 
 // The largest frame-to-frame change of any channel at frame f (from f - 1).
@@ -222,9 +259,11 @@ TEST(GenerationStream, EncoderBatchesSmallerThanTheSpeechGiveTheSameAsOneBatch) 
   Net n;
   const uint32_t frames = 1000;  // 8 windows: 3 batches of 3, 3 and 2
   auto features = random_floats(size_t(frames) * 29, 31), pose = random_floats(59, 32);
-  GenerateOptions small;
+  // Running statistics: how the windows are batched does not change their normalisation.
+  GenerateOptions small, one;
   small.encoder_batch = 3;
-  Generator batched(device(), n.net, n.store, small), whole(device(), n.net, n.store);
+  small.batch_statistics = one.batch_statistics = false;
+  Generator batched(device(), n.net, n.store, small), whole(device(), n.net, n.store, one);
   const Generated a = batched.run(features, frames, pose), b = whole.run(features, frames, pose);
   ASSERT_EQ(a.values.size(), b.values.size());
   for (size_t i = 0; i < a.values.size(); ++i)
