@@ -327,18 +327,20 @@ double off_liveliness(const ValidationL1& v) {
 
 }  // namespace
 
-// 2: moving as the motion does and smooth enough, 1: smooth enough, 0: neither (or worse
-// than the mean pose).
+// 3: wanted, 2: lively with a visible seam, 1: smooth, 0: none of these (or further off
+// than another clip's motion).
 int BestCheckpoint::rank(const ValidationL1& v) const {
   if (v.mean() > baseline_) return 0;
-  return v.wanted() ? 2 : v.smooth() ? 1 : 0;
+  return v.wanted() ? 3 : v.lively() ? 2 : v.smooth() ? 1 : 0;
 }
 
-// Within a rank: lower L1 among the wanted and among the rest; among the smooth, liveliness
-// nearer the motion's.
+// Within a rank: lower L1 among the wanted and among the rest; among the lively with seams,
+// fewer visible seams first; among the smooth, liveliness nearer the motion's.
 bool BestCheckpoint::better(const ValidationL1& a, const ValidationL1& b) const {
-  if (rank(a) != rank(b)) return rank(a) > rank(b);
-  return rank(a) == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
+  const int r = rank(a);
+  if (r != rank(b)) return r > rank(b);
+  if (r == 2 && a.seams_visible != b.seams_visible) return a.seams_visible < b.seams_visible;
+  return r == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
 }
 
 bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {

@@ -62,20 +62,27 @@ struct ValidationL1 {
   size_t clips = 0;
   double mean() const { return (face + body + hands) / 3; }
   // What a user wants of a checkpoint beyond L1 (speaker/verdict.h's targets): moving about
-  // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more),
-  // and smooth: at most 1.5 times its jitter and no visible seam.
+  // as much as the motion (0.7 to 1 / 0.7 of its liveliness: a diverging step moves far more)
+  // without more than 1.5 times its jitter, and smooth: that jitter and no visible seam.
   bool smooth() const { return jitter <= kWantedJitter && seams_visible == 0; }
-  bool wanted() const {
-    return liveliness >= kWantedLiveliness && liveliness <= 1 / kWantedLiveliness && smooth();
+  bool lively() const {
+    return liveliness >= kWantedLiveliness && liveliness <= 1 / kWantedLiveliness &&
+           jitter <= kWantedJitter;
   }
+  bool wanted() const { return lively() && smooth(); }
   static constexpr double kWantedLiveliness = 0.7, kWantedJitter = 1.5;
 };
 
 // The checkpoint to keep (train --best): the lowest mean L1 of those that move as the motion
-// does and are smooth (wanted()); failing that, of the smooth ones the one whose
-// liveliness is nearest the motion's (by ratio: 0.5 and 2 are as far); failing that, the
-// lowest L1. L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from
-// beat to beat; liveliness alone would keep a diverging step.
+// does and are smooth (wanted()); failing that, of those that move as the motion does with
+// at most 1.5 times its jitter, the fewest visible seams, then the lowest L1; failing that, of
+// the smooth ones the one whose liveliness is nearest the motion's (by ratio: 0.5 and 2 are as
+// far); failing that, the lowest L1. L1 alone keeps the stillest early checkpoint on a speaker
+// whose strokes vary from beat to beat; liveliness alone would keep a diverging step. A seam
+// orders lively checkpoints but never puts a still one above them: one seam beyond the p99 of
+// two validation clips' windows recurred at every validation after the first few (the demo's
+// seed 2: 1 of 7 from step 40 on) where most of the same checkpoints showed none on held-out
+// speech, so as a veto it kept the still first checkpoint.
 class BestCheckpoint {
  public:
   // `unrelated_l1`: the validation L1 of another clip's real motion

@@ -30,21 +30,30 @@ TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
   EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no clips: nothing validated
 }
 
+ValidationL1 with_seams(ValidationL1 v, int visible) {
+  v.seams = 7;
+  v.seams_visible = visible;
+  return v;
+}
+
 // Smooth is the verdict's: jitter and no visible seam. A seam beyond the within-window 99th
-// percentile on the validation clips makes a checkpoint as unwanted as jitter does.
-TEST(BestCheckpoint, AVisibleSeamIsNotSmooth) {
+// percentile on the validation clips orders the lively checkpoints (fewer seams first, then
+// L1) below the lively and smooth ones, but a lively checkpoint with a seam is kept over a
+// still smooth one: the seams of two validation clips recur from checkpoint to checkpoint.
+TEST(BestCheckpoint, AVisibleSeamOrdersTheLivelyAndVetoesNone) {
   BestCheckpoint best;
-  ValidationL1 seamed = validation(0.5, 1.0, 0.8);
-  seamed.seams = 4;
-  seamed.seams_visible = 1;
+  const ValidationL1 seamed = with_seams(validation(0.5, 1.0, 0.8), 1);
   EXPECT_FALSE(seamed.smooth());
   EXPECT_FALSE(seamed.wanted());
-  EXPECT_TRUE(best.offer(seamed, 10));
-  EXPECT_TRUE(best.offer(validation(0.6, 0.4, 0.8), 20));  // smooth, if muted, beats it
-  EXPECT_TRUE(best.offer(validation(0.7, 0.9, 0.9), 30));  // wanted
-  seamed.face = seamed.body = seamed.hands = 0.3;
-  EXPECT_FALSE(best.offer(seamed, 40));  // its lower L1 does not make up for the seam
-  EXPECT_EQ(best.step(), 30);
+  EXPECT_TRUE(seamed.lively());
+  EXPECT_TRUE(best.offer(validation(0.6, 0.4, 0.8), 10));  // smooth and muted
+  EXPECT_TRUE(best.offer(seamed, 20));                     // lively beats it, seam and all
+  EXPECT_FALSE(best.offer(with_seams(validation(0.3, 0.9, 0.8), 2), 30));  // more seams
+  EXPECT_TRUE(best.offer(with_seams(validation(0.45, 0.9, 0.8), 1), 40));  // as many, lower L1
+  EXPECT_FALSE(best.offer(with_seams(validation(0.3, 0.9, 1.6), 0), 50));  // jittery
+  EXPECT_TRUE(best.offer(validation(0.7, 0.9, 0.9), 60));                  // wanted
+  EXPECT_FALSE(best.offer(with_seams(validation(0.3, 1.0, 0.8), 1), 70));  // lower L1, a seam
+  EXPECT_EQ(best.step(), 60);
 }
 
 TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
