@@ -110,8 +110,9 @@ void GenerationStream::publish() {
   published_ = std::max(published_, final);
 }
 
-// The audio path of the windows from `first` on: the remaining windows in as few submits of
-// equal size as the encoder batch allows (9 and 8 of 17 windows, not 16 and 1).
+// The audio path of the windows from `first` on: the remaining windows go in as few submits
+// as the encoder batch allows, of sizes that differ by one at most (9 and 8 of 17 windows, not
+// 16 and 1), so each submit's batch statistics cover a like share of the speech.
 void GenerationStream::encode_batch(size_t first) {
   const Audio2GesturesConfig& c = generator_.net_.config();
   const uint32_t window = c.frames, frames = result_.frames;

@@ -31,7 +31,7 @@ struct ClipSums {
   double sums[3] = {0, 0, 0};
   double l1div[2] = {0, 0}, jitter[2] = {0, 0};
   size_t clips = 0, frames = 0;
-  // One clip of `frames` x outputs values (frame-major).
+  // One clip: frames x outputs values (frame-major) and its joints.
   void add(std::span<const float> y, std::span<const float> target,
            const speaker::JointTrack& y_joints, const speaker::JointTrack& target_joints) {
     const uint32_t outputs = c.outputs(), face = c.face(), body_end = face + c.body();
@@ -39,13 +39,14 @@ struct ClipSums {
       const uint32_t ch = uint32_t(at % outputs);
       sums[ch < face ? 0 : ch < body_end ? 1 : 2] += std::abs(double(y[at]) - target[at]);
     }
-    const double clip_frames = double(target.size() / outputs);
-    l1div[0] += speaker::l1_div(y_joints) * clip_frames;
-    l1div[1] += speaker::l1_div(target_joints) * clip_frames;
-    jitter[0] += speaker::jitter(y_joints) * clip_frames;
-    jitter[1] += speaker::jitter(target_joints) * clip_frames;
+    const size_t clip_frames = target.size() / outputs;
+    const double weight = double(clip_frames);
+    l1div[0] += speaker::l1_div(y_joints) * weight;
+    l1div[1] += speaker::l1_div(target_joints) * weight;
+    jitter[0] += speaker::jitter(y_joints) * weight;
+    jitter[1] += speaker::jitter(target_joints) * weight;
     ++clips;
-    frames += target.size() / outputs;
+    frames += clip_frames;
   }
   ValidationL1 mean() const {
     ValidationL1 v;
