@@ -335,13 +335,13 @@ int BestCheckpoint::rank(const ValidationL1& v) const {
   return v.wanted() ? 3 : v.lively() ? 2 : v.smooth() ? 1 : 0;
 }
 
-// Within a rank: lower L1 among the wanted and among the rest; among the lively with seams,
-// fewer visible seams first; among the smooth, liveliness nearer the motion's.
+// Within a rank: liveliness nearer the motion's among the wanted and among the smooth; among
+// the lively with seams, fewer visible seams, then lower L1; lower L1 among the rest.
 bool BestCheckpoint::better(const ValidationL1& a, const ValidationL1& b) const {
   const int r = rank(a);
   if (r != rank(b)) return r > rank(b);
   if (r == 2 && a.seams_visible != b.seams_visible) return a.seams_visible < b.seams_visible;
-  return r == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
+  return r == 3 || r == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
 }
 
 bool BestCheckpoint::offer(const ValidationL1& v, int64_t step) {

@@ -73,12 +73,14 @@ struct ValidationL1 {
   static constexpr double kWantedLiveliness = 0.7, kWantedJitter = 1.5;
 };
 
-// The checkpoint to keep (train --best): the lowest mean L1 of those that move as the motion
-// does and are smooth (wanted()); failing that, of those that move as the motion does with
-// at most 1.5 times its jitter, the fewest visible seams, then the lowest L1; failing that, of
-// the smooth ones the one whose liveliness is nearest the motion's (by ratio: 0.5 and 2 are as
-// far); failing that, the lowest L1. L1 alone keeps the stillest early checkpoint on a speaker
-// whose strokes vary from beat to beat; liveliness alone would keep a diverging step. A seam
+// The checkpoint to keep (train --best): of those that move as the motion does and are smooth
+// (wanted()), the one whose liveliness is nearest the motion's (by ratio: 0.5 and 2 are as
+// far); failing that, of those that move as the motion does with at most 1.5 times its
+// jitter, the fewest visible seams, then the lowest L1; failing that, of the smooth ones the
+// liveliness nearest the motion's; failing that, the lowest L1. All are gated by another clip's
+// L1. L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from beat
+// to beat, even among the wanted (the demo's seed 1 kept step 20: 0.87 of its validation
+// clips' motion, 0.59 of held-out speech's); liveliness alone would keep a diverging step. A seam
 // orders lively checkpoints but never puts a still one above them: one seam beyond the p99 of
 // two validation clips' windows recurred at every validation after the first few (the demo's
 // seed 2: 1 of 7 from step 40 on) where most of the same checkpoints showed none on held-out

@@ -23,8 +23,9 @@ TEST(BestCheckpoint, LivelyAndSmoothFirstThenSmoothAndLivelyThenL1) {
   EXPECT_TRUE(best.offer(validation(0.95, 0.6, 1.4), 40));   // smooth and livelier
   EXPECT_TRUE(best.offer(validation(0.99, 0.7, 1.5), 50));   // lively and smooth: the edge
   EXPECT_FALSE(best.offer(validation(0.3, 0.69, 0.5), 60));  // not lively enough, whatever L1
-  EXPECT_TRUE(best.offer(validation(0.8, 1.1, 0.9), 70));    // both, lower L1
-  EXPECT_FALSE(best.offer(validation(0.8, 1.2, 0.9), 80));   // a tie keeps the first
+  EXPECT_TRUE(best.offer(validation(0.8, 1.1, 0.9), 70));    // both, nearer the motion's
+  EXPECT_FALSE(best.offer(validation(0.8, 1.1, 0.9), 80));   // a tie keeps the first
+  EXPECT_FALSE(best.offer(validation(0.4, 0.8, 0.9), 85));   // lower L1 but stiller
   EXPECT_EQ(best.step(), 70);
   EXPECT_DOUBLE_EQ(best.validation().mean(), 0.8);
   EXPECT_FALSE(best.offer(ValidationL1{}, 90));  // no clips: nothing validated
