@@ -121,7 +121,7 @@ class Trainer {
 
   Dr2Losses step();
   int64_t steps_done() const { return steps_; }
-  // Eval-mode generation of every validation clip (ValidationL1).
+  // Generation of every validation clip as `generate` runs it (ValidationL1).
   ValidationL1 validate();
   // The mean pose on the same clips: |0 - target| in normalised units.
   ValidationL1 mean_pose_baseline() const;
