@@ -113,12 +113,16 @@ std::vector<float> GestureModel::network_features(const audio::FeatureTrack& tra
   return features;
 }
 
-Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
-                                            std::span<const float> pose, GenerationFinish finish) {
-  const std::vector<float> features = network_features(track, pose);
+void GestureModel::set_finish(GenerationFinish finish) {
   generator_->set_smoothing(finish.smooth);
   generator_->set_filter(finish.filter);
   generator_->set_batch_statistics(finish.batch_statistics);
+}
+
+Generated GestureModel::generate_normalised(const audio::FeatureTrack& track,
+                                            std::span<const float> pose, GenerationFinish finish) {
+  const std::vector<float> features = network_features(track, pose);
+  set_finish(finish);
   Generated g = generator_->run(features, uint32_t(track.frames()), pose);
   io::require_finite(g.values, generated_where(where_));
   return g;
@@ -132,9 +136,7 @@ body::Motion GestureModel::generate(const audio::FeatureTrack& track, std::span<
 MotionStream GestureModel::stream(const audio::FeatureTrack& track, std::span<const float> pose,
                                   GenerationFinish finish) {
   const std::vector<float> features = network_features(track, pose);
-  generator_->set_smoothing(finish.smooth);
-  generator_->set_filter(finish.filter);
-  generator_->set_batch_statistics(finish.batch_statistics);
+  set_finish(finish);
   return MotionStream(speaker_, where_,
                       generator_->stream(features, uint32_t(track.frames()), pose));
 }

@@ -86,6 +86,8 @@ class GestureModel {
   // Features normalised for the network, after checking the track and the pose.
   std::vector<float> network_features(const audio::FeatureTrack& track,
                                       std::span<const float> pose) const;
+  // The generator's Eq. 2, post-filter and BatchNorm statistics for the next generation.
+  void set_finish(GenerationFinish finish);
 
   std::string where_;
   Audio2GesturesConfig config_;

@@ -338,8 +338,8 @@ int BestCheckpoint::rank(const ValidationL1& v) const {
 // Within a rank: liveliness nearer the motion's among the wanted and among the smooth; among
 // the lively with seams, fewer visible seams, then lower L1; lower L1 among the rest.
 bool BestCheckpoint::better(const ValidationL1& a, const ValidationL1& b) const {
-  const int r = rank(a);
-  if (r != rank(b)) return r > rank(b);
+  const int r = rank(a), r_b = rank(b);
+  if (r != r_b) return r > r_b;
   if (r == 2 && a.seams_visible != b.seams_visible) return a.seams_visible < b.seams_visible;
   return r == 3 || r == 1 ? off_liveliness(a) < off_liveliness(b) : a.mean() < b.mean();
 }
