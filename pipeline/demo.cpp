@@ -194,8 +194,10 @@ std::string DemoSettings::describe() const {
                                  : posture == speaker::Posture::Standing
                                      ? "standing (translation learnt)"
                                      : "found from the data");
-  d += format("  training: %.2f minutes, validation every %lld steps, nn::TrainOptions %s\n",
-              train_minutes, static_cast<long long>(validate_every), train.to_json().c_str());
+  const std::string length = train_steps > 0 ? format("%lld steps", (long long)train_steps)
+                                             : format("%.2f minutes", train_minutes);
+  d += format("  training: %s, validation every %lld steps, nn::TrainOptions %s\n", length.c_str(),
+              static_cast<long long>(validate_every), train.to_json().c_str());
   d += format("  videos: speech %ux%u, side by side 2 x %ux%u, %ux MSAA\n", video_size, video_size,
               side_size, side_size, msaa);
   return d;
@@ -336,7 +338,11 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
     // kernels (tens of seconds on lavapipe under load): the run trains as long as asked
     // whatever the cache holds, and its result does not depend on the compile time.
     std::optional<Clock::time_point> box;
-    while (!box || since(*box) < 60 * s.train_minutes) {
+    auto more = [&] {
+      if (s.train_steps > 0) return trainer.steps_done() < s.train_steps;
+      return !box || since(*box) < 60 * s.train_minutes;
+    };
+    while (more()) {
       const nn::Dr2Losses losses = trainer.step();
       TrainingPoint p{trainer.steps_done(), (losses.face + losses.body + losses.hands) / 3, -1};
       if (p.step % s.validate_every == 0 || p.step == 1) validate(p);

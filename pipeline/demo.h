@@ -28,6 +28,9 @@ struct DemoSettings {
   int held_out_clips = 2;  // the last clips: for generation and evaluation only
   fitting::KeypointNoise keypoints{.noise_px = 2.0, .dropout = 0.05, .glitch = 0.02};
   double train_minutes = 0;  // the training's time box
+  // A fixed number of steps instead of the time box (0: the box): a run that does not depend
+  // on the machine's speed, whose generated motion is the same bit for bit for a given seed.
+  int64_t train_steps = 0;
   int64_t validate_every = 0;
   // The synthetic speaker sits: its fitted translation moves only by the fit's jitter, which
   // would otherwise read as a standing speaker's weight shifts.

@@ -27,6 +27,11 @@ void add_demo(CLI::App& app) {
       ->check(CLI::Range(0.2, 60.0));
   cmd->add_option("--train-minutes", *train_minutes, "The training's time box")
       ->check(CLI::Range(0.05, 600.0));
+  auto train_steps = std::make_shared<int64_t>(0);
+  cmd->add_option("--train-steps", *train_steps,
+                  "Train this many steps instead of the time box: the same motion, bit for bit, "
+                  "on any machine")
+      ->check(CLI::Range(int64_t(1), int64_t(1) << 31));
   cmd->add_option("--width", *width, "Network width")->check(CLI::Range(8, 1024));
   auto seed = std::make_shared<int64_t>(-1);
   cmd->add_option("--seed", *seed,
@@ -38,6 +43,7 @@ void add_demo(CLI::App& app) {
         *quick ? pipeline::DemoSettings::quick() : pipeline::DemoSettings::full();
     if (*speaker_minutes > 0) settings.speaker_minutes = *speaker_minutes;
     if (*train_minutes > 0) settings.train_minutes = *train_minutes;
+    if (*train_steps > 0) settings.train_steps = *train_steps;
     if (*width > 0) settings.train.width = *width;
     if (*seed >= 0) settings.speaker_seed = settings.train.seed = uint64_t(*seed);
     std::printf("%s", settings.describe().c_str());
