@@ -40,6 +40,8 @@ struct Dr2Batch {
 struct Dr2Losses {
   double face = 0, body = 0, hands = 0, velocity = 0, first_x = 0, first_y = 0;
   double gan_generator = 0, gan_discriminator = 0;  // 0 without the GAN
+  // The reconstruction L1 of the paired branch, mean of the three parts (as ValidationL1's).
+  double l1() const { return (face + body + hands) / 3; }
 };
 
 class Dr2Step {

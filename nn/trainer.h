@@ -132,6 +132,7 @@ class Trainer {
 
   void save(const std::filesystem::path& path) const;
   const Audio2GesturesConfig& config() const { return config_; }
+  const TrainOptions& options() const { return options_; }
   uint64_t device_bytes() const;
 
  private:

@@ -2,16 +2,15 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <set>
 #include <stdexcept>
-#include <thread>
 
 #include "audio/feature_track.h"
 #include "io/error.h"
+#include "io/parallel_for.h"
 #include "speaker/parameters.h"
 
 namespace vkg::speaker {
@@ -165,24 +164,7 @@ Dataset Dataset::load(const std::filesystem::path& dir, const body::Model& model
   // so the error does not depend on scheduling.
   const std::vector<ClipFiles> files = find_clips(dir);
   std::vector<RawClip> clips(files.size());
-  std::vector<std::exception_ptr> errors(files.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < files.size(); i = next++) {
-      try {
-        clips[i] = read_clip(files[i]);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const size_t count = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, files.size());
-  std::vector<std::thread> threads;
-  for (size_t t = 1; t < count; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  io::parallel_for(files.size(), [&](size_t i) { clips[i] = read_clip(files[i]); });
   return build(std::move(clips), model, options);
 }
 

@@ -11,9 +11,7 @@
 
 #include "body/model.h"
 #include "body/motion.h"
-#include "fitting/fitter.h"
-#include "fitting/openpose.h"
-#include "fitting/smooth_motion.h"
+#include "fitting/fit_folder.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "io/outputs.h"
@@ -24,10 +22,7 @@ namespace {
 
 struct Options {
   std::string model, keypoints, out, report;
-  int person = -1;
-  double frame_rate = 30.0;
-  fitting::FitOptions fit;
-  fitting::MotionSmoothing smoothing;
+  fitting::FolderFitOptions fit;
   bool no_temporal = false;
   std::string posture = "standing";
 };
@@ -48,36 +43,27 @@ void write_report(io::AtomicFile& file, const std::vector<fitting::KeypointFrame
 }
 
 void run(Options o) {
-  o.fit.temporal = !o.no_temporal;
-  if (o.smoothing.window != 0 && o.smoothing.order >= o.smoothing.window)
-    throw InputError("--smooth-order " + std::to_string(o.smoothing.order) +
-                     " must be below the --smooth window " + std::to_string(o.smoothing.window));
-  o.fit.posture = o.posture == "seated" ? fitting::Posture::Seated : fitting::Posture::Standing;
+  fitting::FitOptions& fit = o.fit.fit;
+  fit.temporal = !o.no_temporal;
+  const fitting::MotionSmoothing& smoothing = o.fit.smoothing;
+  if (smoothing.window != 0 && smoothing.order >= smoothing.window)
+    throw InputError("--smooth-order " + std::to_string(smoothing.order) +
+                     " must be below the --smooth window " + std::to_string(smoothing.window));
+  fit.posture = o.posture == "seated" ? fitting::Posture::Seated : fitting::Posture::Standing;
   // Both outputs appear together or not at all.
   io::Outputs outputs({o.model, o.keypoints});
   io::AtomicFile& motion_file = outputs.add(o.out, "--out");
   io::AtomicFile* report_file = o.report.empty() ? nullptr : &outputs.add(o.report, "--report");
-  const auto frames = fitting::read_keypoint_folder(o.keypoints);
-  if (std::all_of(frames.begin(), frames.end(), [](const auto& f) { return f.people.empty(); }))
-    throw InputError("--keypoints " + o.keypoints + ": no person in any of its " +
-                     std::to_string(frames.size()) + " frames; nothing to fit");
-  const auto track = fitting::track_person(frames, o.person);
   const body::Model model = body::load_model(o.model);
-  fitting::VideoFitter fitter(model, o.fit);
-  std::vector<fitting::FrameFit> fits;
-  const bool terminal = isatty(fileno(stderr));
-  double seconds = 0;
-  for (size_t t = 0; t < track.size(); ++t) {
-    fits.push_back(fitter.fit(track[t]));
-    seconds += fits.back().seconds;
-    if (terminal)
-      std::fprintf(stderr, "\rfitting frame %zu/%zu, %.1f px median", t + 1, track.size(),
-                   fits.back().reprojection.median);
-  }
-  if (terminal) std::fprintf(stderr, "\n");
-  body::write_motion(
-      motion_file.temp_path(),
-      fitting::smooth_motion(fitting::to_motion(model, fits, o.frame_rate), o.smoothing));
+  if (isatty(fileno(stderr)))
+    o.fit.on_frame = [](size_t done, size_t total, const fitting::FrameFit& f) {
+      std::fprintf(stderr, "\rfitting frame %zu/%zu, %.1f px median%s", done, total,
+                   f.reprojection.median, done == total ? "\n" : "");
+    };
+  const fitting::FolderFit result = fitting::fit_keypoint_folder(model, o.keypoints, o.fit);
+  const auto& frames = result.frames;
+  const auto& fits = result.fits;
+  body::write_motion(motion_file.temp_path(), result.motion);
   if (report_file) write_report(*report_file, frames, fits);
   outputs.commit();
 
@@ -100,10 +86,10 @@ void run(Options o) {
     std::printf("%d frames had too few torso keypoints to place the camera\n", unfitted);
   std::printf(
       "fitted %zu frames (%s%s%s) in %.2f s (first %.0f ms, then %.1f ms/frame) -> %s%s%s\n",
-      fits.size(), o.fit.temporal ? "temporal" : "--no-temporal",
-      o.fit.feet ? ", foot contact" : "",
-      o.fit.posture == fitting::Posture::Seated ? ", seated" : "", seconds, 1e3 * fits[0].seconds,
-      fits.size() > 1 ? 1e3 * (seconds - fits[0].seconds) / double(fits.size() - 1) : 0.0,
+      fits.size(), fit.temporal ? "temporal" : "--no-temporal", fit.feet ? ", foot contact" : "",
+      fit.posture == fitting::Posture::Seated ? ", seated" : "", result.seconds,
+      1e3 * fits[0].seconds,
+      fits.size() > 1 ? 1e3 * (result.seconds - fits[0].seconds) / double(fits.size() - 1) : 0.0,
       o.out.c_str(), o.report.empty() ? "" : ", ", o.report.c_str());
 }
 
@@ -115,22 +101,22 @@ void add_fit(CLI::App& app) {
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--keypoints", o->keypoints, "Folder of OpenPose *_keypoints.json")->required();
   cmd->add_option("--out", o->out, "Motion .npz (trans in camera coordinates)")->required();
-  cmd->add_option("--width", o->fit.camera.width, "Image width, pixels")
+  cmd->add_option("--width", o->fit.fit.camera.width, "Image width, pixels")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--height", o->fit.camera.height, "Image height, pixels")
+  cmd->add_option("--height", o->fit.fit.camera.height, "Image height, pixels")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--focal", o->fit.camera.focal, "Focal length, pixels")
+  cmd->add_option("--focal", o->fit.fit.camera.focal, "Focal length, pixels")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--person", o->person,
+  cmd->add_option("--person", o->fit.person,
                   "Start the track at people[N] of the first frame with people "
                   "(default: the largest, most confident)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-temporal", o->no_temporal,
                 "Plain per-frame SMPLify-X: every frame from scratch, no motion terms");
-  cmd->add_flag("--feet,!--no-feet", o->fit.feet,
+  cmd->add_flag("--feet,!--no-feet", o->fit.fit.feet,
                 "Foot contact: hold toe and heel joints where their keypoints are still (default "
                 "on; a no-op where the feet are not seen)");
   cmd->add_option("--posture", o->posture,
@@ -138,10 +124,10 @@ void add_fit(CLI::App& app) {
                   "show the legs")
       ->check(CLI::IsMember({"standing", "seated"}))
       ->capture_default_str();
-  cmd->add_option("--frame-rate", o->frame_rate, "Frames per second of the video")
+  cmd->add_option("--frame-rate", o->fit.frame_rate, "Frames per second of the video")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--smooth", o->smoothing.window,
+  cmd->add_option("--smooth", o->fit.smoothing.window,
                   "Savitzky-Golay window (odd frames) over the fitted motion, which takes out "
                   "the keypoints' frame-to-frame noise; 0: none")
       ->check([](const std::string& text) {
@@ -153,7 +139,8 @@ void add_fit(CLI::App& app) {
                    : "--smooth " + text + ": expected an odd window of 5 or more, or 0";
       })
       ->capture_default_str();
-  cmd->add_option("--smooth-order", o->smoothing.order, "Its polynomial degree (below the window)")
+  cmd->add_option("--smooth-order", o->fit.smoothing.order,
+                  "Its polynomial degree (below the window)")
       ->check(CLI::Range(1, 7))
       ->capture_default_str();
   cmd->add_option(

@@ -21,7 +21,7 @@
 #include "fitting/openpose.h"
 #include "io/atomic_folder.h"
 #include "io/error.h"
-#include "render/keypoints.h"
+#include "render/compose.h"
 #include "render/pictures.h"
 #include "render/render_motion.h"
 #include "render/video.h"
@@ -65,33 +65,6 @@ bool is_folder(const std::string& out) {
   return !out.empty() && (out.back() == '/' || fs::is_directory(out));
 }
 
-// The conditioning maps as pictures: normals as (n + 1) / 2 in RGB, depth in millimetres
-// (16-bit), part labels + 1 (0 is the background).
-void write_pass_png(render::Pass pass, const fs::path& path, uint32_t w, uint32_t h,
-                    std::span<const std::byte> pixels) {
-  const float* f = reinterpret_cast<const float*>(pixels.data());
-  size_t n = size_t(w) * h;
-  if (pass == render::Pass::Depth) {
-    std::vector<uint16_t> mm(n);
-    for (size_t i = 0; i < n; ++i)
-      mm[i] =
-          f[4 * i + 3] > 0.5f ? uint16_t(std::clamp(std::lround(f[4 * i] * 1000), 1L, 65535L)) : 0;
-    render::write_png16(path, w, h, mm);
-    return;
-  }
-  render::Picture p{w, h, std::vector<std::byte>(n * 4)};
-  auto* out = reinterpret_cast<uint8_t*>(p.rgba.data());
-  for (size_t i = 0; i < n; ++i) {
-    bool body = f[4 * i + 3] > 0.5f;
-    for (int k = 0; k < 3; ++k) {
-      float v = pass == render::Pass::Normal ? (f[4 * i + k] + 1) * 127.5f : f[4 * i] + 1;
-      out[4 * i + k] = body ? uint8_t(std::clamp(std::lround(v), 0L, 255L)) : 0;
-    }
-    out[4 * i + 3] = 255;
-  }
-  render::write_png(path, p);
-}
-
 void run(const Options& o) {
   auto [width, height] = parse_size(o.size);
   render::RenderJob job;
@@ -122,24 +95,25 @@ void run(const Options& o) {
       throw InputError(o.audio + ": shorter than half a frame at " + std::to_string(o.fps) +
                        " fps; nothing to render");
   }
-  std::optional<render::Picture> still;
-  std::unique_ptr<render::VideoReader> footage;
+  render::FrameOverlays overlays;
+  overlays.clear = job.raster.background;
+  overlays.mark = !o.no_mark;
   if (!o.background.empty()) {
     if (is_image(o.background))
-      still = render::read_picture(o.background, width, height);
+      overlays.still = render::read_picture(o.background, width, height);
     else
-      footage = std::make_unique<render::VideoReader>(o.background, width, height, o.fps);
+      overlays.footage = std::make_unique<render::VideoReader>(o.background, width, height, o.fps);
   }
-  std::vector<fitting::PersonKeypoints> keypoints;  // the person `fit` would follow
-  if (!o.overlay.empty()) keypoints = fitting::read_keypoints(o.overlay);
+  // The person `fit` would follow.
+  if (!o.overlay.empty()) overlays.keypoints = fitting::read_keypoints(o.overlay);
 
   // A plain video (nothing composited on the host) takes the frames as the GPU converts them
   // to yuv420p, marked by render_motion (sizes the GPU converts; others go as RGBA).
   Device device;
-  const bool direct = !folder && !still && !footage && keypoints.empty() &&
-                      render::gpu_yuv420_size(device.info(), width, height);
+  const bool direct =
+      !folder && overlays.only_mark() && render::gpu_yuv420_size(device.info(), width, height);
   job.yuv420 = direct;
-  job.mark = direct && !o.no_mark;
+  job.mark = direct && overlays.mark;
 
   std::unique_ptr<render::VideoWriter> video;
   // A PNG sequence appears whole or not at all (a full disk once left a partial folder).
@@ -172,7 +146,7 @@ void run(const Options& o) {
     if (job.raster.pass != render::Pass::Shaded) {
       char name[32];
       std::snprintf(name, sizeof(name), "%s_%06lld.png", o.pass.c_str(), static_cast<long long>(t));
-      write_pass_png(job.raster.pass, pictures->temp_path() / name, width, height, px);
+      render::write_pass_png(job.raster.pass, pictures->temp_path() / name, width, height, px);
       return;
     }
     if (direct) {
@@ -180,10 +154,7 @@ void run(const Options& o) {
       return;
     }
     std::memcpy(frame.rgba.data(), px.data(), frame.rgba.size());
-    if (still) render::composite_over(frame, job.raster.background, *still);
-    if (footage) render::composite_over(frame, job.raster.background, footage->next());
-    if (size_t(t) < keypoints.size()) render::draw_keypoints(frame, keypoints[size_t(t)]);
-    if (!o.no_mark) render::draw_mark(frame);
+    render::compose_frame(frame, t, overlays);
     if (video) {
       video->write(frame.rgba);
     } else {

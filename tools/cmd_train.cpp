@@ -3,7 +3,6 @@
 // at the end and on SIGINT/SIGTERM/SIGHUP; --resume continues the run in --out exactly.
 #include <unistd.h>
 
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,10 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <limits>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,9 +20,9 @@
 #include "io/error.h"
 #include "io/outputs.h"
 #include "io/remove_on_signal.h"
-#include "nn/trainer.h"
+#include "nn/training_log.h"
 #include "nn/weights.h"
-#include "render/chart.h"
+#include "pipeline/loss_chart.h"
 #include "runtime/device.h"
 #include "speaker/dataset.h"
 #include "tools/commands.h"
@@ -58,97 +54,6 @@ struct TrainArgs {
   bool translation = false, no_translation = false;
   nn::TrainOptions options;
 };
-
-std::string csv_row(int64_t step, const nn::Dr2Losses& l, const nn::ValidationL1* v,
-                    double windows_per_second) {
-  char row[400];
-  int n = std::snprintf(row, sizeof row, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,",
-                        static_cast<long long>(step), l.face, l.body, l.hands, l.velocity,
-                        l.first_x, l.first_y, l.gan_generator, l.gan_discriminator);
-  if (v)
-    n += std::snprintf(row + n, sizeof row - size_t(n), "%.6f,%.6f,%.6f,", v->face, v->body,
-                       v->hands);
-  else
-    n += std::snprintf(row + n, sizeof row - size_t(n), ",,,");
-  std::snprintf(row + n, sizeof row - size_t(n), "%.2f", windows_per_second);
-  return row;
-}
-
-constexpr const char* kCsvHeader =
-    "step,face,body,hands,velocity,first_x,first_y,gan_generator,gan_discriminator,"
-    "val_face,val_body,val_hands,windows_per_second";
-
-// The rows of an earlier run up to `step`, so that a resumed run's log continues it.
-std::vector<std::string> earlier_rows(const std::filesystem::path& log, int64_t step) {
-  std::vector<std::string> rows;
-  std::ifstream in(log);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    // A row that does not start with a step number is not ours: dropped, not fatal.
-    char* end = nullptr;
-    long long row_step = std::strtoll(line.c_str(), &end, 10);
-    if (end != line.c_str() && *end == ',' && row_step <= step) rows.push_back(line);
-  }
-  return rows;
-}
-
-void write_rows(std::ostream& out, const std::vector<std::string>& rows) {
-  out << kCsvHeader << "\n";
-  for (const auto& r : rows) out << r << "\n";
-}
-
-void write_log(const std::filesystem::path& log, const std::vector<std::string>& rows) {
-  io::write_file_atomic(log, [&](std::ostream& out) { write_rows(out, rows); });
-}
-
-// The loss curve as a picture: the training L1 (averaged over the three parts, with a moving
-// average over 20 steps), the validation L1 per part and the mean-pose baseline of each;
-// false when there is no step to show (nothing written).
-bool write_plot(const std::filesystem::path& path, const std::vector<std::string>& rows,
-                const nn::ValidationL1& baseline) {
-  render::Chart chart;
-  chart.title = "training: L1 in normalised units (validation: dots; mean pose: dashed)";
-  chart.x_label = "step";
-  chart.y_label = "L1";
-  render::ChartSeries train{"training L1 (mean of parts)", {150, 150, 150}, {}, {}, false, 1};
-  render::ChartSeries average{"training L1, 20-step average", {30, 30, 30}, {}, {}, false, 2};
-  const std::array<std::array<uint8_t, 3>, 3> colours{
-      {{214, 96, 40}, {40, 110, 200}, {40, 160, 80}}};
-  const char* parts[] = {"face", "body", "hands"};
-  std::vector<render::ChartSeries> validation;
-  validation.reserve(3);
-  for (int p = 0; p < 3; ++p)
-    validation.push_back({std::string("validation ") + parts[p], colours[p], {}, {}, true, 2});
-  for (const std::string& row : rows) {
-    std::vector<double> v;
-    std::stringstream fields(row);
-    for (std::string f; std::getline(fields, f, ',');)
-      v.push_back(f.empty() ? std::nan("") : std::strtod(f.c_str(), nullptr));
-    if (v.size() < 12) continue;
-    train.x.push_back(v[0]);
-    train.y.push_back((v[1] + v[2] + v[3]) / 3);
-    for (int p = 0; p < 3; ++p)
-      if (std::isfinite(v[9 + p])) {
-        validation[p].x.push_back(v[0]);
-        validation[p].y.push_back(v[9 + p]);
-      }
-  }
-  if (train.x.empty()) return false;
-  double sum = 0;
-  for (size_t i = 0; i < train.y.size(); ++i) {
-    sum += train.y[i] - (i >= 20 ? train.y[i - 20] : 0);
-    average.x.push_back(train.x[i]);
-    average.y.push_back(sum / double(std::min<size_t>(i + 1, 20)));
-  }
-  chart.series = {train, average};
-  for (auto& v : validation) chart.series.push_back(std::move(v));
-  const double base[] = {baseline.face, baseline.body, baseline.hands};
-  for (int p = 0; p < 3; ++p)
-    chart.lines.push_back({std::string("mean pose ") + parts[p], colours[p], base[p]});
-  render::write_chart(path, chart);
-  return true;
-}
 
 // The shortest text that reads back as `v` (2e-4, not 0.00020000000000000001).
 std::string shown(double v) {
@@ -279,10 +184,10 @@ void run(const CLI::App& cmd, TrainArgs& args) {
 
   Device device;
   nn::Trainer trainer(device, data, model, args.options);
-  std::vector<std::string> rows;
+  nn::TrainingLog log;
   if (checkpoint) {
     trainer.resume(*checkpoint, args.out.string());
-    rows = earlier_rows(args.log, trainer.steps_done());
+    log = nn::TrainingLog::continued(args.log, trainer.steps_done());
     std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
   }
   nn::ValidationL1 baseline = trainer.mean_pose_baseline();
@@ -299,64 +204,53 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   const bool terminal = ::isatty(STDOUT_FILENO);
   using Clock = std::chrono::steady_clock;
   const auto begin = Clock::now();
-  auto last = begin;
-  int64_t last_step = trainer.steps_done();
-  nn::Dr2Losses losses;
   // The best of this invocation: a resumed run starts its search afresh.
   nn::BestCheckpoint best(other.clips > 0 ? other.mean() : HUGE_VAL);
   // The step of the checkpoint in --out, which a failure leaves for --resume.
   int64_t saved = checkpoint ? trainer.steps_done() : -1;
-  try {
-    while (trainer.steps_done() < args.steps && !g_stop_signal) {
-      double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
-      if (args.minutes > 0 && elapsed > 60 * args.minutes) break;
-      losses = trainer.step();
-      int64_t s = trainer.steps_done();
-      bool validate = s % args.validate_every == 0 || s == args.steps;
-      double rate = 0;
-      if (validate || terminal) {
-        double dt = std::chrono::duration<double>(Clock::now() - last).count();
-        rate = dt > 0 ? double(s - last_step) * args.options.batch / dt : 0;
-      }
-      if (validate) {
-        nn::ValidationL1 v = trainer.validate();
-        if (!args.best.empty() && best.offer(v, trainer.steps_done())) trainer.save(args.best);
-        rows.push_back(csv_row(s, losses, &v, rate));
-        std::printf(
-            "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-            "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, seams visible %d of %d, %.1f "
-            "windows/s\n",
-            terminal ? "\r" : "", static_cast<long long>(s), losses.face, losses.body, losses.hands,
-            v.face, v.body, v.hands, v.liveliness, v.jitter, v.seams_visible, v.seams, rate);
-        std::fflush(stdout);  // a log file follows the run, not its end
-        last = Clock::now();
-        last_step = s;
-      } else {
-        rows.push_back(csv_row(s, losses, nullptr, 0));
-        if (terminal) {
-          std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
-                      static_cast<long long>(s), static_cast<long long>(args.steps),
-                      (losses.face + losses.body + losses.hands) / 3, losses.velocity, rate);
-          std::fflush(stdout);
-        }
-      }
-      // The log first: a kill between the two leaves rows past the checkpoint, which a resumed
-      // run drops (earlier_rows), rather than a gap before it.
-      if (s % args.checkpoint_every == 0) {
-        write_log(args.log, rows);
-        trainer.save(args.out);
-        saved = s;
-      }
+  nn::TrainingHooks hooks;
+  hooks.stop = [] { return g_stop_signal != 0; };
+  hooks.on_step = [&](const nn::TrainingRecord& r) {
+    log.add(r);
+    const nn::Dr2Losses& l = r.losses;
+    if (const auto& v = r.validation) {
+      std::printf(
+          "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
+          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, seams visible %d of %d, %.1f "
+          "windows/s\n",
+          terminal ? "\r" : "", static_cast<long long>(r.step), l.face, l.body, l.hands, v->face,
+          v->body, v->hands, v->liveliness, v->jitter, v->seams_visible, v->seams,
+          r.windows_per_second);
+      std::fflush(stdout);  // a log file follows the run, not its end
+    } else if (terminal) {
+      std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
+                  static_cast<long long>(r.step), static_cast<long long>(args.steps), l.l1(),
+                  l.velocity, r.windows_per_second);
+      std::fflush(stdout);
     }
+  };
+  // The log first: a kill between the two leaves rows past the checkpoint, which a resumed run
+  // drops (TrainingLog::continued), rather than a gap before it.
+  hooks.on_checkpoint = [&](int64_t step) {
+    log.write(args.log);
+    trainer.save(args.out);
+    saved = step;
+  };
+  const nn::TrainingLimits limits{.steps = args.steps,
+                                  .minutes = args.minutes,
+                                  .validate_every = args.validate_every,
+                                  .checkpoint_every = args.checkpoint_every};
+  try {
+    nn::run_training(trainer, limits, best, args.best, hooks);
     // The log, the plot and the checkpoint are one set: the log and the plot go to temporary
     // files first, then the checkpoint (atomic itself), then the two are renamed in, so a failure
     // writing any of them leaves the previous set as it was (a failing plot once left a new log
     // and checkpoint beside an old plot).
-    io::AtomicFile log(args.log), plot(args.plot);
-    io::write_to(log, [&](std::ostream& out) { write_rows(out, rows); });
-    const bool plotted = write_plot(plot.temp_path(), rows, baseline);
+    io::AtomicFile log_file(args.log), plot(args.plot);
+    io::write_to(log_file, [&](std::ostream& out) { log.write(out); });
+    const bool plotted = pipeline::write_loss_chart(plot.temp_path(), log, baseline);
     trainer.save(args.out);
-    log.commit();
+    log_file.commit();
     if (plotted) plot.commit();
   } catch (const std::exception& e) {
     throw std::runtime_error(
@@ -398,7 +292,9 @@ void add_train(CLI::App& app) {
   cmd->add_option("--steps", args->steps, "Total training steps")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--minutes", args->minutes, "Stop after this much time (checkpoint written)")
+  cmd->add_option("--minutes", args->minutes,
+                  "Stop after this much training time, counted from the end of the first step "
+                  "(checkpoint written)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", args->options.batch, "Windows per step")
       ->check(CLI::Range(1, 256))
