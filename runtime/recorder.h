@@ -10,7 +10,6 @@
 
 #include <array>
 #include <initializer_list>
-#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -18,7 +17,10 @@
 #include <vector>
 
 #include "runtime/buffer.h"
+#include "runtime/commands.h"
+#include "runtime/descriptors.h"
 #include "runtime/graphics_pipeline.h"
+#include "runtime/hazards.h"
 #include "runtime/image.h"
 #include "runtime/pipeline.h"
 #include "runtime/render_pass.h"
@@ -26,38 +28,6 @@
 namespace vkg {
 
 class Device;
-struct DeviceInfo;
-
-// The bytes of a buffer that one binding (or a copy/fill) touches. A dispatch binds each
-// range on its own (descriptor offset and range, or a texel view of just those bytes), from
-// the offset rounded down to the device's descriptor alignment: see binding_extent. So a
-// kernel cannot reach bytes it did not declare, and synchronization validation judges each
-// tensor of a shared buffer (an activation arena, the flat parameters) by its own bytes.
-struct BufferRange {
-  BufferRange(const Buffer& b)
-      : buffer(&b), offset(0), size(b.size()) {}  // NOLINT: implicit by design
-  BufferRange(const Buffer& b, VkDeviceSize off, VkDeviceSize bytes)
-      : buffer(&b), offset(off), size(bytes) {}
-  const Buffer* buffer;
-  VkDeviceSize offset;
-  VkDeviceSize size;
-};
-
-// The bytes a binding of `kind` exposes for `range`: from the range's offset rounded down to
-// the device's storage- or texel-buffer offset alignment (16 bytes at least for texel
-// bindings, so a 4-float view keeps the elements' 4-alignment) to the range's end, in whole
-// texels for texel bindings (the last texel never past the buffer). Shaders index the
-// binding from `begin`; the recorder orders commands by these bytes.
-struct BindingExtent {
-  VkDeviceSize begin, end;
-};
-BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferRange& range);
-// Where `range` starts inside its binding, in floats: the element offset a shader adds.
-uint32_t binding_element_offset(const DeviceInfo& info, Binding kind, const BufferRange& range);
-
-struct Groups {
-  uint32_t x = 1, y = 1, z = 1;
-};
 
 class Recording;
 
@@ -140,9 +110,9 @@ class Recording {
   // start() and wait for it.
   void submit() { start().wait(); }
 
-  size_t barrier_count() const { return barriers_; }
+  size_t barrier_count() const { return hazards_.barrier_count(); }
   size_t dispatch_count() const { return dispatches_; }
-  size_t command_count() const { return ops_.size(); }
+  size_t command_count() const { return commands_.size(); }
   bool profiling() const { return profile_; }
   Device& device() const { return device_; }
 
@@ -154,70 +124,28 @@ class Recording {
   std::vector<Timing> timings() const;
 
  private:
-  enum class Stage : uint8_t { Compute, Transfer, Graphics };
-  struct Access {
-    VkBuffer buffer;
-    VkDeviceSize begin, end;
-    bool write;
-    Stage stage;
-  };
-  struct ImageUse {
+  friend class Ticket;
+  void wait(uint64_t serial);
+  bool finished(uint64_t serial);
+  void mark_completed();
+  // An image a command uses: the hazard tracker's ImageUse, with the image itself for the
+  // layout transitions.
+  struct ImageNeed {
     const Image* image;
     VkImageLayout layout;
     bool write;
     Stage stage;
   };
-  struct ImageAccess {
-    VkImage image;
-    bool write;
-    Stage stage;
-  };
-  enum class Kind { Dispatch, Copy, Fill, Draw, CopyImage };
-  struct Op {
-    Kind kind;
-    bool barrier_before = false;
-    VkPipelineStageFlags src_stages = 0, dst_stages = 0;
-    std::string label;
-    // dispatch
-    const Pipeline* pipeline = nullptr;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    std::array<uint8_t, 128> push{};
-    uint32_t push_bytes = 0;
-    Groups groups;
-    // copy / fill
-    VkBuffer src = VK_NULL_HANDLE, dst = VK_NULL_HANDLE;
-    VkDeviceSize src_offset = 0, dst_offset = 0, bytes = 0;
-    uint32_t word = 0;
-    // draw
-    const GraphicsPipeline* graphics = nullptr;
-    const RenderTarget* target = nullptr;
-    VkBuffer indices = VK_NULL_HANDLE;
-    uint32_t index_count = 0;
-    std::array<float, 4> clear{};
-    // draw: the render area; image copy: the region copied
-    VkRect2D area{};
-    // image copy (into dst at dst_offset)
-    const Image* src_image = nullptr;
-    // layout transitions done by the barrier before this command
-    std::vector<VkImageMemoryBarrier> image_barriers;
-  };
-
-  friend class Ticket;
-  void wait(uint64_t serial);
-  bool finished(uint64_t serial);
-  void mark_completed();
-  void track(Op& op, const std::vector<Access>& accesses, const std::vector<ImageUse>& images = {});
-  VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+  // Appends a command after the barrier its accesses need.
+  void add(std::string label, decltype(Command::body) body, std::span<const BufferAccess> buffers,
+           std::span<const ImageNeed> images = {});
   void encode();
-  void encode_draw(const Op& op);
 
   Device& device_;
   bool profile_;
-  std::vector<Op> ops_;
-  std::vector<Access> pending_;  // accesses since the last barrier
-  std::vector<ImageAccess> pending_images_;
-  std::map<VkImage, VkImageLayout> layouts_;  // each image's layout at the end so far
-  std::vector<VkDescriptorPool> pools_;
+  std::vector<Command> commands_;
+  HazardTracker hazards_;
+  DescriptorSets sets_;
   std::vector<std::unique_ptr<Buffer>> scratch_;
   const Buffer* unused_read_ = nullptr;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
@@ -227,7 +155,6 @@ class Recording {
   uint64_t submitted_ = 0;  // serial of the latest submission
   uint64_t completed_ = 0;  // serial of the latest one seen finished
 
-  size_t barriers_ = 0;
   size_t dispatches_ = 0;
 };
 
