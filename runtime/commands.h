@@ -81,10 +81,13 @@ struct CommandBarrier {
   void encode(VkCommandBuffer cmd) const;
 };
 
+using CommandBody =
+    std::variant<DispatchCommand, CopyCommand, FillCommand, DrawCommand, ImageCopyCommand>;
+
 struct Command {
   std::string label;
   std::optional<CommandBarrier> barrier;
-  std::variant<DispatchCommand, CopyCommand, FillCommand, DrawCommand, ImageCopyCommand> body;
+  CommandBody body;
   // The barrier, then the command.
   void encode(VkCommandBuffer cmd, EncodeState& state) const;
 };

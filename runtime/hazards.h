@@ -38,6 +38,7 @@ inline constexpr VkAccessFlags kAllWrites =
     VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
     VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
+// The pipeline stages a command of `stage` runs in.
 VkPipelineStageFlags stage_flags(Stage stage);
 // The writes the stages in `stages` can make (what a barrier must make available).
 VkAccessFlags writes_of(VkPipelineStageFlags stages);
@@ -50,6 +51,7 @@ template <typename Handle>
 uint64_t resource_id(Handle handle) {
   return reinterpret_cast<uint64_t>(handle);
 }
+
 struct BufferAccess {
   uint64_t buffer;
   VkDeviceSize begin, end;  // bytes [begin, end)

@@ -49,8 +49,8 @@ Recording::~Recording() {
   if (cmd_) vkFreeCommandBuffers(d, device_.command_pool(), 1, &cmd_);
 }
 
-void Recording::add(std::string label, decltype(Command::body) body,
-                    std::span<const BufferAccess> buffers, std::span<const ImageNeed> images) {
+void Recording::add(std::string label, CommandBody body, std::span<const BufferAccess> buffers,
+                    std::span<const ImageNeed> images) {
   if (encoded_) throw std::logic_error("Recording: cannot add commands after the first submit");
   std::vector<ImageUse> uses;
   for (const ImageNeed& n : images)
@@ -60,9 +60,9 @@ void Recording::add(std::string label, decltype(Command::body) body,
     CommandBarrier& b = command.barrier.emplace(CommandBarrier{
         barrier->src_stages, barrier->dst_stages, barrier->src_access, barrier->dst_access, {}});
     for (const LayoutTransition& t : barrier->transitions) {
-      const Image& image = *std::find_if(images.begin(), images.end(), [&](const ImageNeed& n) {
-                              return resource_id(n.image->handle()) == t.image;
-                            })->image;
+      size_t i = 0;  // the transition's image among the command's (`uses` is in their order)
+      while (uses[i].image != t.image) ++i;
+      const Image& image = *images[i].image;
       VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
       ib.srcAccessMask = barrier->src_access;
       ib.dstAccessMask = barrier->dst_access;
@@ -89,7 +89,8 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
 
   BoundSet bound = sets_.write(pipeline.set_layout(), desc.bindings, buffers, BindingScope::Extent,
                                Stage::Compute, desc.shader);
-  DispatchCommand command{&pipeline, bound.set, {}, push_bytes, groups};
+  DispatchCommand command{
+      .pipeline = &pipeline, .set = bound.set, .push_bytes = push_bytes, .groups = groups};
   if (push_bytes) std::memcpy(command.push.data(), push, push_bytes);
   add(label.empty() ? desc.shader : std::move(label), command, bound.accesses);
   ++dispatches_;
@@ -168,13 +169,13 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
   if (target.resolve())
     images.push_back(
         {target.resolve(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, true, Stage::Graphics});
-  DrawCommand command{&pipeline,
-                      &target,
-                      bound.set,
-                      indices.handle(),
-                      uint32_t(indices.size() / 4),
-                      clear_colour,
-                      area.value_or(whole)};
+  DrawCommand command{.pipeline = &pipeline,
+                      .target = &target,
+                      .set = bound.set,
+                      .indices = indices.handle(),
+                      .index_count = uint32_t(indices.size() / 4),
+                      .clear = clear_colour,
+                      .area = area.value_or(whole)};
   add(label.empty() ? desc.vertex_shader : std::move(label), command, bound.accesses, images);
 }
 

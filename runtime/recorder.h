@@ -6,6 +6,7 @@
 // target attachments) are tracked the same way, and each barrier before a command that
 // needs an image in another layout also transitions it; the first use of an image in a
 // recording transitions it from VK_IMAGE_LAYOUT_UNDEFINED (its old contents are dropped).
+// Those decisions are runtime/hazards.h's; the commands are runtime/commands.h's types.
 #include <vulkan/vulkan.h>
 
 #include <array>
@@ -137,7 +138,7 @@ class Recording {
     Stage stage;
   };
   // Appends a command after the barrier its accesses need.
-  void add(std::string label, decltype(Command::body) body, std::span<const BufferAccess> buffers,
+  void add(std::string label, CommandBody body, std::span<const BufferAccess> buffers,
            std::span<const ImageNeed> images = {});
   void encode();
 

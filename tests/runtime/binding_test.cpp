@@ -1,4 +1,4 @@
-// Each binding covers its own bytes (runtime/recorder.h, binding_extent): tensors that share
+// Each binding covers its own bytes (runtime/descriptors.h, binding_extent): tensors that share
 // a buffer are separate bindings, so neither the recorder nor synchronization validation
 // sees two kernels on disjoint tensors of one buffer touch the same bytes.
 #include <gtest/gtest.h>
