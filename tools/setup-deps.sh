@@ -8,6 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers
   libglm-dev libeigen3-dev libopencv-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libsndfile1-dev libzip-dev ffmpeg espeak-ng
+  clang-format clang-tidy
 )
 
 missing=()
