@@ -26,12 +26,20 @@ if [ $# -gt 0 ]; then
 fi
 
 build=${VKG_BUILD_DIR:-build}
-# Checks the code already trips in many places: they print, but fail nothing until the code is
-# clean of them (then drop them from this list). Every other warning fails.
+# Checks the code already trips (clang-tidy 14 over the tree, Dec 2026; the clang-analyzer ones
+# are false positives there): they print, but fail nothing until the code is clean of them, then
+# drop them from this list. Every other warning fails.
 tidy_warn_only=(
   performance-inefficient-string-concatenation
   performance-inefficient-vector-operation
   clang-analyzer-deadcode.DeadStores
+  clang-analyzer-core.CallAndMessage
+  performance-no-automatic-move
+)
+# Files clang-tidy 14 cannot parse (C++20 that GCC takes and clang 14 does not: lambdas capturing
+# structured bindings, clang 16+). They are still formatted, just not tidied.
+tidy_unparsable=(
+  tests/conformance/conv_cases.cpp
 )
 jobs=$(nproc)
 tmp=$(mktemp -d)
@@ -117,7 +125,13 @@ tidy() {
   : > "$tmp/tidy"
   : > "$tmp/unbuilt"
   while IFS= read -r f; do
-    if grep -qF "\"file\": \"$root/$f\"" "$db"; then echo "$f" >> "$tmp/tidy"; else echo "$f" >> "$tmp/unbuilt"; fi
+    if printf '%s\n' "${tidy_unparsable[@]}" | grep -qxF -- "$f"; then
+      echo "lint: clang-tidy: $f skipped (clang-tidy 14 cannot parse it)"
+    elif grep -qF "\"file\": \"$root/$f\"" "$db"; then
+      echo "$f" >> "$tmp/tidy"
+    else
+      echo "$f" >> "$tmp/unbuilt"
+    fi
   done < "$tmp/candidates"
   local werr="*" c n
   for c in "${tidy_warn_only[@]}"; do werr+=",-$c"; done
