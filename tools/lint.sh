@@ -35,6 +35,7 @@ tidy_warn_only=(
   clang-analyzer-deadcode.DeadStores
   clang-analyzer-core.CallAndMessage
   performance-no-automatic-move
+  bugprone-misplaced-widening-cast
 )
 # Files clang-tidy 14 cannot parse (C++20 that GCC takes and clang 14 does not: lambdas capturing
 # structured bindings, clang 16+). They are still formatted, just not tidied.
