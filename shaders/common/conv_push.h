@@ -9,7 +9,7 @@ VKG_PUSH_BEGIN(ConvPush)
   uint O, OH, OW;   // output
   uint stride_h, stride_w;
   int pad_top, pad_left;
-  uint offset_x, offset_w, offset_b, offset_y;  // elements
+  uint offset_x, offset_w, offset_b, offset_y;              // elements
   uint offset_gamma, offset_beta, offset_mean, offset_var;  // the epilogue's BatchNorm
   float eps;
 VKG_PUSH_END(ConvPush)

@@ -8,7 +8,7 @@ VKG_PUSH_BEGIN(ConvTransposePush)
   uint N, C, H, W;  // input
   uint O, OH, OW;   // output
   uint pad_top, pad_left;
-  uint offset_x, offset_w, offset_b, offset_y;  // elements
+  uint offset_x, offset_w, offset_b, offset_y;              // elements
   uint offset_gamma, offset_beta, offset_mean, offset_var;  // the epilogue's BatchNorm
   float eps;
 VKG_PUSH_END(ConvTransposePush)

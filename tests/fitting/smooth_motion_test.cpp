@@ -82,8 +82,8 @@ TEST(SmoothMotion, RotationsNearPiAreNotAveragedAcrossTheDoubleCover) {
   body::Motion m = still_motion(T);
   for (int t = 0; t < T; ++t) {
     const Eigen::Vector3d axis(std::cos(0.02 * t), std::sin(0.02 * t), 0.0);
-    const Eigen::Vector3d v = t % 2 ? Eigen::Vector3d(-(M_PI + 1e-3) * axis)
-                                    : Eigen::Vector3d((M_PI - 1e-3) * axis);
+    const Eigen::Vector3d v =
+        t % 2 ? Eigen::Vector3d(-(M_PI + 1e-3) * axis) : Eigen::Vector3d((M_PI - 1e-3) * axis);
     for (int k = 0; k < 3; ++k) m.poses[size_t(t) * body::kFullPose + size_t(k)] = v[k];
   }
   const body::Motion smooth = smooth_motion(m, {});
