@@ -45,7 +45,8 @@ include(cmake/Shaders.cmake)
 
 # Each module folder owns its CMakeLists.txt; the order follows the dependency direction.
 include(CTest)
-foreach(module shaders io runtime nn audio body speaker fitting render pipeline)
+foreach(module shaders io runtime nn audio body speaker metrics synthetic gesture fitting render
+               pipeline)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

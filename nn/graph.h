@@ -25,7 +25,7 @@ enum class Pass {
   Train,  // BatchNorm on batch statistics (updating the running ones), backward recorded
   Eval,   // BatchNorm on running statistics, forward only
   // BatchNorm on batch statistics, the running ones untouched, forward only: generation
-  // normalising the audio path of a speech by its own statistics (nn/generate.h).
+  // normalising the audio path of a speech by its own statistics (gesture/generate.h).
   BatchStatistics,
 };
 

@@ -11,12 +11,13 @@
 #include "fitting/accuracy.h"
 #include "fitting/fit_folder.h"
 #include "fitting/openpose.h"
+#include "gesture/gesture_model.h"
+#include "gesture/training_log.h"
 #include "io/atomic_file.h"
 #include "io/atomic_folder.h"
 #include "io/error.h"
 #include "io/parallel_for.h"
-#include "nn/gesture_model.h"
-#include "nn/training_log.h"
+#include "metrics/evaluation.h"
 #include "pipeline/demo_report.h"
 #include "pipeline/loss_chart.h"
 #include "pipeline/side_by_side.h"
@@ -24,8 +25,7 @@
 #include "render/pictures.h"
 #include "render/sheets.h"
 #include "speaker/dataset.h"
-#include "speaker/evaluation.h"
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 
 namespace vkg::pipeline {
 namespace {
@@ -109,11 +109,11 @@ class Demo {
   DemoResult r_;
   body::Model model_;
   Device device_;
-  nn::TrainingLog log_;
-  nn::ValidationL1 mean_pose_;
-  std::unique_ptr<nn::GestureModel> gesture_;  // the checkpoint kept
-  std::vector<body::Motion> generated_;        // per held-out clip
-  body::Motion truth_;                         // the first held-out clip's
+  gesture::TrainingLog log_;
+  gesture::ValidationL1 mean_pose_;
+  std::unique_ptr<gesture::GestureModel> gesture_;  // the checkpoint kept
+  std::vector<body::Motion> generated_;             // per held-out clip
+  body::Motion truth_;                              // the first held-out clip's
   double held_seconds_ = 0;
 };
 
@@ -130,13 +130,13 @@ void Demo::make_body() {
 // The synthetic speaker, its last clips held out.
 std::vector<std::string> Demo::make_speaker() {
   const auto t = Clock::now();
-  speaker::SpeakerOptions options;
+  synthetic::SpeakerOptions options;
   options.out = l_.speaker;
   options.minutes = s_.speaker_minutes;
   options.seed = s_.speaker_seed;
   // body.npz is the built-in model, which gives the same speaker byte for byte: speaker.json
   // then says "procedural" rather than naming the folder the demo is made in, renamed away.
-  const speaker::SpeakerSummary summary = speaker::make_speaker(options);
+  const synthetic::SpeakerSummary summary = synthetic::make_speaker(options);
   const int clips = int(summary.clips.size());
   if (clips < s_.held_out_clips + 2)
     throw std::runtime_error(
@@ -145,7 +145,7 @@ std::vector<std::string> Demo::make_speaker() {
   fs::create_directories(l_.held_out);
   std::vector<std::string> training;
   for (int c = 0; c < clips; ++c) {
-    const speaker::ClipSummary& clip = summary.clips[size_t(c)];
+    const synthetic::ClipSummary& clip = summary.clips[size_t(c)];
     if (c < clips - s_.held_out_clips) {
       training.push_back(clip.name);
       continue;
@@ -225,7 +225,7 @@ void Demo::fit_clips(const std::vector<std::string>& training) {
 }
 
 // Training on the fitted motion, time-boxed (or for --train-steps); the checkpoint kept is
-// the one train --best keeps (nn::BestCheckpoint): a few minutes of speech overfit within a
+// the one train --best keeps (gesture::BestCheckpoint): a few minutes of speech overfit within a
 // few hundred steps.
 void Demo::train() {
   const auto t = Clock::now();
@@ -233,23 +233,23 @@ void Demo::train() {
   data_options.seed = uint32_t(s_.train.seed);
   data_options.posture = s_.posture;
   const speaker::Dataset data = speaker::Dataset::load(l_.fitted, model_, data_options);
-  nn::Trainer trainer(device_, data, model_, s_.train);
+  gesture::Trainer trainer(device_, data, model_, s_.train);
   mean_pose_ = trainer.mean_pose_baseline();
   r_.mean_pose_validation_l1 = mean_pose_.mean();
-  const nn::ValidationL1 other = trainer.other_clip_baseline();
+  const gesture::ValidationL1 other = trainer.other_clip_baseline();
   r_.other_clip_validation_l1 = other.clips > 0 ? other.mean() : HUGE_VAL;
-  nn::BestCheckpoint best(r_.other_clip_validation_l1);
-  nn::TrainingHooks hooks;
-  hooks.on_step = [&](const nn::TrainingRecord& record) {
+  gesture::BestCheckpoint best(r_.other_clip_validation_l1);
+  gesture::TrainingHooks hooks;
+  hooks.on_step = [&](const gesture::TrainingRecord& record) {
     log_.add(record);
     r_.curve.push_back(
         {record.step, record.losses.l1(), record.validation ? record.validation->mean() : -1});
   };
-  const nn::TrainingLimits limits{.steps = s_.train_steps,
-                                  .minutes = s_.train_steps > 0 ? 0 : s_.train_minutes,
-                                  .validate_every = s_.validate_every,
-                                  .validate_first = true};
-  nn::run_training(trainer, limits, best, l_.out / "model.safetensors", hooks);
+  const gesture::TrainingLimits limits{.steps = s_.train_steps,
+                                       .minutes = s_.train_steps > 0 ? 0 : s_.train_minutes,
+                                       .validate_every = s_.validate_every,
+                                       .validate_first = true};
+  gesture::run_training(trainer, limits, best, l_.out / "model.safetensors", hooks);
   r_.best_step = best.step();
   log_.write(l_.out / "loss.csv");
   const TrainingPoint& last = r_.curve.back();
@@ -269,7 +269,7 @@ void Demo::train() {
 void Demo::generate() {
   const auto t = Clock::now();
   fs::create_directories(l_.generated);
-  gesture_ = std::make_unique<nn::GestureModel>(device_, l_.out / "model.safetensors");
+  gesture_ = std::make_unique<gesture::GestureModel>(device_, l_.out / "model.safetensors");
   for (const auto& clip : r_.held_out) {
     generated_.push_back(generate_motion(*gesture_, l_.held_out / (clip.name + ".wav"), 0));
     body::write_motion(l_.generated / (clip.name + ".npz"), generated_.back());
@@ -285,20 +285,20 @@ void Demo::evaluate() {
   const auto t = Clock::now();
   // In the checkpoint's parameter space: a PCA fitted on a few seconds of held-out motion
   // would blow its barely varying components up.
-  const std::vector<speaker::EvaluationClip> fitted_clips =
-      speaker::read_evaluation_clips({l_.held_out_fitted, {l_.generated}, l_.held_out});
-  r_.evaluation = speaker::evaluate(fitted_clips, model_, &gesture_->speaker());
+  const std::vector<metrics::EvaluationClip> fitted_clips =
+      metrics::read_evaluation_clips({l_.held_out_fitted, {l_.generated}, l_.held_out});
+  r_.evaluation = metrics::evaluate(fitted_clips, model_, &gesture_->speaker());
   // Against the truth, the next clip's fitted motion is a column too (evaluation.h): the
   // generated motion learnt fitted motion and carries the fit's error (depth, hands), which
   // another clip's truth does not, so "accurate" is judged against it (verdict.h).
-  std::vector<speaker::EvaluationClip> truth_clips =
-      speaker::read_evaluation_clips({l_.held_out, {l_.generated}, l_.held_out});
+  std::vector<metrics::EvaluationClip> truth_clips =
+      metrics::read_evaluation_clips({l_.held_out, {l_.generated}, l_.held_out});
   for (size_t i = 0; i < truth_clips.size(); ++i)
     truth_clips[i].captured_other = fitted_clips[(i + 1) % fitted_clips.size()].reference;
-  r_.evaluation_truth = speaker::evaluate(truth_clips, model_, &gesture_->speaker());
-  r_.verdict = speaker::verdict(r_.evaluation_truth);
-  stage("evaluate", speaker::verdict_summary(r_.verdict), t);
-  for (const speaker::VerdictLine& line : r_.verdict) progress_("    " + line.text());
+  r_.evaluation_truth = metrics::evaluate(truth_clips, model_, &gesture_->speaker());
+  r_.verdict = metrics::verdict(r_.evaluation_truth);
+  stage("evaluate", metrics::verdict_summary(r_.verdict), t);
+  for (const metrics::VerdictLine& line : r_.verdict) progress_("    " + line.text());
 }
 
 // The videos of the first held-out clip.
@@ -374,8 +374,8 @@ std::string DemoSettings::describe() const {
                                      : "found from the data");
   const std::string length = train_steps > 0 ? format("%lld steps", (long long)train_steps)
                                              : format("%.2f minutes", train_minutes);
-  d += format("  training: %s, validation every %lld steps, nn::TrainOptions %s\n", length.c_str(),
-              static_cast<long long>(validate_every), train.to_json().c_str());
+  d += format("  training: %s, validation every %lld steps, gesture::TrainOptions %s\n",
+              length.c_str(), static_cast<long long>(validate_every), train.to_json().c_str());
   d += format("  videos: speech %ux%u, side by side 2 x %ux%u, %ux MSAA\n", video_size, video_size,
               side_size, side_size, msaa);
   return d;

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "fitting/synthetic_keypoints.h"
-#include "nn/trainer.h"
+#include "gesture/trainer.h"
+#include "metrics/evaluation.h"
+#include "metrics/verdict.h"
 #include "speaker/dataset.h"
-#include "speaker/evaluation.h"
-#include "speaker/synthetic.h"
-#include "speaker/verdict.h"
+#include "synthetic/synthetic.h"
 
 namespace vkg::pipeline {
 
@@ -37,7 +37,7 @@ struct DemoSettings {
   speaker::Posture posture = speaker::Posture::Seated;
   // The train command's defaults (README "Defaults for minutes of speech"): what a user who
   // runs `train --minutes 5` gets is what the demo shows.
-  nn::TrainOptions train;
+  gesture::TrainOptions train;
   uint32_t video_size = 0, side_size = 0, msaa = 4;  // speech.mp4, each half of side-by-side
 
   static DemoSettings full();    // <= 10 minutes on 2 cores with lavapipe
@@ -69,16 +69,17 @@ struct DemoResult {
   std::vector<StageTime> stages;
   FitAccuracy fit;  // every clip, held-out ones included
   std::vector<TrainingPoint> curve;
-  int64_t best_step = 0;  // the step of the checkpoint kept (nn::BestCheckpoint)
+  int64_t best_step = 0;  // the step of the checkpoint kept (gesture::BestCheckpoint)
   double mean_pose_validation_l1 = 0;
-  double other_clip_validation_l1 = 0;  // another clip's real motion: nn::BestCheckpoint's gate
+  double other_clip_validation_l1 =
+      0;  // another clip's real motion: gesture::BestCheckpoint's gate
   // The held-out clips as vkgesture evaluate gives them: against their fitted motion (the
   // paper's protocol, its test motion is fitted from video too; the check uses this one) and
   // against the synthetic ground truth.
-  speaker::EvaluationTable evaluation, evaluation_truth;
-  std::vector<speaker::ClipSummary> held_out;
-  // What a viewer wants (speaker/verdict.h), judged against the synthetic ground truth.
-  std::vector<speaker::VerdictLine> verdict;
+  metrics::EvaluationTable evaluation, evaluation_truth;
+  std::vector<synthetic::ClipSummary> held_out;
+  // What a viewer wants (metrics/verdict.h), judged against the synthetic ground truth.
+  std::vector<metrics::VerdictLine> verdict;
   std::vector<std::filesystem::path> files;  // what a user opens, in order
   double total_seconds = 0;
 };

@@ -89,7 +89,7 @@ Table fitting_table(const FitAccuracy& f) {
            {"fitting time per frame, CPU (ms)", number(f.ms_per_frame, "%.1f")}}};
 }
 
-Table evaluation_table(const speaker::EvaluationTable& t) {
+Table evaluation_table(const metrics::EvaluationTable& t) {
   Table out;
   out.header.push_back("metric");
   for (const auto& c : t.columns) out.header.push_back(c);
@@ -154,7 +154,7 @@ constexpr const char* kAgainstTruth =
 }  // namespace
 
 std::string verdict_line(const DemoResult& r) {
-  return "verdict against the ground truth: " + speaker::verdict_summary(r.verdict);
+  return "verdict against the ground truth: " + metrics::verdict_summary(r.verdict);
 }
 
 std::string report_markdown(const DemoSettings& s, const DemoResult& r) {

@@ -3,7 +3,7 @@
 // for a browser (self-contained: inline style, relative links to the videos and pictures).
 // Both carry the same sections: settings, files, held-out sentences, fitting accuracy,
 // training curve, the evaluate tables with their baselines, the verdict lines (lively, in
-// sync, accurate, face, smooth: speaker/verdict.h) and the time of every stage.
+// sync, accurate, face, smooth: metrics/verdict.h) and the time of every stage.
 #include <string>
 
 #include "pipeline/demo.h"

@@ -12,8 +12,8 @@
 
 namespace vkg::pipeline {
 
-bool write_loss_chart(const std::filesystem::path& path, const nn::TrainingLog& log,
-                      const nn::ValidationL1& mean_pose) {
+bool write_loss_chart(const std::filesystem::path& path, const gesture::TrainingLog& log,
+                      const gesture::ValidationL1& mean_pose) {
   render::Chart chart;
   chart.title = "training: L1 in normalised units (validation: dots; mean pose: dashed)";
   chart.x_label = "step";

@@ -4,12 +4,12 @@
 // part, and each part's mean-pose baseline as a dashed line.
 #include <filesystem>
 
-#include "nn/training_log.h"
+#include "gesture/training_log.h"
 
 namespace vkg::pipeline {
 
 // False when the log has no step to show (nothing written).
-bool write_loss_chart(const std::filesystem::path& path, const nn::TrainingLog& log,
-                      const nn::ValidationL1& mean_pose);
+bool write_loss_chart(const std::filesystem::path& path, const gesture::TrainingLog& log,
+                      const gesture::ValidationL1& mean_pose);
 
 }  // namespace vkg::pipeline

@@ -82,7 +82,7 @@ audio::FeatureTrack speech_track(const audio::Audio& samples, const std::filesys
 
 }  // namespace
 
-body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::path& speech,
+body::Motion generate_motion(gesture::GestureModel& model, const std::filesystem::path& speech,
                              uint64_t seed, SpeechVideoTimes* times) {
   const auto begin = Clock::now();
   const audio::Audio samples = audio::decode(speech);
@@ -105,8 +105,8 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
                nullptr, times ? *times : unused);
 }
 
-SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
-                                   const std::filesystem::path& speech,
+SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
+                                   const body::Model& body, const std::filesystem::path& speech,
                                    const std::filesystem::path& out,
                                    const SpeechVideoOptions& options, body::Motion* motion) {
   const auto begin = Clock::now();
@@ -115,7 +115,7 @@ SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, cons
   times.speech_seconds = samples.duration();
   const audio::FeatureTrack track = speech_track(samples, speech);
   times.features = since(begin);
-  nn::MotionStream stream = model.stream(track, model.initial_pose(options.seed));
+  gesture::MotionStream stream = model.stream(track, model.initial_pose(options.seed));
   times.windows = stream.windows();
   // Written on this thread, read on the encoding one.
   std::atomic<uint32_t> windows{0};

@@ -1,9 +1,9 @@
 #pragma once
 // Speech to a finished MP4 in one process, the path `speak`, the demo and the bench share:
-// speech features -> nn::GestureModel (recurrent generation, Eq. 2 seams) -> GPU skinning
+// speech features -> gesture::GestureModel (recurrent generation, Eq. 2 seams) -> GPU skinning
 // in batches -> rasterizer -> libx264 through ffmpeg with the speech muxed as AAC.
 // Streaming (make_speech_video): the motion is generated window by window as the renderer
-// needs its frames (nn::MotionStream into render::render_motion's `extend`), so the first
+// needs its frames (gesture::MotionStream into render::render_motion's `extend`), so the first
 // frames are skinned, rasterized, converted to yuv420p and piped to the encoder by a worker
 // thread while later windows are still being generated. The fit camera (the default) takes
 // its depth range from the first window; framing and orbit cameras frame the whole motion,
@@ -14,7 +14,7 @@
 
 #include "body/model.h"
 #include "body/motion.h"
-#include "nn/gesture_model.h"
+#include "gesture/gesture_model.h"
 #include "render/render_motion.h"
 #include "runtime/device.h"
 
@@ -42,7 +42,7 @@ struct SpeechVideoTimes {
 };
 
 // The motion generated for `speech` (a WAV, FLAC, ...), 30 fps, one frame per feature frame.
-body::Motion generate_motion(nn::GestureModel& model, const std::filesystem::path& speech,
+body::Motion generate_motion(gesture::GestureModel& model, const std::filesystem::path& speech,
                              uint64_t seed, SpeechVideoTimes* times = nullptr);
 
 // Renders `motion` with `speech` as its soundtrack and clock into `out` (atomically: a
@@ -53,8 +53,8 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
 
 // Both, streaming: speech in, video out; times from the start of the feature analysis.
 // `motion`, when given, gets the whole generated motion.
-SpeechVideoTimes make_speech_video(Device& device, nn::GestureModel& model, const body::Model& body,
-                                   const std::filesystem::path& speech,
+SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
+                                   const body::Model& body, const std::filesystem::path& speech,
                                    const std::filesystem::path& out,
                                    const SpeechVideoOptions& options,
                                    body::Motion* motion = nullptr);

@@ -11,7 +11,7 @@
 #include "audio/feature_track.h"
 #include "io/error.h"
 #include "io/parallel_for.h"
-#include "speaker/parameters.h"
+#include "speaker/motion_vector.h"
 
 namespace vkg::speaker {
 namespace {

@@ -16,7 +16,8 @@ target_link_libraries(vkg_cli PUBLIC CLI11::CLI11 benchmark::benchmark nlohmann_
 # The PyTorch baseline script the model rows run (VKG_PYTORCH_BASELINE overrides it).
 set_source_files_properties(bench/pytorch_baseline.cpp PROPERTIES COMPILE_DEFINITIONS
   "VKG_PYTORCH_BASELINE_SCRIPT=\"${PROJECT_SOURCE_DIR}/tools/bench/pytorch_baseline.py\"")
-foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_fitting vkg_render vkg_pipeline)
+foreach(lib vkg_io vkg_runtime vkg_conformance vkg_nn vkg_audio vkg_body vkg_speaker vkg_metrics
+            vkg_synthetic vkg_gesture vkg_fitting vkg_render vkg_pipeline)
   if(TARGET ${lib})
     target_link_libraries(vkg_cli PUBLIC ${lib})
   endif()

@@ -1,8 +1,8 @@
-// vkgesture evaluate: generated motion against reference motion (speaker/evaluation.h), one
+// vkgesture evaluate: generated motion against reference motion (metrics/evaluation.h), one
 // table with the mean-pose and other-clip baselines beside it, or JSON for scripts. With
 // --weights and --data, the checkpoint generates the motion itself for the validation clips
-// of its training folder (nn/evaluate_model.h). The verdict lines (speaker/verdict.h) follow,
-// the reference taken as the truth.
+// of its training folder (gesture/model_evaluation.h). The verdict lines (metrics/verdict.h)
+// follow, the reference taken as the truth.
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -11,12 +11,12 @@
 
 #include "body/model.h"
 #include "body/procedural.h"
+#include "gesture/gesture_model.h"
+#include "gesture/model_evaluation.h"
 #include "io/error.h"
-#include "nn/evaluate_model.h"
-#include "nn/gesture_model.h"
+#include "metrics/evaluation.h"
+#include "metrics/verdict.h"
 #include "runtime/device.h"
-#include "speaker/evaluation.h"
-#include "speaker/verdict.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -60,28 +60,28 @@ void add_evaluate(CLI::App& app) {
       throw InputError("evaluate needs --reference and --motion, or --weights and --data");
     const body::Model model =
         o->model.empty() ? body::load_procedural_model() : body::load_model(o->model);
-    speaker::EvaluationTable table;
+    metrics::EvaluationTable table;
     if (!o->weights.empty()) {
       Device device;
-      nn::GestureModel gestures(device, o->weights);
-      table = speaker::evaluate(nn::generate_validation_clips(gestures, o->data, o->sets), model,
-                                &gestures.speaker());
+      gesture::GestureModel gestures(device, o->weights);
+      table = metrics::evaluate(gesture::generate_validation_clips(gestures, o->data, o->sets),
+                                model, &gestures.speaker());
     } else {
-      speaker::EvaluationPaths paths{o->reference, {}, o->audio};
+      metrics::EvaluationPaths paths{o->reference, {}, o->audio};
       for (const std::string& m : o->motions) paths.motions.emplace_back(m);
-      table = speaker::evaluate(speaker::read_evaluation_clips(paths), model);
+      table = metrics::evaluate(metrics::read_evaluation_clips(paths), model);
     }
-    const std::vector<speaker::VerdictLine> verdict = speaker::verdict(table);
+    const std::vector<metrics::VerdictLine> verdict = metrics::verdict(table);
     if (o->json) {
       nlohmann::json j = nlohmann::json::parse(table.json());
-      for (const speaker::VerdictLine& line : verdict)
+      for (const metrics::VerdictLine& line : verdict)
         j["verdict"].push_back({{"axis", line.axis}, {"pass", line.pass}, {"detail", line.detail}});
       std::fputs((j.dump(2) + "\n").c_str(), stdout);
       return;
     }
     std::string text =
-        table.text() + "verdict against the reference: " + speaker::verdict_summary(verdict) + "\n";
-    for (const speaker::VerdictLine& line : verdict) text += "  " + line.text() + "\n";
+        table.text() + "verdict against the reference: " + metrics::verdict_summary(verdict) + "\n";
+    for (const metrics::VerdictLine& line : verdict) text += "  " + line.text() + "\n";
     std::fputs(text.c_str(), stdout);
   });
 }

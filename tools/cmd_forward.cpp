@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <string>
 
+#include "gesture/audio2gestures.h"
+#include "gesture/weights.h"
 #include "io/error.h"
 #include "io/npy.h"
 #include "io/outputs.h"
 #include "io/safetensors.h"
-#include "nn/audio2gestures.h"
 #include "nn/layers.h"
-#include "nn/weights.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
 
@@ -26,7 +26,7 @@ void run(const ForwardArgs& args) {
   io::Outputs outputs({args.weights, args.features, args.pose});
   io::AtomicFile& out_file = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
-  nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
+  gesture::Audio2GesturesConfig config = gesture::weights_config(file, args.weights.string());
   std::vector<float> features = io::finite_floats(
       io::read_npy(args.features), {config.frames, config.features}, args.features.string());
   std::vector<float> pose =
@@ -34,14 +34,14 @@ void run(const ForwardArgs& args) {
 
   Device device;
   nn::ParameterStore store;
-  nn::Audio2Gestures net(store, config);
+  gesture::Audio2Gestures net(store, config);
   store.allocate(device, 0);
-  nn::load_generator_weights(file, store, args.weights.string());
+  gesture::load_generator_weights(file, store, args.weights.string());
 
   Recording rec(device);
   nn::Graph g(rec, nn::Pass::Eval);
   nn::Value x = g.input({1, config.frames, config.features}), p = g.input({1, config.pose()});
-  nn::Audio2Gestures::Output out = net(g, x, p);
+  gesture::Audio2Gestures::Output out = net(g, x, p);
   nn::Value y = nn::concat(g, {out.face, out.body, out.hands});
   g.upload(x.tensor, features);
   g.upload(p.tensor, pose);

@@ -9,12 +9,12 @@
 
 #include "audio/features.h"
 #include "body/motion.h"
+#include "gesture/gesture_model.h"
 #include "io/error.h"
 #include "io/npy.h"
 #include "io/outputs.h"
-#include "nn/gesture_model.h"
 #include "runtime/device.h"
-#include "speaker/parameters.h"
+#include "speaker/motion_vector.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -31,7 +31,7 @@ void run(const GenerateArgs& args) {
   io::AtomicFile& out = outputs.add(args.out, "--out");
   const auto begin = std::chrono::steady_clock::now();
   Device device;
-  nn::GestureModel model(device, args.weights);
+  gesture::GestureModel model(device, args.weights);
   const std::vector<float> pose =
       args.initial_pose.empty()
           ? model.initial_pose(args.seed)
@@ -41,10 +41,10 @@ void run(const GenerateArgs& args) {
   if (track.frames() == 0)
     throw InputError(args.audio.string() + ": shorter than half a video frame");
   const uint32_t frames = uint32_t(track.frames());
-  nn::Generated g = model.generate_normalised(track, pose,
-                                              {.smooth = !args.no_smooth,
-                                               .filter = !args.no_filter,
-                                               .batch_statistics = !args.running_statistics});
+  gesture::Generated g = model.generate_normalised(track, pose,
+                                                   {.smooth = !args.no_smooth,
+                                                    .filter = !args.no_filter,
+                                                    .batch_statistics = !args.running_statistics});
   body::Motion motion = speaker::decode_normalised(model.speaker(), g.values);
   body::write_motion(out.temp_path(), motion);
   outputs.commit();

@@ -1,10 +1,10 @@
-// vkgesture make-speaker: a synthetic speaker folder (speaker/synthetic.h).
+// vkgesture make-speaker: a synthetic speaker folder (synthetic/synthetic.h).
 #include <unistd.h>
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -13,7 +13,7 @@ void add_make_speaker(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "make-speaker",
       "Write a synthetic speaker: espeak-ng speech and the motion its audio implies");
-  auto options = std::make_shared<speaker::SpeakerOptions>();
+  auto options = std::make_shared<synthetic::SpeakerOptions>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("--out", *out, "Destination folder")->required();
   cmd->add_option("--minutes", options->minutes, "Total length of speech (clips of 4-20 s)")
@@ -27,7 +27,7 @@ void add_make_speaker(CLI::App& app) {
   cmd->callback([options, out] {
     options->out = *out;
     const bool terminal = isatty(fileno(stderr));
-    const auto summary = speaker::make_speaker(*options, [&](const speaker::ClipSummary& c) {
+    const auto summary = synthetic::make_speaker(*options, [&](const synthetic::ClipSummary& c) {
       if (terminal) std::fprintf(stderr, "\r%s: %.1f s", c.name.c_str(), c.seconds);
     });
     if (terminal) std::fprintf(stderr, "\n");

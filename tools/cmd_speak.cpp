@@ -14,14 +14,14 @@
 #include "body/model.h"
 #include "body/motion.h"
 #include "body/procedural.h"
+#include "gesture/gesture_model.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "io/outputs.h"
 #include "io/scratch_folder.h"
-#include "nn/gesture_model.h"
 #include "pipeline/speech_video.h"
 #include "runtime/device.h"
-#include "speaker/espeak.h"
+#include "synthetic/espeak.h"
 #include "tools/commands.h"
 #include "tools/video_size.h"
 
@@ -67,14 +67,14 @@ void run(const SpeakArgs& a) {
   io::ScratchFolder scratch("vkgesture-speak-");
   fs::path speech = a.audio;
   if (!a.text.empty()) {
-    speaker::Utterance u{a.text, a.voice, a.words_per_minute, 50};
-    const audio::Audio spoken = speaker::speak(u, scratch.path());
+    synthetic::Utterance u{a.text, a.voice, a.words_per_minute, 50};
+    const audio::Audio spoken = synthetic::speak(u, scratch.path());
     speech = scratch.path() / "speech.wav";
     audio::write_wav(speech, spoken.samples, spoken.sample_rate);
   }
 
   Device device;
-  nn::GestureModel model(device, a.weights);
+  gesture::GestureModel model(device, a.weights);
   body::Motion motion;
   const pipeline::SpeechVideoTimes times = pipeline::make_speech_video(
       device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);

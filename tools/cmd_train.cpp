@@ -16,12 +16,12 @@
 
 #include "body/model.h"
 #include "body/procedural.h"
+#include "gesture/training_log.h"
+#include "gesture/weights.h"
 #include "io/atomic_file.h"
 #include "io/error.h"
 #include "io/outputs.h"
 #include "io/remove_on_signal.h"
-#include "nn/training_log.h"
-#include "nn/weights.h"
 #include "pipeline/loss_chart.h"
 #include "runtime/device.h"
 #include "speaker/dataset.h"
@@ -52,7 +52,7 @@ struct TrainArgs {
   bool resume = false;
   bool no_gan = false;
   bool translation = false, no_translation = false;
-  nn::TrainOptions options;
+  gesture::TrainOptions options;
 };
 
 // The shortest text that reads back as `v` (2e-4, not 0.00020000000000000001).
@@ -98,9 +98,9 @@ void take_saved_flag(const CLI::App& cmd, const char* flag, bool& given, bool sa
 
 void take_saved_options(const CLI::App& cmd, const io::SafeTensors& checkpoint,
                         const std::string& where, TrainArgs& args) {
-  const nn::TrainOptions saved =
-      nn::TrainOptions::from_json(nn::metadata(checkpoint, "vkgesture.config", where), where);
-  nn::TrainOptions& o = args.options;
+  const gesture::TrainOptions saved = gesture::TrainOptions::from_json(
+      gesture::metadata(checkpoint, "vkgesture.config", where), where);
+  gesture::TrainOptions& o = args.options;
   std::vector<std::string> taken;
   uint64_t batch = o.batch, width = o.width;
   take_saved(cmd, "--batch", batch, uint64_t(saved.batch), where, taken);
@@ -120,7 +120,7 @@ void take_saved_options(const CLI::App& cmd, const io::SafeTensors& checkpoint,
   take_saved_flag(cmd, "--no-gan", args.no_gan, !saved.gan, where, taken);
   o.noise_frames = saved.noise_frames;  // not an option: always the checkpoint's
   // The posture: the network's outputs say whether the run predicted translation.
-  const bool standing = nn::weights_config(checkpoint, where).translation;
+  const bool standing = gesture::weights_config(checkpoint, where).translation;
   if (standing ? args.no_translation : args.translation)
     throw InputError(std::string(standing ? "--no-translation" : "--translation") +
                      ": the run in " + where + " was trained " + (standing ? "with" : "without") +
@@ -175,23 +175,23 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   std::fflush(stdout);
   // The normalisation, body basis and constants come from the training clips; a resumed run
   // on other data (or other clips) would silently train another speaker.
-  if (checkpoint &&
-      data.speaker().to_json() != nn::metadata(*checkpoint, "vkgesture.speaker", args.out.string()))
+  if (checkpoint && data.speaker().to_json() !=
+                        gesture::metadata(*checkpoint, "vkgesture.speaker", args.out.string()))
     throw InputError("--data " + args.data.string() + ": not the speaker data of the run in " +
                      args.out.string() +
                      " (its normalisation statistics and body basis differ); --resume needs the "
                      "run's own --data and --model");
 
   Device device;
-  nn::Trainer trainer(device, data, model, args.options);
-  nn::TrainingLog log;
+  gesture::Trainer trainer(device, data, model, args.options);
+  gesture::TrainingLog log;
   if (checkpoint) {
     trainer.resume(*checkpoint, args.out.string());
-    log = nn::TrainingLog::continued(args.log, trainer.steps_done());
+    log = gesture::TrainingLog::continued(args.log, trainer.steps_done());
     std::printf("resumed at step %lld\n", static_cast<long long>(trainer.steps_done()));
   }
-  nn::ValidationL1 baseline = trainer.mean_pose_baseline();
-  const nn::ValidationL1 other = trainer.other_clip_baseline();
+  gesture::ValidationL1 baseline = trainer.mean_pose_baseline();
+  const gesture::ValidationL1 other = trainer.other_clip_baseline();
   std::printf("validation mean-pose baseline L1: face %.4f, body %.4f, hands %.4f (%zu clips)\n",
               baseline.face, baseline.body, baseline.hands, baseline.clips);
   if (other.clips > 0)
@@ -205,14 +205,14 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   using Clock = std::chrono::steady_clock;
   const auto begin = Clock::now();
   // The best of this invocation: a resumed run starts its search afresh.
-  nn::BestCheckpoint best(other.clips > 0 ? other.mean() : HUGE_VAL);
+  gesture::BestCheckpoint best(other.clips > 0 ? other.mean() : HUGE_VAL);
   // The step of the checkpoint in --out, which a failure leaves for --resume.
   int64_t saved = checkpoint ? trainer.steps_done() : -1;
-  nn::TrainingHooks hooks;
+  gesture::TrainingHooks hooks;
   hooks.stop = [] { return g_stop_signal != 0; };
-  hooks.on_step = [&](const nn::TrainingRecord& r) {
+  hooks.on_step = [&](const gesture::TrainingRecord& r) {
     log.add(r);
-    const nn::Dr2Losses& l = r.losses;
+    const gesture::Dr2Losses& l = r.losses;
     if (const auto& v = r.validation) {
       std::printf(
           "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
@@ -236,12 +236,12 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     trainer.save(args.out);
     saved = step;
   };
-  const nn::TrainingLimits limits{.steps = args.steps,
-                                  .minutes = args.minutes,
-                                  .validate_every = args.validate_every,
-                                  .checkpoint_every = args.checkpoint_every};
+  const gesture::TrainingLimits limits{.steps = args.steps,
+                                       .minutes = args.minutes,
+                                       .validate_every = args.validate_every,
+                                       .checkpoint_every = args.checkpoint_every};
   try {
-    nn::run_training(trainer, limits, best, args.best, hooks);
+    gesture::run_training(trainer, limits, best, args.best, hooks);
     // The log, the plot and the checkpoint are one set: the log and the plot go to temporary
     // files first, then the checkpoint (atomic itself), then the two are renamed in, so a failure
     // writing any of them leaves the previous set as it was (a failing plot once left a new log
@@ -266,7 +266,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
       args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
       args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
   if (best.step() >= 0) {
-    const nn::ValidationL1& v = best.validation();
+    const gesture::ValidationL1& v = best.validation();
     std::printf(
         "best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; liveliness %.2f, "
         "jitter %.2f, seams visible %d of %d%s)\n",
@@ -314,7 +314,7 @@ void add_train(CLI::App& app) {
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
   cmd->add_flag("--no-gan", args->no_gan, "Reconstruction only: no discriminator");
-  nn::Dr2Options& w = args->options.losses;
+  gesture::Dr2Options& w = args->options.losses;
   cmd->add_option("--w-l1", w.w_l1, "Weight of the paired L1 on face, body and hands")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -351,7 +351,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--plot", args->plot, "Loss curve PNG (default: the CSV with .png)");
   cmd->add_option("--best", args->best,
                   "Also keep here the checkpoint whose generated validation clips move as the "
-                  "motion does, smoothly, with the lowest L1 (nn::BestCheckpoint)");
+                  "motion does, smoothly, with the lowest L1 (gesture::BestCheckpoint)");
   cmd->callback([cmd, args] { run(*cmd, *args); });
 }
 

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <string>
 
+#include "gesture/reconstruction_step.h"
+#include "gesture/weights.h"
 #include "io/error.h"
 #include "io/npz.h"
 #include "io/outputs.h"
 #include "io/safetensors.h"
-#include "nn/reconstruction_step.h"
-#include "nn/weights.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
 
@@ -33,7 +33,7 @@ void run(const TrainStepArgs& args) {
   io::Outputs outputs({args.weights, args.batch});
   io::AtomicFile& out = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
-  nn::Audio2GesturesConfig config = nn::weights_config(file, args.weights.string());
+  gesture::Audio2GesturesConfig config = gesture::weights_config(file, args.weights.string());
   io::NpzReader npz(args.batch);
   io::Array features_array = npz.read("features");
   if (features_array.shape.size() != 3 || features_array.shape[0] == 0)
@@ -44,23 +44,23 @@ void run(const TrainStepArgs& args) {
   std::vector<float> pose = read_member(npz, "initial_pose", {n, config.pose()});
   std::vector<float> target = read_member(npz, "target", {n, config.outputs(), config.frames});
 
-  nn::ReconstructionOptions options;
+  gesture::ReconstructionOptions options;
   if (args.optimizer == "adam") {
-    options.optimizer = nn::OptimizerKind::Adam;
+    options.optimizer = gesture::OptimizerKind::Adam;
     options.adam.lr = args.lr;
   } else {
-    options.optimizer = nn::OptimizerKind::Sgd;
+    options.optimizer = gesture::OptimizerKind::Sgd;
     options.sgd.lr = args.lr;
   }
 
   Device device;
   nn::ParameterStore store;
-  nn::Audio2Gestures net(store, config);
+  gesture::Audio2Gestures net(store, config);
   store.allocate(device, 0);
-  int64_t batches = nn::load_generator_weights(file, store, args.weights.string());
-  nn::ReconstructionStep step(device, net, store, uint32_t(n), options);
+  int64_t batches = gesture::load_generator_weights(file, store, args.weights.string());
+  gesture::ReconstructionStep step(device, net, store, uint32_t(n), options);
   double loss = step.run(features, pose, target);
-  io::SafeTensors updated = nn::generator_state_dict(store, batches + 1);
+  io::SafeTensors updated = gesture::generator_state_dict(store, batches + 1);
   for (const io::SafeTensor& t : updated.tensors)
     if (t.dtype == "F32") io::read_f32(t, t.shape, "the updated weights (the step diverged)");
   io::write_safetensors(out, updated);

@@ -22,7 +22,7 @@ struct BatchNormOptions {
   float momentum = 0.1f;
   // False: training mode's forward on the batch's own statistics with the running ones left
   // as they are (read-only), as PyTorch's track_running_stats=False normalises; generation
-  // normalises a speech's audio path so (nn/generate.h).
+  // normalises a speech's audio path so (gesture/generate.h).
   bool update_running = true;
 };
 

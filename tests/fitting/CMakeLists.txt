@@ -5,7 +5,7 @@ vkg_add_test(fitting_test
 vkg_add_test(fitter_test SOURCES fitter_test.cpp LIBS vkg_fitting vkg_body_test_common)
 # The fit of the synthetic speaker (espeak-ng makes its speech), as the demo fits it.
 vkg_add_test(speaker_fit_test SOURCES speaker_fit_test.cpp
-  LIBS vkg_fitting vkg_speaker vkg_body_test_common)
+  LIBS vkg_fitting vkg_synthetic vkg_body_test_common)
 vkg_add_test(fit_command_test SOURCES fit_command_test.cpp LIBS vkg_fitting)
 target_compile_definitions(fit_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(fit_command_test vkgesture)

@@ -18,7 +18,7 @@
 #include "body/motion.h"
 #include "fitting/fitter.h"
 #include "fitting/synthetic_keypoints.h"
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 #include "tests/body/procedural_fixture.h"
 
 namespace vkg::fitting {
@@ -37,11 +37,11 @@ struct SpeakerFit {
 // The first clip of synthetic speaker `seed`, fitted as the demo fits it.
 SpeakerFit fit_speaker(uint64_t seed) {
   const body::Model& m = procedural_model();
-  speaker::SpeakerOptions o;
+  synthetic::SpeakerOptions o;
   o.out = testing_support::scratch_dir() / ("fit_speaker_" + std::to_string(seed));
   o.minutes = 0.3;
   o.seed = seed;
-  if (!std::filesystem::exists(o.out / "clip_000.npz")) speaker::make_speaker(o);
+  if (!std::filesystem::exists(o.out / "clip_000.npz")) synthetic::make_speaker(o);
   SpeakerFit r;
   r.truth = body::read_motion(o.out / "clip_000.npz", m.num_betas, m.num_expression);
   const auto keypoints = synthetic_keypoints(

@@ -3,7 +3,7 @@
 # (tests/corpus/<name>/: seeds and every input that once found a bug) as the ctest entry
 # fuzz_replay_<name>.
 set(fuzz_targets npy:vkg_io npz:vkg_io model:vkg_body motion:vkg_body audio:vkg_audio
-    safetensors:vkg_io checkpoint:vkg_nn openpose:vkg_fitting speaker:vkg_speaker)
+    safetensors:vkg_io checkpoint:vkg_gesture openpose:vkg_fitting speaker:vkg_speaker)
 foreach(entry ${fuzz_targets})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

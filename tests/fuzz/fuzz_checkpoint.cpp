@@ -7,12 +7,12 @@
 #include <string_view>
 #include <vector>
 
+#include "gesture/audio2gestures.h"
+#include "gesture/checkpoint.h"
+#include "gesture/weights.h"
 #include "io/error.h"
 #include "io/safetensors.h"
-#include "nn/audio2gestures.h"
-#include "nn/checkpoint.h"
 #include "nn/parameter_store.h"
-#include "nn/weights.h"
 #include "speaker/speaker_model.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -25,19 +25,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   try {
-    const vkg::nn::Audio2GesturesConfig config = vkg::nn::weights_config(file, where);
+    const vkg::gesture::Audio2GesturesConfig config = vkg::gesture::weights_config(file, where);
     vkg::nn::ParameterStore store;
-    vkg::nn::Audio2Gestures net(store, config);
+    vkg::gesture::Audio2Gestures net(store, config);
     store.registry().seal();
     std::vector<float> flat(store.registry().total_floats());
-    vkg::nn::read_generator_weights(file, store.registry(), flat, where);
-    vkg::nn::OptimizerState state;
-    vkg::nn::read_optimizer_state(file, "generator", store.registry().trainable_floats(), state,
-                                  where);
+    vkg::gesture::read_generator_weights(file, store.registry(), flat, where);
+    vkg::gesture::OptimizerState state;
+    vkg::gesture::read_optimizer_state(file, "generator", store.registry().trainable_floats(),
+                                       state, where);
   } catch (const vkg::InputError&) {
   }
   try {
-    vkg::speaker::SpeakerModel::from_json(vkg::nn::metadata(file, "vkgesture.speaker", where),
+    vkg::speaker::SpeakerModel::from_json(vkg::gesture::metadata(file, "vkgesture.speaker", where),
                                           where);
   } catch (const vkg::InputError&) {
   }

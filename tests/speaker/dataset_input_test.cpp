@@ -10,7 +10,7 @@
 #include "io/npz.h"
 #include "speaker/dataset.h"
 #include "speaker/motion_resample.h"
-#include "speaker/parameters.h"
+#include "speaker/motion_vector.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/speaker/clip_maker.h"
 

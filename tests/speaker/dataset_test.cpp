@@ -9,7 +9,7 @@
 #include "body/lbs.h"
 #include "io/npy.h"
 #include "speaker/dataset.h"
-#include "speaker/parameters.h"
+#include "speaker/motion_vector.h"
 #include "tests/body/procedural_fixture.h"
 #include "tests/speaker/clip_maker.h"
 

@@ -9,7 +9,7 @@
 
 #include "body/procedural.h"
 #include "speaker/dataset.h"
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 #include "tools/bench/bench.h"
 
 namespace vkg::bench {
@@ -18,11 +18,11 @@ namespace {
 void run_dataset_load(benchmark::State& state) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("vkg_bench_dataset_" + std::to_string(getpid()));
-  speaker::SpeakerOptions options;
+  synthetic::SpeakerOptions options;
   options.out = dir;
   options.minutes = 3;
   options.seed = 1;
-  speaker::make_speaker(options);
+  synthetic::make_speaker(options);
   const body::Model model = body::load_procedural_model();
   double seconds = 0;
   for (auto _ : state) {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 #include "tools/bench/bench.h"
 
 namespace vkg::bench {
@@ -17,7 +17,7 @@ constexpr double kMinutes = 1;
 void run_make_speaker(benchmark::State& state) {
   const auto out =
       std::filesystem::temp_directory_path() / ("vkg_bench_speaker_" + std::to_string(getpid()));
-  speaker::SpeakerOptions options;
+  synthetic::SpeakerOptions options;
   options.out = out;
   options.minutes = kMinutes;
   double seconds = 0;
@@ -26,7 +26,7 @@ void run_make_speaker(benchmark::State& state) {
     options.seed = seed++;
     std::filesystem::remove_all(out);  // make-speaker refuses a folder holding a speaker
     const auto start = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(speaker::make_speaker(options));
+    benchmark::DoNotOptimize(synthetic::make_speaker(options));
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   std::filesystem::remove_all(out);

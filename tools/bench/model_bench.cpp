@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "nn/dr2_step.h"
-#include "nn/generate.h"
-#include "nn/reconstruction_step.h"
+#include "gesture/dr2_step.h"
+#include "gesture/generate.h"
+#include "gesture/reconstruction_step.h"
 #include "runtime/profile.h"
 #include "tests/conformance/conformance.h"
 #include "tools/bench/bench.h"
@@ -32,9 +32,9 @@ std::vector<float> values(size_t n, uint32_t seed) {
 
 void reconstruction(benchmark::State& state) {
   nn::ParameterStore store;
-  nn::Audio2Gestures net(store);
+  gesture::Audio2Gestures net(store);
   store.allocate(device(), 1);
-  nn::ReconstructionStep step(device(), net, store, kBatch, {});
+  gesture::ReconstructionStep step(device(), net, store, kBatch, {});
   auto f = values(kBatch * 128 * 29, 2), p = values(kBatch * 59, 3),
        t = values(kBatch * 69 * 128, 4);
   step.run(f, p, t);  // compiles the pipelines
@@ -46,14 +46,14 @@ void reconstruction(benchmark::State& state) {
 
 void dr2(benchmark::State& state) {
   nn::ParameterStore g_store, d_store;
-  nn::Audio2Gestures net(g_store);
-  nn::PatchDiscriminator disc(d_store, 69);
+  gesture::Audio2Gestures net(g_store);
+  gesture::PatchDiscriminator disc(d_store, 69);
   g_store.allocate(device(), 1);
   d_store.allocate(device(), 2);
-  nn::Dr2Step step(device(), net, g_store, &disc, &d_store, kBatch, {});
+  gesture::Dr2Step step(device(), net, g_store, &disc, &d_store, kBatch, {});
   auto f = values(kBatch * 128 * 29, 2), px = values(kBatch * 59, 3), py = values(kBatch * 59, 5);
   auto t = values(kBatch * 69 * 128, 4), r = values(kBatch * 69 * 128, 6);
-  nn::Dr2Batch batch{f, px, t, py, r};
+  gesture::Dr2Batch batch{f, px, t, py, r};
   step.run(batch);  // compiles the pipelines
   Profile::global().clear();
   for (auto _ : state) step.run(batch);
@@ -62,9 +62,9 @@ void dr2(benchmark::State& state) {
 
 void inference_window(benchmark::State& state) {
   nn::ParameterStore store;
-  nn::Audio2Gestures net(store);
+  gesture::Audio2Gestures net(store);
   store.allocate(device(), 1);
-  nn::Generator gen(device(), net, store);
+  gesture::Generator gen(device(), net, store);
   auto f = values(128 * 29, 2), p = values(59, 3);
   gen.run(f, 128, p);  // compiles the pipelines
   Profile::global().clear();
@@ -74,9 +74,9 @@ void inference_window(benchmark::State& state) {
 
 void generate_minute(benchmark::State& state) {
   nn::ParameterStore store;
-  nn::Audio2Gestures net(store);
+  gesture::Audio2Gestures net(store);
   store.allocate(device(), 1);
-  nn::Generator gen(device(), net, store);
+  gesture::Generator gen(device(), net, store);
   const uint32_t frames = 1800;
   auto f = values(size_t(frames) * 29, 2), p = values(59, 3);
   gen.run(f, frames, p);

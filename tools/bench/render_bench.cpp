@@ -28,7 +28,7 @@ const body::Model& model() {
 
 // Speaker-like clips: small random pose changes, the body facing the fitting camera. Two
 // framings: 25 m away (the whole body, about 340 px tall, a small share of the frame) and the
-// synthetic speaker's (speaker/gesture_rules.h: 5 m away, the pelvis 0.43 m below the image
+// synthetic speaker's (synthetic/gesture_rules.h: 5 m away, the pelvis 0.43 m below the image
 // centre, pelvis to head filling most of the height), as `speak` frames it. The random poses
 // (every joint within 0.25 rad, a new draw each frame) spread the arms wider and change
 // more from frame to frame than speech gestures, so the speaker rows run below `speak`.

@@ -13,11 +13,11 @@
 #include "audio/decode.h"
 #include "audio/write_wav.h"
 #include "body/procedural.h"
-#include "nn/gesture_model.h"
-#include "nn/trainer.h"
+#include "gesture/gesture_model.h"
+#include "gesture/trainer.h"
 #include "pipeline/speech_video.h"
 #include "speaker/dataset.h"
-#include "speaker/synthetic.h"
+#include "synthetic/synthetic.h"
 #include "tools/bench/bench.h"
 
 namespace vkg::bench {
@@ -31,13 +31,13 @@ struct SpeakInputs {
   SpeakInputs()
       : dir(fs::temp_directory_path() / ("vkgesture-bench-speak-" + std::to_string(getpid()))) {
     fs::remove_all(dir);
-    speaker::SpeakerOptions options;
+    synthetic::SpeakerOptions options;
     options.out = dir / "speaker";
     options.minutes = 0.3;
-    const auto summary = speaker::make_speaker(options);
+    const auto summary = synthetic::make_speaker(options);
     const speaker::Dataset data = speaker::Dataset::load(options.out, body);
     weights = dir / "untrained.safetensors";
-    nn::Trainer(device(), data, body, {}).save(weights);
+    gesture::Trainer(device(), data, body, {}).save(weights);
     std::vector<float> samples;
     int rate = 0;
     while (samples.size() < size_t(60 * std::max(rate, 1)))
@@ -58,7 +58,7 @@ struct SpeakInputs {
 
 void run_speak(benchmark::State& state) {
   const SpeakInputs in;
-  nn::GestureModel model(device(), in.weights);
+  gesture::GestureModel model(device(), in.weights);
   pipeline::SpeechVideoTimes times;
   for (auto _ : state)
     times =
