@@ -28,8 +28,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT test_dirs)
 foreach(dir ${test_dirs})
   get_filename_component(leaf ${dir} NAME)
-  # common/ comes first; conformance/ is added by the top level (the tool links it).
-  if(leaf STREQUAL "common" OR leaf STREQUAL "conformance")
+  # common/ comes first.
+  if(leaf STREQUAL "common")
     continue()
   endif()
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)

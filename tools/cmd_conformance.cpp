@@ -4,7 +4,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "tests/conformance/conformance.h"
+#include "conformance/conformance.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "conformance/conformance.h"
+#include "conformance/placed.h"
 #include "runtime/pipeline.h"
 #include "runtime/spirv.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <cmath>
 
+#include "conformance/conformance.h"
 #include "nn/ops/loss.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::gesture {
 namespace {

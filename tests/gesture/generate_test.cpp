@@ -7,10 +7,10 @@
 
 #include <cmath>
 
+#include "conformance/conformance.h"
 #include "metrics/metrics.h"
 #include "nn/graph.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::gesture {
 namespace {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "conformance/conformance.h"
 #include "gesture/audio2gestures.h"
 #include "gesture/reference/audio2gestures.h"
 #include "gesture/weights.h"
@@ -19,7 +20,6 @@
 #include "io/safetensors.h"
 #include "nn/reference/widen.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::gesture {
 namespace {

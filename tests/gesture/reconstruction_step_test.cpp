@@ -7,10 +7,11 @@
 
 #include <cmath>
 
+#include "conformance/conformance.h"
 #include "gesture/reference/audio2gestures.h"
+#include "nn/reference/audio2gestures.h"
 #include "nn/reference/widen.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::gesture {
 namespace {

@@ -8,14 +8,14 @@
 
 #include <cmath>
 
+#include "conformance/conformance.h"
+#include "conformance/placed.h"
 #include "nn/ops/batchnorm.h"
 #include "nn/ops/reduce.h"
 #include "nn/reference/batchnorm.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

@@ -2,13 +2,13 @@
 // layouts, backward against finite differences, shape errors.
 #include <gtest/gtest.h>
 
+#include "conformance/conformance.h"
+#include "conformance/placed.h"
 #include "nn/ops/concat.h"
 #include "nn/reference/concat.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

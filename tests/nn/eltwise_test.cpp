@@ -2,11 +2,11 @@
 // the CPU forward reference, and element-count errors.
 #include <gtest/gtest.h>
 
+#include "conformance/conformance.h"
 #include "nn/ops/eltwise.h"
 #include "nn/reference/eltwise.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::nn {
 namespace {

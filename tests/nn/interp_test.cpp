@@ -2,13 +2,13 @@
 // against finite differences of the CPU forward, and shape errors.
 #include <gtest/gtest.h>
 
+#include "conformance/conformance.h"
+#include "conformance/placed.h"
 #include "nn/ops/interp.h"
 #include "nn/reference/interp.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

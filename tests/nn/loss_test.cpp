@@ -6,13 +6,13 @@
 #include <cstring>
 #include <functional>
 
+#include "conformance/conformance.h"
+#include "conformance/placed.h"
 #include "nn/ops/loss.h"
 #include "nn/reference/loss.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/conformance.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

@@ -1,12 +1,12 @@
 // Adam and SGD: hand-computed first and second steps, the step-0 guard, resuming from a
 // step count, and shape errors. (Ten replays of one recording against ten reference steps
-// are conformance cases: tests/conformance/optimizer_cases.cpp.)
+// are conformance cases: conformance/optimizer_cases.cpp.)
 #include <gtest/gtest.h>
 
+#include "conformance/placed.h"
 #include "nn/ops/optimizer.h"
 #include "nn/reference/optimizer.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

@@ -2,11 +2,11 @@
 // the GPU backward against the transpose on a known case.
 #include <gtest/gtest.h>
 
+#include "conformance/placed.h"
 #include "nn/ops/velocity.h"
 #include "nn/reference/velocity.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/test_device.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::nn {
 namespace {

@@ -1,6 +1,6 @@
 // GPU skinning: many frames over several batches (full and partial, recordings replayed)
 // against the CPU reference, the vertex-buffer layout, and argument checks. The per-kernel
-// GPU-vs-CPU cases live in tests/conformance/skin_cases.cpp.
+// GPU-vs-CPU cases live in conformance/skin_cases.cpp.
 #include "render/skinning.h"
 
 #include <gtest/gtest.h>

@@ -8,11 +8,14 @@
 #include <utility>
 #include <vector>
 
+#include "conformance/conformance.h"
 #include "gesture/dr2_step.h"
 #include "gesture/generate.h"
 #include "gesture/reconstruction_step.h"
+#include "nn/dr2_step.h"
+#include "nn/generate.h"
+#include "nn/reconstruction_step.h"
 #include "runtime/profile.h"
-#include "tests/conformance/conformance.h"
 #include "tools/bench/bench.h"
 #include "tools/bench/pytorch_baseline.h"
 

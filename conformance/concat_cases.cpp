@@ -4,11 +4,11 @@
 #include <cmath>
 #include <memory>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/concat.h"
 #include "nn/reference/concat.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

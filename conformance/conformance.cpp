@@ -1,4 +1,4 @@
-#include "tests/conformance/conformance.h"
+#include "conformance/conformance.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <optional>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/batchnorm.h"
 #include "nn/ops/reduce.h"
 #include "nn/reference/batchnorm.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

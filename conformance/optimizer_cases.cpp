@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/optimizer.h"
 #include "nn/reference/optimizer.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

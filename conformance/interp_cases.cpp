@@ -2,11 +2,11 @@
 // down over awkward lengths, including 1 -> n, n -> 1 and the network's 64 -> 128.
 #include <cmath>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/interp.h"
 #include "nn/reference/interp.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

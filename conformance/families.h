@@ -2,7 +2,7 @@
 // Each kernel family's cases; registry.cpp concatenates them.
 #include <vector>
 
-#include "tests/conformance/conformance.h"
+#include "conformance/conformance.h"
 
 namespace vkg::conformance {
 

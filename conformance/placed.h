@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "conformance/conformance.h"
 #include "nn/tensor.h"
 #include "runtime/buffer.h"
-#include "tests/conformance/conformance.h"
 
 namespace vkg::conformance {
 

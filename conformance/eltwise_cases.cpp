@@ -2,10 +2,10 @@
 // past the grid-stride cap (32 groups on a two-core CPU driver, 1024 on a GPU), with tensors at odd
 // offsets (the kernels' float path) and quad-aligned ones (their vec4 path, with a float tail for
 // lengths not a multiple of 4).
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/eltwise.h"
 #include "nn/reference/eltwise.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

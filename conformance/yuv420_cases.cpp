@@ -8,10 +8,10 @@
 #include <random>
 #include <string>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "render/reference/yuv420.h"
 #include "render/yuv420.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

@@ -8,12 +8,12 @@
 #include <limits>
 #include <optional>
 
+#include "conformance/families.h"
 #include "nn/ops/conv.h"
 #include "nn/ops/linear.h"
 #include "nn/ops/winograd.h"
 #include "nn/reference/conv.h"
 #include "nn/reference/eltwise.h"
-#include "tests/conformance/families.h"
 
 namespace vkg::conformance {
 namespace {

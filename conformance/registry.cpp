@@ -1,4 +1,4 @@
-#include "tests/conformance/families.h"
+#include "conformance/families.h"
 
 namespace vkg::conformance {
 

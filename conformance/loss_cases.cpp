@@ -3,11 +3,11 @@
 // 1..128. Inputs keep every L1 difference away from 0, where the gradient jumps.
 #include <cmath>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/loss.h"
 #include "nn/reference/loss.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

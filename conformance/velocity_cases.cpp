@@ -2,11 +2,11 @@
 // 3, 7, 128 and odd row counts.
 #include <cmath>
 
+#include "conformance/families.h"
+#include "conformance/placed.h"
 #include "nn/ops/velocity.h"
 #include "nn/reference/velocity.h"
 #include "nn/reference/widen.h"
-#include "tests/conformance/families.h"
-#include "tests/conformance/placed.h"
 
 namespace vkg::conformance {
 namespace {

@@ -1,6 +1,6 @@
+#include "conformance/families.h"
 #include "runtime/fill.h"
 #include "runtime/reference/fill.h"
-#include "tests/conformance/families.h"
 
 namespace vkg::conformance {
 

@@ -14,11 +14,11 @@
 #include "body/lbs.h"
 #include "body/procedural.h"
 #include "body/random_pose.h"
+#include "conformance/families.h"
 #include "render/camera.h"
 #include "render/raster.h"
 #include "render/reference/raster.h"
 #include "render/skinning.h"
-#include "tests/conformance/families.h"
 
 namespace vkg::conformance {
 namespace {

@@ -6,9 +6,9 @@
 #include <limits>
 #include <optional>
 
+#include "conformance/families.h"
 #include "runtime/gemm.h"
 #include "runtime/reference/gemm.h"
-#include "tests/conformance/families.h"
 
 namespace vkg::conformance {
 namespace {

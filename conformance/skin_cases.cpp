@@ -13,8 +13,8 @@
 #include "body/normals.h"
 #include "body/procedural.h"
 #include "body/random_pose.h"
+#include "conformance/families.h"
 #include "render/skinning.h"
-#include "tests/conformance/families.h"
 
 namespace vkg::conformance {
 namespace {
