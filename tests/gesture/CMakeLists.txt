@@ -23,7 +23,7 @@ vkg_add_test(training_command_test SOURCES training_command_test.cpp
 target_compile_definitions(training_command_test PRIVATE VKGESTURE_BINARY="$<TARGET_FILE:vkgesture>")
 add_dependencies(training_command_test vkgesture)
 
-# Parity with PyTorch (tools/bench/crosscheck.py: a training checkpoint loaded strictly,
+# Parity with PyTorch (python/crosscheck.py: a training checkpoint loaded strictly,
 # forward, SGD and Adam train-steps, state dicts both ways). Optional: torch is no dependency,
 # so the test runs under the first of python3 and Debian's /usr/bin/python3 that imports it
 # (or VKG_TORCH_PYTHON) and is skipped (exit 77) where none does.
@@ -46,7 +46,7 @@ if(NOT torch_python)
 endif()
 if(torch_python)
   add_test(NAME pytorch_crosscheck_test
-           COMMAND ${torch_python} ${PROJECT_SOURCE_DIR}/tools/bench/crosscheck.py
+           COMMAND ${torch_python} ${PROJECT_SOURCE_DIR}/python/crosscheck.py
                    --vkgesture $<TARGET_FILE:vkgesture>)
 else()
   add_test(NAME pytorch_crosscheck_test COMMAND sh -c "echo 'skipped: no python3'; exit 77")

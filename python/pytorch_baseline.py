@@ -1,4 +1,4 @@
-"""The PyTorch baseline of `vkgesture bench` (issue 11): the same network (audio2gestures.py,
+"""The PyTorch baseline of `vkgesture-baselines` (issue 11): the same network (audio2gestures.py,
 DESIGN.md's table) on the CPU, measured as the bench measures vkgesture:
 - training: the reconstruction step of `vkgesture train-step` (training-mode BatchNorm,
   loss = mean |y - target|, backward, Adam with lr 1e-4, betas 0.9 / 0.999, eps 1e-8) at
@@ -14,7 +14,7 @@ import time
 
 SKIP = 77
 # The forward's FLOPs per window (DESIGN.md: 0.68 GFLOP); a training step is ~3 forwards
-# (forward, backward-data, backward-weight), as model_bench.cpp counts it.
+# (forward, backward-data, backward-weight), as tools/baselines/ counts it.
 FORWARD_GFLOP = 0.68
 
 
