@@ -2,7 +2,7 @@
 table, so that its state_dict names, shapes and dtypes are those of vkgesture's checkpoints
 and `load_state_dict(strict=True)` takes a checkpoint's generator tensors (everything but
 "disc." and "optim."). Used by crosscheck.py (parity of forward and training steps) and by
-pytorch_baseline.py (the bench's PyTorch baseline). Input: features N x 128 x 29 and the
+pytorch_baseline.py (vkgesture-baselines' PyTorch rows). Input: features N x 128 x 29 and the
 initial pose N x 59 (62 standing); output N x 69 x 128 (72) = face 10 ‖ body 35 (38) ‖
 hands 24, in normalised units."""
 

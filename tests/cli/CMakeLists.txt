@@ -14,8 +14,15 @@ target_compile_definitions(hostile_cli_test PRIVATE VKGESTURE_BINARY="$<TARGET_F
 add_dependencies(hostile_cli_test vkgesture)
 
 # bench: one table as JSON (each row with its baseline and ratio), and --quick's own choice.
+# vkgesture's GEMM rows stand alone (no Eigen in the product); vkgesture-baselines sets Eigen
+# beside them.
 add_test(NAME cli_bench_json COMMAND vkgesture bench --json --filter "gemm/.*256" --min-time 0.01)
 set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"baseline\": null,\n *\"baseline_label\": \"\",\n *\"baseline_note\": \"\",\n *\"ratio\": null,\n *\"row\": \"gemm 256\\^3\",\n *\"unit\": \"GFLOP/s\",\n *\"value\": [0-9.e+-]+"
+  FAIL_REGULAR_EXPRESSION "eigen")
+add_test(NAME cli_baselines_json
+         COMMAND vkgesture-baselines --json --filter "gemm/.*256" --min-time 0.01)
+set_tests_properties(cli_baselines_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"baseline\": [0-9.e+-]+,\n *\"baseline_label\": \"gemm/eigen/256\\^3\",\n *\"baseline_note\": \"[^\"]*\",\n *\"ratio\": [0-9.e+-]+,\n *\"row\": \"gemm 256\\^3\"")
 vkg_add_cli_failure_test(cli_bench_quick_and_filter CODE 2 REGEX "--filter or --quick"
   ARGS bench --quick --filter gemm)

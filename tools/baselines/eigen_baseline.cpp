@@ -1,4 +1,4 @@
-#include "tools/bench/eigen_baseline.h"
+#include "tools/baselines/eigen_baseline.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The CPU baseline: Eigen's float GEMM on all cores. Its source is built with -march=native
-// and OpenMP, kept apart so the rest of the binary stays portable.
+// and OpenMP, in vkgesture-baselines only, so that the vkgesture binary stays portable.
 #include <memory>
 
 namespace vkg::bench {

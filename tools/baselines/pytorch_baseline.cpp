@@ -1,4 +1,4 @@
-#include "tools/bench/pytorch_baseline.h"
+#include "tools/baselines/pytorch_baseline.h"
 
 #include <sys/wait.h>
 
@@ -87,10 +87,8 @@ std::optional<nlohmann::json> figures_of(const Run& run, const std::string& pyth
   return j;
 }
 
-PytorchFigures measure() {
+PytorchFigures measure(const std::string& script) {
   PytorchFigures f;
-  const char* script_env = std::getenv("VKG_PYTORCH_BASELINE");
-  std::string script = script_env ? script_env : VKG_PYTORCH_BASELINE_SCRIPT;
   // Debian's python3-torch lives under /usr/bin/python3, which a python3 earlier on PATH
   // (a virtual environment, pyenv) may hide.
   std::vector<std::string> interpreters;
@@ -98,7 +96,8 @@ PytorchFigures measure() {
   interpreters.push_back("python3");
   interpreters.push_back("/usr/bin/python3");
   if (!std::filesystem::is_regular_file(script)) {
-    f.note = "no PyTorch baseline: " + script + " not found (VKG_PYTORCH_BASELINE names it)";
+    f.note = "no PyTorch baseline: " + script +
+             " not found (--pytorch-baseline or VKG_PYTORCH_BASELINE names it)";
     return f;
   }
   unsigned threads = bench_threads();
@@ -144,8 +143,8 @@ PytorchFigures measure() {
 
 }  // namespace
 
-const PytorchFigures& pytorch_figures() {
-  static const PytorchFigures figures = measure();
+const PytorchFigures& pytorch_figures(const std::string& script) {
+  static const PytorchFigures figures = measure(script);
   return figures;
 }
 

@@ -1,21 +1,23 @@
-// vkgesture bench: every registered benchmark, then the comparison table (ours vs the CPU
-// baseline measured in the same run, and the ratio).
+// The bench runner of `vkgesture bench` and vkgesture-baselines: every registered benchmark,
+// then the comparison table (ours vs the baseline measured in the same run, and the ratio).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "io/error.h"
 
 #include "tools/bench/bench.h"
-#include "tools/commands.h"
 
 namespace vkg::bench {
 namespace {
@@ -77,9 +79,32 @@ const std::string* baseline_note(const std::string& baseline) {
   return it == note_map().end() ? nullptr : &it->second;
 }
 
-}  // namespace vkg::bench
+void set_baseline(const std::string& ours, const std::string& counter,
+                  const std::string& baseline) {
+  bool found = false;
+  for (Comparison& c : comparison_list())
+    if (c.ours == ours && c.counter == counter) {
+      c.baseline = baseline;
+      found = true;
+    }
+  // A renamed GPU row would otherwise drop its baseline from the table without a word.
+  if (!found) throw std::logic_error("bench: no comparison of " + ours + " on " + counter);
+}
 
-namespace vkg::cli {
+void register_device_benchmarks() {
+  register_gemm_benchmarks();
+  register_conv_benchmarks();
+  register_batchnorm_benchmarks();
+  register_elementwise_benchmarks();
+  register_skin_benchmarks();
+  register_model_benchmarks();
+  register_fit_benchmarks();
+  register_make_speaker_benchmarks();
+  register_dataset_benchmarks();
+  register_render_benchmarks();
+  register_speak_benchmarks();
+}
+
 namespace {
 
 // One line of the table: a comparison, or a measured benchmark that has none.
@@ -90,14 +115,14 @@ struct TableRow {
   double ratio() const { return baseline > 0 ? value / baseline : std::nan(""); }
 };
 
-std::vector<TableRow> table_rows(const bench::CollectingReporter& reporter) {
+std::vector<TableRow> table_rows(const CollectingReporter& reporter) {
   std::vector<TableRow> rows;
   std::set<std::string> shown;
-  for (const bench::Comparison& c : bench::comparisons()) {
+  for (const Comparison& c : comparisons()) {
     auto ours = reporter.rates.find(c.ours);
     if (ours == reporter.rates.end() || !ours->second.count(c.counter)) continue;
     TableRow r{c.row, c.counter, c.baseline_label, "", ours->second.at(c.counter)};
-    if (const std::string* note = bench::baseline_note(c.baseline)) r.note = *note;
+    if (const std::string* note = baseline_note(c.baseline)) r.note = *note;
     shown.insert(c.ours);
     if (!c.baseline.empty()) {
       shown.insert(c.baseline);
@@ -158,30 +183,18 @@ constexpr const char* kSlowRows =
 
 }  // namespace
 
-void add_bench(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: one table, each row beside its baseline");
+void add_bench_options(CLI::App& cmd, std::function<void()> register_rows) {
   auto filter = std::make_shared<std::string>();
   auto min_time = std::make_shared<double>(0.5);
   auto json = std::make_shared<bool>(false);
   auto quick = std::make_shared<bool>(false);
-  cmd->add_option("--filter", *filter,
-                  "Only benchmarks whose name matches this regular expression");
-  cmd->add_option("--min-time", *min_time, "Seconds each benchmark runs at least")
+  cmd.add_option("--filter", *filter, "Only benchmarks whose name matches this regular expression");
+  cmd.add_option("--min-time", *min_time, "Seconds each benchmark runs at least")
       ->capture_default_str();
-  cmd->add_flag("--json", *json, "Print the table as JSON on stdout (benchmark output on stderr)");
-  cmd->add_flag("--quick", *quick, "Under a minute: short runs, the slowest rows left out");
-  cmd->callback([filter, min_time, json, quick] {
-    bench::register_gemm_benchmarks();
-    bench::register_conv_benchmarks();
-    bench::register_batchnorm_benchmarks();
-    bench::register_elementwise_benchmarks();
-    bench::register_skin_benchmarks();
-    bench::register_model_benchmarks();
-    bench::register_fit_benchmarks();
-    bench::register_make_speaker_benchmarks();
-    bench::register_dataset_benchmarks();
-    bench::register_render_benchmarks();
-    bench::register_speak_benchmarks();
+  cmd.add_flag("--json", *json, "Print the table as JSON on stdout (benchmark output on stderr)");
+  cmd.add_flag("--quick", *quick, "Under a minute: short runs, the slowest rows left out");
+  cmd.callback([filter, min_time, json, quick, register_rows] {
+    register_rows();
     std::string pattern = filter->empty() ? std::string(".") : *filter;
     if (*quick) pattern = "-" + std::string(kSlowRows);
     if (*quick && !filter->empty())
@@ -195,17 +208,17 @@ void add_bench(CLI::App& app) {
     benchmark::Initialize(&argc, argv.data());
     // With --json the JSON alone goes to stdout; Google Benchmark's own lines to stderr.
     FILE* human = *json ? stderr : stdout;
-    const std::string device = bench::device().info().name;
-    std::fprintf(human, "device: %s\n", device.c_str());
-    bench::CollectingReporter reporter(*json);
+    const std::string device_name = device().info().name;
+    std::fprintf(human, "device: %s\n", device_name.c_str());
+    CollectingReporter reporter(*json);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     const std::vector<TableRow> rows = table_rows(reporter);
     if (*json)
-      std::printf("%s\n", json_rows(device, rows).c_str());
+      std::printf("%s\n", json_rows(device_name, rows).c_str());
     else
       print_table(rows);
     benchmark::Shutdown();
   });
 }
 
-}  // namespace vkg::cli
+}  // namespace vkg::bench

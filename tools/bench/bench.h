@@ -1,10 +1,14 @@
 #pragma once
 // `vkgesture bench`: Google Benchmark runs, then a table that sets each GPU row beside its
-// CPU baseline from the same run. Each suite registers its benchmarks and comparisons.
+// baseline from the same run (a portable one: the CPU reference, a plain GEMM, real time).
+// Each suite registers its benchmarks and comparisons; vkgesture-baselines (tools/baselines/)
+// runs the same rows and sets Eigen and PyTorch beside some of them.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +16,10 @@
 #include "runtime/buffer.h"
 #include "runtime/device.h"
 #include "runtime/recorder.h"
+
+namespace CLI {
+class App;
+}
 
 namespace vkg::bench {
 
@@ -33,6 +41,9 @@ const std::vector<Comparison>& comparisons();
 // missing); the table prints it below the rows that compare with `baseline`.
 void set_baseline_note(const std::string& baseline, std::string note);
 const std::string* baseline_note(const std::string& baseline);
+// Sets benchmark `baseline` beside every comparison of `ours` on `counter` (throws when there
+// is none): how vkgesture-baselines adds its CPU rows to the GPU rows' comparisons.
+void set_baseline(const std::string& ours, const std::string& counter, const std::string& baseline);
 
 // Device tensors for a benchmark, one buffer each, filled with one 32-bit pattern (0.01f by
 // default: finite values keep the timing honest); they live as long as this object.
@@ -57,6 +68,20 @@ inline benchmark::Counter rate(double per_iteration) {
   return benchmark::Counter(per_iteration, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The GEMM shapes of the gemm/vulkan/<name> rows, which the Eigen baseline runs too.
+struct GemmRow {
+  const char* name;
+  uint32_t m, n, k;
+  bool trans_a, trans_b;
+};
+std::span<const GemmRow> gemm_rows();
+
+// The model rows the PyTorch baseline compares with, and the forward's FLOPs per window
+// (DESIGN.md); a training step is about 3 forwards (forward, backward-data, backward-weight).
+constexpr const char* kModelTraining = "model/reconstruction_step/batch 16";
+constexpr const char* kModelInference = "model/inference_window/batch 1";
+constexpr double kModelForwardGflop = 0.68;
+
 void register_gemm_benchmarks();
 void register_conv_benchmarks();
 void register_batchnorm_benchmarks();
@@ -68,5 +93,11 @@ void register_make_speaker_benchmarks();
 void register_dataset_benchmarks();
 void register_render_benchmarks();
 void register_speak_benchmarks();
+// Every register_*_benchmarks above: the rows of `vkgesture bench`.
+void register_device_benchmarks();
+
+// The bench's options (--filter, --min-time, --json, --quick) on `cmd`, whose callback calls
+// `register_rows`, runs what the options choose and prints the table.
+void add_bench_options(CLI::App& cmd, std::function<void()> register_rows);
 
 }  // namespace vkg::bench

@@ -1,19 +1,12 @@
-// GEMM GFLOP/s on the device beside Eigen on the host CPU, for cube sizes and the model's
-// shapes.
+// GEMM GFLOP/s on the device, for cube sizes and the model's shapes (vkgesture-baselines
+// sets Eigen on the host CPU beside them).
 #include <string>
 
 #include "runtime/gemm.h"
 #include "tools/bench/bench.h"
-#include "tools/bench/eigen_baseline.h"
 
 namespace vkg::bench {
 namespace {
-
-struct GemmRow {
-  const char* name;
-  uint32_t m, n, k;
-  bool trans_a, trans_b;
-};
 
 void run_device(benchmark::State& state, GemmRow row) {
   Device& dev = device();
@@ -31,17 +24,10 @@ void run_device(benchmark::State& state, GemmRow row) {
   state.counters["GFLOP/s"] = rate(double(shape.flops()) * 1e-9);
 }
 
-void run_eigen(benchmark::State& state, GemmRow row) {
-  EigenGemm gemm(int(row.m), int(row.n), int(row.k), row.trans_a, row.trans_b);
-  gemm.run();
-  for (auto _ : state) gemm.run();
-  state.counters["GFLOP/s"] = rate(2.0 * row.m * row.n * row.k * 1e-9);
-}
-
 }  // namespace
 
-void register_gemm_benchmarks() {
-  const GemmRow rows[] = {
+std::span<const GemmRow> gemm_rows() {
+  static const GemmRow rows[] = {
       {"256^3", 256, 256, 256, false, false},
       {"1024^3", 1024, 1024, 1024, false, false},
       {"2048^3", 2048, 2048, 2048, false, false},
@@ -50,16 +36,16 @@ void register_gemm_benchmarks() {
       {"model m256 n2048 k768", 256, 2048, 768, false, false},
       {"model m256 n2048 k1536 B^T", 256, 2048, 1536, false, true},
   };
-  for (const GemmRow& row : rows) {
+  return rows;
+}
+
+void register_gemm_benchmarks() {
+  for (const GemmRow& row : gemm_rows()) {
     std::string ours = std::string("gemm/vulkan/") + row.name;
-    std::string base = std::string("gemm/eigen/") + row.name;
     benchmark::RegisterBenchmark(ours.c_str(), run_device, row)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(base.c_str(), run_eigen, row)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-    add_comparison({std::string("gemm ") + row.name, ours, base, "GFLOP/s"});
+    add_comparison({std::string("gemm ") + row.name, ours, "", "GFLOP/s"});
   }
 }
 

@@ -1,11 +1,9 @@
 // The audio2gestures network as DESIGN.md lays it out (width 256): training windows/s at
 // batch 16 for the reconstruction step (Adam) and the full DR² step (both branches, the
 // discriminator and both optimizers), ms per 128-frame inference window at batch 1, and the
-// seconds to generate 60 s of speech (1800 frames, 15 windows). The training and inference
-// rows compare with the same network in PyTorch on the CPU (tools/bench/pytorch_baseline.py,
-// run once when torch imports; python3-torch is no dependency, and without it those rows
-// say so).
-#include <utility>
+// seconds to generate 60 s of speech (1800 frames, 15 windows). vkgesture-baselines sets the
+// same network in PyTorch on the CPU beside the training and inference rows
+// (python/pytorch_baseline.py; python3-torch is no dependency of vkgesture).
 #include <vector>
 
 #include "conformance/conformance.h"
@@ -17,17 +15,11 @@
 #include "nn/reconstruction_step.h"
 #include "runtime/profile.h"
 #include "tools/bench/bench.h"
-#include "tools/bench/pytorch_baseline.h"
 
 namespace vkg::bench {
 namespace {
 
 constexpr uint32_t kBatch = 16;
-// The forward's FLOPs per window (DESIGN.md); a training step is about 3 forwards (forward,
-// backward-data, backward-weight).
-constexpr double kForwardGflop = 0.68;
-constexpr const char* kPytorchTraining = "model/pytorch/reconstruction_step/batch 16";
-constexpr const char* kPytorchInference = "model/pytorch/inference_window/batch 1";
 
 std::vector<float> values(size_t n, uint32_t seed) {
   return conformance::random_floats(n, seed, -1.0f, 1.0f);
@@ -44,7 +36,7 @@ void reconstruction(benchmark::State& state) {
   Profile::global().clear();
   for (auto _ : state) step.run(f, p, t);
   state.counters["windows/s"] = rate(kBatch);
-  state.counters["GFLOP/s"] = rate(kBatch * 3 * kForwardGflop);
+  state.counters["GFLOP/s"] = rate(kBatch * 3 * kModelForwardGflop);
 }
 
 void dr2(benchmark::State& state) {
@@ -87,61 +79,26 @@ void generate_minute(benchmark::State& state) {
   state.counters["minutes/s"] = rate(1);
 }
 
-// The PyTorch figures, measured once by the script, reported as one iteration of the
-// script's time per step so the table can set them beside ours.
-bool pytorch_measured(benchmark::State& state) {
-  const PytorchFigures& f = pytorch_figures();
-  set_baseline_note(kPytorchTraining, f.note);
-  set_baseline_note(kPytorchInference, f.note);
-  if (!f.measured) state.SkipWithError(f.note.c_str());
-  return f.measured;
-}
-
-void pytorch_training(benchmark::State& state) {
-  if (!pytorch_measured(state)) return;
-  const PytorchFigures& f = pytorch_figures();
-  for (auto _ : state) state.SetIterationTime(f.train_step_seconds);
-  state.counters["windows/s"] = f.train_windows_per_s;
-  state.counters["GFLOP/s"] = f.train_windows_per_s * 3 * kForwardGflop;
-}
-
-void pytorch_inference(benchmark::State& state) {
-  if (!pytorch_measured(state)) return;
-  const PytorchFigures& f = pytorch_figures();
-  for (auto _ : state) state.SetIterationTime(f.inference_window_seconds);
-  state.counters["windows/s"] = f.inference_windows_per_s;
-}
-
 }  // namespace
 
 void register_model_benchmarks() {
-  benchmark::RegisterBenchmark("model/reconstruction_step/batch 16", reconstruction)
+  benchmark::RegisterBenchmark(kModelTraining, reconstruction)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   benchmark::RegisterBenchmark("model/dr2_step/batch 16", dr2)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark("model/inference_window/batch 1", inference_window)
+  benchmark::RegisterBenchmark(kModelInference, inference_window)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   benchmark::RegisterBenchmark("model/generate/60 s of speech", generate_minute)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  using Run = void (*)(benchmark::State&);
-  for (auto [name, fn] : {std::pair<const char*, Run>{kPytorchTraining, pytorch_training},
-                          std::pair<const char*, Run>{kPytorchInference, pytorch_inference}})
-    benchmark::RegisterBenchmark(name, fn)
-        ->Unit(benchmark::kMillisecond)
-        ->UseManualTime()
-        ->Iterations(1);
-  add_comparison({"training, reconstruction step (batch 16)", "model/reconstruction_step/batch 16",
-                  kPytorchTraining, "windows/s"});
-  add_comparison({"training step GFLOP/s (3 x 0.68/window)", "model/reconstruction_step/batch 16",
-                  kPytorchTraining, "GFLOP/s"});
+  add_comparison({"training, reconstruction step (batch 16)", kModelTraining, "", "windows/s"});
+  add_comparison({"training step GFLOP/s (3 x 0.68/window)", kModelTraining, "", "GFLOP/s"});
   add_comparison(
       {"training, full DR² step (batch 16)", "model/dr2_step/batch 16", "", "windows/s"});
-  add_comparison({"inference window (batch 1)", "model/inference_window/batch 1", kPytorchInference,
-                  "windows/s"});
+  add_comparison({"inference window (batch 1)", kModelInference, "", "windows/s"});
   add_comparison(
       {"generation of 60 s of speech", "model/generate/60 s of speech", "", "minutes/s"});
 }
