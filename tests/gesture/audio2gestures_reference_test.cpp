@@ -9,8 +9,6 @@
 #include "conformance/conformance.h"
 #include "gesture/audio2gestures.h"
 #include "gesture/reference/audio2gestures.h"
-#include "nn/audio2gestures.h"
-#include "nn/reference/audio2gestures.h"
 #include "nn/reference/widen.h"
 #include "tests/common/test_device.h"
 

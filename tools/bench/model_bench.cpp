@@ -10,9 +10,6 @@
 #include "gesture/dr2_step.h"
 #include "gesture/generate.h"
 #include "gesture/reconstruction_step.h"
-#include "nn/dr2_step.h"
-#include "nn/generate.h"
-#include "nn/reconstruction_step.h"
 #include "runtime/profile.h"
 #include "tools/bench/bench.h"
 
