@@ -1,6 +1,6 @@
 #pragma once
 // SMPL-X joint numbering and the maps from its 127-joint set to OpenPose keypoints
-// (facts from the SMPL-X and OpenPose documentation, see REFERENCES.md).
+// (facts from the SMPL-X and OpenPose documentation, see docs/references.md).
 //
 // The 127 joints: 0..54 the kinematic joints, 55..75 the 21 vertex joints below, 76..126 the
 // 51 static face landmarks (barycentric points of lmk_faces_idx on the posed mesh).

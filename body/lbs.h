@@ -1,8 +1,8 @@
 #pragma once
 // The CPU reference of SMPL-X linear blend skinning, templated on the scalar so that Ceres
 // can differentiate it (T = double or ceres::Jet). It follows the published model step by
-// step (REFERENCES.md "LBS"): blend shapes, joint regression, Rodrigues, pose feature,
-// pose correctives, kinematic chain, skinning, then the 127-joint set, translation last.
+// step (docs/references.md "LBS, step by step"): blend shapes, joint regression, Rodrigues, pose
+// feature, pose correctives, kinematic chain, skinning, then the 127-joint set, translation last.
 // Model data are double; every product is formed in T. For the joints alone (fitting), see
 // lbs_joints.h, which poses only the vertices the 127-joint set reads.
 #include <array>

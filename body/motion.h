@@ -1,6 +1,6 @@
 #pragma once
-// Motion files in the AMASS/BEAT2 convention (DESIGN.md "Files", REFERENCES.md "Motion files
-// in the wild"): poses [T,165], trans [T,3], betas [N] or [1,N], expressions [T,E] (optional:
+// Motion files in the AMASS/BEAT2 convention (docs/design.md "Files", docs/references.md "Motion
+// files in the wild"): poses [T,165], trans [T,3], betas [N] or [1,N], expressions [T,E] (optional:
 // AMASS has none), mocap_frame_rate (optional scalar), gender and surface_model_type (optional
 // strings, as AMASS and Blender's SMPL-X add-on have them) and hands_convention (optional
 // string, ours: whether the hand rotations include the model's mean hand).
@@ -15,7 +15,7 @@
 namespace vkg::body {
 
 // How the 90 hand values of `poses` are meant. Absolute: the rotations themselves (AMASS,
-// DESIGN.md; smplx use_pca=False, flat_hand_mean=True). Relative: offsets from the model's
+// docs/design.md; smplx use_pca=False, flat_hand_mean=True). Relative: offsets from the model's
 // mean hand (BEAT2/EMAGE files, which their code reads with smplx's default
 // flat_hand_mean=False).
 enum class HandConvention { Absolute, Relative };

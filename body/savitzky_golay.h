@@ -1,6 +1,6 @@
 #pragma once
 // The Savitzky-Golay filter the DR² authors' inference applies to the generated parameters
-// after the recurrent windows (REFERENCES.md), and fitting to the captured motion
+// after the recurrent windows (docs/references.md), and fitting to the captured motion
 // (fitting/smooth_motion.h): each value becomes the value at its frame of
 // the least-squares polynomial of degree `order` through the `window` frames centred on it.
 // Near the ends, where the window would run out, the polynomial through the first (last)

@@ -1,6 +1,6 @@
 #pragma once
-// OpenPose keypoint JSON (one `*_keypoints.json` per frame, REFERENCES.md "OpenPose"): reading a
-// folder of them into one person's track, and writing them (for synthetic keypoints).
+// OpenPose keypoint JSON (one `*_keypoints.json` per frame, docs/references.md "OpenPose"): reading
+// a folder of them into one person's track, and writing them (for synthetic keypoints).
 #include <array>
 #include <filesystem>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The SMPLify-X objective's constants (REFERENCES.md "SMPLify-X objective") and the prior
+// The SMPLify-X objective's constants (docs/references.md "SMPLify-X objective") and the prior
 // terms as small Ceres cost functions. Every weight here scales a residual, so it enters the
 // loss squared, as in SMPLify-X.
 //
@@ -38,7 +38,7 @@ inline constexpr double kDataWeightPixels = 1000.0;  // data weight = this / ima
 // ties its axis-angle values, where 1e2 lets an arm drift and flip between frames along what
 // the image does not show (the forearm toward or away from the camera, the upper arm's
 // twist). 1e3 is what refitting the synthetic speakers' keypoints against their truth
-// supports (README "Video fitting").
+// supports (docs/fitting.md).
 inline constexpr double kMotionWeight = 1e3;
 inline constexpr double kBendingScale = 3.17;         // bending weight = this * body weight
 inline constexpr double kDepthWeight = 1e2;           // keeps the camera depth near its start

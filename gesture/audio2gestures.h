@@ -1,5 +1,5 @@
 #pragma once
-// The audio2gestures generator of DR² as DESIGN.md's network table lays it out, block by
+// The audio2gestures generator of DR² as docs/design.md's network table lays it out, block by
 // block, with the PyTorch state_dict names of that table. Input: speech features
 // N x 128 x 29 (time x feature, read by the audio encoder's Conv2d as a 1-channel
 // 128 x 29 image) and the initial pose N x 59; output: face N x 10 x 128, body

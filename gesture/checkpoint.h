@@ -9,7 +9,7 @@
 //                                 basis, statistics, constants); "vkgesture.step"; and
 //                                 "vkgesture.initial_poses": training frames generation may
 //                                 start from (JSON array of normalised poses)
-// A PyTorch module laid out as DESIGN.md's table loads the generator's tensors with
+// A PyTorch module laid out as docs/design.md's table loads the generator's tensors with
 // load_state_dict(strict=True) after dropping the "disc." and "optim." entries.
 #include <cstdint>
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// The 1-D PatchGAN discriminator of the unpaired branch (DESIGN.md "Training"): it reads a
+// The 1-D PatchGAN discriminator of the unpaired branch (docs/design.md "Training"): it reads a
 // window of parameters beside their frame-to-frame velocity, [P ‖ velocity(P)], N x 2C x T,
 // through Conv1d(k4, s2, p1) -> LeakyReLU -> BatchNorm blocks of 64, 128 and 256 channels
 // and a final Conv1d(256, 1, 4, 1, p1): one realism score per patch of frames. Its tensors

@@ -1,5 +1,5 @@
 #pragma once
-// The full DR² training step (DESIGN.md "Training"), recorded once and replayed:
+// The full DR² training step (docs/design.md "Training"), recorded once and replayed:
 //   paired   G(audio_x, P̃_x,1) -> x:      L1 on face, body and hands against x (each weight
 //            w_l1), L1 on the frame-to-frame velocity of all outputs (w_velocity), L1 of the
 //            first generated pose to the noised initial pose (w_first);

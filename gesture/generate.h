@@ -1,5 +1,5 @@
 #pragma once
-// Recurrent generation (DESIGN.md "Inference"): 128-frame windows every 127 frames (one
+// Recurrent generation (docs/design.md "Inference"): 128-frame windows every 127 frames (one
 // frame of overlap), the last window aligned to the end of the speech; the first window
 // starts from a given initial pose, each later one from the frame of the previous window
 // at which it begins. The audio encoder does not see the pose, so it runs for every window
@@ -21,8 +21,9 @@
 // windows of each encoder batch (their sizes differ by one at most, so a long speech does
 // not end with a batch of one window), as in training, where they take each batch's:
 // on speech it never heard, the running statistics left the encoder's activations smaller
-// than in training and the motion muted (README "Gesture quality"). Speech shorter than a
-// window, mostly the padding, and `batch_statistics = false` take the running statistics.
+// than in training and the motion muted (docs/metrics.md "Gesture quality: what was measured").
+// Speech shorter than a window, mostly the padding, and `batch_statistics = false` take the running
+// statistics.
 #include <cstdint>
 #include <map>
 #include <memory>

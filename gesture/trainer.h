@@ -1,5 +1,5 @@
 #pragma once
-// Training the audio2gestures network on one speaker's dataset (DESIGN.md "Training"):
+// Training the audio2gestures network on one speaker's dataset (docs/design.md "Training"):
 // each step draws N windows x and N other windows y of the training clips with the
 // sequence-level noise of seed Eq. 1 on both (training_batch.h) and runs the recorded DR²
 // step. What a step draws depends only on (seed, step), so a run resumed from a
@@ -27,12 +27,12 @@ struct TrainOptions {
   uint32_t noise_frames = 10;             // m of Eq. 1
   std::string window_starts = "strided";  // or "any" (training_batch.h)
   bool gan = true;
-  // Adam at 1e-3, velocity weighted 5 and the first frame 1, not DESIGN.md's (the seed's)
+  // Adam at 1e-3, velocity weighted 5 and the first frame 1, not docs/design.md's (the seed's)
   // 1e-4, 1 and 10: those are for hours of a real speaker on a GPU; on minutes of speech
   // trained for minutes, 1e-4 barely leaves the mean pose, velocity 1 leaves frame-to-frame
   // flicker, and a first-frame weight of 10 is cheapest met by pulling the whole window toward
   // its initial pose (the pose feature is constant over a window), which mutes the motion
-  // (README "Defaults for minutes of speech" has the measurements).
+  // (docs/metrics.md "Gesture quality: what was measured" has the measurements).
   double lr = 1e-3;
   uint64_t seed = 0;
   uint32_t width = 256;

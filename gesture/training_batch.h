@@ -1,5 +1,5 @@
 #pragma once
-// One DR² training step's windows and noise, drawn on the host (DESIGN.md "Training").
+// One DR² training step's windows and noise, drawn on the host (docs/design.md "Training").
 // N windows x and N other windows y of the training clips (at the dataset's window starts, or
 // at any frame: BatchNoise::any_start); per window the noise of seed
 // Eq. 1, xi ~ N(0, sigma) on every pose channel, added to the initial pose and to the pose

@@ -63,8 +63,9 @@ int64_t read_generator_weights(const io::SafeTensors& file, const nn::ParameterR
   std::set<std::string> known(names.begin(), names.end());
   for (const io::SafeTensor& t : file.tensors)
     if (!known.count(t.name) && !belongs_elsewhere(t.name))
-      throw InputError(where + ": tensor '" + t.name +
-                       "' is not a parameter of the audio2gestures generator (DESIGN.md's table)");
+      throw InputError(
+          where + ": tensor '" + t.name +
+          "' is not a parameter of the audio2gestures generator (docs/design.md's table)");
 
   int64_t batches = 0;
   bool seen = false;

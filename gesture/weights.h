@@ -1,6 +1,6 @@
 #pragma once
 // The generator's weights as a PyTorch state dict in a .safetensors file: the tensors of
-// DESIGN.md's table under their state_dict names, BatchNorm's num_batches_tracked as I64
+// docs/design.md's table under their state_dict names, BatchNorm's num_batches_tracked as I64
 // scalars (optional when reading: a bare state dict may leave them out). A full training
 // checkpoint holds more beside them — the discriminator under "disc.", optimizer state
 // under "optim." — which this reader leaves alone; any other tensor is an error, since it

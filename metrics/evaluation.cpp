@@ -390,7 +390,7 @@ EvaluationTable evaluate(const std::vector<EvaluationClip>& clips, const body::M
       "with the reference's shape; mean over frames and face vertices of the squared distance, "
       "and of the L1 norm of the difference of frame-to-frame velocities (EMAGE divides by 3 x "
       "all mesh vertices instead: multiply by face vertices / (3 x mesh vertices) to compare)",
-      "seams: recurrent inference windows of 128 frames every 127 (DESIGN.md); a seam's joint "
+      "seams: recurrent inference windows of 128 frames every 127 (docs/design.md); a seam's joint "
       "is frames s-1 .. s+10 (what Eq. 2 moves), its largest per-frame change and acceleration "
       "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows",
       clips.size() == 1

@@ -1,5 +1,5 @@
 #pragma once
-// The face vertices behind EMAGE's face MSE and LVD (REFERENCES.md "The field's metrics as
+// The face vertices behind EMAGE's face MSE and LVD (docs/references.md "The field's metrics as
 // BEAT/EMAGE compute them"): SMPL-X posed by its expression and jaw alone (global orientation,
 // body, eyes, hands and translation at zero), with the reference's body shape for both the
 // reference and the generated motion, so that only the face is compared.

@@ -13,7 +13,7 @@
 //                    frames each side) rises at least `threshold` m/s above them on both
 //                    sides: the stops that end strokes, not the stillness of rest.
 //   beat consistency (1/|A|) sum over audio beats a of exp(-min_m (a - m)^2 / (2 sigma^2)),
-//                    sigma = kBeatSigma = 0.3 s as REFERENCES.md gives it (0 with no motion
+//                    sigma = kBeatSigma = 0.3 s as docs/references.md gives it (0 with no motion
 //                    beat, undefined with no audio beat).
 //   beat hits        the fraction of audio beats with a motion beat within +-100 ms.
 //   L1 variance      mean |p_t - mean_t p| over frames and channels: zero for a still motion.
@@ -76,7 +76,7 @@ int beat_hits(std::span<const double> audio_beats, std::span<const double> motio
               double tolerance = kBeatTolerance);
 
 inline constexpr int kJointBeatOrder = 7;  // frames
-// EMAGE's evaluation code keeps minima above 0.1 of the joint's mean speed (REFERENCES.md says
+// EMAGE's evaluation code keeps minima above 0.1 of the joint's mean speed (docs/references.md says
 // 0.3; the released emage_evaltools BC class sets 0.10).
 inline constexpr double kJointBeatFloor = 0.1;  // of the joint's mean speed
 inline constexpr double kOnsetMargin = 2.0;     // seconds left out at each end
@@ -135,7 +135,7 @@ struct SeamContinuity {
   int visible = 0;                                    // seams beyond either percentile
 };
 SeamContinuity seam_continuity(const SeamSamples& samples);
-// The seams of recurrent inference (DESIGN.md "Inference"): windows of `window` frames
+// The seams of recurrent inference (docs/design.md "Inference"): windows of `window` frames
 // every `stride`, the last aligned to the end; the output switches to a window at its first
 // frame (the frame it shares with the previous one), as gesture::Generator assembles it.
 std::vector<int> inference_seams(int frames, int window = speaker::kWindow,

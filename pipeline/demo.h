@@ -35,8 +35,8 @@ struct DemoSettings {
   // The synthetic speaker sits: its fitted translation moves only by the fit's jitter, which
   // would otherwise read as a standing speaker's weight shifts.
   speaker::Posture posture = speaker::Posture::Seated;
-  // The train command's defaults (README "Defaults for minutes of speech"): what a user who
-  // runs `train --minutes 5` gets is what the demo shows.
+  // The train command's defaults (docs/metrics.md "Gesture quality: what was measured"): what a
+  // user who runs `train --minutes 5` gets is what the demo shows.
   gesture::TrainOptions train;
   uint32_t video_size = 0, side_size = 0, msaa = 4;  // speech.mp4, each half of side-by-side
 

@@ -1,4 +1,4 @@
-"""The audio2gestures generator of DR² in PyTorch, laid out exactly as DESIGN.md's network
+"""The audio2gestures generator of DR² in PyTorch, laid out exactly as docs/design.md's network
 table, so that its state_dict names, shapes and dtypes are those of vkgesture's checkpoints
 and `load_state_dict(strict=True)` takes a checkpoint's generator tensors (everything but
 "disc." and "optim."). Used by crosscheck.py (parity of forward and training steps) and by
@@ -113,7 +113,7 @@ class Decoder(nn.Module):
 
 
 class Audio2Gestures(nn.Module):
-    """width 256 is DESIGN.md's network; narrower widths scale every layer as vkgesture's
+    """width 256 is docs/design.md's network; narrower widths scale every layer as vkgesture's
     Audio2GesturesConfig does (c1 = w/8, c2 = w/2, pose hidden w/2, pose feature w/8)."""
 
     def __init__(self, width=256, translation=False, frames=128):

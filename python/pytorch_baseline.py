@@ -1,5 +1,5 @@
 """The PyTorch baseline of `vkgesture-baselines` (issue 11): the same network (audio2gestures.py,
-DESIGN.md's table) on the CPU, measured as the bench measures vkgesture:
+docs/design.md's table) on the CPU, measured as the bench measures vkgesture:
 - training: the reconstruction step of `vkgesture train-step` (training-mode BatchNorm,
   loss = mean |y - target|, backward, Adam with lr 1e-4, betas 0.9 / 0.999, eps 1e-8) at
   batch 16, in windows/s;
@@ -13,7 +13,7 @@ import sys
 import time
 
 SKIP = 77
-# The forward's FLOPs per window (DESIGN.md: 0.68 GFLOP); a training step is ~3 forwards
+# The forward's FLOPs per window (docs/design.md: 0.68 GFLOP); a training step is ~3 forwards
 # (forward, backward-data, backward-weight), as tools/baselines/ counts it.
 FORWARD_GFLOP = 0.68
 

@@ -9,7 +9,7 @@
 //      with the positions into the interleaved vertex buffer
 //   6. the 72 vertex joints and face landmarks of the 127-joint set
 // The joint basis is J_regressor applied to the template and to every blend shape, which
-// is the same linear map as regressing the shaped mesh (REFERENCES.md step 2).
+// is the same linear map as regressing the shaped mesh (docs/references.md step 2).
 //
 // Output layout: vertices() is a vertex buffer of float32 [max_batch, V, 6]: frame t,
 // vertex v at byte offset (t*V + v) * 24, position xyz (offset 0) then unit normal xyz

@@ -1,5 +1,5 @@
 #pragma once
-// The network's parameter vector per frame (DESIGN.md "Parameter vector per frame"), the
+// The network's parameter vector per frame (docs/design.md "Parameter vector per frame"), the
 // contract between the dataset and the audio2gestures model:
 //
 //   [ 0, 10)  face: SMPL-X expression coefficients 0..9

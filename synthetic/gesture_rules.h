@@ -1,6 +1,6 @@
 #pragma once
 // The synthetic speaker's rules: a motion made from the prosody of its own speech
-// (audio/prosody.h), never from the text. The README's rule table lists them; in short:
+// (audio/prosody.h), never from the text. docs/synthetic-speaker.md lists them; in short:
 //   jaw and expression 0-1   follow the smoothed loudness (jaw = gain x loudness)
 //   beat strokes             at stressed onsets: preparation (raise) 150-250 ms before, the
 //                            stroke's apex (the hand's lowest point, speed ~0) at the onset,

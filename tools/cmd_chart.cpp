@@ -1,5 +1,5 @@
 // vkgesture chart: columns of a CSV file as a line or scatter chart (render/chart.h), the
-// same charts train draws its loss curve with; for experiment tables such as the README's
+// same charts train draws its loss curve with; for experiment tables such as docs/metrics.md's
 // noise study (sigma.png).
 #include <algorithm>
 #include <array>

@@ -310,7 +310,7 @@ void add_train(CLI::App& app) {
                   "dataset's 'strided' starts (every 32 frames)")
       ->check(CLI::IsMember({"any", "strided"}))
       ->capture_default_str();
-  cmd->add_option("--width", args->options.width, "Network width (256: DESIGN.md's table)")
+  cmd->add_option("--width", args->options.width, "Network width (256: docs/design.md's table)")
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
   cmd->add_flag("--no-gan", args->no_gan, "Reconstruction only: no discriminator");

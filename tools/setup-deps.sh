@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian packages vkgesture builds and tests with (DESIGN.md, "Dependencies").
+# Installs the Debian packages vkgesture builds and tests with (docs/design.md, "Dependencies").
 # Idempotent: apt-get runs only when something is missing.
 set -euo pipefail
 

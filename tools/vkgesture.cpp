@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     print_error(e.what());
-    return 2;  // a command line we cannot use is bad input (README, "Exit codes")
+    return 2;  // a command line we cannot use is bad input (docs/cli.md "Exit codes")
   } catch (const vkg::InputError& e) {
     print_error(e.what());
     return 2;

@@ -1,5 +1,5 @@
 #pragma once
-// The generator on the CPU in double, written again from DESIGN.md's table with the op
+// The generator on the CPU in double, written again from docs/design.md's table with the op
 // references of nn/reference: what the GPU network is checked against, forward in either
 // BatchNorm mode and backward through every parameter. It reads the same flat parameter
 // vector (the registry's layout), so a GPU store's values can be compared directly.

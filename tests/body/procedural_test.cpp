@@ -29,7 +29,7 @@ TEST(Procedural, HasTheSmplxLayout) {
 }
 
 // Every key the file holds, with the dtype and shape of the official SMPL-X layout
-// (REFERENCES.md "SMPL-X .npz"), so that the public smplx loader reads it.
+// (docs/references.md "SMPL-X .npz"), so that the public smplx loader reads it.
 TEST(Procedural, WritesEveryKeyWithTheOfficialDtypeAndShape) {
   struct Expected {
     std::string dtype;

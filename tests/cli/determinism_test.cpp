@@ -1,6 +1,6 @@
 // train, generate, render, fit and speak end to end give the same bytes run to run and
 // whatever LP_NUM_THREADS lavapipe runs with: no float atomics, no reduction whose order
-// follows the threads (DESIGN.md, "Runtime rules"), and nothing else that does.
+// follows the threads (docs/design.md, "Runtime rules"), and nothing else that does.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// The generator against DESIGN.md's network table: parameter names, shapes and count, and
+// The generator against docs/design.md's network table: parameter names, shapes and count, and
 // every block's output shape on the device.
 #include "gesture/audio2gestures.h"
 

@@ -145,7 +145,7 @@ TEST(Dr2Step, TheAdversarialTermReachesTheGenerator) {
 }
 
 // The step encodes the audio once for both branches. The same step with two whole generator
-// passes, as DESIGN.md writes it: the same generator gradients, and the same running
+// passes, as docs/design.md writes it: the same generator gradients, and the same running
 // statistics (two momentum updates).
 TEST(Dr2Step, OneSharedAudioEncodingEqualsTwoGeneratorPasses) {
   Problem s;

@@ -1,7 +1,7 @@
-// Bring your own speaker, as the README walks through it, through the command line only:
-// a folder of OpenPose JSON per video and its speech in, `fit` per video, `train` on the
-// fitted motion, `speak` a WAV: a video out. The "videos" here are a tiny synthetic speaker
-// turned into keypoints, so the test needs nothing outside the repository.
+// Bring your own speaker, as docs/cli.md "Bring your own speaker" walks through it, through the
+// command line only: a folder of OpenPose JSON per video and its speech in, `fit` per video,
+// `train` on the fitted motion, `speak` a WAV: a video out. The "videos" here are a tiny synthetic
+// speaker turned into keypoints, so the test needs nothing outside the repository.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,7 +38,7 @@ TEST(OwnSpeaker, KeypointsAndSpeechInVideoOut) {
     fs::copy_file(dir / "truth" / (v + ".wav"), dir / "mine" / (v + ".wav"));
   }
 
-  // The README's steps: fit each video, train, speak.
+  // The steps of docs/cli.md: fit each video, train, speak.
   for (const std::string& v : videos)
     ASSERT_TRUE(step(vk + " fit --model body.npz --keypoints openpose/" + v + " --out mine/" + v +
                      ".npz --report mine/" + v + ".fit.csv"));

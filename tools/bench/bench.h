@@ -77,7 +77,7 @@ struct GemmRow {
 std::span<const GemmRow> gemm_rows();
 
 // The model rows the PyTorch baseline compares with, and the forward's FLOPs per window
-// (DESIGN.md); a training step is about 3 forwards (forward, backward-data, backward-weight).
+// (docs/design.md); a training step is about 3 forwards (forward, backward-data, backward-weight).
 constexpr const char* kModelTraining = "model/reconstruction_step/batch 16";
 constexpr const char* kModelInference = "model/inference_window/batch 1";
 constexpr double kModelForwardGflop = 0.68;

@@ -1,4 +1,4 @@
-// The audio2gestures network as DESIGN.md lays it out (width 256): training windows/s at
+// The audio2gestures network as docs/design.md lays it out (width 256): training windows/s at
 // batch 16 for the reconstruction step (Adam) and the full DR² step (both branches, the
 // discriminator and both optimizers), ms per 128-frame inference window at batch 1, and the
 // seconds to generate 60 s of speech (1800 frames, 15 windows). vkgesture-baselines sets the
