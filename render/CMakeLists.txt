@@ -1,5 +1,5 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(vkg_render camera.cpp chart.cpp compose.cpp keypoints.cpp pictures.cpp raster.cpp render_motion.cpp
+add_library(vkg_render camera.cpp chart.cpp compose.cpp frame_ring.cpp keypoints.cpp pictures.cpp raster.cpp render_motion.cpp
   sheets.cpp skinning.cpp yuv420.cpp ffmpeg_process.cpp video.cpp video_reader.cpp
   reference/raster.cpp reference/yuv420.cpp)
 vkg_target_defaults(vkg_render)

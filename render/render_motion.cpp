@@ -2,16 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 #include "body/joint_map.h"
+#include "render/frame_ring.h"
 #include "render/pictures.h"
 #include "render/reference/yuv420.h"
 #include "render/skinning.h"
@@ -115,6 +111,59 @@ Camera camera_for_frame(CameraKind kind, const MeasuredMotion& measured, uint32_
   return framing_camera(extent, width, height, azimuth);
 }
 
+namespace {
+
+// The frames a consumer gets: the raster's slot, marked when asked. The mark goes into a copy
+// of the frame; for yuv420p frames only the copy's box (widened to even pixels, with a margin
+// for the letters' antialiasing) is taken from the frame, marked, converted as the GPU converts
+// and written over the slot's planes.
+class MarkedFrames {
+ public:
+  MarkedFrames(Rasterizer& raster, bool mark, bool yuv420)
+      : raster_(raster), mark_(mark), yuv420_(yuv420) {
+    if (!mark) return;
+    const uint32_t w = raster.options().width, h = raster.options().height;
+    marked_ = {w, h, std::vector<std::byte>(size_t(w) * h * 4)};
+    const PixelRect box = mark_box(w, h);
+    const uint32_t x0 = box.x >= 2 ? (box.x - 2) / 2 * 2 : 0;
+    const uint32_t y0 = box.y >= 2 ? (box.y - 2) / 2 * 2 : 0;
+    const uint32_t x1 = std::min(w, (box.x + box.width + 3) / 2 * 2);
+    const uint32_t y1 = std::min(h, (box.y + box.height + 3) / 2 * 2);
+    region_ = box.empty() ? PixelRect{} : PixelRect{x0, y0, x1 - x0, y1 - y0};
+  }
+
+  std::span<const std::byte> frame(uint32_t slot) {
+    std::span<const std::byte> rgba = raster_.pixels(slot);
+    if (!mark_) return yuv420_ ? raster_.yuv420(slot) : rgba;
+    if (!yuv420_) {
+      std::copy(rgba.begin(), rgba.end(), marked_.rgba.begin());
+      draw_mark(marked_);
+      return marked_.rgba;
+    }
+    const size_t row = size_t(marked_.width) * 4;
+    for (uint32_t y = region_.y; y < region_.y + region_.height; ++y) {
+      const size_t at = y * row + size_t(region_.x) * 4;
+      std::copy_n(rgba.begin() + long(at), size_t(region_.width) * 4,
+                  marked_.rgba.begin() + long(at));
+    }
+    draw_mark(marked_);
+    std::span<std::byte> planes = raster_.yuv420(slot);
+    reference::rgba_to_yuv420(
+        {reinterpret_cast<const uint32_t*>(marked_.rgba.data()), marked_.rgba.size() / 4},
+        marked_.width, marked_.height, region_,
+        {reinterpret_cast<uint8_t*>(planes.data()), planes.size()});
+    return planes;
+  }
+
+ private:
+  Rasterizer& raster_;
+  bool mark_, yuv420_;
+  Picture marked_;
+  PixelRect region_;
+};
+
+}  // namespace
+
 void render_motion(Device& device, const body::Model& model, const body::Motion& motion,
                    const RenderJob& job,
                    const std::function<void(int64_t, std::span<const std::byte>)>& consume,
@@ -167,89 +216,12 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
     for (const Vec3& c : options.floor->corners())
       floor_corners.insert(floor_corners.end(), {float(c[0]), float(c[1]), float(c[2])});
 
-  // The mark goes into a copy of each frame; for yuv420p frames only the copy's box (widened
-  // to even pixels, with a margin for the letters' antialiasing) is taken from the frame,
-  // marked, converted as the GPU converts and written over the slot's planes.
-  Picture marked;
-  PixelRect mark_region;
-  if (job.mark) {
-    marked = {options.width, options.height,
-              std::vector<std::byte>(size_t(options.width) * options.height * 4)};
-    PixelRect box = mark_box(options.width, options.height);
-    uint32_t x0 = box.x >= 2 ? (box.x - 2) / 2 * 2 : 0, y0 = box.y >= 2 ? (box.y - 2) / 2 * 2 : 0;
-    uint32_t x1 = std::min(options.width, (box.x + box.width + 3) / 2 * 2);
-    uint32_t y1 = std::min(options.height, (box.y + box.height + 3) / 2 * 2);
-    mark_region = box.empty() ? PixelRect{} : PixelRect{x0, y0, x1 - x0, y1 - y0};
-  }
-  auto frame_of = [&](uint32_t slot) -> std::span<const std::byte> {
-    std::span<const std::byte> rgba = raster.pixels(slot);
-    if (!job.mark) return job.yuv420 ? raster.yuv420(slot) : rgba;
-    if (!job.yuv420) {
-      std::copy(rgba.begin(), rgba.end(), marked.rgba.begin());
-      draw_mark(marked);
-      return marked.rgba;
-    }
-    size_t row = size_t(options.width) * 4;
-    for (uint32_t y = mark_region.y; y < mark_region.y + mark_region.height; ++y) {
-      size_t at = y * row + size_t(mark_region.x) * 4;
-      std::copy_n(rgba.begin() + at, size_t(mark_region.width) * 4, marked.rgba.begin() + at);
-    }
-    draw_mark(marked);
-    std::span<std::byte> planes = raster.yuv420(slot);
-    reference::rgba_to_yuv420(
-        {reinterpret_cast<const uint32_t*>(marked.rgba.data()), marked.rgba.size() / 4},
-        options.width, options.height, mark_region,
-        {reinterpret_cast<uint8_t*>(planes.data()), planes.size()});
-    return planes;
-  };
-
-  // Slots handed to the worker in order; a slot is free again once consumed.
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::deque<std::pair<int64_t, uint32_t>> ready;
-  std::vector<bool> busy(ring, false);
-  bool done = false;
-  std::exception_ptr failure;
-  std::thread worker([&] {
-    for (;;) {
-      std::pair<int64_t, uint32_t> item;
-      {
-        std::unique_lock lock(mutex);
-        changed.wait(lock, [&] { return !ready.empty() || done || failure; });
-        if (ready.empty() || failure) return;
-        item = ready.front();
-        ready.pop_front();
-      }
-      try {
-        consume(item.first, frame_of(item.second));
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        failure = std::current_exception();
-      }
-      {
-        std::lock_guard lock(mutex);
-        busy[item.second] = false;
-      }
-      changed.notify_all();
-    }
-  });
-
-  auto failed = [&] {
-    std::lock_guard lock(mutex);
-    return bool(failure);
-  };
-  auto finish = [&] {
-    {
-      std::lock_guard lock(mutex);
-      done = true;
-    }
-    changed.notify_all();
-    worker.join();
-  };
+  MarkedFrames marked(raster, job.mark, job.yuv420);
+  FrameRing ring_worker(ring, [&](int64_t t, uint32_t slot) { consume(t, marked.frame(slot)); });
   try {
     std::vector<body::FrameParams<double>> frames;
     std::vector<float> skinned;  // the batch's vertices, read back for the covered area
-    for (int64_t first = 0; first < total && !failed(); first += batch) {
+    for (int64_t first = 0; first < total && !ring_worker.failed(); first += batch) {
       uint32_t count = uint32_t(std::min<int64_t>(batch, total - first));
       wait_for(first + count - 1);
       frames.clear();
@@ -273,31 +245,15 @@ void render_motion(Device& device, const body::Model& model, const body::Motion&
       for (uint32_t i = 0; i < count; ++i) {
         int64_t t = first + i;
         uint32_t slot = uint32_t(t % ring);
-        {
-          std::unique_lock lock(mutex);
-          changed.wait(lock, [&] { return !busy[slot] || failure; });
-          if (failure) break;
-          busy[slot] = true;
-        }
-        Camera camera = turning ? camera_at(t) : fixed;
-        raster.render(slot, i, camera);
-        {
-          std::lock_guard lock(mutex);
-          ready.emplace_back(t, slot);
-        }
-        changed.notify_all();
+        if (!ring_worker.acquire(slot)) break;
+        raster.render(slot, i, turning ? camera_at(t) : fixed);
+        ring_worker.hand_over(t, slot);
       }
     }
   } catch (...) {
-    {
-      std::lock_guard lock(mutex);
-      if (!failure) failure = std::current_exception();
-    }
-    finish();
-    std::rethrow_exception(failure);
+    ring_worker.fail(std::current_exception());
   }
-  finish();
-  if (failure) std::rethrow_exception(failure);
+  ring_worker.finish();
 }
 
 }  // namespace vkg::render

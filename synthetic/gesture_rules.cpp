@@ -142,39 +142,31 @@ LegTilt tilt_legs(const std::vector<double>& joints, double shift) {
   return out;
 }
 
-}  // namespace
-
-body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clock& clock,
-                                 const Style& style, const body::Model& model,
-                                 const RuleOptions& options) {
-  const int frames = int(clock.frames());
-  const double fps = clock.fps();
-  Random random = Random(style.seed).fork(options.clip_seed);
-  const std::vector<float> loudness = on_clock(prosody.loudness, prosody.rate, clock);
-
-  // Engagement: 1 while speaking, easing to 0 in pauses long enough to rest (a centred
-  // Gaussian of 0.2 s over the pause indicator, so hands leave shortly before speech).
-  std::vector<double> engaged(static_cast<size_t>(frames));
-  {
-    std::vector<double> raw(static_cast<size_t>(frames));
-    for (int t = 0; t < frames; ++t)
-      raw[size_t(t)] = prosody.in_pause(t / fps, kPauseForRest) ? 0 : 1;
-    const double sigma = 0.2 * fps;
-    const int radius = int(3 * sigma);
-    for (int t = 0; t < frames; ++t) {
-      double sum = 0, weight = 0;
-      for (int k = -radius; k <= radius; ++k) {
-        const int s = std::clamp(t + k, 0, frames - 1);
-        const double w = std::exp(-0.5 * k * k / (sigma * sigma));
-        sum += w * raw[size_t(s)];
-        weight += w;
-      }
-      engaged[size_t(t)] = sum / weight;
+// Engagement: 1 while speaking, easing to 0 in pauses long enough to rest (a centred
+// Gaussian of 0.2 s over the pause indicator, so hands leave shortly before speech).
+std::vector<double> engagement(const audio::Prosody& prosody, int frames, double fps) {
+  std::vector<double> raw(static_cast<size_t>(frames)), engaged(static_cast<size_t>(frames));
+  for (int t = 0; t < frames; ++t)
+    raw[size_t(t)] = prosody.in_pause(t / fps, kPauseForRest) ? 0 : 1;
+  const double sigma = 0.2 * fps;
+  const int radius = int(3 * sigma);
+  for (int t = 0; t < frames; ++t) {
+    double sum = 0, weight = 0;
+    for (int k = -radius; k <= radius; ++k) {
+      const int s = std::clamp(t + k, 0, frames - 1);
+      const double w = std::exp(-0.5 * k * k / (sigma * sigma));
+      sum += w * raw[size_t(s)];
+      weight += w;
     }
+    engaged[size_t(t)] = sum / weight;
   }
+  return engaged;
+}
 
-  // Beats: each stressed onset may get a stroke of one hand or both.
-  std::array<std::vector<Keyframe>, 2> keys;  // by body::Side
+// Beats: each stressed onset may get a stroke of one hand or both; keyframes by body::Side.
+std::array<std::vector<Keyframe>, 2> beat_strokes(const audio::Prosody& prosody, const Style& style,
+                                                  const Random& random) {
+  std::array<std::vector<Keyframe>, 2> keys;
   const int dominant = int(style.dominant_hand);
   for (size_t b = 0; b < prosody.stressed.size(); ++b) {
     Random g = random.fork(1000 + b);
@@ -203,7 +195,12 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
                  hold, retract);
     }
   }
+  return keys;
+}
 
+// Nods on most pitch accents.
+std::vector<Nod> accent_nods(const audio::Prosody& prosody, const Style& style,
+                             const Random& random) {
   std::vector<Nod> nods;
   for (size_t a = 0; a < prosody.accents.size(); ++a) {
     Random g = random.fork(50000 + a);
@@ -213,34 +210,92 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
                     style.nod * (0.6 + 0.6 * size) * g.uniform(0.8, 1.2), g.uniform(0.08, 0.14),
                     g.uniform(0.18, 0.3)});
   }
+  return nods;
+}
 
-  // Slow idle movement: two incommensurate sines per channel, phases per clip.
+// Slow idle movement: two incommensurate sines per channel, phases per clip.
+struct Idle {
   std::array<double, 8> phase;
-  for (double& p : phase) p = random.uniform(0, 2 * kPi);
-  auto idle = [&](double t, int k) {
+  explicit Idle(Random& random) {
+    for (double& p : phase) p = random.uniform(0, 2 * kPi);
+  }
+  double operator()(double t, int k) const {
     return 0.6 * std::sin(2 * kPi * 0.13 * t + phase[size_t(k)]) +
            0.4 * std::sin(2 * kPi * 0.057 * t + phase[size_t(k + 1) % phase.size()]);
-  };
+  }
+};
 
-  // Standing weight shifts: the pelvis moves sideways to a new place every few seconds.
-  std::vector<std::pair<double, double>> shifts;  // (time, lateral offset in m)
-  if (options.standing) {
+// Standing weight shifts: the pelvis moves sideways to a new place every few seconds; the
+// lateral offset (m) at time t.
+class WeightShift {
+ public:
+  WeightShift(Random& random, double duration) {
     double t = random.uniform(0.5, 2.0);
-    double offset = 0;
-    shifts.push_back({0, 0});
-    while (t < clock.duration()) {
-      offset = random.uniform(-0.04, 0.04);
-      shifts.push_back({t, offset});
+    shifts_.push_back({0, 0});
+    while (t < duration) {
+      shifts_.push_back({t, random.uniform(-0.04, 0.04)});
       t += random.uniform(3.0, 6.0);
     }
   }
-  const std::vector<double> joints = rest_joints(model, style);
-  auto weight_shift = [&](double t) {
+  WeightShift() = default;
+  double operator()(double t) const {
     double d = 0;
-    for (size_t i = 1; i < shifts.size(); ++i)
-      d += (shifts[i].second - shifts[i - 1].second) * smoothstep((t - shifts[i].first) / 1.0);
+    for (size_t i = 1; i < shifts_.size(); ++i)
+      d += (shifts_[i].second - shifts_[i - 1].second) * smoothstep((t - shifts_[i].first) / 1.0);
     return d;
-  };
+  }
+
+ private:
+  std::vector<std::pair<double, double>> shifts_;  // (time, lateral offset)
+};
+
+// One arm at time s: rest on the lap, a ready pose while engaged (e), the beat strokes of
+// `keys` on top; the fingers (not the thumbs) curl about each joint's flexion axis, opening as
+// the hand rises for a stroke, as absolute rotations with the model's mean hand included.
+void pose_arm(std::vector<double>& row, int side, const std::vector<Keyframe>& keys, double s,
+              double e, const Style& style, const Idle& idle, const body::Model& model) {
+  const double sign = side == int(body::Side::Left) ? 1 : -1;  // mirror for the right side
+  const Channels g = sample(keys, s);
+  const double lift = g[0], swing = g[1], lateral = g[2], flick = g[3];
+  const double down = kPi / 2 - (0.08 + style.spread * (0.3 + 0.7 * e) + 0.12 * lateral);
+  const double forward = 0.1 + style.forward * e + swing;
+  set(row, side == 0 ? kLeftShoulder : kRightShoulder, rx(-forward) * rz(-sign * down));
+  const double elbow = std::clamp(
+      style.rest_elbow + (style.ready_elbow - style.rest_elbow) * e + 0.6 * lift, 0.1, 2.3);
+  set_axis(row, side == 0 ? kLeftElbow : kRightElbow, 1, -sign * elbow);
+  const double wrist = std::clamp(0.35 * flick * style.amplitude - 0.1 * e, -0.8, 0.8);
+  set(row, side == 0 ? kLeftWrist : kRightWrist, ry(sign * wrist) * rz(-sign * 0.1 * idle(s, 7)));
+
+  const double curl = std::clamp(
+      style.hand_curl * (1 - 0.4 * e) - 0.35 * std::max(0.0, lift) + 0.15 * std::max(0.0, -lift),
+      0.0, 1.0);
+  const int first = side == 0 ? kLeftHandFirst : kRightHandFirst;
+  const auto& mean = model.hand_mean[size_t(side)];
+  std::copy(mean.begin(), mean.end(), row.begin() + 3 * first);
+  for (int finger = 0; finger < 4; ++finger)
+    for (int bone = 0; bone < 3; ++bone) {
+      const int j = 3 * finger + bone;
+      const double flex = (curl - 0.3) * 0.9 * (1.0 - 0.2 * bone);
+      row[3 * (size_t(first) + size_t(j)) + 2] += -sign * flex;
+    }
+}
+
+}  // namespace
+
+body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clock& clock,
+                                 const Style& style, const body::Model& model,
+                                 const RuleOptions& options) {
+  const int frames = int(clock.frames());
+  const double fps = clock.fps();
+  Random random = Random(style.seed).fork(options.clip_seed);
+  const std::vector<float> loudness = on_clock(prosody.loudness, prosody.rate, clock);
+  const std::vector<double> engaged = engagement(prosody, frames, fps);
+  const std::array<std::vector<Keyframe>, 2> keys = beat_strokes(prosody, style, random);
+  const std::vector<Nod> nods = accent_nods(prosody, style, random);
+  const Idle idle(random);
+  const WeightShift weight_shift =
+      options.standing ? WeightShift(random, clock.duration()) : WeightShift();
+  const std::vector<double> joints = rest_joints(model, style);
 
   body::Motion m;
   m.frames = frames;
@@ -257,7 +312,6 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     const double loud = loudness[size_t(t)];
     std::vector<double> row(body::kFullPose, 0.0);
     row[0] = kPi;  // SMPL-X's y-up body turned about x: facing the camera, head up in OpenCV axes
-
     // Legs: seated (hips and knees bent a right angle) or standing on planted feet.
     double drop = 0, shift = 0;
     if (options.standing) {
@@ -276,7 +330,7 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     }
 
     // Spine, neck and head: breathing, sway, lean while speaking, nods on accents.
-    const double breath = std::sin(2 * kPi * breath_hz * s + phase[0]);
+    const double breath = std::sin(2 * kPi * breath_hz * s + idle.phase[0]);
     set(row, kSpine1, rz(0.5 * style.sway * idle(s, 1)) * ry(0.4 * style.sway * idle(s, 2)));
     set_axis(row, kSpine2, 0, style.lean * e);
     set(row, kSpine3, rx(0.012 * breath) * rz(0.3 * style.sway * idle(s, 3)));
@@ -300,35 +354,8 @@ body::Motion motion_from_prosody(const audio::Prosody& prosody, const audio::Clo
     for (int k = 3; k < kExpressions; ++k) expression[k] = 0.3 * idle(s, k % 7);
 
     // Arms: rest on the lap, a ready pose while speaking, beat strokes on top.
-    for (int side = 0; side < 2; ++side) {
-      const double sign = side == int(body::Side::Left) ? 1 : -1;  // mirror for the right side
-      const Channels g = sample(keys[size_t(side)], s);
-      const double lift = g[0], swing = g[1], lateral = g[2], flick = g[3];
-      const double down = kPi / 2 - (0.08 + style.spread * (0.3 + 0.7 * e) + 0.12 * lateral);
-      const double forward = 0.1 + style.forward * e + swing;
-      set(row, side == 0 ? kLeftShoulder : kRightShoulder, rx(-forward) * rz(-sign * down));
-      const double elbow = std::clamp(
-          style.rest_elbow + (style.ready_elbow - style.rest_elbow) * e + 0.6 * lift, 0.1, 2.3);
-      set_axis(row, side == 0 ? kLeftElbow : kRightElbow, 1, -sign * elbow);
-      const double wrist = std::clamp(0.35 * flick * style.amplitude - 0.1 * e, -0.8, 0.8);
-      set(row, side == 0 ? kLeftWrist : kRightWrist,
-          ry(sign * wrist) * rz(-sign * 0.1 * idle(s, 7)));
-
-      // Fingers (not the thumbs): curl about each joint's flexion axis, opening as the
-      // hand rises for a stroke; absolute rotations, the model's mean hand included.
-      const double curl = std::clamp(style.hand_curl * (1 - 0.4 * e) - 0.35 * std::max(0.0, lift) +
-                                         0.15 * std::max(0.0, -lift),
-                                     0.0, 1.0);
-      const int first = side == 0 ? kLeftHandFirst : kRightHandFirst;
-      const auto& mean = model.hand_mean[size_t(side)];
-      std::copy(mean.begin(), mean.end(), row.begin() + 3 * first);
-      for (int finger = 0; finger < 4; ++finger)
-        for (int bone = 0; bone < 3; ++bone) {
-          const int j = 3 * finger + bone;
-          const double flex = (curl - 0.3) * 0.9 * (1.0 - 0.2 * bone);
-          row[3 * (size_t(first) + size_t(j)) + 2] += -sign * flex;
-        }
-    }
+    for (int side = 0; side < 2; ++side)
+      pose_arm(row, side, keys[size_t(side)], s, e, style, idle, model);
     std::copy(row.begin(), row.end(), m.poses.begin() + size_t(t) * body::kFullPose);
 
     // Translation: the framing point at the image centre, kDepth away; the weight shift in

@@ -134,7 +134,9 @@ void take_saved_options(const CLI::App& cmd, const io::SafeTensors& checkpoint,
   }
 }
 
-void run(const CLI::App& cmd, TrainArgs& args) {
+// The outputs checked against the inputs and each other, stale temporaries removed, and for
+// --resume the checkpoint read and its options taken.
+std::optional<io::SafeTensors> prepare(const CLI::App& cmd, TrainArgs& args) {
   if (args.log.empty()) args.log = std::filesystem::path(args.out).replace_extension(".loss.csv");
   if (args.plot.empty()) args.plot = std::filesystem::path(args.log).replace_extension(".png");
   {
@@ -162,9 +164,13 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   // From the start: a signal while the data loads still ends with a checkpoint. SIGHUP too
   // (a closed terminal or ssh session), which once ended the run with no checkpoint.
   io::handle_interrupts(request_stop);
+  return checkpoint;
+}
 
-  body::Model model =
-      args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
+// The speaker's dataset as --data, --model and the posture flags say; for --resume, the
+// run's own speaker.
+speaker::Dataset load_data(const TrainArgs& args, const body::Model& model,
+                           const std::optional<io::SafeTensors>& checkpoint) {
   speaker::DatasetOptions data_options;
   data_options.seed = uint32_t(args.options.seed);
   data_options.validation_fraction = args.options.validation_fraction;
@@ -182,6 +188,59 @@ void run(const CLI::App& cmd, TrainArgs& args) {
                      " (its normalisation statistics and body basis differ); --resume needs the "
                      "run's own --data and --model");
 
+  return data;
+}
+
+// Each step into the log; a line per validation, and a progress line on a terminal.
+gesture::TrainingHooks progress_hooks(const TrainArgs& args, bool terminal,
+                                      gesture::TrainingLog& log) {
+  gesture::TrainingHooks hooks;
+  hooks.stop = [] { return g_stop_signal != 0; };
+  hooks.on_step = [&args, terminal, &log](const gesture::TrainingRecord& r) {
+    log.add(r);
+    const gesture::Dr2Losses& l = r.losses;
+    if (const auto& v = r.validation) {
+      std::printf(
+          "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
+          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, seams visible %d of %d, %.1f "
+          "windows/s\n",
+          terminal ? "\r" : "", static_cast<long long>(r.step), l.face, l.body, l.hands, v->face,
+          v->body, v->hands, v->liveliness, v->jitter, v->seams_visible, v->seams,
+          r.windows_per_second);
+      std::fflush(stdout);  // a log file follows the run, not its end
+    } else if (terminal) {
+      std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
+                  static_cast<long long>(r.step), static_cast<long long>(args.steps), l.l1(),
+                  l.velocity, r.windows_per_second);
+      std::fflush(stdout);
+    }
+  };
+  return hooks;
+}
+
+void print_summary(const TrainArgs& args, const gesture::Trainer& trainer,
+                   const gesture::BestCheckpoint& best, bool terminal, double seconds) {
+  std::printf(
+      "%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s and %s; device memory %.1f MB\n",
+      terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
+      args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
+      args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
+  if (best.step() >= 0) {
+    const gesture::ValidationL1& v = best.validation();
+    std::printf(
+        "best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; liveliness %.2f, "
+        "jitter %.2f, seams visible %d of %d%s)\n",
+        static_cast<long long>(best.step()), args.best.string().c_str(), v.mean(), v.liveliness,
+        v.jitter, v.seams_visible, v.seams,
+        v.wanted() ? "" : "; no validation was both lively and smooth enough");
+  }
+}
+
+void run(const CLI::App& cmd, TrainArgs& args) {
+  const std::optional<io::SafeTensors> checkpoint = prepare(cmd, args);
+  const body::Model model =
+      args.model.empty() ? body::load_procedural_model() : body::load_model(args.model);
+  const speaker::Dataset data = load_data(args, model, checkpoint);
   Device device;
   gesture::Trainer trainer(device, data, model, args.options);
   gesture::TrainingLog log;
@@ -208,27 +267,7 @@ void run(const CLI::App& cmd, TrainArgs& args) {
   gesture::BestCheckpoint best(other.clips > 0 ? other.mean() : HUGE_VAL);
   // The step of the checkpoint in --out, which a failure leaves for --resume.
   int64_t saved = checkpoint ? trainer.steps_done() : -1;
-  gesture::TrainingHooks hooks;
-  hooks.stop = [] { return g_stop_signal != 0; };
-  hooks.on_step = [&](const gesture::TrainingRecord& r) {
-    log.add(r);
-    const gesture::Dr2Losses& l = r.losses;
-    if (const auto& v = r.validation) {
-      std::printf(
-          "%sstep %lld: train L1 face %.4f body %.4f hands %.4f, validation L1 face %.4f "
-          "body %.4f hands %.4f, liveliness %.4g, jitter %.4g, seams visible %d of %d, %.1f "
-          "windows/s\n",
-          terminal ? "\r" : "", static_cast<long long>(r.step), l.face, l.body, l.hands, v->face,
-          v->body, v->hands, v->liveliness, v->jitter, v->seams_visible, v->seams,
-          r.windows_per_second);
-      std::fflush(stdout);  // a log file follows the run, not its end
-    } else if (terminal) {
-      std::printf("\rstep %lld/%lld  L1 %.4f  velocity %.4f  %.1f windows/s   ",
-                  static_cast<long long>(r.step), static_cast<long long>(args.steps), l.l1(),
-                  l.velocity, r.windows_per_second);
-      std::fflush(stdout);
-    }
-  };
+  gesture::TrainingHooks hooks = progress_hooks(args, terminal, log);
   // The log first: a kill between the two leaves rows past the checkpoint, which a resumed run
   // drops (TrainingLog::continued), rather than a gap before it.
   hooks.on_checkpoint = [&](int64_t step) {
@@ -259,21 +298,8 @@ void run(const CLI::App& cmd, TrainArgs& args) {
                           std::to_string(saved) + " (--resume continues from it)"
                     : "; no checkpoint was written"));
   }
-  double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
-  std::printf(
-      "%s%s: %lld steps of %u windows in %.1f s%s; loss curve %s and %s; device memory %.1f MB\n",
-      terminal ? "\n" : "", args.out.string().c_str(), static_cast<long long>(trainer.steps_done()),
-      args.options.batch, seconds, g_stop_signal ? " (interrupted: checkpoint written)" : "",
-      args.log.string().c_str(), args.plot.string().c_str(), double(trainer.device_bytes()) / 1e6);
-  if (best.step() >= 0) {
-    const gesture::ValidationL1& v = best.validation();
-    std::printf(
-        "best checkpoint at step %lld: %s (validation L1 %.4f, mean of parts; liveliness %.2f, "
-        "jitter %.2f, seams visible %d of %d%s)\n",
-        static_cast<long long>(best.step()), args.best.string().c_str(), v.mean(), v.liveliness,
-        v.jitter, v.seams_visible, v.seams,
-        v.wanted() ? "" : "; no validation was both lively and smooth enough");
-  }
+  print_summary(args, trainer, best, terminal,
+                std::chrono::duration<double>(Clock::now() - begin).count());
   if (const int signal = g_stop_signal)
     throw Interrupted(signal, std::string(signal_name(signal)) + ": training stopped at step " +
                                   std::to_string(trainer.steps_done()) + " of " +

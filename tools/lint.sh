@@ -2,7 +2,8 @@
 # Checks style where work is checked (tools/test.sh runs it after the build):
 #  1. clang-format (.clang-format): every project C++ file (git ls-files '*.h' '*.cpp', plus
 #     new files git does not ignore) must already be formatted; prints the ones that are not.
-#  2. clang-tidy (.clang-tidy): the .cpp files changed since a base revision, committed or not;
+#  2. the layering: a module includes only from the modules below it (docs/architecture.md);
+#  3. clang-tidy (.clang-tidy): the .cpp files changed since a base revision, committed or not;
 #     a changed header brings in the .cpp beside it. Any warning fails. Reads the build
 #     folder's compile_commands.json; without one it says so and skips this part.
 # Usage: tools/lint.sh [--fix]
@@ -40,7 +41,7 @@ tidy_warn_only=(
 # Files clang-tidy 14 cannot parse (C++20 that GCC takes and clang 14 does not: lambdas capturing
 # structured bindings, clang 16+). They are still formatted, just not tidied.
 tidy_unparsable=(
-  tests/conformance/conv_cases.cpp
+  conformance/conv_cases.cpp
 )
 jobs=$(nproc)
 tmp=$(mktemp -d)
@@ -73,6 +74,42 @@ if [ -s "$tmp/unformatted" ]; then
   fi
 else
   echo "lint: clang-format: $nsources file(s) formatted"
+fi
+
+# --- layering --------------------------------------------------------------------------------
+# What each module may include from, besides itself and shaders/ (docs/architecture.md draws it).
+declare -A uses=(
+  [io]=""
+  [runtime]="io"
+  [audio]="io"
+  [body]="io"
+  [nn]="runtime io"
+  [fitting]="body io"
+  [render]="runtime fitting body io"
+  [speaker]="body audio io"
+  [synthetic]="body audio io"
+  [metrics]="speaker body audio io"
+  [gesture]="nn metrics speaker body audio runtime io"
+  [conformance]="nn render body runtime io"
+  [pipeline]="gesture metrics synthetic speaker fitting render nn body audio runtime io"
+)
+: > "$tmp/layering"
+for module in "${!uses[@]}"; do
+  [ -d "$module" ] || continue
+  allowed=" $module shaders ${uses[$module]} "
+  grep -rnoE '^#include "[a-z_]+/' "$module" --include='*.h' --include='*.cpp' |
+    while IFS= read -r hit; do
+      used=${hit##*\"}
+      used=${used%/}
+      [[ $allowed == *" $used "* ]] || echo "  ${hit%%:#include*}: $module/ includes from $used/"
+    done >> "$tmp/layering"
+done
+if [ -s "$tmp/layering" ]; then
+  echo "lint: $(wc -l < "$tmp/layering") include(s) against the layering (docs/architecture.md):"
+  sort "$tmp/layering"
+  failures+=("layering: $(wc -l < "$tmp/layering") include(s)")
+else
+  echo "lint: layering: ${#uses[@]} modules include only from below"
 fi
 
 # --- clang-tidy ------------------------------------------------------------------------------
