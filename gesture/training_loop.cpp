@@ -36,8 +36,8 @@ void run_training(Trainer& trainer, const TrainingLimits& limits, BestCheckpoint
       rate_since = Clock::now();
       rate_from = record.step;
     };
-    if (record.step % limits.validate_every == 0 || record.step == limits.steps ||
-        (limits.validate_first && record.step == 1))
+    if ((limits.validate_every > 0 && record.step % limits.validate_every == 0) ||
+        record.step == limits.steps || (limits.validate_first && record.step == 1))
       validate();
     if (!box) box = Clock::now();
     go = more();

@@ -13,9 +13,9 @@
 namespace vkg::gesture {
 
 struct TrainingLimits {
-  int64_t steps = 0;   // stop once the trainer has done this many (0: no limit)
-  double minutes = 0;  // the time box (0: none), counted from the end of the first step
-  int64_t validate_every = 100;
+  int64_t steps = 0;             // stop once the trainer has done this many (0: no limit)
+  double minutes = 0;            // the time box (0: none), counted from the end of the first step
+  int64_t validate_every = 100;  // 0: only the last step (and the first, when asked)
   bool validate_first = false;   // also validate step 1 (a curve that starts at the start)
   int64_t checkpoint_every = 0;  // on_checkpoint every so many steps (0: never)
 };

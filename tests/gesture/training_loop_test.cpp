@@ -81,6 +81,11 @@ TEST(TrainingLoop, ValidatesTheFirstStepWhenAsked) {
   EXPECT_EQ(r.validated, (Steps{1, 2, 3}));
 }
 
+TEST(TrainingLoop, NoIntervalValidatesOnlyTheLastStep) {
+  const Observed r = train({.steps = 3, .validate_every = 0});
+  EXPECT_EQ(r.validated, (Steps{3}));
+}
+
 TEST(TrainingLoop, AStopRequestEndsAfterTheStepWithoutAFinalValidation) {
   const Observed r = train({.steps = 10, .validate_every = 2}, 3);
   EXPECT_EQ(r.steps, (Steps{1, 2, 3}));
