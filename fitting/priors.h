@@ -156,8 +156,7 @@ class BendingPrior : public ceres::SizedCostFunction<4, 63> {
 
 // A wrist turned past kWristLimit, which a hand reaches only at the ends of its range: the
 // hand's 2-D keypoints look much the same with the hand turned around (palm to the camera or
-// away), and the temporal fit, once carried there, keeps the turned hand (three of the nine
-// training clips of the demo's seed-3 speaker, from one frame on). Residual per wrist:
+// away), and the temporal fit, once carried there, keeps the turned hand. Residual per wrist:
 // weight * max(0, |theta| - limit), nothing within the range.
 inline constexpr double kWristLimit = 1.0;           // radians
 inline constexpr double kWristLimitWeight = 1000.0;  // per radian beyond it
@@ -184,11 +183,11 @@ class WristLimitPrior : public ceres::SizedCostFunction<2, 63> {
 // The body's lean toward or away from the camera, which 2-D keypoints barely show: tilting the
 // torso by a few tens of degrees shortens it in the image by a few per cent, as much as a
 // different shape or depth does. The first frame's fit decides the orientation the whole clip
-// keeps; left free, it leaned upright synthetic speakers by 18-29 degrees, and the spine and
-// neck bent back on every later frame to make up for it. Residual: weight * (the body's up
-// axis, SMPL-X +y, rotated into camera axes).z, zero for an upright body at any turn and roll;
-// the weight is the stage's body-pose weight over kLeanSigma, so the lean is held as firmly as
-// the spine.
+// keeps; left free, it leans upright speakers by tens of degrees, and the spine and neck bend
+// back on every later frame to make up for it (docs/fitting.md has the measurements).
+// Residual: weight * (the body's up axis, SMPL-X +y, rotated into camera axes).z, zero for an
+// upright body at any turn and roll; the weight is the stage's body-pose weight over
+// kLeanSigma, so the lean is held as firmly as the spine.
 inline constexpr double kLeanSigma = 0.15;  // radians of lean, as the spine's sigma
 
 struct LeanPrior {

@@ -20,7 +20,7 @@
 // BatchNorm: the audio path's BatchNorms normalise by the speech's own statistics, over the
 // windows of each encoder batch (their sizes differ by one at most, so a long speech does
 // not end with a batch of one window), as in training, where they take each batch's:
-// on speech it never heard, the running statistics left the encoder's activations smaller
+// on speech it never heard, the running statistics leave the encoder's activations smaller
 // than in training and the motion muted (docs/metrics.md "Gesture quality: what was measured").
 // Speech shorter than a window, mostly the padding, and `batch_statistics = false` take the running
 // statistics.

@@ -79,12 +79,11 @@ struct ValidationL1 {
 // jitter, the fewest visible seams, then the lowest L1; failing that, of the smooth ones the
 // liveliness nearest the motion's; failing that, the lowest L1. All are gated by another clip's
 // L1. L1 alone keeps the stillest early checkpoint on a speaker whose strokes vary from beat
-// to beat, even among the wanted (the demo's seed 1 kept step 20: 0.87 of its validation
-// clips' motion, 0.59 of held-out speech's); liveliness alone would keep a diverging step. A seam
-// orders lively checkpoints but never puts a still one above them: one seam beyond the p99 of
-// two validation clips' windows recurred at every validation after the first few (the demo's
-// seed 2: 1 of 7 from step 40 on) where most of the same checkpoints showed none on held-out
-// speech, so as a veto it kept the still first checkpoint.
+// to beat, even among the wanted; liveliness alone would keep a diverging step. A seam orders
+// lively checkpoints but never puts a still one above them: one seam beyond the p99 of a few
+// validation clips' windows can recur at every validation while held-out speech shows none,
+// and as a veto it would keep the still first checkpoint (docs/metrics.md "`--best` with the
+// speech's statistics" has the measurements).
 class BestCheckpoint {
  public:
   // `unrelated_l1`: the validation L1 of another clip's real motion

@@ -386,8 +386,8 @@ DemoResult run_demo(const fs::path& destination, const DemoSettings& s, const Pr
     throw InputError(destination.string() +
                      ": already holds a demo (remove it or choose another --out)");
   // Everything is made in a folder beside the destination and renamed in at the end: an
-  // interrupted or failed demo leaves nothing (it once left a partial folder that the next
-  // run refused as "already holds a demo").
+  // interrupted or failed demo leaves nothing, not a partial folder that the next run would
+  // refuse as "already holds a demo".
   io::AtomicFolder folder(destination);
   DemoResult r = Demo(folder.temp_path(), s, progress).run(destination);
   folder.commit();

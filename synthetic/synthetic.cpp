@@ -144,8 +144,8 @@ SpeakerSummary make_speaker(const SpeakerOptions& o,
   if (o.out.empty()) throw InputError("--out: an output folder is needed");
   const body::Model model = load(o);
   refuse_existing_speaker(o.out);
-  // The speaker appears whole or not at all (an interrupted run once left clips without
-  // speaker.json, and espeak-ng's files among them); espeak-ng works in a private folder.
+  // The speaker appears whole or not at all (an interrupted run leaves no clips without
+  // speaker.json); espeak-ng works in a private folder, so its files never land among them.
   io::AtomicFolder folder(o.out);
   const io::ScratchFolder scratch("vkgesture-speaker-");
 

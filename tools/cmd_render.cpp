@@ -116,7 +116,7 @@ void run(const Options& o) {
   job.mark = direct && overlays.mark;
 
   std::unique_ptr<render::VideoWriter> video;
-  // A PNG sequence appears whole or not at all (a full disk once left a partial folder).
+  // A PNG sequence appears whole or not at all (a full disk leaves no partial folder).
   std::unique_ptr<io::AtomicFolder> pictures;
   if (folder) {
     pictures = std::make_unique<io::AtomicFolder>(o.out);

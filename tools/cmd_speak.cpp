@@ -80,8 +80,8 @@ void run(const SpeakArgs& a) {
       device, model, body, speech, a.out, options, a.save_motion.empty() ? nullptr : &motion);
   // The video is in place by now; the motion and speech kept beside it are written to their
   // temporary files and renamed in together, and if that fails the new video goes too, so the
-  // outputs never mix this run's and an earlier one's (a failing --save-motion once left the
-  // video without its motion).
+  // outputs never mix this run's and an earlier one's (nor leave the video without its motion
+  // when --save-motion fails).
   try {
     io::Outputs kept;
     if (!a.save_motion.empty())

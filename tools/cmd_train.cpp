@@ -162,7 +162,7 @@ std::optional<io::SafeTensors> prepare(const CLI::App& cmd, TrainArgs& args) {
   }
   args.options.gan = !args.no_gan;
   // From the start: a signal while the data loads still ends with a checkpoint. SIGHUP too
-  // (a closed terminal or ssh session), which once ended the run with no checkpoint.
+  // (a closed terminal or ssh session), which would otherwise end the run with no checkpoint.
   io::handle_interrupts(request_stop);
   return checkpoint;
 }
@@ -283,8 +283,8 @@ void run(const CLI::App& cmd, TrainArgs& args) {
     gesture::run_training(trainer, limits, best, args.best, hooks);
     // The log, the plot and the checkpoint are one set: the log and the plot go to temporary
     // files first, then the checkpoint (atomic itself), then the two are renamed in, so a failure
-    // writing any of them leaves the previous set as it was (a failing plot once left a new log
-    // and checkpoint beside an old plot).
+    // writing any of them leaves the previous set as it was (never a new log and checkpoint
+    // beside an old plot).
     io::AtomicFile log_file(args.log), plot(args.plot);
     io::write_to(log_file, [&](std::ostream& out) { log.write(out); });
     const bool plotted = pipeline::write_loss_chart(plot.temp_path(), log, baseline);

@@ -27,7 +27,7 @@ if [ $# -gt 0 ]; then
 fi
 
 build=${VKG_BUILD_DIR:-build}
-# Checks the code already trips (clang-tidy 14 over the tree, Dec 2026; the clang-analyzer ones
+# Checks the code already trips (clang-tidy 14 over the tree; the clang-analyzer ones
 # are false positives there): they print, but fail nothing until the code is clean of them, then
 # drop them from this list. Every other warning fails.
 tidy_warn_only=(

@@ -9,7 +9,7 @@
 
 namespace vkg::cli {
 
-// Below 16 pixels the "generated" mark has no room (4x4 once failed inside OpenCV).
+// Below 16 pixels the "generated" mark has no room (4x4 fails inside OpenCV).
 inline constexpr unsigned kMinVideoSide = 16, kMaxVideoSide = 8192;
 
 inline std::pair<uint32_t, uint32_t> parse_size(const std::string& text) {

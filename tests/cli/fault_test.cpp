@@ -159,7 +159,7 @@ TEST_F(Fault, AMisspelledFaultIsAnError) {
   expect_one_error(o.log, "VKG_FAULT=device_lost@1: expected device-lost@N or alloc@N");
 }
 
-// The plot's folder gone by the end of a resumed run: the new log and checkpoint were once
+// The plot's folder gone by the end of a resumed run: the new log and checkpoint must not be
 // written all the same, beside the old plot.
 TEST_F(Fault, ThePlotFailingLeavesThePreviousSet) {
   const fs::path folder = case_folder("plot");
@@ -190,7 +190,7 @@ TEST_F(Fault, ThePlotFailingLeavesThePreviousSet) {
   EXPECT_TRUE(contents(folder) == before) << "the log or checkpoint changed without the plot";
 }
 
-// speak's --save-motion folder gone while the video encodes: the video once stayed without
+// speak's --save-motion folder gone while the video encodes: the video must not stay without
 // the motion asked for beside it.
 TEST_F(Fault, ASavedMotionFailingTakesTheVideoWithIt) {
   const fs::path folder = case_folder("speak");

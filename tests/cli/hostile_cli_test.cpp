@@ -251,8 +251,8 @@ long peak_memory_of(const std::vector<std::string>& args) {
   return usage.ru_maxrss * 1024L;
 }
 
-// Frames stream to the files batch by batch: four times the frames, the same memory (the
-// whole clip was once held about 3.5 times, 892 MB for 2000 frames).
+// Frames stream to the files batch by batch: four times the frames, the same memory, where
+// holding the whole clip would grow with it.
 TEST(OutputSafety, SkinMemoryDoesNotGrowWithTheClip) {
   if (kAddressSanitizer) GTEST_SKIP() << "under ASan, peak memory measures its quarantine";
   long peak[2];
@@ -317,7 +317,7 @@ TEST(HostileInputs, AudioThatWouldGiveNonFiniteFeaturesIsRefused) {
 
 TEST(HostileInputs, CheapChecksComeFirst) {
   auto start = std::chrono::steady_clock::now();
-  // 400 kB at 8 Hz: once 83 s and 3.4 GB of work before anything was said.
+  // 400 kB at 8 Hz would cost a minute and gigabytes of work: refused before any.
   expect_input_error(run("features " + q(write_wav("eight_hz.wav", 8, tone(200000), false)) +
                          " --out " + q(scratch() / "f.npy")),
                      "sample rate 8 Hz; speech features need 4000 to 1000000 Hz");

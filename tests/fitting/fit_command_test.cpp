@@ -71,8 +71,8 @@ TEST(FitCommand, MakeKeypointsFitSkinRoundTrip) {
   fs::remove_all(dir);
 }
 
-// Frames with nobody in them once fitted a default motion and reported "0.00 px"; a --report
-// in a missing folder once failed after --out was written. Both are refused before any work.
+// Frames with nobody in them would fit a default motion and report "0.00 px"; a --report in
+// a missing folder would fail after --out was written. Both are refused before any work.
 TEST(FitCommand, NothingToFitAndOutputsThatCannotAllBeWrittenAreRefused) {
   const fs::path dir =
       fs::temp_directory_path() / ("vkg_fit_refused_" + std::to_string(::getpid()));
@@ -101,7 +101,7 @@ TEST(FitCommand, NothingToFitAndOutputsThatCannotAllBeWrittenAreRefused) {
   fs::remove_all(dir);
 }
 
-// --scripted has no --motion: the empty input once failed the output checks with a raw
+// --scripted has no --motion: the empty input must not fail the output checks with a raw
 // "filesystem error: cannot make absolute path".
 TEST(FitCommand, ScriptedKeypointsSaveTheirMotion) {
   const fs::path dir = fs::temp_directory_path() / ("vkg_scripted_" + std::to_string(::getpid()));

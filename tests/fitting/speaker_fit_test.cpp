@@ -93,8 +93,9 @@ TEST(SpeakerFit, AnUprightSpeakerIsFittedUpright) {
   }
 }
 
-// With the seed's omega = 1e2 on axis-angle values the forearms drifted and flipped along the
-// camera's axis: 2-5 times the truth's motion on the demo's speakers.
+// The seed's omega = 1e2 on axis-angle values lets the forearms drift and flip along the
+// camera's axis, moving several times as much as the speaker's (docs/fitting.md "The fit on the
+// demo's speakers" has the measurements).
 TEST(SpeakerFit, TheArmsMoveAsMuchAsTheSpeakersDo) {
   const body::Model& m = procedural_model();
   const body::JointSubset subset = body::joint_subset(m);
@@ -113,9 +114,9 @@ TEST(SpeakerFit, TheArmsMoveAsMuchAsTheSpeakersDo) {
   }
 }
 
-// The hand's keypoints look much the same with the hand turned around; the fit of speaker 3's
-// first clip turned a wrist past 3 radians from one frame on before the wrist's range limit
-// (the speaker's own wrists stay within 0.5).
+// The hand's keypoints look much the same with the hand turned around: without the wrist's
+// range limit a fit can turn a wrist past 3 radians and keep it there (the speaker's own wrists
+// stay within 0.5).
 TEST(SpeakerFit, TheHandsAreNotTurnedAround) {
   for (uint64_t seed : {1, 3}) {
     const SpeakerFit& r = speaker_fit(seed);

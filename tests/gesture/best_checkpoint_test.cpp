@@ -73,9 +73,9 @@ TEST(BestCheckpoint, NotForMovingFarMoreThanTheMotion) {
 }
 
 TEST(BestCheckpoint, NeverWorseThanAnotherClipsMotion) {
-  // The gate is another clip's real motion (here 1.40); the mean pose's L1 (1.03 on the demo's
-  // seed-2 speaker) is no gate: which hand strokes varies from beat to beat, so motion as lively
-  // as the speaker's scores worse than holding still.
+  // The gate is another clip's real motion (here 1.40); the mean pose's L1 (here about 1.03) is
+  // no gate: which hand strokes varies from beat to beat, so motion as lively as the speaker's
+  // scores worse than holding still.
   BestCheckpoint best(1.40);
   EXPECT_TRUE(best.offer(validation(0.98, 0.32, 0.5), 20));
   EXPECT_TRUE(best.offer(validation(1.05, 0.8, 0.9), 200));   // worse than the mean pose

@@ -232,7 +232,7 @@ TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
-// A crafted step count once indexed the batch buffers with step % 2 < 0 (SIGSEGV at -5).
+// A crafted step count would index the batch buffers with step % 2 < 0 (a crash at -5).
 TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
   ASSERT_EQ(run(kTrain + "--steps 1 --out step_source.safetensors").status, 0);
   io::SafeTensors f = io::read_safetensors(dir() / "step_source.safetensors");

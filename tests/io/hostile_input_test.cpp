@@ -57,7 +57,7 @@ std::string parse_error(const std::string& bytes) {
 }
 
 TEST(HostileNpy, ShapeInsideAnotherKeysStringIsNotTheShape) {
-  // The old reader searched for "'shape'" and found it inside descr's string.
+  // A reader that searches for "'shape'" finds it inside descr's string.
   std::string bytes = npy_with_header(
       "{'descr': \"<f4', 'shape': (1,), 'x': '\", 'fortran_order': False, 'shape': (2,), }",
       std::string(8, '\0'));
@@ -100,7 +100,7 @@ TEST(HostileNpy, TheHeaderIsParsedAsADict) {
 }
 
 TEST(HostileNpy, ElementCountsThatOverflowAreRefused) {
-  // 32768 x 2^49 float64 elements is 2^67 bytes: the old product wrapped to 0 and passed.
+  // 32768 x 2^49 float64 elements is 2^67 bytes: a 64-bit product wraps to 0.
   std::string bytes = npy_with_header(
       "{'descr': '<f8', 'fortran_order': False, 'shape': (32768, 562949953421312), }", "");
   EXPECT_NE(parse_error(bytes).find("overflows"), std::string::npos);

@@ -12,8 +12,8 @@
 namespace vkg::io {
 namespace {
 
-// make-keypoints --scripted N --save-motion M (no --motion) once died with "filesystem error:
-// cannot make absolute path" comparing M with the empty --motion.
+// make-keypoints --scripted N --save-motion M (no --motion) must not die with "filesystem
+// error: cannot make absolute path" comparing M with the empty --motion.
 TEST(Outputs, AnOptionNotGivenIsNoInput) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("vkg_outputs_" + std::to_string(::getpid()));

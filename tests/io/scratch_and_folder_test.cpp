@@ -87,8 +87,8 @@ TEST(AtomicFolder, NeverReplacesAFile) {
   EXPECT_EQ(read_file(file), "keep");
 }
 
-// The demo fills a folder of folders; the signal cleanup once removed only a flat folder's
-// files, so an interrupted demo left its whole temporary tree beside the destination.
+// The demo fills a folder of folders; a signal cleanup that removed only a flat folder's
+// files would leave an interrupted demo's whole temporary tree beside the destination.
 TEST(AtomicFolder, ASignalRemovesTheWholeTreeButNothingALinkNames) {
   const fs::path parent = scratch() / "signalled", outside = scratch() / "outside";
   fs::create_directories(parent);

@@ -122,11 +122,9 @@ TEST_F(DemoCommand, ReportHasEveryMetricAndTheVerdictLines) {
   EXPECT_TRUE(
       std::regex_search(md, std::regex("verdict against the ground truth: [0-5] of 5 pass")));
   // The floor even a two-minute run reaches: the speaker moves, at least half as much as the
-  // truth (0.64 of its L1div in a run with the fit of docs/fitting.md; the 0.92 and 1.16
-  // of the fit before it were its drifting arms; nearly still early checkpoints scored 0.15-0.31),
-  // and its jaw opens with the loudness (0.81 there; 0.51 and 0.74 before, against about -0.2
-  // for another clip's motion). The full targets are the full demo's (docs/metrics.md "The demo's
-  // verdict").
+  // truth (a nearly still early checkpoint does not), and its jaw opens with the loudness
+  // (another clip's motion gives about -0.2). The full targets are the full demo's
+  // (docs/metrics.md "The demo's verdict").
   std::smatch lively;
   ASSERT_TRUE(std::regex_search(
       md, lively, std::regex("- lively: [a-zA-Z]+ \\(L1div [0-9.e+-]+ m = ([0-9.]+) x")))

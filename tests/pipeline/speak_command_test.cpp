@@ -207,8 +207,9 @@ TEST_F(SpeakCommand, WeightsThatOverflowStopTheStreamWithTheGenerationError) {
   EXPECT_FALSE(fs::exists(dir() / "overflow.mp4"));
 }
 
-// The speech of --text once went to /tmp/vkgesture-speak-<pid>, reused when it existed and
-// followed when it was a symbolic link: anyone could choose where the speech was written.
+// The speech of --text goes to a private folder: a fixed /tmp/vkgesture-speak-<pid>, reused
+// when it exists and followed when it is a symbolic link, would let anyone choose where the
+// speech is written.
 TEST_F(SpeakCommand, TheScratchFolderIsPrivate) {
   const fs::path tmp = dir() / "tmp_private", planted = dir() / "planted";
   fs::create_directories(tmp);
@@ -248,7 +249,7 @@ TEST_F(SpeakCommand, ASignalLeavesNothingBehind) {
   EXPECT_TRUE(left.empty()) << left.front();
 }
 
-// --save-speech once appeared although the video failed.
+// --save-speech must not appear when the video fails.
 TEST_F(SpeakCommand, TheSpeechIsKeptOnlyWithTheVideo) {
   const test::Result r =
       shell("cd " + dir().string() + " && VKG_FFMPEG=/nonexistent/ffmpeg " + vkgesture() +

@@ -382,8 +382,8 @@ TEST(RenderCommand, FfmpegDyingMidStreamLeavesNoFile) {
   EXPECT_TRUE(fs::is_empty(dir)) << "neither the video nor a temporary file is left";
 }
 
-// An ffmpeg that reads nothing once blocked render forever; one that exits 0 without writing
-// an MP4 once gave exit 0 and a broken file.
+// An ffmpeg that reads nothing must not block render forever, nor one that exits 0 without
+// writing an MP4 give exit 0 and a broken file.
 TEST(RenderCommand, AHungOrLyingFfmpegIsAFailure) {
   const Inputs& in = inputs();
   fs::path dir = scratch() / "hung";
@@ -409,7 +409,7 @@ TEST(RenderCommand, AHungOrLyingFfmpegIsAFailure) {
   EXPECT_TRUE(fs::is_empty(dir)) << "neither the video nor a temporary file is left";
 }
 
-// Speech below 4 kHz has nothing to hear: a 1 Hz header once made 3000 frames of video.
+// Speech below 4 kHz has nothing to hear (a 1 Hz header would make 3000 frames of video).
 TEST(RenderCommand, AudioBelowSpeechRatesIsRefused) {
   const Inputs& in = inputs();
   fs::path slow = scratch() / "one_hz.wav";

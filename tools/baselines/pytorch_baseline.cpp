@@ -108,9 +108,8 @@ PytorchFigures measure(const std::string& script) {
     std::optional<nlohmann::json> spinning = figures_of(run, python, f.note);
     if (!spinning) return f;
     // libgomp's threads spin while they wait; where other work shares the cores that costs
-    // PyTorch several times its speed (seen: 2 threads at load 10, 706 ms against 50 ms a
-    // window). Unless the caller chose a policy, it also runs with passive waiting, and
-    // each figure is the better of the two.
+    // PyTorch several times its speed. Unless the caller chose a policy, it also runs with passive
+    // waiting, and each figure is the better of the two.
     std::optional<nlohmann::json> passive;
     if (!std::getenv("OMP_WAIT_POLICY")) {
       std::string ignored;
