@@ -6,12 +6,11 @@
 // non-zero mean so that a one-pass variance would show its cancellation error.
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "conformance/families.h"
 #include "conformance/placed.h"
 #include "nn/ops/batchnorm.h"
-#include "nn/ops/reduce.h"
+#include "nn/ops/kernel_choices.h"
 #include "nn/reference/batchnorm.h"
 #include "nn/reference/widen.h"
 
@@ -36,7 +35,7 @@ struct Params {
 };
 
 Result run_train(Device& device, const std::vector<uint32_t>& shape, bool quads,
-                 const Tolerance& tol) {
+                 const nn::KernelChoices& kernels, const Tolerance& tol) {
   auto s = layout(shape);
   uint32_t c = s.channels;
   std::vector<float> x = random_floats(s.size(), s.size() + c, -1.0f, 3.0f);
@@ -48,7 +47,7 @@ Result run_train(Device& device, const std::vector<uint32_t>& shape, bool quads,
   Recording rec(device);
   nn::record_batchnorm_train(rec, gx.tensor(), gy.tensor(),
                              {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()},
-                             saved.tensor());
+                             saved.tensor(), {.kernels = kernels});
   rec.submit();
   auto want = nn::reference::batchnorm_train(widen(x), s, widen(p.gamma), widen(p.beta),
                                              widen(p.mean), widen(p.var));
@@ -128,7 +127,7 @@ Result run_eval(Device& device, const std::vector<uint32_t>& shape, bool quads,
 // dy and the two mean terms, so it is judged against the magnitudes of those terms, and
 // dgamma / dbeta against the sums of |term|.
 Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool accumulate, bool quads,
-                    const Tolerance& tol) {
+                    const nn::KernelChoices& kernels, const Tolerance& tol) {
   auto s = layout(shape);
   uint32_t c = s.channels;
   size_t n = s.size();
@@ -146,9 +145,9 @@ Result run_backward(Device& device, const std::vector<uint32_t>& shape, bool acc
   Recording rec(device);
   nn::record_batchnorm_train(rec, gx.tensor(), gy.tensor(),
                              {gamma.tensor(), beta.tensor(), rm.tensor(), rv.tensor()},
-                             saved.tensor());
+                             saved.tensor(), {.kernels = kernels});
   nn::record_batchnorm_backward(rec, gx.tensor(), gdy.tensor(), gamma.tensor(), saved.tensor(),
-                                gdx.tensor(), dgamma.tensor(), dbeta.tensor(), accumulate);
+                                gdx.tensor(), dgamma.tensor(), dbeta.tensor(), accumulate, kernels);
   rec.submit();
 
   std::vector<double> xd = widen(x), dyd = widen(dy);
@@ -212,10 +211,10 @@ std::vector<Case> batchnorm_cases() {
   auto add = [&](const std::vector<uint32_t>& shape, bool quads, uint32_t forced_splits) {
     std::string name = shape_name(shape) + (quads ? " quad-aligned" : "") +
                        (forced_splits ? " split " + std::to_string(forced_splits) : "");
+    nn::KernelChoices kernels;
+    if (forced_splits) kernels.reduction_splits = forced_splits;
     cases.push_back({"batchnorm_train", name, tol, [=](Device& d, const Tolerance& t) {
-                       std::optional<nn::ForcedReductionSplits> forced;
-                       if (forced_splits) forced.emplace(forced_splits);
-                       return run_train(d, shape, quads, t);
+                       return run_train(d, shape, quads, kernels, t);
                      }});
     if (!forced_splits)
       cases.push_back({"batchnorm_eval", name, tol, [=](Device& d, const Tolerance& t) {
@@ -224,9 +223,7 @@ std::vector<Case> batchnorm_cases() {
     for (bool accumulate : {false, true})
       cases.push_back({"batchnorm_backward", name + (accumulate ? " accumulate" : ""), tol,
                        [=](Device& d, const Tolerance& t) {
-                         std::optional<nn::ForcedReductionSplits> forced;
-                         if (forced_splits) forced.emplace(forced_splits);
-                         return run_backward(d, shape, accumulate, quads, t);
+                         return run_backward(d, shape, accumulate, quads, kernels, t);
                        }});
   };
   for (const auto& shape : shapes) {

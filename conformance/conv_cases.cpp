@@ -6,12 +6,10 @@
 // values.
 #include <cmath>
 #include <limits>
-#include <optional>
 
 #include "conformance/families.h"
 #include "nn/ops/conv.h"
 #include "nn/ops/linear.h"
-#include "nn/ops/winograd.h"
 #include "nn/reference/conv.h"
 #include "nn/reference/eltwise.h"
 
@@ -29,7 +27,14 @@ struct Spec {
   nn::Conv2dParams conv2d;
   nn::Conv1dParams conv1d;
   nn::ConvTranspose1dParams transpose;
+  nn::LinearParams linear;
 };
+
+// The spec with `kernels` forced, whichever op it is.
+Spec forcing(Spec c, const nn::KernelChoices& kernels) {
+  c.conv2d.kernels = c.conv1d.kernels = c.transpose.kernels = c.linear.kernels = kernels;
+  return c;
+}
 
 // PyTorch shapes of x, weight and y for the op.
 std::vector<uint32_t> x_shape(const Spec& c) {
@@ -115,7 +120,7 @@ void record_forward(Recording& rec, const Spec& c, const Placed& x, const Placed
       nn::record_conv_transpose1d(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.transpose, store);
       break;
     case Op::Linear:
-      nn::record_linear(rec, x.tensor, w.tensor, b.tensor, y.tensor, store);
+      nn::record_linear(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.linear, store);
       break;
   }
 }
@@ -171,7 +176,8 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
                                                   c.transpose, accumulate);
         break;
       case Op::Linear:
-        nn::record_linear_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, accumulate);
+        nn::record_linear_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, c.linear,
+                                        accumulate);
         break;
     }
     rec.submit();
@@ -199,7 +205,8 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
                                                   gdb.tensor, c.transpose);
       break;
     case Op::Linear:
-      nn::record_linear_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor);
+      nn::record_linear_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor,
+                                        c.linear);
       break;
   }
   rec.submit();
@@ -238,9 +245,9 @@ Result run_epilogue(Device& device, const Spec& c, float slope, bool normalize, 
   Placed gy = place(device, std::vector<float>(s.y_size(), std::numeric_limits<float>::quiet_NaN()),
                     y_shape(c), offset + 2);
   nn::BatchNormTensors bn{ggamma.tensor, gbeta.tensor, gmean.tensor, gvar.tensor};
-  nn::ConvEpilogue then{slope, normalize ? &bn : nullptr, {}};
+  nn::Epilogue<nn::BatchNormTensors> epilogue{slope, normalize ? &bn : nullptr};
   Recording rec(device);
-  record_forward(rec, c, gx, gw, gb, gy, then);
+  record_forward(rec, c, gx, gw, gb, gy, epilogue);
   rec.submit();
   std::vector<double> scale;
   std::vector<double> want = c.op == Op::ConvTranspose1d
@@ -434,13 +441,11 @@ std::vector<Case> conv_cases() {
         uint32_t case_seed = seed;
         seed += 10;
         bool acc = pass == Pass::Weight || index % 2 == 1;
-        GemmTile forced = tile;
-        cases.push_back(
-            {kernel + suffix, name + (acc ? " accumulate" : ""), tol,
-             [spec, pass, acc, offset, case_seed, forced](Device& d, const Tolerance& t) {
-               nn::ForcedConvTile force(forced);
-               return run(d, spec, pass, acc, offset, case_seed, t);
-             }});
+        cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
+                         [spec = forcing(spec, {.conv_tile = tile}), pass, acc, offset, case_seed](
+                             Device& d, const Tolerance& t) {
+                           return run(d, spec, pass, acc, offset, case_seed, t);
+                         }});
       }
     }
 
@@ -468,8 +473,8 @@ std::vector<Case> conv_cases() {
         seed += 10;
         cases.push_back({std::string("conv1d_winograd") + suffix,
                          describe(spec) + (acc ? " accumulate" : ""), tol,
-                         [spec, pass, acc, case_seed](Device& d, const Tolerance& t) {
-                           nn::ForcedWinograd force(true);
+                         [spec = forcing(spec, {.winograd = true}), pass, acc, case_seed](
+                             Device& d, const Tolerance& t) {
                            return run(d, spec, pass, acc, 4, case_seed, t, true);
                          }});
       }

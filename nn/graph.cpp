@@ -4,8 +4,12 @@
 
 namespace vkg::nn {
 
-Graph::Graph(Recording& rec, Pass pass)
-    : rec_(rec), pass_(pass), activations_(rec.device()), gradients_(rec.device()) {}
+Graph::Graph(Recording& rec, Pass pass, const KernelChoices& kernels)
+    : rec_(rec),
+      pass_(pass),
+      kernels_(kernels),
+      activations_(rec.device()),
+      gradients_(rec.device()) {}
 
 Value Graph::make(std::vector<uint32_t> shape, bool requires_grad) {
   Value v{activations_.allocate(shape)};

@@ -8,13 +8,15 @@
 // handled at recording time: the first backward op that reaches a value's gradient writes
 // it, later ones add to it (accumulate()). Parameter gradients always add: the training
 // step zeroes them once (zero_grads()) before the forward ops. Nothing here knows a network:
-// it only holds activations, their gradients and the tape.
+// it only holds activations, their gradients, the tape and the kernel choices its layers
+// record with.
 #include <functional>
 #include <set>
 #include <span>
 #include <vector>
 
 #include "nn/arena.h"
+#include "nn/ops/kernel_choices.h"
 #include "nn/parameter_store.h"
 #include "nn/tensor.h"
 #include "runtime/recorder.h"
@@ -40,7 +42,7 @@ struct Value {
 
 class Graph {
  public:
-  Graph(Recording& rec, Pass pass);
+  Graph(Recording& rec, Pass pass, const KernelChoices& kernels = {});
   Graph(const Graph&) = delete;
   Graph& operator=(const Graph&) = delete;
 
@@ -48,6 +50,8 @@ class Graph {
   Device& device() { return rec_.device(); }
   Pass pass() const { return pass_; }
   bool training() const { return pass_ == Pass::Train; }
+  // What every layer recorded into this graph forces of its kernels (none: the device's).
+  const KernelChoices& kernels() const { return kernels_; }
 
   // A new activation of `shape`; a gradient flows into it when the graph trains and
   // `requires_grad` (an op's output requires one when any input or parameter does).
@@ -110,6 +114,7 @@ class Graph {
 
   Recording& rec_;
   Pass pass_;
+  KernelChoices kernels_;
   Arena activations_;
   Arena gradients_;
   std::vector<Slot> slots_;

@@ -12,21 +12,6 @@
 namespace vkg::nn {
 namespace {
 
-struct WeightAndBias {
-  size_t weight, bias;
-};
-
-// PyTorch's conv/linear parameters: both uniform in ±1/sqrt(fan_in).
-WeightAndBias register_weight_and_bias(ParameterStore& store, const std::string& name,
-                                       std::vector<uint32_t> weight_shape, uint32_t out,
-                                       uint32_t fan_in) {
-  ParameterRegistry& r = store.registry();
-  size_t w =
-      r.add(name + ".weight", std::move(weight_shape), Role::Trainable, Init::FanInUniform, fan_in);
-  size_t b = r.add(name + ".bias", {out}, Role::Trainable, Init::FanInUniform, fan_in);
-  return {w, b};
-}
-
 // The gradient tensor a backward op writes into x's gradient, and whether it adds.
 struct GradTarget {
   Tensor tensor;
@@ -39,194 +24,144 @@ GradTarget grad_target(Graph& g, const Value& x) {
   return {t, add};
 }
 
-// The backward of y = op(x; weight, bias): the data gradient into x when x takes one, and the
-// weight and bias gradients unless the store was frozen when the forward ran. `data(dy, dx,
-// accumulate)` and `weights(x, dy, dw, db)` record the op's two backward passes.
-template <typename Data, typename Weights>
-void push_weighted_backward(Graph& g, const ParameterStore& store, const Value& x, const Value& y,
-                            size_t weight, size_t bias, Data data, Weights weights) {
-  g.on_backward([&g, &store, x, y, weight, bias, frozen = g.frozen(store), data, weights] {
-    if (!g.has_grad(y)) return;
-    Tensor dy = g.grad(y);
-    if (x.requires_grad()) {
-      GradTarget dx = grad_target(g, x);
-      data(dy, dx.tensor, dx.accumulate);
-    }
-    if (!frozen) weights(x.tensor, dy, store.grad(weight), store.grad(bias));
-  });
-}
+// Each weighted op's weight shape and fan-in (PyTorch's: both parameters uniform in
+// ±1/sqrt(fan_in)), its output's shape for an input x (throwing when the kernel does not
+// fit), and its record calls: forward (plain or with an epilogue) and the two backward passes.
+template <class Op>
+struct Traits;
 
-// The ops a Then stands for, recorded one by one (a graph whose BatchNorms take batch
-// statistics).
-Value separately(Graph& g, const Value& y, const Then& then) {
-  Value a = leaky_relu(g, y, then.slope);
-  return then.bn ? (*then.bn)(g, a) : a;
-}
-
-// A layer's forward followed by what `then` stands for: the separate ops in training and
-// batch-statistics graphs, the convolution's epilogue in an eval one (running statistics
-// are constants it can fold in). forward(nullptr) records the plain op with its backward,
-// forward(&epilogue) the fused one.
-template <typename Forward>
-Value followed_by(Graph& g, const Then& then, const Forward& forward) {
-  if (g.pass() != Pass::Eval) return separately(g, forward(nullptr), then);
-  ConvEpilogue e;
-  e.slope = then.slope;
-  BatchNormTensors bn;
-  if (then.bn) {
-    bn = then.bn->tensors();
-    e.bn = &bn;
+template <>
+struct Traits<Conv2dOp> {
+  static std::vector<uint32_t> weight_shape(const Conv2dOp& op) {
+    return {op.out, op.in, op.kh, op.kw};
   }
-  return forward(&e);
+  static uint32_t fan_in(const Conv2dOp& op) { return op.in * op.kh * op.kw; }
+  static std::vector<uint32_t> output_shape(const Conv2dOp& op, const Value& x) {
+    const Conv2dParams& p = op.params;
+    return {x.dim(0), op.out,
+            conv_output_size(x.dim(2), op.kh, p.stride_h, p.pad_top, p.pad_bottom),
+            conv_output_size(x.dim(3), op.kw, p.stride_w, p.pad_left, p.pad_right)};
+  }
+  static constexpr auto forward = [](auto&&... a) { record_conv2d(a...); };
+  static constexpr auto backward_data = [](auto&&... a) { record_conv2d_backward_data(a...); };
+  static constexpr auto backward_weight = [](auto&&... a) { record_conv2d_backward_weight(a...); };
+};
+
+template <>
+struct Traits<Conv1dOp> {
+  static std::vector<uint32_t> weight_shape(const Conv1dOp& op) { return {op.out, op.in, op.k}; }
+  static uint32_t fan_in(const Conv1dOp& op) { return op.in * op.k; }
+  static std::vector<uint32_t> output_shape(const Conv1dOp& op, const Value& x) {
+    const Conv1dParams& p = op.params;
+    return {x.dim(0), op.out, conv_output_size(x.dim(2), op.k, p.stride, p.pad_left, p.pad_right)};
+  }
+  static constexpr auto forward = [](auto&&... a) { record_conv1d(a...); };
+  static constexpr auto backward_data = [](auto&&... a) { record_conv1d_backward_data(a...); };
+  static constexpr auto backward_weight = [](auto&&... a) { record_conv1d_backward_weight(a...); };
+};
+
+template <>
+struct Traits<ConvTranspose1dOp> {
+  static std::vector<uint32_t> weight_shape(const ConvTranspose1dOp& op) {
+    return {op.in, op.out, op.k};
+  }
+  // torch takes fan_in from the weight's size(1): O * k for a transposed conv's I x O x k.
+  static uint32_t fan_in(const ConvTranspose1dOp& op) { return op.out * op.k; }
+  static std::vector<uint32_t> output_shape(const ConvTranspose1dOp& op, const Value& x) {
+    const ConvTranspose1dParams& p = op.params;
+    return {x.dim(0), op.out, conv_transpose_output_size(x.dim(2), op.k, p.stride, p.padding)};
+  }
+  static constexpr auto forward = [](auto&&... a) { record_conv_transpose1d(a...); };
+  static constexpr auto backward_data = [](auto&&... a) {
+    record_conv_transpose1d_backward_data(a...);
+  };
+  static constexpr auto backward_weight = [](auto&&... a) {
+    record_conv_transpose1d_backward_weight(a...);
+  };
+};
+
+template <>
+struct Traits<LinearOp> {
+  static std::vector<uint32_t> weight_shape(const LinearOp& op) { return {op.out, op.in}; }
+  static uint32_t fan_in(const LinearOp& op) { return op.in; }
+  static std::vector<uint32_t> output_shape(const LinearOp& op, const Value& x) {
+    return {x.dim(0), op.out};
+  }
+  static constexpr auto forward = [](auto&&... a) { record_linear(a...); };
+  static constexpr auto backward_data = [](auto&&... a) { record_linear_backward_data(a...); };
+  static constexpr auto backward_weight = [](auto&&... a) { record_linear_backward_weight(a...); };
+};
+
+// What an epilogue stands for, recorded one op at a time (a graph whose BatchNorms take batch
+// statistics, or one that trains and needs each intermediate value for the backward).
+Value separately(Graph& g, const Value& y, const Epilogue<BatchNorm>& epilogue) {
+  Value a = leaky_relu(g, y, epilogue.slope);
+  return epilogue.bn ? (*epilogue.bn)(g, a) : a;
 }
 
 }  // namespace
 
-Conv2d::Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
-               uint32_t kh, uint32_t kw, const Conv2dParams& params)
-    : store_(store), out_(out), kh_(kh), kw_(kw), params_(params) {
-  auto [w, b] = register_weight_and_bias(store, name, {out, in, kh, kw}, out, in * kh * kw);
-  weight_ = w;
-  bias_ = b;
+template <class Op>
+Weighted<Op>::Weighted(ParameterStore& store, const std::string& name, const Op& op)
+    : store_(store), op_(op) {
+  ParameterRegistry& r = store.registry();
+  uint32_t fan_in = Traits<Op>::fan_in(op);
+  parameters_.weight = r.add(name + ".weight", Traits<Op>::weight_shape(op), Role::Trainable,
+                             Init::FanInUniform, fan_in);
+  parameters_.bias = r.add(name + ".bias", {op.out}, Role::Trainable, Init::FanInUniform, fan_in);
 }
 
-Value Conv2d::operator()(Graph& g, const Value& x) const {
+template <class Op>
+Value Weighted<Op>::operator()(Graph& g, const Value& x) const {
   return forward(g, x, nullptr);
 }
 
-Value Conv2d::operator()(Graph& g, const Value& x, const Then& then) const {
-  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
+template <class Op>
+Value Weighted<Op>::operator()(Graph& g, const Value& x,
+                               const Epilogue<BatchNorm>& epilogue) const {
+  if (g.pass() != Pass::Eval) return separately(g, forward(g, x, nullptr), epilogue);
+  Epilogue<BatchNormTensors> fused{epilogue.slope};
+  BatchNormTensors bn;
+  if (epilogue.bn) {
+    bn = epilogue.bn->tensors();
+    fused.bn = &bn;
+  }
+  return forward(g, x, &fused);
 }
 
-Value Conv2d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
-  uint32_t oh =
-      conv_output_size(x.dim(2), kh_, params_.stride_h, params_.pad_top, params_.pad_bottom);
-  uint32_t ow =
-      conv_output_size(x.dim(3), kw_, params_.stride_w, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, oh, ow}, then == nullptr);
-  Tensor w = store_.value(weight_);
-  if (then) {
-    record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
+template <class Op>
+Value Weighted<Op>::forward(Graph& g, const Value& x,
+                            const Epilogue<BatchNormTensors>* epilogue) const {
+  using T = Traits<Op>;
+  auto params = op_.params;
+  params.kernels = g.kernels();
+  Value y = g.make(T::output_shape(op_, x), epilogue == nullptr);
+  Tensor w = store_.value(parameters_.weight), bias = store_.value(parameters_.bias);
+  if (epilogue) {
+    T::forward(g.rec(), x.tensor, w, bias, y.tensor, params, *epilogue);
     return y;
   }
-  record_conv2d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  push_weighted_backward(
-      g, store_, x, y, weight_, bias_,
-      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
-        record_conv2d_backward_data(g.rec(), dy, w, dx, p, add);
-      },
-      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
-        record_conv2d_backward_weight(g.rec(), in, dy, dw, db, p);
+  T::forward(g.rec(), x.tensor, w, bias, y.tensor, params, false);
+  g.on_backward(
+      [&g, &store = store_, x, y, w, params, ids = parameters_, frozen = g.frozen(store_)] {
+        if (!g.has_grad(y)) return;
+        Tensor dy = g.grad(y);
+        if (x.requires_grad()) {
+          GradTarget dx = grad_target(g, x);
+          T::backward_data(g.rec(), dy, w, dx.tensor, params, dx.accumulate);
+        }
+        // The weight and bias gradients, unless the store was frozen when the forward ran.
+        if (!frozen)
+          T::backward_weight(g.rec(), x.tensor, dy, store.grad(ids.weight), store.grad(ids.bias),
+                             params);
       });
   return y;
 }
 
-Conv1d::Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
-               uint32_t k, const Conv1dParams& params)
-    : store_(store), out_(out), k_(k), params_(params) {
-  auto [w, b] = register_weight_and_bias(store, name, {out, in, k}, out, in * k);
-  weight_ = w;
-  bias_ = b;
-}
-
-Value Conv1d::operator()(Graph& g, const Value& x) const {
-  return forward(g, x, nullptr);
-}
-
-Value Conv1d::operator()(Graph& g, const Value& x, const Then& then) const {
-  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
-}
-
-Value Conv1d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
-  uint32_t t = conv_output_size(x.dim(2), k_, params_.stride, params_.pad_left, params_.pad_right);
-  Value y = g.make({x.dim(0), out_, t}, then == nullptr);
-  Tensor w = store_.value(weight_);
-  if (then) {
-    record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
-    return y;
-  }
-  record_conv1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  push_weighted_backward(
-      g, store_, x, y, weight_, bias_,
-      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
-        record_conv1d_backward_data(g.rec(), dy, w, dx, p, add);
-      },
-      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
-        record_conv1d_backward_weight(g.rec(), in, dy, dw, db, p);
-      });
-  return y;
-}
-
-ConvTranspose1d::ConvTranspose1d(ParameterStore& store, const std::string& name, uint32_t in,
-                                 uint32_t out, uint32_t k, const ConvTranspose1dParams& params)
-    : store_(store), out_(out), k_(k), params_(params) {
-  // torch takes fan_in from the weight's size(1): O * k for a transposed conv's I x O x k.
-  auto [w, b] = register_weight_and_bias(store, name, {in, out, k}, out, out * k);
-  weight_ = w;
-  bias_ = b;
-}
-
-Value ConvTranspose1d::operator()(Graph& g, const Value& x) const {
-  return forward(g, x, nullptr);
-}
-
-Value ConvTranspose1d::operator()(Graph& g, const Value& x, const Then& then) const {
-  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
-}
-
-Value ConvTranspose1d::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
-  uint32_t l = conv_transpose_output_size(x.dim(2), k_, params_.stride, params_.padding);
-  Value y = g.make({x.dim(0), out_, l}, then == nullptr);
-  Tensor w = store_.value(weight_);
-  if (then) {
-    record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_, *then);
-    return y;
-  }
-  record_conv_transpose1d(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, params_);
-  push_weighted_backward(
-      g, store_, x, y, weight_, bias_,
-      [&g, w, p = params_](const Tensor& dy, const Tensor& dx, bool add) {
-        record_conv_transpose1d_backward_data(g.rec(), dy, w, dx, p, add);
-      },
-      [&g, p = params_](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
-        record_conv_transpose1d_backward_weight(g.rec(), in, dy, dw, db, p);
-      });
-  return y;
-}
-
-Linear::Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out)
-    : store_(store), out_(out) {
-  auto [w, b] = register_weight_and_bias(store, name, {out, in}, out, in);
-  weight_ = w;
-  bias_ = b;
-}
-
-Value Linear::operator()(Graph& g, const Value& x) const {
-  return forward(g, x, nullptr);
-}
-
-Value Linear::operator()(Graph& g, const Value& x, const Then& then) const {
-  return followed_by(g, then, [&](const ConvEpilogue* e) { return forward(g, x, e); });
-}
-
-Value Linear::forward(Graph& g, const Value& x, const ConvEpilogue* then) const {
-  Value y = g.make({x.dim(0), out_}, then == nullptr);
-  Tensor w = store_.value(weight_);
-  if (then) {
-    record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor, *then);
-    return y;
-  }
-  record_linear(g.rec(), x.tensor, w, store_.value(bias_), y.tensor);
-  push_weighted_backward(
-      g, store_, x, y, weight_, bias_,
-      [&g, w](const Tensor& dy, const Tensor& dx, bool add) {
-        record_linear_backward_data(g.rec(), dy, w, dx, add);
-      },
-      [&g](const Tensor& in, const Tensor& dy, const Tensor& dw, const Tensor& db) {
-        record_linear_backward_weight(g.rec(), in, dy, dw, db);
-      });
-  return y;
-}
+template class Weighted<Conv2dOp>;
+template class Weighted<Conv1dOp>;
+template class Weighted<ConvTranspose1dOp>;
+template class Weighted<LinearOp>;
 
 BatchNorm::BatchNorm(ParameterStore& store, const std::string& name, uint32_t channels)
     : store_(store) {
@@ -253,7 +188,7 @@ Value BatchNorm::operator()(Graph& g, const Value& x) const {
   uint32_t channels = x.dim(1);
   if (g.pass() == Pass::BatchStatistics) {
     record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, g.scratch({2 * channels}),
-                           {.update_running = false});
+                           {.update_running = false, .kernels = g.kernels()});
     return y;
   }
   Tensor saved = g.scratch({2 * channels});
@@ -261,6 +196,7 @@ Value BatchNorm::operator()(Graph& g, const Value& x) const {
   // r <- (1 - m)^n r + (1 - (1 - m)^n) s.
   BatchNormOptions options;
   options.momentum = 1.0f - float(std::pow(1.0 - options.momentum, g.batchnorm_passes()));
+  options.kernels = g.kernels();
   record_batchnorm_train(g.rec(), x.tensor, y.tensor, bn, saved, options);
   g.on_backward([&g, &store = store_, x, y, gamma = bn.gamma, saved, channels, weight = weight_,
                  bias = bias_, frozen = g.frozen(store_)] {
@@ -271,7 +207,7 @@ Value BatchNorm::operator()(Graph& g, const Value& x) const {
     Tensor dgamma = frozen ? g.scratch({channels}) : store.grad(weight);
     Tensor dbeta = frozen ? g.scratch({channels}) : store.grad(bias);
     record_batchnorm_backward(g.rec(), x.tensor, g.grad(y), gamma, saved, dx.tensor, dgamma, dbeta,
-                              dx.accumulate);
+                              dx.accumulate, g.kernels());
   });
   return y;
 }

@@ -3,91 +3,83 @@
 // initialisation. A layer registers its parameters in a ParameterStore when it is built;
 // calling it records its forward op into the Graph and pushes its backward next to it, so
 // each layer's two halves read side by side. Ops without parameters are plain functions.
+#include <concepts>
 #include <string>
 #include <vector>
 
 #include "nn/graph.h"
 #include "nn/ops/batchnorm.h"
 #include "nn/ops/conv.h"
+#include "nn/ops/linear.h"
 
 namespace vkg::nn {
 
 class BatchNorm;
 
-// What follows a convolution in the network table: LeakyReLU with `slope` (0: ReLU), then
-// `bn` when given. An inference graph runs all three as one kernel (the convolution's
-// epilogue); a training graph records them as separate ops, whose backward passes need each
-// intermediate value.
-struct Then {
-  float slope;
-  const BatchNorm* bn = nullptr;
+// The weighted ops a layer can be, in PyTorch's terms; layers.cpp gives each its weight's
+// shape, its output's shape and its record calls.
+struct Conv2dOp {  // x N x in x H x W -> N x out x OH x OW; weight out x in x kh x kw
+  uint32_t in, out, kh, kw;
+  Conv2dParams params;
+};
+struct Conv1dOp {  // x N x in x T -> N x out x T_out; weight out x in x k
+  uint32_t in, out, k;
+  Conv1dParams params;
+};
+struct ConvTranspose1dOp {  // x N x in x L -> N x out x L_out; weight in x out x k (PyTorch's)
+  uint32_t in, out, k;
+  ConvTranspose1dParams params;
+};
+struct LinearOp {  // x N x in -> N x out; weight out x in
+  uint32_t in, out;
+  LinearParams params;
 };
 
-class Conv2d {
+// A layer of one weighted op: registers `name`.weight and `name`.bias (bias: out) with
+// PyTorch's initialisation, and records the op with the kernel choices of the graph it is
+// called in (those of its params are replaced). Each op's constructor takes its fields after
+// the store and the name, as PyTorch's modules do.
+template <class Op>
+class Weighted {
  public:
-  // x N x in x H x W -> N x out x OH x OW; weight out x in x kh x kw, bias out.
-  Conv2d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t kh,
-         uint32_t kw, const Conv2dParams& params);
+  Weighted(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t kh,
+           uint32_t kw, const Conv2dParams& params) requires std::same_as<Op, Conv2dOp>
+      : Weighted(store, name, Op{in, out, kh, kw, params}) {}
+  Weighted(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t k,
+           const Conv1dParams& params) requires std::same_as<Op, Conv1dOp>
+      : Weighted(store, name, Op{in, out, k, params}) {}
+  Weighted(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t k,
+           const ConvTranspose1dParams& params) requires std::same_as<Op, ConvTranspose1dOp>
+      : Weighted(store, name, Op{in, out, k, params}) {}
+  Weighted(ParameterStore& store, const std::string& name, uint32_t in,
+           uint32_t out) requires std::same_as<Op, LinearOp> : Weighted(store, name, Op{in, out}) {}
+  Weighted(ParameterStore& store, const std::string& name, const Op& op);
+
   Value operator()(Graph& g, const Value& x) const;
-  Value operator()(Graph& g, const Value& x, const Then& then) const;
+  // The op followed by its epilogue: in an eval graph one fused kernel (running statistics
+  // are constants it can fold in), otherwise the separate ops with their backward passes.
+  Value operator()(Graph& g, const Value& x, const Epilogue<BatchNorm>& epilogue) const;
 
  private:
-  // The op with its backward, or (inference) fused with `then`'s epilogue.
-  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
+  struct Parameters {
+    size_t weight, bias;
+  };
+  // The op with its backward, or (inference) fused with `epilogue`.
+  Value forward(Graph& g, const Value& x, const Epilogue<BatchNormTensors>* epilogue) const;
+
   ParameterStore& store_;
-  size_t weight_, bias_;
-  uint32_t out_, kh_, kw_;
-  Conv2dParams params_;
+  Op op_;
+  Parameters parameters_;
 };
 
-class Conv1d {
- public:
-  // x N x in x T -> N x out x T_out; weight out x in x k, bias out.
-  Conv1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out, uint32_t k,
-         const Conv1dParams& params);
-  Value operator()(Graph& g, const Value& x) const;
-  Value operator()(Graph& g, const Value& x, const Then& then) const;
-
- private:
-  // The op with its backward, or (inference) fused with `then`'s epilogue.
-  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
-  ParameterStore& store_;
-  size_t weight_, bias_;
-  uint32_t out_, k_;
-  Conv1dParams params_;
-};
-
-class ConvTranspose1d {
- public:
-  // x N x in x L -> N x out x L_out; weight in x out x k (PyTorch's layout), bias out.
-  ConvTranspose1d(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out,
-                  uint32_t k, const ConvTranspose1dParams& params);
-  Value operator()(Graph& g, const Value& x) const;
-  Value operator()(Graph& g, const Value& x, const Then& then) const;
-
- private:
-  // The op with its backward, or (inference) fused with `then`'s epilogue.
-  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
-  ParameterStore& store_;
-  size_t weight_, bias_;
-  uint32_t out_, k_;
-  ConvTranspose1dParams params_;
-};
-
-class Linear {
- public:
-  // x N x in -> N x out; weight out x in, bias out.
-  Linear(ParameterStore& store, const std::string& name, uint32_t in, uint32_t out);
-  Value operator()(Graph& g, const Value& x) const;
-  Value operator()(Graph& g, const Value& x, const Then& then) const;
-
- private:
-  // The op with its backward, or (inference) fused with `then`'s epilogue.
-  Value forward(Graph& g, const Value& x, const ConvEpilogue* then) const;
-  ParameterStore& store_;
-  size_t weight_, bias_;
-  uint32_t out_;
-};
+using Conv2d = Weighted<Conv2dOp>;
+using Conv1d = Weighted<Conv1dOp>;
+using ConvTranspose1d = Weighted<ConvTranspose1dOp>;
+using Linear = Weighted<LinearOp>;
+extern template class Weighted<Conv2dOp>;
+extern template class Weighted<Conv1dOp>;
+extern template class Weighted<ConvTranspose1dOp>;
+extern template class Weighted<LinearOp>;
 
 // BatchNorm1d / BatchNorm2d by the rank of its input (N x C x T or N x C x H x W): batch
 // statistics when the graph trains, running statistics when it evaluates.

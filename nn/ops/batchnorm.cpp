@@ -62,11 +62,11 @@ struct Split {
 // lavapipe it measured 2-3x slower even for a single channel (the bench's batchnorm rows),
 // so CPU drivers keep one workgroup per channel unless a test forces a split; a GPU, which
 // wants ~128 workgroups, splits layers of fewer than 64 channels.
-Split split_of(const Device& device, const Layout& l) {
+Split split_of(const Device& device, const KernelChoices& kernels, const Layout& l) {
   uint32_t count = l.batch * l.spatial;
   bool cpu = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   uint64_t min_stretch = cpu ? UINT64_MAX / 4 : kMinStretch;
-  uint32_t splits = reduction_splits(device, uint64_t(2) * l.channels, count, min_stretch);
+  uint32_t splits = reduction_splits(device, kernels, uint64_t(2) * l.channels, count, min_stretch);
   uint32_t chunk = (count + splits - 1) / splits;
   return {(count + chunk - 1) / chunk, chunk};
 }
@@ -142,7 +142,7 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
                       const Tensor* saved) {
   bool train = saved != nullptr;
   if (train) {
-    Split split = split_of(rec.device(), l);
+    Split split = split_of(rec.device(), options.kernels, l);
     if (split.splits > 1) return record_split_forward(rec, op, l, split, x, y, bn, *saved, options);
   }
   shader::BatchNormPush push{};
@@ -191,7 +191,8 @@ void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
 
 void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy,
                                const Tensor& gamma, const Tensor& saved, const Tensor& dx,
-                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate) {
+                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate,
+                               const KernelChoices& kernels) {
   const char* op = "batchnorm_backward";
   Layout l = layout_of(op, x);
   expect_shape(op, "dy", dy, x.shape);
@@ -200,7 +201,7 @@ void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy
   expect_shape(op, "saved", saved, {2 * l.channels});
   expect_shape(op, "dgamma", dgamma, {l.channels});
   expect_shape(op, "dbeta", dbeta, {l.channels});
-  Split split = split_of(rec.device(), l);
+  Split split = split_of(rec.device(), kernels, l);
   if (split.splits > 1)
     return record_split_backward(rec, op, l, split, x, dy, gamma, saved, dx, dgamma, dbeta,
                                  accumulate);

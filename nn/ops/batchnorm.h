@@ -8,6 +8,7 @@
 // channels are too few to keep the device busy (nn/ops/reduce.h), the training statistics
 // and the backward's sums split each channel into stretches, one workgroup each, combined
 // in a fixed order. No float atomics: a replay gives the same bits.
+#include "nn/ops/kernel_choices.h"
 #include "nn/tensor.h"
 
 namespace vkg::nn {
@@ -24,6 +25,7 @@ struct BatchNormOptions {
   // as they are (read-only), as PyTorch's track_running_stats=False normalises; generation
   // normalises a speech's audio path so (gesture/generate.h).
   bool update_running = true;
+  KernelChoices kernels;  // the statistics' split (reduction_splits)
 };
 
 // x and y: N x C x spatial...; saved: 2C. Throws when N * spatial == 1 (PyTorch refuses a
@@ -36,9 +38,11 @@ void record_batchnorm_eval(Recording& rec, const Tensor& x, const Tensor& y,
 
 // Training-mode backward from the x and saved stats of record_batchnorm_train: dx is
 // written (or added when accumulate); dgamma and dbeta (C each) are always added to, as
-// parameter gradients accumulate in the zeroed flat gradient buffer.
+// parameter gradients accumulate in the zeroed flat gradient buffer. The sums split as
+// `kernels` decides, independently of the forward's split.
 void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy,
                                const Tensor& gamma, const Tensor& saved, const Tensor& dx,
-                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate = false);
+                               const Tensor& dgamma, const Tensor& dbeta, bool accumulate = false,
+                               const KernelChoices& kernels = {});
 
 }  // namespace vkg::nn

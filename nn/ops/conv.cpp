@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <optional>
 #include <stdexcept>
 
 #include "nn/ops/launch.h"
@@ -54,25 +53,27 @@ void check_bias(const char* op, const Tensor& bias, uint32_t channels) {
   if (has(bias)) expect_shape(op, "bias", bias, {channels});
 }
 
-// The epilogue's BatchNorm tensors (none without one), its specialization constants
-// (ACTIVATE, SLOPE, NORMALIZE: conv_epilogue.glsl) and its eps, after checking the shapes.
-struct Epilogue {
+// What a kernel gets of its epilogue: the BatchNorm tensors (none without one), the
+// specialization constants (ACTIVATE, SLOPE, NORMALIZE: conv_epilogue.glsl) and the eps,
+// after checking the shapes.
+struct EpilogueArgs {
   BatchNormTensors bn;
   std::vector<uint32_t> constants{0, 0, 0};
   float eps = 0;
 };
 
-Epilogue epilogue_of(const char* op, const ConvEpilogue* then, uint32_t channels) {
-  Epilogue e;
-  if (!then) return e;
-  e.constants = {1, std::bit_cast<uint32_t>(then->slope), then->bn != nullptr};
-  if (then->bn) {
-    e.bn = *then->bn;
+EpilogueArgs epilogue_args(const char* op, const Epilogue<BatchNormTensors>* epilogue,
+                           uint32_t channels) {
+  EpilogueArgs e;
+  if (!epilogue) return e;
+  e.constants = {1, std::bit_cast<uint32_t>(epilogue->slope), epilogue->bn != nullptr};
+  if (epilogue->bn) {
+    e.bn = *epilogue->bn;
     expect_shape(op, "BatchNorm weight", e.bn.gamma, {channels});
     expect_shape(op, "BatchNorm bias", e.bn.beta, {channels});
     expect_shape(op, "BatchNorm running_mean", e.bn.running_mean, {channels});
     expect_shape(op, "BatchNorm running_var", e.bn.running_var, {channels});
-    e.eps = then->options.eps;
+    e.eps = BatchNormOptions{}.eps;
   }
   return e;
 }
@@ -83,15 +84,10 @@ void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t ran
                                 ", expected rank " + std::to_string(rank));
 }
 
-std::optional<GemmTile>& forced_tile() {
-  static std::optional<GemmTile> tile;
-  return tile;
-}
-
 // `tall_allowed`: the kernel may take plan_gemm_tile's taller block for gathered operands.
-GemmTile plan_conv_tile(const Device& device, uint32_t rows, uint32_t columns,
-                        bool tall_allowed = true) {
-  if (forced_tile()) return *forced_tile();
+GemmTile plan_conv_tile(const Device& device, const KernelChoices& kernels, uint32_t rows,
+                        uint32_t columns, bool tall_allowed = true) {
+  if (kernels.conv_tile) return *kernels.conv_tile;
   return plan_gemm_tile(device, rows, columns, 1, tall_allowed);
 }
 
@@ -103,7 +99,7 @@ std::vector<uint32_t> kernel_constants(const GemmTile& tile, std::initializer_li
 }
 
 // A kernel's own constants, then the epilogue's.
-std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const Epilogue& e) {
+std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const EpilogueArgs& e) {
   constants.insert(constants.end(), e.constants.begin(), e.constants.end());
   return constants;
 }
@@ -111,7 +107,7 @@ std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const Epilo
 // A kernel's own bindings, then the epilogue's four (conv_epilogue.glsl's bindings 4-7), with
 // their offsets and eps going into the push block both kernels share the member names of.
 template <typename Push>
-std::vector<Arg> with_epilogue(std::vector<Arg> args, const Epilogue& e, Push& push) {
+std::vector<Arg> with_epilogue(std::vector<Arg> args, const EpilogueArgs& e, Push& push) {
   using B = Binding;
   args.insert(args.end(), {{e.bn.gamma, B::TexelFloat, &push.offset_gamma},
                            {e.bn.beta, B::TexelFloat, &push.offset_beta},
@@ -123,19 +119,20 @@ std::vector<Arg> with_epilogue(std::vector<Arg> args, const Epilogue& e, Push& p
 
 // conv.comp: y (+)= conv(x, w) + bias, or y = epilogue(conv(x, w) + bias).
 void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
-                   const Tensor& bias, const Tensor& y, const Geometry& g, bool accumulate,
-                   const ConvEpilogue* then = nullptr) {
+                   const Tensor& bias, const Tensor& y, const Geometry& g,
+                   const KernelChoices& kernels, bool accumulate,
+                   const Epilogue<BatchNormTensors>* epilogue = nullptr) {
   Device& device = rec.device();
   check_texel_limit(device, op, "x", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   shader::ConvPush push{};
   set_geometry(push, g);
-  Epilogue e = epilogue_of(op, then, g.o);
+  EpilogueArgs e = epilogue_args(op, epilogue, g.o);
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
-  GemmTile tile = plan_conv_tile(device, g.o, columns);
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
   using B = Binding;
   launch(
       rec, "conv.comp",
@@ -196,13 +193,14 @@ void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tenso
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
 void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
                              const Tensor& bias, const Tensor& y, const Geometry& g,
-                             bool accumulate, const ConvEpilogue* then = nullptr) {
+                             const KernelChoices& kernels, bool accumulate,
+                             const Epilogue<BatchNormTensors>* epilogue = nullptr) {
   Device& device = rec.device();
   check_texel_limit(device, op, "input", x);
   check_texel_limit(device, op, "weight", w);
   if (has(bias)) check_texel_limit(device, op, "bias", bias);
   if (g.w < (g.kw + g.stride_w - 1) / g.stride_w) {
-    if (then)
+    if (epilogue)
       throw std::invalid_argument(std::string(op) + ": an input " + std::to_string(g.w) +
                                   " wide, narrower than the kernel's taps per stride, takes "
                                   "no epilogue");
@@ -210,7 +208,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
     return;
   }
   shader::ConvTransposePush push{g.n, g.c, g.h, g.w, g.o, g.oh, g.ow, g.pad_top, g.pad_left};
-  Epilogue e = epilogue_of(op, then, g.o);
+  EpilogueArgs e = epilogue_args(op, epilogue, g.o);
   uint32_t phases = g.stride_h * g.stride_w;
   uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
                      ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
@@ -220,7 +218,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
   bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
   // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
-  GemmTile tile = plan_conv_tile(device, g.o, columns, !(rows_fit && rows_unroll > 8));
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, !(rows_fit && rows_unroll > 8));
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   bool vec_rows = !vec_taps && rows_fit;
   if (vec_rows) tile.k_unroll = rows_unroll;
@@ -240,7 +238,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
 
 // conv_weight_grad.comp: dw += dL/dw of y = conv(x, w) for the gradient dy of y.
 void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const Tensor& dy,
-                          const Tensor& dw, const Geometry& g) {
+                          const Tensor& dw, const Geometry& g, const KernelChoices& kernels) {
   Device& device = rec.device();
   check_texel_limit(device, op, "x", x);
   check_texel_limit(device, op, "dy", dy);
@@ -248,12 +246,12 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   FastDivisor by_p = fast_divisor(p), by_ow = fast_divisor(g.ow);
   bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
   uint32_t columns = g.c * g.kh * g.kw;
-  GemmTile tile = plan_conv_tile(device, g.o, columns);
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
   Groups groups = tile.groups(g.o, columns);
   // Few output blocks over a long reduction (audio.c1: one block, 13 312 terms): split the
   // reduction along z, each split a whole number of k steps.
   uint32_t terms = g.n * p;
-  uint32_t splits = reduction_splits(device, uint64_t(groups.x) * groups.y, terms, 512);
+  uint32_t splits = reduction_splits(device, kernels, uint64_t(groups.x) * groups.y, terms, 512);
   uint32_t chunk = terms;
   if (splits > 1) {
     chunk = (terms + splits - 1) / splits;
@@ -306,7 +304,7 @@ Geometry conv2d_geometry(const char* op, const Tensor& x, const Tensor& w, const
 }
 
 Conv2dParams as_2d(const Conv1dParams& q) {
-  return {1, q.stride, 0, 0, q.pad_left, q.pad_right};
+  return {1, q.stride, 0, 0, q.pad_left, q.pad_right, q.kernels};
 }
 
 void expect_rank3(const char* op, const Tensor& x, const Tensor& w, const Tensor& y,
@@ -331,15 +329,6 @@ Tensor as_4d(const Tensor& t) {
 }
 
 }  // namespace
-
-ForcedConvTile::ForcedConvTile(const GemmTile& tile) {
-  if (forced_tile()) throw std::logic_error("ForcedConvTile: a tile is already forced");
-  forced_tile() = tile;
-}
-
-ForcedConvTile::~ForcedConvTile() {
-  forced_tile().reset();
-}
 
 uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uint32_t pad_lo,
                           uint32_t pad_hi) {
@@ -366,14 +355,15 @@ void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
                    const Tensor& y, const Conv2dParams& params, bool accumulate) {
   Geometry g = conv2d_geometry("conv2d", x, w, y, "y", params);
   check_bias("conv2d", bias, g.o);
-  dispatch_conv(rec, "conv2d", x, w, bias, y, g, accumulate);
+  dispatch_conv(rec, "conv2d", x, w, bias, y, g, params.kernels, accumulate);
 }
 
 void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const Conv2dParams& params, const ConvEpilogue& then) {
+                   const Tensor& y, const Conv2dParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue) {
   Geometry g = conv2d_geometry("conv2d", x, w, y, "y", params);
   check_bias("conv2d", bias, g.o);
-  dispatch_conv(rec, "conv2d", x, w, bias, y, g, false, &then);
+  dispatch_conv(rec, "conv2d", x, w, bias, y, g, params.kernels, false, &epilogue);
 }
 
 void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
@@ -389,7 +379,7 @@ void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor&
   t.o = g.c;
   t.oh = g.h;
   t.ow = g.w;
-  dispatch_conv_transpose(rec, op, dy, w, Tensor(), dx, t, accumulate);
+  dispatch_conv_transpose(rec, op, dy, w, Tensor(), dx, t, params.kernels, accumulate);
 }
 
 void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
@@ -397,8 +387,8 @@ void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor
   const char* op = "conv2d_backward_weight";
   Geometry g = conv2d_geometry(op, x, dw, dy, "dy", params);
   check_bias(op, db, g.o);
-  dispatch_weight_grad(rec, op, x, dy, dw, g);
-  if (has(db)) record_bias_backward(rec, dy.view({g.n, g.o, g.oh * g.ow}), db);
+  dispatch_weight_grad(rec, op, x, dy, dw, g, params.kernels);
+  if (has(db)) record_bias_backward(rec, dy.view({g.n, g.o, g.oh * g.ow}), db, params.kernels);
 }
 
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
@@ -409,16 +399,17 @@ void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tenso
   check_bias(op, bias, g.o);
   if (winograd_applies(rec.device(), w.dim(2), params, x, y))
     return record_conv1d_winograd(rec, op, x, w, bias, y, false, accumulate);
-  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels, accumulate);
 }
 
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const Conv1dParams& params, const ConvEpilogue& then) {
+                   const Tensor& y, const Conv1dParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue) {
   const char* op = "conv1d";
   check_conv1d(op, x, w, y, "x", "y", params);
   Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
   check_bias(op, bias, g.o);
-  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, false, &then);
+  dispatch_conv(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels, false, &epilogue);
 }
 
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
@@ -439,7 +430,7 @@ void record_conv1d_backward_weight(Recording& rec, const Tensor& x, const Tensor
   if (winograd_applies(rec.device(), dw.dim(2), params, x, dy)) {
     check_bias(op, db, dy.dim(1));
     record_conv1d_winograd_weight_grad(rec, op, x, dy, dw);
-    if (has(db)) record_bias_backward(rec, dy, db);
+    if (has(db)) record_bias_backward(rec, dy, db, params.kernels);
     return;
   }
   record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_2d(params));
@@ -479,16 +470,18 @@ void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, c
   const char* op = "conv_transpose1d";
   Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
   check_bias(op, bias, g.o);
-  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, accumulate);
+  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels,
+                          accumulate);
 }
 
 void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                              const Tensor& y, const ConvTranspose1dParams& params,
-                             const ConvEpilogue& then) {
+                             const Epilogue<BatchNormTensors>& epilogue) {
   const char* op = "conv_transpose1d";
   Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
   check_bias(op, bias, g.o);
-  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, false, &then);
+  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels, false,
+                          &epilogue);
 }
 
 void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
@@ -498,7 +491,7 @@ void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, con
   Geometry t = conv_transpose1d_geometry(op, dx, w, dy, "dx", "dy", params);
   // dx = conv1d(dy, w) with the weight I x O x k read as out x in, same stride and padding.
   Geometry g{t.n, t.o, 1, t.ow, t.c, 1, t.w, 1, t.kw, 1, t.stride_w, 0, t.pad_left};
-  dispatch_conv(rec, op, as_4d(dy), as_4d(w), Tensor(), as_4d(dx), g, accumulate);
+  dispatch_conv(rec, op, as_4d(dy), as_4d(w), Tensor(), as_4d(dx), g, params.kernels, accumulate);
 }
 
 void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
@@ -510,11 +503,12 @@ void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, co
   // dw[i][o][j] += sum x[n][i][l] dy[n][o][l * stride - padding + j]: the weight gradient of
   // the conv1d dy -> x (channels O -> I), with x in the role of that conv's output gradient.
   Geometry g{t.n, t.o, 1, t.ow, t.c, 1, t.w, 1, t.kw, 1, t.stride_w, 0, t.pad_left};
-  dispatch_weight_grad(rec, op, as_4d(dy), as_4d(x), as_4d(dw), g);
-  if (has(db)) record_bias_backward(rec, dy, db);
+  dispatch_weight_grad(rec, op, as_4d(dy), as_4d(x), as_4d(dw), g, params.kernels);
+  if (has(db)) record_bias_backward(rec, dy, db, params.kernels);
 }
 
-void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
+void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db,
+                          const KernelChoices& kernels) {
   const char* op = "bias_backward";
   if (dy.rank() < 2)
     throw std::invalid_argument(std::string(op) + ": dy has shape " + dy.shape_string() +
@@ -524,7 +518,7 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db) {
   uint32_t n = dy.dim(0), o = dy.dim(1), terms = n * t;
   // One invocation per channel (64 a workgroup), split along the batch and time when the
   // channels give too few workgroups.
-  uint32_t splits = reduction_splits(rec.device(), (o + 63) / 64, terms, 256);
+  uint32_t splits = reduction_splits(rec.device(), kernels, (o + 63) / 64, terms, 256);
   uint32_t chunk = (terms + splits - 1) / splits;
   const Buffer* partials = splits > 1 ? &rec.scratch(uint64_t(splits) * o * 4) : nullptr;
   shader::ConvBiasGradPush push{n, o, t, 0, 0, chunk};

@@ -13,25 +13,29 @@
 // audio.c3's backward-data, runs as a plain GEMM into a scratch buffer of the Recording
 // (N x O x kH x kW x H x W floats of the transposed conv's terms) and a col2im pass.
 #include "nn/ops/batchnorm.h"
+#include "nn/ops/kernel_choices.h"
 #include "nn/tensor.h"
-#include "runtime/gemm.h"
 
 namespace vkg::nn {
 
-// Zero padding per side (PyTorch pads time in audio.c3 by (1, 2)).
+// Zero padding per side (PyTorch pads time in audio.c3 by (1, 2)). Each op's `kernels` apply
+// to its forward and backward passes alike.
 struct Conv2dParams {
   uint32_t stride_h = 1, stride_w = 1;
   uint32_t pad_top = 0, pad_bottom = 0, pad_left = 0, pad_right = 0;
+  KernelChoices kernels;
 };
 
 struct Conv1dParams {
   uint32_t stride = 1;
   uint32_t pad_left = 0, pad_right = 0;  // PyTorch's padding=p is (p, p)
+  KernelChoices kernels;
 };
 
 struct ConvTranspose1dParams {
   uint32_t stride = 1;
   uint32_t padding = 0;
+  KernelChoices kernels;
 };
 
 // floor((length + pad_lo + pad_hi - kernel) / stride) + 1; throws when the kernel does not
@@ -42,21 +46,26 @@ uint32_t conv_output_size(uint32_t length, uint32_t kernel, uint32_t stride, uin
 uint32_t conv_transpose_output_size(uint32_t length, uint32_t kernel, uint32_t stride,
                                     uint32_t padding);
 
-// What a forward convolution applies to its outputs before storing them, for inference
-// (a training pass keeps each intermediate value for its backward): LeakyReLU with `slope`
-// (0: ReLU), then, when `bn` is given, BatchNorm on its running statistics, each channel
-// of the output one BatchNorm channel. The same values as the separate ops (eltwise.h,
-// batchnorm.h) in one pass over the output.
-struct ConvEpilogue {
+// The epilogue: what a weighted op (a convolution, Linear) applies after its matmul, in the
+// network table's order: LeakyReLU with `slope` (0: ReLU), then, when `bn` is given,
+// BatchNorm, each output channel one BatchNorm channel. `Norm` is the form the BatchNorm
+// takes. The ops here take its tensors (Epilogue<BatchNormTensors>) and apply the epilogue
+// to each output before storing it, with the running statistics and PyTorch's eps
+// (BatchNormOptions): the same values as the separate ops (eltwise.h, batchnorm.h) in one
+// pass over the output, for inference. The layers (nn/layers.h) take the BatchNorm layer
+// (Epilogue<BatchNorm>), since a training graph records it as an op of its own, whose backward
+// needs each intermediate value.
+template <class Norm>
+struct Epilogue {
   float slope = 0.2f;
-  const BatchNormTensors* bn = nullptr;
-  BatchNormOptions options;  // its eps
+  const Norm* bn = nullptr;
 };
 
 void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const Conv2dParams& params, bool accumulate = false);
 void record_conv2d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const Conv2dParams& params, const ConvEpilogue& then);
+                   const Tensor& y, const Conv2dParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue);
 void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv2dParams& params,
                                  bool accumulate = false);
@@ -67,7 +76,8 @@ void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const Conv1dParams& params, bool accumulate = false);
 void record_conv1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const Conv1dParams& params, const ConvEpilogue& then);
+                   const Tensor& y, const Conv1dParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue);
 void record_conv1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const Conv1dParams& params,
                                  bool accumulate = false);
@@ -81,7 +91,7 @@ void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, c
 // (the GEMM-and-col2im path), which throws.
 void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                              const Tensor& y, const ConvTranspose1dParams& params,
-                             const ConvEpilogue& then);
+                             const Epilogue<BatchNormTensors>& epilogue);
 void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                            const Tensor& dx, const ConvTranspose1dParams& params,
                                            bool accumulate = false);
@@ -89,19 +99,9 @@ void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, co
                                              const Tensor& dw, const Tensor& db,
                                              const ConvTranspose1dParams& params);
 
-// While one of these lives, every conv kernel uses `tile` instead of the one this device's
-// type would get (the tile is planned by device type, so a CPU driver would never run the
-// GPU configuration): the conformance suite runs each plan on any device. Not thread-safe;
-// at most one at a time.
-class ForcedConvTile {
- public:
-  explicit ForcedConvTile(const GemmTile& tile);
-  ~ForcedConvTile();
-  ForcedConvTile(const ForcedConvTile&) = delete;
-  ForcedConvTile& operator=(const ForcedConvTile&) = delete;
-};
-
-// db += sum over n and t of dy (N x O x T, or N x O for a linear layer).
-void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db);
+// db += sum over n and t of dy (N x O x T, or N x O for a linear layer), split as `kernels`
+// decides.
+void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db,
+                          const KernelChoices& kernels = {});
 
 }  // namespace vkg::nn

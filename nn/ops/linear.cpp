@@ -27,30 +27,38 @@ void check(const char* op, const Tensor& x, const Tensor& w, const Tensor& y, co
   expect_shape(op, y_name, y, {x.dim(0), w.dim(0)});
 }
 
+// The 1 x 1 convolution's params: stride 1, no padding.
+Conv2dParams as_conv(const LinearParams& params) {
+  Conv2dParams q;
+  q.kernels = params.kernels;
+  return q;
+}
+
 }  // namespace
 
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, bool accumulate) {
+                   const Tensor& y, const LinearParams& params, bool accumulate) {
   check("linear", x, w, y, "x", "y");
-  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), {}, accumulate);
+  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), as_conv(params), accumulate);
 }
 
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const ConvEpilogue& then) {
+                   const Tensor& y, const LinearParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue) {
   check("linear", x, w, y, "x", "y");
-  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), {}, then);
+  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), as_conv(params), epilogue);
 }
 
 void record_linear_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
-                                 const Tensor& dx, bool accumulate) {
+                                 const Tensor& dx, const LinearParams& params, bool accumulate) {
   check("linear_backward_data", dx, w, dy, "dx", "dy");
-  record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), {}, accumulate);
+  record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_conv(params), accumulate);
 }
 
 void record_linear_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
-                                   const Tensor& dw, const Tensor& db) {
+                                   const Tensor& dw, const Tensor& db, const LinearParams& params) {
   check("linear_backward_weight", x, dw, dy, "x", "dy");
-  record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, {});
+  record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_conv(params));
 }
 
 }  // namespace vkg::nn

@@ -8,14 +8,22 @@
 
 namespace vkg::nn {
 
+// A linear layer has no geometry: its params are the kernel choices of its convolution.
+struct LinearParams {
+  KernelChoices kernels;
+};
+
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, bool accumulate = false);
+                   const Tensor& y, const LinearParams& params = {}, bool accumulate = false);
 // With the epilogue of nn/ops/conv.h (activation; the BatchNorm would see N x O as N x O x 1).
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
-                   const Tensor& y, const ConvEpilogue& then);
+                   const Tensor& y, const LinearParams& params,
+                   const Epilogue<BatchNormTensors>& epilogue);
 void record_linear_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
-                                 const Tensor& dx, bool accumulate = false);
+                                 const Tensor& dx, const LinearParams& params = {},
+                                 bool accumulate = false);
 void record_linear_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
-                                   const Tensor& dw, const Tensor& db);
+                                   const Tensor& dw, const Tensor& db,
+                                   const LinearParams& params = {});
 
 }  // namespace vkg::nn

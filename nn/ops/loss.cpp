@@ -24,8 +24,9 @@ void check_common(const char* op, const Tensor& pred, const Tensor& value, const
 
 void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const Tensor& pred,
               const Tensor& target, const Tensor& value, const Tensor& grad, Push push) {
-  // Large losses split into stretches of at least 4096 elements, one workgroup each.
-  uint32_t splits = reduction_splits(rec.device(), 1, push.count, 4096);
+  // Large losses split into stretches of at least 4096 elements, one workgroup each, as the
+  // device decides (the losses take no kernel choices: their split path runs on any device).
+  uint32_t splits = reduction_splits(rec.device(), {}, 1, push.count, 4096);
   push.chunk = (push.count + splits - 1) / splits;
   const Buffer* shares = splits > 1 ? &rec.scratch(uint64_t(splits) * 4) : nullptr;
   launch(rec, "loss.comp",

@@ -1,7 +1,6 @@
 #include "nn/ops/reduce.h"
 
 #include <algorithm>
-#include <optional>
 #include <stdexcept>
 
 #include "nn/ops/launch.h"
@@ -10,29 +9,11 @@
 
 namespace vkg::nn {
 
-namespace {
-
-std::optional<uint32_t>& forced_splits() {
-  static std::optional<uint32_t> splits;
-  return splits;
-}
-
-}  // namespace
-
-ForcedReductionSplits::ForcedReductionSplits(uint32_t splits) {
-  if (forced_splits()) throw std::logic_error("ForcedReductionSplits: splits are already forced");
-  forced_splits() = std::max<uint32_t>(splits, 1);
-}
-
-ForcedReductionSplits::~ForcedReductionSplits() {
-  forced_splits().reset();
-}
-
-uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
-                          uint64_t min_terms) {
-  if (forced_splits())
+uint32_t reduction_splits(const Device& device, const KernelChoices& kernels, uint64_t groups,
+                          uint64_t terms, uint64_t min_terms) {
+  if (kernels.reduction_splits)
     return static_cast<uint32_t>(
-        std::clamp<uint64_t>(*forced_splits(), 1, std::max<uint64_t>(terms, 1)));
+        std::clamp<uint64_t>(*kernels.reduction_splits, 1, std::max<uint64_t>(terms, 1)));
   // lavapipe runs one workgroup per thread at a time: two per core balance the load (more
   // only add partial sums and a dispatch, measured slower); a GPU wants many in flight.
   uint64_t target = device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 4 : 128;

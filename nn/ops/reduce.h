@@ -5,25 +5,17 @@
 // the stretches in split order. No float atomics: a replay gives the same bits.
 #include <cstdint>
 
+#include "nn/ops/kernel_choices.h"
 #include "nn/tensor.h"
 
 namespace vkg::nn {
 
 // How many splits a reduction gets that would otherwise run as `groups` workgroups, each
 // output summing `terms` terms: enough workgroups for the device (4 on a CPU driver, 128 on
-// a GPU), no stretch shorter than `min_terms`. 1 = unsplit.
-uint32_t reduction_splits(const Device& device, uint64_t groups, uint64_t terms,
-                          uint64_t min_terms);
-
-// While alive, reduction_splits() answers `splits` (at most the terms) whatever the device:
-// tests run the split paths on any device and compare them with the unsplit ones.
-class ForcedReductionSplits {
- public:
-  explicit ForcedReductionSplits(uint32_t splits);
-  ~ForcedReductionSplits();
-  ForcedReductionSplits(const ForcedReductionSplits&) = delete;
-  ForcedReductionSplits& operator=(const ForcedReductionSplits&) = delete;
-};
+// a GPU), no stretch shorter than `min_terms`. 1 = unsplit. A count `kernels` forces is the
+// answer (at most the terms) whatever the device.
+uint32_t reduction_splits(const Device& device, const KernelChoices& kernels, uint64_t groups,
+                          uint64_t terms, uint64_t min_terms);
 
 // out[i] += sum over s < splits of partials[s * out.numel() + i], s ascending (out[i] =
 // the sum when `add` is false).

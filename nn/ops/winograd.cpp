@@ -1,8 +1,5 @@
 #include "nn/ops/winograd.h"
 
-#include <optional>
-#include <stdexcept>
-
 #include "nn/ops/launch.h"
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
@@ -11,11 +8,6 @@
 
 namespace vkg::nn {
 namespace {
-
-std::optional<bool>& forced_winograd() {
-  static std::optional<bool> forced;
-  return forced;
-}
 
 // winograd.comp's push block for a stage over `rows` rows of `columns` items.
 shader::WinogradPush stage_push(const shader::WinogradPush& base, uint32_t rows, uint32_t columns) {
@@ -94,7 +86,7 @@ bool winograd_applies(const Device& device, uint32_t taps, const Conv1dParams& p
                   params.pad_right == 1 && in.dim(2) % 16 == 0 && in.offset % 4 == 0 &&
                   out.offset % 4 == 0;
   if (!geometry) return false;
-  if (forced_winograd()) return *forced_winograd();
+  if (params.kernels.winograd) return *params.kernels.winograd;
   return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in.dim(1) >= 64 && out.dim(1) >= 64 &&
          uint64_t(in.dim(0)) * in.dim(2) >= 256;
 }
@@ -127,15 +119,6 @@ void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Te
   const Buffer& v = transformed_input(rec, op, base, x);
   record_components(rec, op, co, ci, columns, true, p, v, du);
   record_stage(rec, op, WeightGradient, base, co, ci, {du, B::Read}, {dw, B::ReadWrite});
-}
-
-ForcedWinograd::ForcedWinograd(bool use) {
-  if (forced_winograd()) throw std::logic_error("ForcedWinograd: a choice is already forced");
-  forced_winograd() = use;
-}
-
-ForcedWinograd::~ForcedWinograd() {
-  forced_winograd().reset();
 }
 
 }  // namespace vkg::nn

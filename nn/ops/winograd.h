@@ -13,9 +13,9 @@ namespace vkg::nn {
 // Whether a Conv1d from `in` (N x C_in x T) to `out` (N x C_out x T) with `taps` and `params`
 // takes the Winograd path on this device: 3 taps, stride 1, padding 1, T a multiple of 16,
 // both tensors starting on multiples of four floats (the transforms move four tiles of four
-// frames at a time), and, unless a ForcedWinograd decides, a CPU driver with a layer big
-// enough that the GEMM outweighs the transforms. For a gradient, `in` and `out` are the
-// tensors the transforms read and write (dy and dx, or x and dy).
+// frames at a time), and, unless params.kernels decides, a CPU driver with a layer big enough
+// that the GEMM outweighs the transforms. For a gradient, `in` and `out` are the tensors the
+// transforms read and write (dy and dx, or x and dy).
 bool winograd_applies(const Device& device, uint32_t taps, const Conv1dParams& params,
                       const Tensor& in, const Tensor& out);
 
@@ -31,16 +31,5 @@ void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, con
 // is not part of it.
 void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Tensor& x,
                                         const Tensor& dy, const Tensor& dw);
-
-// While one lives, every Conv1d of the Winograd geometry takes the Winograd path (`use`) or
-// the direct kernels (!use) on any device, as the conformance suite needs. Not thread-safe;
-// at most one at a time.
-class ForcedWinograd {
- public:
-  explicit ForcedWinograd(bool use);
-  ~ForcedWinograd();
-  ForcedWinograd(const ForcedWinograd&) = delete;
-  ForcedWinograd& operator=(const ForcedWinograd&) = delete;
-};
 
 }  // namespace vkg::nn

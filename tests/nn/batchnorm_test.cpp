@@ -11,7 +11,7 @@
 #include "conformance/conformance.h"
 #include "conformance/placed.h"
 #include "nn/ops/batchnorm.h"
-#include "nn/ops/reduce.h"
+#include "nn/ops/kernel_choices.h"
 #include "nn/reference/batchnorm.h"
 #include "nn/reference/widen.h"
 #include "tests/common/finite_difference.h"
@@ -98,7 +98,7 @@ TEST(BatchNorm, FourKnownNumbersInEval) {
 TEST(BatchNorm, BatchStatisticsWithoutTheUpdateLeaveTheRunningOnes) {
   for (uint32_t splits : {1u, 3u}) {
     SCOPED_TRACE(std::to_string(splits) + " stretches per channel");
-    ForcedReductionSplits split(splits);
+    const KernelChoices kernels{.reduction_splits = splits};
     const std::vector<uint32_t> shape{2, 3, 10};
     const std::vector<float> x_values = random_floats(60, 11, -1.0f, 3.0f);
     Layer updated({1.5f, 0.5f, 1.0f}, {0.1f, -0.2f, 0.3f}, {0.2f, -1.0f, 0.5f}, {1.0f, 2.0f, 0.5f});
@@ -107,9 +107,9 @@ TEST(BatchNorm, BatchStatisticsWithoutTheUpdateLeaveTheRunningOnes) {
         y_kept(device(), std::vector<float>(60), shape);
     Recording rec(device());
     record_batchnorm_train(rec, x.tensor(), y_updated.tensor(), updated.tensors(),
-                           updated.saved.tensor());
+                           updated.saved.tensor(), {.kernels = kernels});
     record_batchnorm_train(rec, x.tensor(), y_kept.tensor(), kept.tensors(), kept.saved.tensor(),
-                           {.update_running = false});
+                           {.update_running = false, .kernels = kernels});
     rec.submit();
     EXPECT_EQ(y_kept.read(), y_updated.read());
     EXPECT_EQ(kept.saved.read(), updated.saved.read());
@@ -139,7 +139,7 @@ TEST(BatchNorm, StatisticsOverBatchAndSpatialAxesOfA2dInput) {
 
 // The GPU backward (dx, dgamma, dbeta for dy = w) against central differences of the
 // double reference forward on L = sum w * y; the reference backward is checked too.
-void check_backward(const std::vector<uint32_t>& shape) {
+void check_backward(const std::vector<uint32_t>& shape, const KernelChoices& kernels = {}) {
   reference::BatchNormShape s{shape[0], shape[1], 1};
   for (size_t i = 2; i < shape.size(); ++i) s.spatial *= shape[i];
   uint32_t c = s.channels;
@@ -153,9 +153,10 @@ void check_backward(const std::vector<uint32_t>& shape) {
   Placed gx(device(), x, shape), gy(device(), std::vector<float>(s.size()), shape),
       gdy(device(), wf, shape), gdx(device(), std::vector<float>(s.size()), shape);
   Recording rec(device());
-  record_batchnorm_train(rec, gx.tensor(), gy.tensor(), bn.tensors(), bn.saved.tensor());
+  record_batchnorm_train(rec, gx.tensor(), gy.tensor(), bn.tensors(), bn.saved.tensor(),
+                         {.kernels = kernels});
   record_batchnorm_backward(rec, gx.tensor(), gdy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
-                            gdx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+                            gdx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor(), false, kernels);
   rec.submit();
 
   std::vector<double> xd = widen(x), gd = widen(gamma), bd = widen(beta);
@@ -198,9 +199,9 @@ TEST(BatchNorm, BackwardMatchesFiniteDifferencesBatchOfTwoValues) {
 
 TEST(BatchNorm, BackwardWithSplitStatisticsMatchesFiniteDifferences) {
   // Seven stretches of 8 or 9 values per channel for 3 x 4 x 20, one value each for 1 x 2 x 2.
-  ForcedReductionSplits split(7);
-  check_backward({3, 4, 20});
-  check_backward({1, 2, 2});
+  const KernelChoices seven{.reduction_splits = 7};
+  check_backward({3, 4, 20}, seven);
+  check_backward({1, 2, 2}, seven);
 }
 
 // One training step (forward and backward) of a layer, with its outputs and the recording's
@@ -211,7 +212,8 @@ struct Step {
   bool operator==(const Step&) const = default;
 };
 
-Step run_step(const std::vector<uint32_t>& shape, uint32_t replays = 1) {
+Step run_step(const std::vector<uint32_t>& shape, const KernelChoices& kernels = {},
+              uint32_t replays = 1) {
   uint32_t c = shape[1];
   size_t n = 1;
   for (uint32_t d : shape) n *= d;
@@ -221,9 +223,10 @@ Step run_step(const std::vector<uint32_t>& shape, uint32_t replays = 1) {
       y(device(), std::vector<float>(n), shape), dy(device(), random_floats(n, 6), shape),
       dx(device(), std::vector<float>(n), shape);
   Recording rec(device());
-  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor());
+  record_batchnorm_train(rec, x.tensor(), y.tensor(), bn.tensors(), bn.saved.tensor(),
+                         {.kernels = kernels});
   record_batchnorm_backward(rec, x.tensor(), dy.tensor(), bn.gamma.tensor(), bn.saved.tensor(),
-                            dx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor());
+                            dx.tensor(), bn.dgamma.tensor(), bn.dbeta.tensor(), false, kernels);
   for (uint32_t i = 0; i < replays; ++i) rec.submit();
   return {y.read(),  bn.saved.read(),  bn.running_mean.read(), bn.running_var.read(),
           dx.read(), bn.dgamma.read(), bn.dbeta.read(),        rec.dispatch_count()};
@@ -243,19 +246,11 @@ TEST(BatchNorm, SplitStatisticsAgreeWithOneWorkgroupPerChannelAndReplayBitIdenti
   // driver keeps one workgroup per channel); forcing 1 gives the one-workgroup-per-channel
   // kernels, 5 an uneven split on any device.
   std::vector<uint32_t> shape = {4, 1, 3000};
-  Step unsplit, natural, five;
-  {
-    ForcedReductionSplits one(1);
-    unsplit = run_step(shape);
-  }
-  natural = run_step(shape);
-  {
-    ForcedReductionSplits split(5);
-    five = run_step(shape);
-    EXPECT_EQ(five, run_step(shape)) << "a split step must give the same bits every run";
-    Step replayed = run_step(shape, 2);
-    EXPECT_EQ(replayed.saved, five.saved) << "a replay must give the same bits";
-  }
+  const KernelChoices one{.reduction_splits = 1}, split{.reduction_splits = 5};
+  Step unsplit = run_step(shape, one), natural = run_step(shape), five = run_step(shape, split);
+  EXPECT_EQ(five, run_step(shape, split)) << "a split step must give the same bits every run";
+  Step replayed = run_step(shape, split, 2);
+  EXPECT_EQ(replayed.saved, five.saved) << "a replay must give the same bits";
   EXPECT_EQ(unsplit.dispatches, 2u);
   EXPECT_EQ(five.dispatches, 6u);  // stats, finalize, apply; sums, reduce, apply
   if (device().info().type != VK_PHYSICAL_DEVICE_TYPE_CPU) {

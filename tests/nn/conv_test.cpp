@@ -173,7 +173,7 @@ TEST(ConvShapes, MismatchesNameTheTensor) {
   DeviceTensor yn(std::vector<float>(2 * 3 * 5), {2, 3, 5});
   EXPECT_EQ(message([&] {
               record_conv_transpose1d(rec, narrow.tensor, wn.tensor, Tensor(), yn.tensor, {2, 0},
-                                      ConvEpilogue{});
+                                      Epilogue<BatchNormTensors>{});
             }),
             "conv_transpose1d: an input 1 wide, narrower than the kernel's taps per stride, "
             "takes no epilogue");
@@ -263,7 +263,7 @@ Gradients gpu_backward(const Problem& p, const std::vector<float>& x, const std:
                                               p.transpose);
       break;
     case Op::Linear:
-      record_linear_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, accumulate);
+      record_linear_backward_data(rec, gdy.tensor, gw.tensor, gdx.tensor, {}, accumulate);
       record_linear_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor);
       break;
   }
@@ -345,8 +345,8 @@ TEST(ConvGradients, Conv1dKernel3Padding1) {
 TEST(ConvGradients, Conv1dKernel3Padding1ByWinograd) {
   // The decoders' geometry with 16 frames (a multiple of 16), through the Winograd F(4, 3)
   // gradients (the input gradient with flipped weights) on any device.
-  ForcedWinograd winograd(true);
   Conv1dParams q{1, 1, 1};
+  q.kernels.winograd = true;
   check_against_finite_differences(
       {Op::Conv1d, reference::conv1d_shape(2, 7, 16, 3, 3, q), {}, q, {}});
 }
