@@ -26,7 +26,8 @@ GradTarget grad_target(Graph& g, const Value& x) {
 
 // Each weighted op's weight shape and fan-in (PyTorch's: both parameters uniform in
 // ±1/sqrt(fan_in)), its output's shape for an input x (throwing when the kernel does not
-// fit), and its record calls: forward (plain or with an epilogue) and the two backward passes.
+// fit), and its record calls: forward (plain or with an epilogue) and the two backward passes
+// (generic lambdas, since each stands for an overload set or a signature with defaults).
 template <class Op>
 struct Traits;
 

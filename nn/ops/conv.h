@@ -48,13 +48,12 @@ uint32_t conv_transpose_output_size(uint32_t length, uint32_t kernel, uint32_t s
 
 // The epilogue: what a weighted op (a convolution, Linear) applies after its matmul, in the
 // network table's order: LeakyReLU with `slope` (0: ReLU), then, when `bn` is given,
-// BatchNorm, each output channel one BatchNorm channel. `Norm` is the form the BatchNorm
-// takes. The ops here take its tensors (Epilogue<BatchNormTensors>) and apply the epilogue
-// to each output before storing it, with the running statistics and PyTorch's eps
-// (BatchNormOptions): the same values as the separate ops (eltwise.h, batchnorm.h) in one
-// pass over the output, for inference. The layers (nn/layers.h) take the BatchNorm layer
-// (Epilogue<BatchNorm>), since a training graph records it as an op of its own, whose backward
-// needs each intermediate value.
+// BatchNorm, each output channel one BatchNorm channel. `Norm` is the BatchNorm's form. The
+// ops here take its tensors and fuse the epilogue into the kernel, for inference: each output
+// goes through it before it is stored, with the running statistics and PyTorch's eps
+// (BatchNormOptions), the same values as the separate ops (eltwise.h, batchnorm.h) in one
+// pass. The layers (nn/layers.h) take the BatchNorm layer, which a training graph records as
+// an op of its own, since its backward needs each intermediate value.
 template <class Norm>
 struct Epilogue {
   float slope = 0.2f;
