@@ -306,10 +306,11 @@ std::string describe(const Spec& c) {
 
 }  // namespace
 
-std::vector<Case> conv_cases() {
-  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
-  // leaves room for other devices yet fails a changed epsilon or a dropped term.
-  const Tolerance tol{1e-7, 1e-5};
+namespace {
+
+// The shapes the model uses and awkward ones, each kernel forward and backward, and the fused
+// epilogues, on the tile plan this device chooses.
+void add_direct_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {
   // One case a line (clang-format would pack them).
   // clang-format off
   std::vector<Spec> specs = {
@@ -361,8 +362,6 @@ std::vector<Case> conv_cases() {
   };
   // clang-format on
 
-  std::vector<Case> cases;
-  uint32_t seed = 3000;
   for (size_t index = 0; index < specs.size(); ++index) {
     const Spec& spec = specs[index];
     static const char* names[] = {"conv2d", "conv1d", "conv_transpose1d", "linear"};
@@ -400,7 +399,9 @@ std::vector<Case> conv_cases() {
     add("_backward_data", Pass::Data, !accumulate);
     add("_backward_weight", Pass::Weight, true);
   }
+}
 
+void add_tile_plan_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {
   // Every tile plan on the awkward shapes, whatever this device would choose (as for GEMM):
   // the GPU's 4 x 4 tile, the CPU's 16 x 16 and 16 x 8 ones, and an odd 8 x 12 tile with a
   // 4-deep k step with x along the columns and along the rows. (The CPU's tall 32 x 16 tile
@@ -448,7 +449,9 @@ std::vector<Case> conv_cases() {
                          }});
       }
     }
+}
 
+void add_winograd_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {
   // The Winograd F(4, 3) path of 3-tap, stride-1, padding-1 Conv1d layers (forward and both
   // gradients), forced on any device: the decoders' layers at batch 2, a single group of four
   // tiles (16 frames), single channels, odd channel counts.
@@ -478,6 +481,19 @@ std::vector<Case> conv_cases() {
                            return run(d, spec, pass, acc, 4, case_seed, t, true);
                          }});
       }
+}
+
+}  // namespace
+
+std::vector<Case> conv_cases() {
+  // fp32 rounding of these sums stays below 1e-6 of their scale (observed 1-4e-7); 1e-5
+  // leaves room for other devices yet fails a changed epsilon or a dropped term.
+  const Tolerance tol{1e-7, 1e-5};
+  std::vector<Case> cases;
+  uint32_t seed = 3000;  // each case's data, distinct across the families
+  add_direct_cases(cases, tol, seed);
+  add_tile_plan_cases(cases, tol, seed);
+  add_winograd_cases(cases, tol, seed);
   return cases;
 }
 
