@@ -1,8 +1,8 @@
 // GEMM over awkward shapes: every size around the 4/8/16 tile edges in M, N and K, both
 // transposes, alpha/beta, padded leading dimensions, batches with offsets, and exact
 // small-integer products.
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -66,7 +66,7 @@ Result run_gemm(Device& device, GemmShape s, Inputs inputs, const Tolerance& tol
       }
   Result r = compare(got_c, want_c, tol, scale_c);
   for (size_t at = 0; at < got.size(); ++at)
-    if (!in_c[at] && std::memcmp(&got[at], &c[at], 4) != 0) {
+    if (!in_c[at] && std::bit_cast<uint32_t>(got[at]) != std::bit_cast<uint32_t>(c[at])) {
       r.failures += 1;
       r.first_failure = "float " + std::to_string(at) + " of C's buffer, outside C, changed to " +
                         std::to_string(got[at]);

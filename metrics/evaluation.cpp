@@ -281,22 +281,24 @@ std::vector<std::string> evaluation_notes(const EvaluationTable& table, bool fro
                 from_checkpoint ? "the checkpoint's speaker model, fitted on its training clips"
                                 : "a speaker model fitted on the reference clips",
                 100 * table.variance_kept);
-  std::vector<std::string> notes = {
+  std::vector<std::string> notes;
+  notes.emplace_back(
       "* Frechet distance between Gaussians of upper-body joint positions and velocities over "
-      "8-frame windows: no learned encoder, so not comparable with published FGD values",
-      kept,
+      "8-frame windows: no learned encoder, so not comparable with published FGD values");
+  notes.emplace_back(kept);
+  notes.emplace_back(
       "face vertex MSE / LVD: the vertices expressions and the jaw move, posed by them alone "
       "with the reference's shape; mean over frames and face vertices of the squared distance, "
       "and of the L1 norm of the difference of frame-to-frame velocities (EMAGE divides by 3 x "
-      "all mesh vertices instead: multiply by face vertices / (3 x mesh vertices) to compare)",
+      "all mesh vertices instead: multiply by face vertices / (3 x mesh vertices) to compare)");
+  notes.emplace_back(
       "seams: recurrent inference windows of 128 frames every 127 (docs/design.md); a seam's joint "
       "is frames s-1 .. s+10 (what Eq. 2 moves), its largest per-frame change and acceleration "
-      "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows",
-      clips == 1
-          ? "other clip: only one clip, so its own motion shifted by half its length"
-          : "other clip: each clip's reference against the next clip's real motion, tiled to "
-            "length",
-  };
+      "(mean |.| over the normalised parameters) against every 12-frame stretch inside windows");
+  notes.emplace_back(clips == 1
+                         ? "other clip: only one clip, so its own motion shifted by half its length"
+                         : "other clip: each clip's reference against the next clip's real "
+                           "motion, tiled to length");
   if (captured)
     notes.push_back(
         "other clip, captured: the same with another clip's motion as the capture (fitting) gave "

@@ -56,7 +56,7 @@ bool FrameRing::failed() {
 
 void FrameRing::fail(std::exception_ptr failure) {
   std::lock_guard lock(mutex_);
-  if (!failure_) failure_ = failure;
+  if (!failure_) failure_ = std::move(failure);
 }
 
 void FrameRing::stop() {

@@ -40,7 +40,7 @@ Recording::~Recording() {
   VkDevice d = device_.handle();
   if (submitted_ != completed_ &&
       vkWaitForFences(d, 1, &fence_, VK_TRUE, uint64_t(gpu_timeout().count())) != VK_SUCCESS) {
-    for (std::unique_ptr<Buffer>& buffer : scratch_) buffer.release();  // still in use
+    for (std::unique_ptr<Buffer>& buffer : scratch_) (void)buffer.release();  // still in use
     sets_.abandon();
     return;
   }
@@ -49,13 +49,13 @@ Recording::~Recording() {
   if (cmd_) vkFreeCommandBuffers(d, device_.command_pool(), 1, &cmd_);
 }
 
-void Recording::add(std::string label, CommandBody body, std::span<const BufferAccess> buffers,
-                    std::span<const ImageNeed> images) {
+void Recording::add(std::string label, const CommandBody& body,
+                    std::span<const BufferAccess> buffers, std::span<const ImageNeed> images) {
   if (encoded_) throw std::logic_error("Recording: cannot add commands after the first submit");
   std::vector<ImageUse> uses;
   for (const ImageNeed& n : images)
     uses.push_back({resource_id(n.image->handle()), n.layout, n.write, n.stage});
-  Command command{std::move(label), std::nullopt, std::move(body)};
+  Command command{std::move(label), std::nullopt, body};
   if (std::optional<Barrier> barrier = hazards_.add(buffers, uses)) {
     CommandBarrier& b = command.barrier.emplace(CommandBarrier{
         barrier->src_stages, barrier->dst_stages, barrier->src_access, barrier->dst_access, {}});
@@ -79,7 +79,8 @@ void Recording::add(std::string label, CommandBody body, std::span<const BufferA
 }
 
 void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers,
-                         Groups groups, const void* push, uint32_t push_bytes, std::string label) {
+                         Groups groups, const void* push, uint32_t push_bytes,
+                         const std::string& label) {
   const PipelineDesc& desc = pipeline.desc();
   require_binding_count(desc.shader, desc.bindings, buffers);
   if (push_bytes != desc.push_bytes)
@@ -92,7 +93,7 @@ void Recording::dispatch(const Pipeline& pipeline, std::span<const BufferRange> 
   DispatchCommand command{
       .pipeline = &pipeline, .set = bound.set, .push_bytes = push_bytes, .groups = groups};
   if (push_bytes) std::memcpy(command.push.data(), push, push_bytes);
-  add(label.empty() ? desc.shader : std::move(label), command, bound.accesses);
+  add(label.empty() ? desc.shader : label, command, bound.accesses);
   ++dispatches_;
 }
 
@@ -148,7 +149,7 @@ void Recording::fill(const Buffer& dst, uint32_t word, VkDeviceSize offset, VkDe
 
 void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
                      std::span<const BufferRange> buffers, const Buffer& indices,
-                     std::array<float, 4> clear_colour, std::string label,
+                     std::array<float, 4> clear_colour, const std::string& label,
                      std::optional<VkRect2D> area) {
   const GraphicsPipelineDesc& desc = pipeline.desc();
   VkRect2D whole{{0, 0}, {target.width(), target.height()}};
@@ -176,7 +177,7 @@ void Recording::draw(const RenderTarget& target, const GraphicsPipeline& pipelin
                       .index_count = uint32_t(indices.size() / 4),
                       .clear = clear_colour,
                       .area = area.value_or(whole)};
-  add(label.empty() ? desc.vertex_shader : std::move(label), command, bound.accesses, images);
+  add(label.empty() ? desc.vertex_shader : label, command, bound.accesses, images);
 }
 
 void Recording::copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset) {

@@ -57,12 +57,12 @@ class Recording {
   Recording& operator=(const Recording&) = delete;
 
   void dispatch(const Pipeline& pipeline, std::span<const BufferRange> buffers, Groups groups,
-                const void* push = nullptr, uint32_t push_bytes = 0, std::string label = {});
+                const void* push = nullptr, uint32_t push_bytes = 0, const std::string& label = {});
   template <typename Push>
   void dispatch(const Pipeline& pipeline, std::initializer_list<BufferRange> buffers, Groups groups,
-                const Push& push, std::string label = {}) {
+                const Push& push, const std::string& label = {}) {
     dispatch(pipeline, std::span<const BufferRange>(buffers.begin(), buffers.size()), groups, &push,
-             sizeof(Push), std::move(label));
+             sizeof(Push), label);
   }
   void copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes, VkDeviceSize src_offset = 0,
             VkDeviceSize dst_offset = 0);
@@ -77,7 +77,7 @@ class Recording {
   // MSAA resolve touch only it, and what lies outside it in every attachment is undefined.
   void draw(const RenderTarget& target, const GraphicsPipeline& pipeline,
             std::span<const BufferRange> buffers, const Buffer& indices,
-            std::array<float, 4> clear_colour, std::string label = {},
+            std::array<float, 4> clear_colour, const std::string& label = {},
             std::optional<VkRect2D> area = {});
   // Copies a single-sampled colour image into `dst` at `dst_offset`, rows tightly packed.
   void copy(const Image& src, const Buffer& dst, VkDeviceSize dst_offset = 0);
@@ -138,7 +138,7 @@ class Recording {
     Stage stage;
   };
   // Appends a command after the barrier its accesses need.
-  void add(std::string label, CommandBody body, std::span<const BufferAccess> buffers,
+  void add(std::string label, const CommandBody& body, std::span<const BufferAccess> buffers,
            std::span<const ImageNeed> images = {});
   void encode();
 

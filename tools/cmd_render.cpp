@@ -66,7 +66,10 @@ bool is_folder(const std::string& out) {
 }
 
 void run(const Options& o) {
-  auto [width, height] = parse_size(o.size);
+  // Plain variables, not a structured binding: the frame callback captures them, which clang
+  // before 16 (clang-tidy here) cannot parse.
+  const auto size = parse_size(o.size);
+  const uint32_t width = size.first, height = size.second;
   render::RenderJob job;
   job.raster.width = width;
   job.raster.height = height;

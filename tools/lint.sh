@@ -37,11 +37,15 @@ tidy_warn_only=(
   clang-analyzer-core.CallAndMessage
   performance-no-automatic-move
   bugprone-misplaced-widening-cast
+  # Google Benchmark's registry owns what RegisterBenchmark returns; the analyzer cannot see it.
+  clang-analyzer-cplusplus.NewDeleteLeaks
 )
 # Files clang-tidy 14 cannot parse (C++20 that GCC takes and clang 14 does not: lambdas capturing
-# structured bindings, clang 16+). They are still formatted, just not tidied.
+# structured bindings, clang 16+; explicit instantiations that instantiate the members whose
+# constraints fail). They are still formatted, just not tidied.
 tidy_unparsable=(
   conformance/conv_cases.cpp
+  nn/layers.cpp
 )
 jobs=$(nproc)
 tmp=$(mktemp -d)
@@ -184,7 +188,8 @@ tidy() {
   mkdir -p "$tmp/logs"
   xargs -r -d '\n' -P "$jobs" -n 1 sh -c \
     'log="$2/$(printf %s "$4" | tr / _).log"
-     clang-tidy -p "$1" --quiet --warnings-as-errors="$3" "$4" > "$log" 2>&1 || echo "$4"' \
+     clang-tidy -p "$1" --quiet --extra-arg=-Wno-unknown-warning-option \
+       --warnings-as-errors="$3" "$4" > "$log" 2>&1 || echo "$4"' \
     sh "$build" "$tmp/logs" "$werr" < "$tmp/tidy" | sort > "$tmp/tidy_failed"
   # Warn-only findings, once each (a header's shows up in every .cpp that includes it).
   cat "$tmp/logs"/*.log | grep -E ': warning: .*\[' | sed "s|$root/||" | sort -u > "$tmp/warnings" || true

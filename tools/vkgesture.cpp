@@ -20,7 +20,7 @@ void print_error(std::string message) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   vkg::io::install_signal_cleanup();
   CLI::App app{"vkgesture: speech-driven gesture video synthesis on Vulkan compute"};
   app.require_subcommand(1);
@@ -50,4 +50,17 @@ int main(int argc, char** argv) {
   }
   if (profile) vkg::Profile::global().print(stdout);
   return 0;
+}
+
+// Anything that escapes run() (setting the command line up, printing the profile) is a failure
+// of ours, reported as one line like every other.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("error: unknown failure\n", stderr);
+  }
+  return 1;
 }

@@ -120,11 +120,10 @@ size_t Audio2GesturesReference::linear(size_t x, const std::string& name, uint32
 size_t Audio2GesturesReference::batchnorm(size_t x, const std::string& name) {
   const std::vector<uint32_t> sx = nodes_[x].shape;
   BatchNormShape s{sx[0], sx[1], product(sx, 2)};
-  std::vector<uint32_t> shape = sx;
   if (!training_)
     return node(batchnorm_eval(nodes_[x].value, s, param(name + ".weight"), param(name + ".bias"),
                                param(name + ".running_mean"), param(name + ".running_var")),
-                shape);
+                sx);
   BatchNormTrainResult r =
       batchnorm_train(nodes_[x].value, s, param(name + ".weight"), param(name + ".bias"),
                       param(name + ".running_mean"), param(name + ".running_var"));
@@ -133,7 +132,7 @@ size_t Audio2GesturesReference::batchnorm(size_t x, const std::string& name) {
     const auto& updated = std::string(stat) == ".running_mean" ? r.running_mean : r.running_var;
     std::copy(updated.begin(), updated.end(), values_.begin() + std::ptrdiff_t(p.offset));
   }
-  size_t y = node(std::move(r.y), shape);
+  size_t y = node(std::move(r.y), sx);
   tape_.push_back([this, x, y, s, name] {
     BatchNormGrads g =
         batchnorm_backward(nodes_[x].value, nodes_[y].grad, s, param(name + ".weight"));

@@ -99,7 +99,8 @@ TEST(TrainingBatch, NoiseHasTheConfiguredSigmaAndIsDrawnAfreshPerBranch) {
     const double mean = sum / count, deviation = std::sqrt(squares / count - mean * mean);
     EXPECT_NEAR(deviation, sigma, 0.02 * sigma);
     EXPECT_NEAR(mean, 0.0, 0.03 * sigma);
-    EXPECT_NEAR(cross / (count / 2), 0.0, 0.03 * sigma * sigma) << "x and y share their noise";
+    EXPECT_NEAR(cross / (double(count) / 2), 0.0, 0.03 * sigma * sigma)
+        << "x and y share their noise";
   }
 }
 

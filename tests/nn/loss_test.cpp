@@ -2,8 +2,8 @@
 // finite differences of the CPU reference, bit-identical replays, shape errors.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <functional>
 
 #include "conformance/conformance.h"
@@ -268,7 +268,7 @@ TEST(LossSplit, ALargeLossIsSplitAndBitIdenticalRunToRun) {
     return value.read()[0];
   };
   float first = run(), second = run();
-  EXPECT_EQ(std::memcmp(&first, &second, 4), 0);
+  EXPECT_EQ(std::bit_cast<uint32_t>(first), std::bit_cast<uint32_t>(second));  // bit for bit
   double sum = 0;
   for (uint32_t i = 0; i < n; ++i) sum += std::abs(double(pred[i]) - target[i]);
   EXPECT_NEAR(first, sum / n, 1e-6 * sum / n);

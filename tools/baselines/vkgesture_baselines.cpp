@@ -50,7 +50,7 @@ bool pytorch_measured(benchmark::State& state, const std::string& script) {
   return f.measured;
 }
 
-void pytorch_training(benchmark::State& state, std::string script) {
+void pytorch_training(benchmark::State& state, const std::string& script) {
   if (!pytorch_measured(state, script)) return;
   const PytorchFigures& f = pytorch_figures(script);
   for (auto _ : state) state.SetIterationTime(f.train_step_seconds);
@@ -58,7 +58,7 @@ void pytorch_training(benchmark::State& state, std::string script) {
   state.counters["GFLOP/s"] = f.train_windows_per_s * 3 * kModelForwardGflop;
 }
 
-void pytorch_inference(benchmark::State& state, std::string script) {
+void pytorch_inference(benchmark::State& state, const std::string& script) {
   if (!pytorch_measured(state, script)) return;
   const PytorchFigures& f = pytorch_figures(script);
   for (auto _ : state) state.SetIterationTime(f.inference_window_seconds);
@@ -66,7 +66,7 @@ void pytorch_inference(benchmark::State& state, std::string script) {
 }
 
 void register_pytorch_benchmarks(const std::string& script) {
-  using Run = void (*)(benchmark::State&, std::string);
+  using Run = void (*)(benchmark::State&, const std::string&);
   for (auto [name, fn] : {std::pair<const char*, Run>{kPytorchTraining, pytorch_training},
                           std::pair<const char*, Run>{kPytorchInference, pytorch_inference}})
     benchmark::RegisterBenchmark(name, fn, script)
@@ -90,7 +90,7 @@ std::string pytorch_script(const std::string& option) {
 }  // namespace
 }  // namespace vkg::bench
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "vkgesture-baselines: the GPU rows of `vkgesture bench` beside Eigen (GEMM) and PyTorch "
       "(the model) on this CPU"};
@@ -118,4 +118,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+// Anything that escapes run() (setting the command line up, printing the profile) is a failure
+// of ours, reported as one line like every other.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("error: unknown failure\n", stderr);
+  }
+  return 1;
 }

@@ -183,7 +183,7 @@ constexpr const char* kSlowRows =
 
 }  // namespace
 
-void add_bench_options(CLI::App& cmd, std::function<void()> register_rows) {
+void add_bench_options(CLI::App& cmd, const std::function<void()>& register_rows) {
   auto filter = std::make_shared<std::string>();
   auto min_time = std::make_shared<double>(0.5);
   auto json = std::make_shared<bool>(false);

@@ -98,6 +98,6 @@ void register_device_benchmarks();
 
 // The bench's options (--filter, --min-time, --json, --quick) on `cmd`, whose callback calls
 // `register_rows`, runs what the options choose and prints the table.
-void add_bench_options(CLI::App& cmd, std::function<void()> register_rows);
+void add_bench_options(CLI::App& cmd, const std::function<void()>& register_rows);
 
 }  // namespace vkg::bench
