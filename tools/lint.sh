@@ -159,7 +159,10 @@ tidy() {
   while IFS= read -r f; do
     grep -qxF -- "$f" "$tmp/sources.nl" || continue
     case $f in
-      *.h) cpp=${f%.h}.cpp; [ -f "$cpp" ] && echo "$cpp" ;;
+      *.h)
+        cpp=${f%.h}.cpp
+        if [ -f "$cpp" ]; then echo "$cpp"; fi  # a header alone has nothing to tidy
+        ;;
       *) echo "$f" ;;
     esac
   done < "$tmp/changed" | sort -u > "$tmp/candidates"
