@@ -8,6 +8,7 @@
 #include "runtime/profile.h"
 #include "tools/app.h"
 #include "tools/commands.h"
+#include "tools/guarded_main.h"
 
 namespace {
 
@@ -52,15 +53,6 @@ int run(int argc, char** argv) {
   return 0;
 }
 
-// Anything that escapes run() (setting the command line up, printing the profile) is a failure
-// of ours, reported as one line like every other.
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-  } catch (...) {
-    std::fputs("error: unknown failure\n", stderr);
-  }
-  return 1;
+  return vkg::cli::guarded_main([&] { return run(argc, argv); });
 }
