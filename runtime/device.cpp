@@ -9,6 +9,7 @@
 #include "runtime/allocator.h"
 #include "runtime/error.h"
 #include "runtime/pipeline.h"
+#include "runtime/tile_profile.h"
 
 namespace vkg {
 namespace {
@@ -63,6 +64,7 @@ DeviceInfo describe(VkPhysicalDevice physical, uint32_t index) {
   info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   info.timestamp_period_ns = limits.timestampPeriod;
   info.timestamps = limits.timestampComputeAndGraphics;
+  info.tiles = &choose_tile_profile(info.type);
 
   VkPhysicalDeviceMemoryProperties memory;
   vkGetPhysicalDeviceMemoryProperties(physical, &memory);

@@ -15,6 +15,7 @@ namespace vkg {
 
 class Allocator;
 class PipelineCache;
+struct TileProfile;
 
 struct DeviceInfo {
   uint32_t index = 0;
@@ -36,6 +37,7 @@ struct DeviceInfo {
   float timestamp_period_ns = 0;
   bool timestamps = false;
   bool unified_memory = false;  // one memory type that is device-local and host-visible
+  const TileProfile* tiles = nullptr;  // the register tiles its kernels take (tile_profile.h)
 
   std::string type_name() const;
   std::string api_version_string() const;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "runtime/device.h"
+#include "runtime/tile_profile.h"
 #include "shaders/common/gemm_push.h"
 
 namespace vkg {
@@ -89,36 +90,41 @@ std::vector<uint32_t> GemmTile::constants() const {
 
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
                         bool gathered) {
-  GemmTile tile;
   const DeviceInfo& info = device.info();
-  if (info.type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
-    tile.tile_m = tile.tile_n = 4;
+  const TileProfile& profile = *info.tiles;
+  GemmTile tile;
+  if (!profile.cpu) {
+    tile.tile_m = tile.tile_n = profile.big_m;
     tile.local_x = tile.local_y = 16;
     return tile;
   }
   // CPU drivers run a workgroup on one core, its x axis in the SIMD lanes (lavapipe: 8 at 256
   // bits). Big outputs: big register blocks.
+  tile.k_unroll = profile.k_unroll;
   if (uint64_t(rows) * columns * batch >= 256 * 256) {
+    tile.tile_m = profile.big_m;
+    tile.tile_n = profile.big_n;
     tile.local_x = 16;
     tile.local_y = fitted_local_y(rows, tile.tile_m);
-    // Gathered operands: a block twice as tall uses each gathered column value for 32 rows
-    // instead of 16, while the output still gives several workgroups.
+    // Gathered operands: a taller block uses each gathered column value for more rows, while
+    // the output still gives several workgroups.
+    if (!gathered || !profile.gathered_m) return tile;
     GemmTile tall = tile;
-    tall.tile_m = 32;
+    tall.tile_m = profile.gathered_m;
     tall.local_y = fitted_local_y(rows, tall.tile_m);
     Groups g = tall.groups(rows, columns, batch);
-    if (gathered && uint64_t(g.x) * g.y * g.z >= 4) return tall;
-    return tile;
+    return uint64_t(g.x) * g.y * g.z >= 4 ? tall : tile;
   }
-  // Small outputs (one inference window): 16 x 8 blocks (16 x 16 over 16 lanes' columns or
-  // more), one SIMD width of invocations along x and 2 along y, so that every core still gets
-  // several workgroups. Tiny ones: 4 x 4 blocks,
-  // as fast there and several times quicker to compile. An output narrower than the lanes'
-  // columns gets x along its rows instead.
+  // Small outputs (one inference window): one SIMD width of invocations along x and 2 along
+  // y, so that every core still gets several workgroups. Tiny ones: 4 x 4 blocks, as fast
+  // there and several times quicker to compile. An output narrower than the lanes' columns
+  // gets x along its rows instead.
   uint32_t lanes = std::clamp(info.subgroup_size, 4u, 16u);
   bool tiny = uint64_t(rows) * columns * batch < 64 * 64;
-  tile.tile_m = tiny ? 4 : 16;
-  tile.tile_n = tiny ? 4 : columns >= 16 * lanes ? 16 : 8;
+  tile.tile_m = tiny ? 4 : profile.small_m;
+  tile.tile_n = tiny                                   ? 4
+                : columns >= profile.small_n * lanes ? profile.small_n
+                                                       : profile.small_n_narrow;
   tile.local_x = lanes;
   tile.local_y = tiny ? 8 : 2;
   if (columns < lanes * tile.tile_n) {

@@ -2,6 +2,8 @@
 #include <cstdio>
 
 #include "runtime/device.h"
+#include "runtime/host_cpu.h"
+#include "runtime/tile_profile.h"
 #include "tools/commands.h"
 
 namespace vkg::cli {
@@ -25,6 +27,9 @@ void add_devices(CLI::App& app) {
           "    texel buffer %u elements, push constants %u B, unified memory %s, timestamps %s\n",
           d.max_texel_buffer_elements, d.max_push_constants, d.unified_memory ? "yes" : "no",
           d.timestamps ? "yes" : "no");
+      std::printf("    tile profile %s\n", d.tiles->name);
+      if (d.type == VK_PHYSICAL_DEVICE_TYPE_CPU)
+        std::printf("    host CPU %s\n", describe_host_cpu().c_str());
     }
     std::printf("chosen: %u %s (set VKG_DEVICE=<index|name> to override)\n", chosen,
                 devices[chosen].name.c_str());

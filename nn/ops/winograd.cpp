@@ -4,6 +4,7 @@
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
 #include "runtime/gemm.h"
+#include "runtime/tile_profile.h"
 #include "shaders/common/winograd_push.h"
 
 namespace vkg::nn {
@@ -87,8 +88,8 @@ bool winograd_applies(const Device& device, uint32_t taps, const Conv1dParams& p
                   out.offset % 4 == 0;
   if (!geometry) return false;
   if (params.kernels.winograd) return *params.kernels.winograd;
-  return device.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && in.dim(1) >= 64 && out.dim(1) >= 64 &&
-         uint64_t(in.dim(0)) * in.dim(2) >= 256;
+  uint32_t from = device.info().tiles->winograd_columns;
+  return from && in.dim(1) >= 64 && out.dim(1) >= 64 && uint64_t(in.dim(0)) * in.dim(2) >= from;
 }
 
 void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, const Tensor& w,

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "io/error.h"
+#include "runtime/host_cpu.h"
+#include "runtime/tile_profile.h"
 
 #include "tools/bench/bench.h"
 
@@ -143,8 +145,10 @@ std::vector<TableRow> table_rows(const CollectingReporter& reporter) {
   return rows;
 }
 
-void print_table(const std::vector<TableRow>& rows) {
-  std::printf("\n%-44s %12s %-10s %12s %-34s %8s\n", "row", "vkgesture", "unit", "baseline",
+// `machine`: the device and host lines, printed again right above the ratios they qualify.
+void print_table(const std::string& machine, const std::vector<TableRow>& rows) {
+  std::printf("\n%s", machine.c_str());
+  std::printf("%-44s %12s %-10s %12s %-34s %8s\n", "row", "vkgesture", "unit", "baseline",
               "(what)", "ratio");
   for (const TableRow& r : rows) {
     char base[32] = "-", ratio[32] = "-";
@@ -162,6 +166,11 @@ void print_table(const std::vector<TableRow>& rows) {
 std::string json_rows(const std::string& device, const std::vector<TableRow>& rows) {
   nlohmann::json j;
   j["device"] = device;
+  j["tile_profile"] = vkg::bench::device().info().tiles->name;
+  j["host_cpu"] = {{"model", host_cpu().model},
+                   {"vector_extensions", host_cpu().vector_extensions},
+                   {"lavapipe_targets", isa_name(host_cpu().driver_isa)},
+                   {"lavapipe_settings", lavapipe_settings()}};
   j["rows"] = nlohmann::json::array();
   for (const TableRow& r : rows) {
     auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
@@ -209,14 +218,17 @@ void add_bench_options(CLI::App& cmd, const std::function<void()>& register_rows
     // With --json the JSON alone goes to stdout; Google Benchmark's own lines to stderr.
     FILE* human = *json ? stderr : stdout;
     const std::string device_name = device().info().name;
-    std::fprintf(human, "device: %s\n", device_name.c_str());
+    const std::string machine = "device: " + device_name + ", tile profile " +
+                                device().info().tiles->name + "\nhost CPU: " + describe_host_cpu() +
+                                "\n";
+    std::fputs(machine.c_str(), human);
     CollectingReporter reporter(*json);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     const std::vector<TableRow> rows = table_rows(reporter);
     if (*json)
       std::printf("%s\n", json_rows(device_name, rows).c_str());
     else
-      print_table(rows);
+      print_table(machine, rows);
     benchmark::Shutdown();
   });
 }

@@ -1,0 +1,82 @@
+#include "runtime/tile_profile.h"
+
+#include <array>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+namespace vkg {
+namespace {
+
+TileProfile gpu_profile() {
+  TileProfile p;
+  p.name = "gpu";
+  p.big_m = p.big_n = p.small_m = p.small_n = p.small_n_narrow = 4;
+  p.gathered_m = 0;
+  p.winograd_columns = 0;
+  p.cpu = false;
+  return p;
+}
+
+// Measured with `vkgesture bench --filter 'model/(reconstruction|inference)'` under each
+// VKG_TILE_PROFILE (docs/benchmarks.md#tile-profiles).
+TileProfile lavapipe_avx512() {
+  TileProfile p;
+  p.name = "lavapipe-avx512";
+  return p;
+}
+
+TileProfile lavapipe_avx2() {
+  TileProfile p;
+  p.name = "lavapipe-avx2";
+  return p;
+}
+
+// The candidates each measured default was chosen among: one knob changed from the AVX-512
+// profile each.
+TileProfile candidate(const char* name, void (*change)(TileProfile&)) {
+  TileProfile p = lavapipe_avx512();
+  p.name = name;
+  change(p);
+  return p;
+}
+
+const std::array<TileProfile, 9>& all_profiles() {
+  static const std::array<TileProfile, 9> profiles = {
+      gpu_profile(),
+      lavapipe_avx512(),
+      lavapipe_avx2(),
+      candidate("big-16x8", [](TileProfile& p) { p.big_n = 8; }),
+      candidate("big-8x16", [](TileProfile& p) { p.big_m = 8; }),
+      candidate("untall", [](TileProfile& p) { p.gathered_m = 0; }),
+      candidate("k-unroll-4", [](TileProfile& p) { p.k_unroll = 4; }),
+      candidate("small-8", [](TileProfile& p) { p.small_m = 8; }),
+      candidate("winograd-128", [](TileProfile& p) { p.winograd_columns = 128; }),
+  };
+  return profiles;
+}
+
+const TileProfile& named(const char* name) {
+  for (const TileProfile& p : all_profiles())
+    if (!std::strcmp(p.name, name)) return p;
+  std::string names;
+  for (const TileProfile& p : all_profiles()) {
+    if (!names.empty()) names += ", ";
+    names += p.name;
+  }
+  throw std::invalid_argument("VKG_TILE_PROFILE=" + std::string(name) +
+                              " names no tile profile; the profiles are " + names);
+}
+
+}  // namespace
+
+std::span<const TileProfile> tile_profiles() { return all_profiles(); }
+
+const TileProfile& choose_tile_profile(VkPhysicalDeviceType type) {
+  if (const char* forced = std::getenv("VKG_TILE_PROFILE"); forced && *forced)
+    return named(forced);
+  if (type != VK_PHYSICAL_DEVICE_TYPE_CPU) return named("gpu");
+  return named(host_cpu().driver_isa >= VectorIsa::Avx512 ? "lavapipe-avx512" : "lavapipe-avx2");
+}
+
+}  // namespace vkg
