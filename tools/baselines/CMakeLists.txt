@@ -5,10 +5,14 @@ find_package(OpenMP REQUIRED)
 add_executable(vkgesture-baselines vkgesture_baselines.cpp eigen_baseline.cpp
                                    pytorch_baseline.cpp)
 vkg_target_defaults(vkgesture-baselines)
-# The Eigen baseline runs at the host CPU's best (AVX-512 where present) on all cores.
+# The Eigen baseline runs at the host CPU's best (AVX-512 where present) on all cores (OpenMP;
+# OMP_NUM_THREADS sets them). VKG_BASELINES_ARCH=x86-64-v3 builds it as an AVX2 machine would,
+# beside lavapipe under GALLIUM_OVERRIDE_CPU_CAPS=avx (docs/benchmarks.md).
 # GCC 12 reports false maybe-uninitialized warnings inside its AVX-512 intrinsics headers.
+set(VKG_BASELINES_ARCH native CACHE STRING "-march of the Eigen baseline")
 set_source_files_properties(eigen_baseline.cpp PROPERTIES
-  COMPILE_OPTIONS "-march=native;-fopenmp;-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "-march=${VKG_BASELINES_ARCH};-fopenmp;-Wno-maybe-uninitialized"
+  COMPILE_DEFINITIONS "VKG_BASELINES_ARCH=\"${VKG_BASELINES_ARCH}\"")
 target_link_libraries(vkgesture-baselines PRIVATE vkg_bench OpenMP::OpenMP_CXX Eigen3::Eigen)
 # The PyTorch script and the model it imports, copied beside the executable (its default
 # script), so that the binary names no source path and a build folder is self-contained.

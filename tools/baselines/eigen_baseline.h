@@ -1,7 +1,9 @@
 #pragma once
 // The CPU baseline: Eigen's float GEMM on all cores. Its source is built with -march=native
-// and OpenMP, in vkgesture-baselines only, so that the vkgesture binary stays portable.
+// (or VKG_BASELINES_ARCH) and OpenMP, in vkgesture-baselines only, so that the vkgesture binary
+// stays portable.
 #include <memory>
+#include <string>
 
 namespace vkg::bench {
 
@@ -11,6 +13,8 @@ class EigenGemm {
   ~EigenGemm();
   void run();
   static int threads();
+  // Version, threads, -march and the SIMD instruction sets Eigen uses, for the table.
+  static std::string describe();
 
  private:
   struct Impl;

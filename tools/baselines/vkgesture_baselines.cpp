@@ -38,6 +38,7 @@ void register_eigen_benchmarks() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     set_baseline(std::string("gemm/vulkan/") + row.name, "GFLOP/s", base);
+    set_baseline_note(base, EigenGemm::describe());
   }
 }
 

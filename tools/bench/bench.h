@@ -80,6 +80,8 @@ std::span<const GemmRow> gemm_rows();
 // (docs/design.md); a training step is about 3 forwards (forward, backward-data, backward-weight).
 constexpr const char* kModelTraining = "model/reconstruction_step/batch 16";
 constexpr const char* kModelInference = "model/inference_window/batch 1";
+constexpr const char* kModelInferenceSpeechStatistics =
+    "model/inference_window/batch 1, speech statistics";
 constexpr double kModelForwardGflop = 0.68;
 
 void register_gemm_benchmarks();

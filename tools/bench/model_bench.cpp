@@ -52,11 +52,15 @@ void dr2(benchmark::State& state) {
   state.counters["windows/s"] = rate(kBatch);
 }
 
-void inference_window(benchmark::State& state) {
+// `batch_statistics`: the audio path's BatchNorms on the window's own statistics (what
+// generation does), else on the running ones (PyTorch's eval mode, the baseline's).
+void inference_window(benchmark::State& state, bool batch_statistics) {
   nn::ParameterStore store;
   gesture::Audio2Gestures net(store);
   store.allocate(device(), 1);
-  gesture::Generator gen(device(), net, store);
+  gesture::GenerateOptions options;
+  options.batch_statistics = batch_statistics;
+  gesture::Generator gen(device(), net, store, options);
   auto f = values(128 * 29, 2), p = values(59, 3);
   gen.run(f, 128, p);  // compiles the pipelines
   Profile::global().clear();
@@ -85,7 +89,10 @@ void register_model_benchmarks() {
   benchmark::RegisterBenchmark("model/dr2_step/batch 16", dr2)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark(kModelInference, inference_window)
+  benchmark::RegisterBenchmark(kModelInference, inference_window, false)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(kModelInferenceSpeechStatistics, inference_window, true)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   benchmark::RegisterBenchmark("model/generate/60 s of speech", generate_minute)
@@ -95,7 +102,9 @@ void register_model_benchmarks() {
   add_comparison({"training step GFLOP/s (3 x 0.68/window)", kModelTraining, "", "GFLOP/s"});
   add_comparison(
       {"training, full DR² step (batch 16)", "model/dr2_step/batch 16", "", "windows/s"});
-  add_comparison({"inference window (batch 1)", kModelInference, "", "windows/s"});
+  add_comparison({"inference window, running statistics", kModelInference, "", "windows/s"});
+  add_comparison({"inference window, the window's statistics",
+                  kModelInferenceSpeechStatistics, "", "windows/s"});
   add_comparison(
       {"generation of 60 s of speech", "model/generate/60 s of speech", "", "minutes/s"});
 }
