@@ -36,7 +36,7 @@ struct DeviceInfo {
   VkDeviceSize min_texel_buffer_offset_alignment = 0;
   float timestamp_period_ns = 0;
   bool timestamps = false;
-  bool unified_memory = false;  // one memory type that is device-local and host-visible
+  bool unified_memory = false;         // one memory type that is device-local and host-visible
   const TileProfile* tiles = nullptr;  // the register tiles its kernels take (tile_profile.h)
 
   std::string type_name() const;

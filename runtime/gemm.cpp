@@ -122,9 +122,9 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
   uint32_t lanes = std::clamp(info.subgroup_size, 4u, 16u);
   bool tiny = uint64_t(rows) * columns * batch < 64 * 64;
   tile.tile_m = tiny ? 4 : profile.small_m;
-  tile.tile_n = tiny                                   ? 4
+  tile.tile_n = tiny                                 ? 4
                 : columns >= profile.small_n * lanes ? profile.small_n
-                                                       : profile.small_n_narrow;
+                                                     : profile.small_n_narrow;
   tile.local_x = lanes;
   tile.local_y = tiny ? 8 : 2;
   if (columns < lanes * tile.tile_n) {

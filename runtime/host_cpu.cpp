@@ -25,8 +25,10 @@ VectorIsa override_cap(VectorIsa isa) {
   const char* value = std::getenv("GALLIUM_OVERRIDE_CPU_CAPS");
   if (!value) return isa;
   VectorIsa cap = isa;
-  if (!std::strcmp(value, "avx")) cap = VectorIsa::Avx2;
-  else if (!std::strcmp(value, "sse4.1")) cap = VectorIsa::Sse41;
+  if (!std::strcmp(value, "avx"))
+    cap = VectorIsa::Avx2;
+  else if (!std::strcmp(value, "sse4.1"))
+    cap = VectorIsa::Sse41;
   else if (!std::strcmp(value, "nosse") || !std::strcmp(value, "sse") ||
            !std::strcmp(value, "sse2") || !std::strcmp(value, "sse3") ||
            !std::strcmp(value, "ssse3"))
@@ -106,7 +108,8 @@ std::string describe_host_cpu() {
     if (!extensions.empty()) extensions += ' ';
     extensions += e;
   }
-  return cpu.model + " (" + (extensions.empty() ? std::string("no vector extensions") : extensions) +
+  return cpu.model + " (" +
+         (extensions.empty() ? std::string("no vector extensions") : extensions) +
          "); lavapipe targets " + isa_name(cpu.driver_isa) + ", settings: " + lavapipe_settings();
 }
 

@@ -70,11 +70,12 @@ const TileProfile& named(const char* name) {
 
 }  // namespace
 
-std::span<const TileProfile> tile_profiles() { return all_profiles(); }
+std::span<const TileProfile> tile_profiles() {
+  return all_profiles();
+}
 
 const TileProfile& choose_tile_profile(VkPhysicalDeviceType type) {
-  if (const char* forced = std::getenv("VKG_TILE_PROFILE"); forced && *forced)
-    return named(forced);
+  if (const char* forced = std::getenv("VKG_TILE_PROFILE"); forced && *forced) return named(forced);
   if (type != VK_PHYSICAL_DEVICE_TYPE_CPU) return named("gpu");
   return named(host_cpu().driver_isa >= VectorIsa::Avx512 ? "lavapipe-avx512" : "lavapipe-avx2");
 }

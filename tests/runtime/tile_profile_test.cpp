@@ -21,12 +21,16 @@ class ScopedEnv {
  public:
   ScopedEnv(const char* name, const char* value) : name_(name) {
     if (const char* old = std::getenv(name)) old_ = old;
-    if (value) setenv(name, value, 1);
-    else unsetenv(name);
+    if (value)
+      setenv(name, value, 1);
+    else
+      unsetenv(name);
   }
   ~ScopedEnv() {
-    if (old_.empty()) unsetenv(name_);
-    else setenv(name_, old_.c_str(), 1);
+    if (old_.empty())
+      unsetenv(name_);
+    else
+      setenv(name_, old_.c_str(), 1);
   }
 
  private:
@@ -91,8 +95,8 @@ TEST(HostCpu, TheDriversLevelIsTheCpusCappedByTheOverride) {
   } else if (!override_caps) {
     EXPECT_EQ(cpu.driver_isa, cpu.cpu_isa);
   }
-  EXPECT_THAT(describe_host_cpu(), testing::HasSubstr(std::string("lavapipe targets ") +
-                                                      isa_name(cpu.driver_isa)));
+  EXPECT_THAT(describe_host_cpu(),
+              testing::HasSubstr(std::string("lavapipe targets ") + isa_name(cpu.driver_isa)));
 }
 
 TEST(HostCpu, TheSettingsNameWhatIsSet) {

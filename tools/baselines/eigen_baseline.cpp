@@ -43,10 +43,10 @@ int EigenGemm::threads() {
 }
 
 std::string EigenGemm::describe() {
-  return "Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-         "." + std::to_string(EIGEN_MINOR_VERSION) + ", " + std::to_string(threads()) +
-         " threads, built with -march=" VKG_BASELINES_ARCH " (" + Eigen::SimdInstructionSetsInUse() +
-         ")";
+  return "Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
+         std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION) + ", " +
+         std::to_string(threads()) + " threads, built with -march=" VKG_BASELINES_ARCH " (" +
+         Eigen::SimdInstructionSetsInUse() + ")";
 }
 
 }  // namespace vkg::bench

@@ -148,8 +148,8 @@ std::vector<TableRow> table_rows(const CollectingReporter& reporter) {
 // `machine`: the device and host lines, printed again right above the ratios they qualify.
 void print_table(const std::string& machine, const std::vector<TableRow>& rows) {
   std::printf("\n%s", machine.c_str());
-  std::printf("%-44s %12s %-10s %12s %-34s %8s\n", "row", "vkgesture", "unit", "baseline",
-              "(what)", "ratio");
+  std::printf("%-44s %12s %-10s %12s %-34s %8s\n", "row", "vkgesture", "unit", "baseline", "(what)",
+              "ratio");
   for (const TableRow& r : rows) {
     char base[32] = "-", ratio[32] = "-";
     if (!std::isnan(r.baseline)) std::snprintf(base, sizeof base, "%.2f", r.baseline);

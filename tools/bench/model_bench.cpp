@@ -103,8 +103,8 @@ void register_model_benchmarks() {
   add_comparison(
       {"training, full DR² step (batch 16)", "model/dr2_step/batch 16", "", "windows/s"});
   add_comparison({"inference window, running statistics", kModelInference, "", "windows/s"});
-  add_comparison({"inference window, the window's statistics",
-                  kModelInferenceSpeechStatistics, "", "windows/s"});
+  add_comparison({"inference window, the window's statistics", kModelInferenceSpeechStatistics, "",
+                  "windows/s"});
   add_comparison(
       {"generation of 60 s of speech", "model/generate/60 s of speech", "", "minutes/s"});
 }
