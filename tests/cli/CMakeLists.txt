@@ -20,6 +20,13 @@ add_test(NAME cli_bench_json COMMAND vkgesture bench --json --filter "gemm/.*256
 set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
   "\"baseline\": null,\n *\"baseline_label\": \"\",\n *\"baseline_note\": \"\",\n *\"ratio\": null,\n *\"row\": \"gemm 256\\^3\",\n *\"unit\": \"GFLOP/s\",\n *\"value\": [0-9.e+-]+"
   FAIL_REGULAR_EXPRESSION "eigen")
+# Every table names the machine its ratios hold on: the host CPU, what lavapipe targets, its
+# settings and the tile profile.
+add_test(NAME cli_bench_json_machine COMMAND vkgesture bench --json --filter "gemm/.*256\\^3/"
+                                            --min-time 0.01)
+set_tests_properties(cli_bench_json_machine PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION
+  "\"host_cpu\": {\n *\"lavapipe_settings\": \"LP_NUM_THREADS=1\",\n *\"lavapipe_targets\": \"[A-Z0-9.-]+\",\n *\"model\": \"[^\"]+\",\n *\"vector_extensions\": \\[.*\"tile_profile\": \"[a-z0-9-]+\"")
 add_test(NAME cli_baselines_json
          COMMAND vkgesture-baselines --json --filter "gemm/.*256" --min-time 0.01)
 set_tests_properties(cli_baselines_json PROPERTIES PASS_REGULAR_EXPRESSION
