@@ -45,11 +45,12 @@ Result vkgesture(const std::string& args, int ranks = 1) {
              VKGESTURE_BINARY + " " + args);
 }
 
-// lr 1e-8 keeps the weights where they started (Adam moves each by about lr a step), so the
-// five steps compare the same computation five times over rather than how Adam's sign-like
-// first steps amplify rounding.
+// Batch 4 (2 windows a rank) shares its ranks' pipelines with the other suites' --batch 2
+// runs, which a cold shader cache then compiles once. lr 1e-8 keeps the weights where they
+// started (Adam moves each by about lr a step), so the five steps compare the same computation
+// five times over rather than how Adam's sign-like first steps amplify rounding.
 const std::string kTrain =
-    "train --data speaker --batch 8 --width 16 --lr 1e-8 --validate-every 100 ";
+    "train --data speaker --batch 4 --width 16 --lr 1e-8 --validate-every 100 ";
 
 class MpiTraining : public ::testing::Test {
  protected:
@@ -95,7 +96,7 @@ TEST_F(MpiTraining, TwoRanksOfABatchTrainAsOneProcess) {
   Result two = vkgesture(kTrain + "--steps 5 --out two.safetensors", 2);
   ASSERT_EQ(two.status, 0) << two.err;
   // Rank 0 alone speaks: one summary, with the communication time.
-  EXPECT_THAT(two.out, HasSubstr("over 2 ranks (4 windows each): allreduce"));
+  EXPECT_THAT(two.out, HasSubstr("over 2 ranks (2 windows each): allreduce"));
   std::istringstream lines(two.out);
   int summaries = 0;
   for (std::string line; std::getline(lines, line);)
@@ -111,13 +112,13 @@ TEST_F(MpiTraining, TwoRanksOfABatchTrainAsOneProcess) {
   const auto [d_moment, d_name] =
       worst(dir() / "one.safetensors", dir() / "two.safetensors", "optim.discriminator.m");
   EXPECT_LT(d_moment, 1e-4) << d_name;
-  // The generator's moments as a whole: the speaker's first batch holds a pre-activation of
-  // audio.unet.up.3's ReLU within fp32 rounding of its kink (4e-7 of the layer's scale, in a
-  // window drawn twice), which one process's BatchNorm kernels and the synchronised ones round
-  // to different sides: the audio encoder's gradients then differ by per cents (7.5e-2 of a
-  // tensor's largest value after one step of the L1 terms alone, docs/scaling.md), which no
-  // bound on rounding covers; dr2_batchnorm_paths_test checks both kernel paths against the
-  // reference on a batch without such a tie. Without synchronisation they differ by 0.35.
+  // The generator's moments as a whole: a pre-activation within fp32 rounding of a ReLU's kink,
+  // which one process's BatchNorm kernels and the synchronised ones round to different sides,
+  // makes the audio encoder's gradients differ by per cents, which no bound on rounding covers.
+  // Such ties are common (docs/scaling.md: the speaker's first batch of 8 holds one, 7.5e-2 of
+  // a tensor's largest value after one step of the L1 terms alone); dr2_batchnorm_paths_test
+  // checks both kernel paths against the reference on a batch without one. This batch of 4
+  // has none: 3.9e-5; without synchronisation they differ by 1.2.
   const auto [g_moment, g_name] =
       worst(dir() / "one.safetensors", dir() / "two.safetensors", "optim.generator.m");
   EXPECT_LT(g_moment, 0.1) << g_name;
