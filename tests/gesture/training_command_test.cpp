@@ -50,10 +50,16 @@ Result run(const std::string& args, const std::string& out = "/dev/null") {
 
 const std::string kTrain = "train --data speaker --batch 2 --width 16 --validate-every 3 ";
 
+// A checkpoint of one step, which the cases that only read a checkpoint (or craft one from
+// it) share: each train process pays for the device, the validation layer and its pipelines.
+const std::string kOneStep = "one_step.safetensors";
+
 class TrainingCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     Result r = run("make-speaker --out speaker --minutes 0.4 --seed 5");
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = run(kTrain + "--steps 1 --out " + kOneStep);
     ASSERT_EQ(r.status, 0) << r.err;
   }
 };
@@ -93,11 +99,10 @@ TEST_F(TrainingCommand, ResumingEqualsAnUninterruptedRun) {
 }
 
 TEST_F(TrainingCommand, GenerationHasTheAudiosFramesAndRepeats) {
-  ASSERT_EQ(run(kTrain + "--steps 2 --out g.safetensors").status, 0);
   const auto wav = dir() / "speaker" / "clip_000.wav";
   for (const char* out : {"m1.npz", "m2.npz"}) {
-    Result r =
-        run("generate --weights g.safetensors --audio " + wav.string() + " --seed 3 --out " + out);
+    Result r = run("generate --weights " + kOneStep + " --audio " + wav.string() +
+                   " --seed 3 --out " + out);
     ASSERT_EQ(r.status, 0) << r.err;
   }
   EXPECT_EQ(io::read_file(dir() / "m1.npz"), io::read_file(dir() / "m2.npz"));
@@ -110,8 +115,7 @@ TEST_F(TrainingCommand, GenerationHasTheAudiosFramesAndRepeats) {
 }
 
 TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
-  ASSERT_EQ(run(kTrain + "--steps 2 --out e.safetensors").status, 0);
-  Result r = run("evaluate --weights e.safetensors --data speaker --sets 2 --json", "eval.json");
+  Result r = run("evaluate --weights " + kOneStep + " --data speaker --sets 2 --json", "eval.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json table = nlohmann::json::parse(io::read_file(dir() / "eval.json"));
   EXPECT_GE(table.at("clips").get<int>(), 1);
@@ -123,7 +127,7 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
     EXPECT_TRUE(metrics.at(key).at("generated").is_number()) << key;
   }
   EXPECT_TRUE(metrics.at("l1_body").at("mean pose").is_number());
-  // Both ways the seams are measured against the same stretches inside windows (a 2-step
+  // Both ways the seams are measured against the same stretches inside windows (a 1-step
   // network barely differs between windows, so which way has the larger joint is not fixed
   // here; network_test checks Eq. 2 itself exactly).
   for (const char* key : {"seams_visible", "seams_visible_unsmoothed"}) {
@@ -135,10 +139,10 @@ TEST_F(TrainingCommand, EvaluatesItsValidationClipsAgainstTheBaselines) {
   ASSERT_TRUE(table.contains("verdict"));
   EXPECT_EQ(table.at("verdict").size(), 5u);
 
-  r = run("evaluate --weights e.safetensors");
+  r = run("evaluate --weights " + kOneStep);
   EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.err, HasSubstr("--data"));
-  r = run("evaluate --weights e.safetensors --data speaker --reference speaker");
+  r = run("evaluate --weights " + kOneStep + " --data speaker --reference speaker");
   EXPECT_NE(r.status, 0);
 }
 
@@ -234,8 +238,7 @@ TEST_F(TrainingCommand, SigtermLeavesACheckpointThatGenerates) {
 
 // A crafted step count would index the batch buffers with step % 2 < 0 (a crash at -5).
 TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
-  ASSERT_EQ(run(kTrain + "--steps 1 --out step_source.safetensors").status, 0);
-  io::SafeTensors f = io::read_safetensors(dir() / "step_source.safetensors");
+  io::SafeTensors f = io::read_safetensors(dir() / kOneStep);
   for (const char* step : {"-5", "-1", "2", "1e3", "99999999999999999999"}) {
     f.metadata["vkgesture.step"] = step;
     io::write_safetensors(dir() / "crafted_step.safetensors", f);
@@ -252,8 +255,7 @@ TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
 }
 
 TEST_F(TrainingCommand, ANegativeRunningVarianceIsRefused) {
-  ASSERT_EQ(run(kTrain + "--steps 1 --out var_source.safetensors").status, 0);
-  io::SafeTensors f = io::read_safetensors(dir() / "var_source.safetensors");
+  io::SafeTensors f = io::read_safetensors(dir() / kOneStep);
   for (io::SafeTensor& t : f.tensors)
     if (t.name == "audio.c1.bn.running_var") {
       const float minus_one = -1;
@@ -343,8 +345,7 @@ TEST_F(TrainingCommand, TheTemporaryFilesOfAKilledRunAreRemoved) {
 }
 
 TEST_F(TrainingCommand, CheckpointsWithoutTrainingStateAreNamed) {
-  ASSERT_EQ(run(kTrain + "--steps 1 --out full.safetensors").status, 0);
-  io::SafeTensors f = io::read_safetensors(dir() / "full.safetensors");
+  io::SafeTensors f = io::read_safetensors(dir() / kOneStep);
   io::SafeTensors bare;
   for (const auto& t : f.tensors)
     if (!t.name.starts_with("disc.") && !t.name.starts_with("optim.")) bare.tensors.push_back(t);
