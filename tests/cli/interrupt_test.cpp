@@ -127,8 +127,11 @@ std::vector<Case> cases() {
        ".s.mp4.tmp",
        {},
        {}},
+      // The smallest speaker the demo trains on (3 clips, 1 held out): the training is where
+      // it is stopped, and the speaker and fit before it are seconds per case.
       {"demo",
-       {"demo", "--quick", "--train-minutes", "0.5", "--width", "16", "--out", "demo"},
+       {"demo", "--quick", "--speaker-minutes", "0.6", "--train-minutes", "0.5", "--width", "16",
+        "--out", "demo"},
        "[3] fit",
        "",
        {},
