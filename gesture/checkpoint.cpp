@@ -1,5 +1,6 @@
 #include "gesture/checkpoint.h"
 
+#include <charconv>
 #include <cstring>
 
 #include "io/error.h"
@@ -63,6 +64,19 @@ const std::string& metadata(const io::SafeTensors& file, const std::string& key,
     throw InputError(where + ": no __metadata__ '" + key +
                      "' (weights without training metadata: a bare state dict?)");
   return it->second;
+}
+
+int64_t checkpoint_step(const io::SafeTensors& file, const std::string& where) {
+  // More steps than any run makes (a step takes milliseconds at least), small enough that the
+  // BatchNorm counters stay far from overflowing int64.
+  constexpr int64_t kMaxSteps = 1'000'000'000'000;
+  const std::string& step = metadata(file, "vkgesture.step", where);
+  int64_t value = -1;
+  const auto [end, error] = std::from_chars(step.data(), step.data() + step.size(), value);
+  if (error != std::errc() || end != step.data() + step.size() || value < 0 || value > kMaxSteps)
+    throw InputError(where + ": __metadata__ 'vkgesture.step' is '" + step +
+                     "'; expected a step count from 0 to " + std::to_string(kMaxSteps));
+  return value;
 }
 
 }  // namespace vkg::gesture

@@ -49,4 +49,10 @@ bool read_optimizer_state(const io::SafeTensors& file, const std::string& name, 
 const std::string& metadata(const io::SafeTensors& file, const std::string& key,
                             const std::string& where);
 
+// The step count under "vkgesture.step": a plain count from 0 to 10^12, or an InputError. A
+// crafted one must not index the batch buffers out of bounds (step % 2) or overflow the
+// BatchNorm counters (3 per step); train --resume checks it before it makes the device, so a
+// bad checkpoint is refused at once.
+int64_t checkpoint_step(const io::SafeTensors& file, const std::string& where);
+
 }  // namespace vkg::gesture

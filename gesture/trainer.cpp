@@ -1,7 +1,6 @@
 #include "gesture/trainer.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -19,9 +18,6 @@ namespace {
 using speaker::WindowStart;
 
 constexpr size_t kInitialPoses = 16;
-// More steps than any run makes (a step takes milliseconds at least), small enough that the
-// BatchNorm counters (3 per step) stay far from overflowing int64.
-constexpr int64_t kMaxSteps = 1'000'000'000'000;
 
 // Sums of |y - target| per part (face, body, hands) over whole validation clips, and the
 // upper-body joints' L1div and jitter weighted by frames (as metrics::evaluate pools them),
@@ -323,17 +319,11 @@ void Trainer::resume(const io::SafeTensors& file, const std::string& where) {
                               where))
       throw InputError(where + ": no discriminator optimizer state (optim.discriminator.*)");
   }
-  // The step picks the batch buffer (steps_ % 2) and the batches drawn next, and is counted
-  // three times a step into BatchNorm's num_batches_tracked: a crafted one must not index
-  // out of bounds or overflow, so it is a plain count that agrees with Adam's.
-  const std::string& step = metadata(file, "vkgesture.step", where);
-  int64_t value = -1;
-  const auto [end, error] = std::from_chars(step.data(), step.data() + step.size(), value);
-  if (error != std::errc() || end != step.data() + step.size() || value < 0 || value > kMaxSteps)
-    throw InputError(where + ": __metadata__ 'vkgesture.step' is '" + step +
-                     "'; expected a step count from 0 to " + std::to_string(kMaxSteps));
+  // The step picks the batch buffer (steps_ % 2) and the batches drawn next, so it is a plain
+  // count that agrees with Adam's.
+  const int64_t value = checkpoint_step(file, where);
   if (value != g.step)
-    throw InputError(where + ": __metadata__ 'vkgesture.step' is " + step +
+    throw InputError(where + ": __metadata__ 'vkgesture.step' is " + std::to_string(value) +
                      " but optim.generator.step is " + std::to_string(g.step) +
                      "; expected the same step count");
   step_->restore(g, d);

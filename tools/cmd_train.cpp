@@ -18,6 +18,7 @@
 
 #include "body/model.h"
 #include "body/procedural.h"
+#include "gesture/checkpoint.h"
 #include "gesture/training_log.h"
 #include "gesture/weights.h"
 #include "io/atomic_file.h"
@@ -167,6 +168,7 @@ std::optional<io::SafeTensors> prepare(const CLI::App& cmd, TrainArgs& args) {
   if (args.resume) {
     checkpoint = io::read_safetensors(args.out);
     take_saved_options(cmd, *checkpoint, args.out.string(), args);
+    gesture::checkpoint_step(*checkpoint, args.out.string());
   }
   args.options.gan = !args.no_gan;
   // From the start: a signal while the data loads still ends with a checkpoint. SIGHUP too

@@ -247,6 +247,13 @@ TEST_F(TrainingCommand, ACraftedStepCountIsRefused) {
     EXPECT_THAT(r.err, HasSubstr("crafted_step.safetensors: __metadata__ 'vkgesture.step' is "))
         << step;
   }
+  // Refused before the device is made: not a single device allocation (the first one fails
+  // under VKG_FAULT=alloc@1) is reached.
+  ::setenv("VKG_FAULT", "alloc@1", 1);
+  Result early = run(kTrain + "--steps 3 --out crafted_step.safetensors --resume");
+  ::unsetenv("VKG_FAULT");
+  EXPECT_EQ(early.status, 2) << early.err;
+  EXPECT_THAT(early.err, HasSubstr("crafted_step.safetensors: __metadata__ 'vkgesture.step' is "));
   f.metadata["vkgesture.config"] = R"({"batch": -3})";
   io::write_safetensors(dir() / "crafted_step.safetensors", f);
   Result r = run(kTrain + "--steps 3 --out crafted_step.safetensors --resume");
