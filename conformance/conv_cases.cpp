@@ -5,6 +5,7 @@
 // aligned and odd offsets inside larger buffers; accumulating variants start from random prior
 // values.
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "conformance/families.h"
@@ -429,26 +430,45 @@ void add_tile_plan_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_
       linear(17, 65, 7),
   };
   // clang-format on
-  for (const auto& [plan_name, tile] : plans)
-    for (size_t index = 0; index < awkward.size(); ++index) {
-      const Spec& spec = awkward[index];
-      static const char* names[] = {"conv2d", "conv1d", "conv_transpose1d", "linear"};
-      std::string kernel = std::string(names[int(spec.op)]) + "_" + plan_name;
-      uint32_t offset = index % 2 ? 3 : 4;
-      std::string name = describe(spec) + (offset % 4 ? " odd offset" : "");
-      for (auto [suffix, pass] : {std::pair{"", Pass::Forward},
-                                  {"_backward_data", Pass::Data},
-                                  {"_backward_weight", Pass::Weight}}) {
-        uint32_t case_seed = seed;
-        seed += 10;
-        bool acc = pass == Pass::Weight || index % 2 == 1;
-        cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
-                         [spec = forcing(spec, {.conv_tile = tile}), pass, acc, offset, case_seed](
-                             Device& d, const Tolerance& t) {
-                           return run(d, spec, pass, acc, offset, case_seed, t);
-                         }});
+  // Each plan takes every other shape of each op (the first, third, ... for even plans, the
+  // second, fourth, ... for odd ones; an op with one shape always), alternating aligned and odd
+  // offsets (and, with odd ones, accumulation) within the op from its own starting parity. So
+  // every plan still runs each op's three passes, at both offsets and with and without
+  // accumulation where the op has two shapes, and every shape runs under two or three plans:
+  // each (plan, shape) pair is a few pipelines, and a big tile's take lavapipe seconds each to
+  // compile.
+  static const char* names[] = {"conv2d", "conv1d", "conv_transpose1d", "linear"};
+  for (uint32_t plan_index = 0; plan_index < std::size(plans); ++plan_index) {
+    const auto& [plan_name, tile] = plans[plan_index];
+    uint32_t group_begin = 0;
+    while (group_begin < awkward.size()) {
+      uint32_t group_end = group_begin;
+      while (group_end < awkward.size() && awkward[group_end].op == awkward[group_begin].op)
+        ++group_end;
+      uint32_t group_size = group_end - group_begin, taken = 0;
+      for (uint32_t k = 0; k < group_size; ++k) {
+        if (group_size > 1 && (k + plan_index) % 2) continue;
+        const Spec& spec = awkward[group_begin + k];
+        bool odd = (taken++ + plan_index) % 2;
+        uint32_t offset = odd ? 3 : 4;
+        std::string kernel = std::string(names[int(spec.op)]) + "_" + plan_name;
+        std::string name = describe(spec) + (odd ? " odd offset" : "");
+        for (auto [suffix, pass] : {std::pair{"", Pass::Forward},
+                                    {"_backward_data", Pass::Data},
+                                    {"_backward_weight", Pass::Weight}}) {
+          uint32_t case_seed = seed;
+          seed += 10;
+          bool acc = pass == Pass::Weight || odd;
+          cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
+                           [spec = forcing(spec, {.conv_tile = tile}), pass, acc, offset,
+                            case_seed](Device& d, const Tolerance& t) {
+                             return run(d, spec, pass, acc, offset, case_seed, t);
+                           }});
+        }
       }
+      group_begin = group_end;
     }
+  }
 }
 
 void add_winograd_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <tuple>
+#include <vector>
 
 #include "conformance/families.h"
 #include "runtime/gemm.h"
@@ -145,7 +147,26 @@ std::vector<Case> gemm_cases() {
   // Every kernel variant, whatever this device would choose: the GPU tile, the big and
   // small CPU tiles, an odd local size with x along the columns and along the rows, and the
   // storage-buffer fallback. (The shapes above take the CPU's tiny, small and big tiles both
-  // ways on a CPU driver.)
+  // ways on a CPU driver.) Each plan runs every operand load of gemm_matrix.glsl: A and B each
+  // as stored and transposed, each with one-float and four-float fetches. The loads of A and B
+  // are independent, so four pipelines a plan pair them up and cover all eight; a pipeline is
+  // a compile (seconds for the big tiles), a shape is not, so each pairing gets every edge
+  // shape. Shapes with no dimension a multiple of 4 give no four-float fetches; the shapes of
+  // a pairing give the same fetches, so one pipeline serves them all.
+  struct Pairing {
+    bool trans_a, trans_b;
+    std::vector<std::tuple<uint32_t, uint32_t, uint32_t>> shapes;  // m, n, k
+  };
+  const Pairing pairings[] = {
+      // A stored (k odd: one float), B stored (n odd: one float).
+      {false, false, {{1, 1, 1}, {7, 13, 3}, {17, 65, 33}, {129, 63, 65}}},
+      // A stored, B transposed, both with four-float fetches along k (k % 4 == 0).
+      {false, true, {{1, 1, 4}, {7, 13, 8}, {17, 65, 32}, {129, 64, 64}, {64, 129, 8}}},
+      // A transposed (m % 4 == 0), B stored (n % 4 == 0): four-float fetches along m and n.
+      {true, false, {{4, 4, 1}, {8, 12, 3}, {64, 128, 65}, {128, 64, 33}}},
+      // A transposed (m odd), B transposed (k odd): one float each.
+      {true, true, {{1, 1, 1}, {7, 13, 3}, {17, 65, 33}, {129, 64, 65}}},
+  };
   const std::pair<const char*, GemmPlan> plans[] = {
       {"gpu4x4", {true, false, false, {4, 4, 8, 16, 16}}},
       {"cpu16x16", {true, false, false, {16, 16, 8, 16, 8}}},
@@ -155,22 +176,17 @@ std::vector<Case> gemm_cases() {
       {"ssbo", {false, false, false, {8, 8, 8, 8, 8}}},
   };
   for (const auto& [plan_name, plan] : plans)
-    for (int ta = 0; ta < 2; ++ta)
-      for (int tb = 0; tb < 2; ++tb)
-        for (auto [m, n, k] : {std::tuple{1u, 1u, 1u},
-                               {7u, 13u, 3u},
-                               {17u, 65u, 33u},
-                               {129u, 64u, 65u},
-                               {64u, 129u, 8u}}) {
-          GemmShape s{m, n, k, bool(ta), bool(tb)};
-          s.beta = 0.5f;
-          uint32_t case_seed = seed++;
-          GemmPlan p = plan;
-          cases.push_back({std::string("gemm_") + plan_name, describe(s), tol,
-                           [s, p, case_seed](Device& d, const Tolerance& tl) {
-                             return run_gemm(d, s, Inputs::Random, tl, case_seed, p);
-                           }});
-        }
+    for (const Pairing& pairing : pairings)
+      for (auto [m, n, k] : pairing.shapes) {
+        GemmShape s{m, n, k, pairing.trans_a, pairing.trans_b};
+        s.beta = 0.5f;
+        uint32_t case_seed = seed++;
+        GemmPlan p = plan;
+        cases.push_back({std::string("gemm_") + plan_name, describe(s), tol,
+                         [s, p, case_seed](Device& d, const Tolerance& tl) {
+                           return run_gemm(d, s, Inputs::Random, tl, case_seed, p);
+                         }});
+      }
   // Large enough to take the big CPU tile and several workgroups in both directions.
   add("gemm", {300, 520, 96}, Inputs::Random, tol);
   add("gemm", {256, 512, 64, true, true}, Inputs::Random, tol);
