@@ -94,7 +94,8 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
   const TileProfile& profile = *info.tiles;
   GemmTile tile;
   if (!profile.cpu) {
-    tile.tile_m = tile.tile_n = profile.big_m;
+    tile.tile_m = profile.big_m;
+    tile.tile_n = profile.big_n;
     tile.local_x = tile.local_y = 16;
     return tile;
   }
