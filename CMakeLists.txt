@@ -48,8 +48,10 @@ endif()
 function(vkg_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  vkg_batch_sources(${target})
 endfunction()
 
+include(cmake/BuildSpeed.cmake)
 include(cmake/Shaders.cmake)
 
 # Each module folder owns its CMakeLists.txt; the order follows the dependency direction.

@@ -20,7 +20,7 @@ constexpr double kTopDb = 80;
 constexpr int kLag = 1;
 // Frames per DFT call: enough rows for cv::dft to amortise its setup, few enough that a block
 // (rows x fft complex values) stays a few MB.
-constexpr int kBlockFrames = 128;
+constexpr int kOnsetBlockFrames = 128;
 
 void check_options(const OnsetOptions& o) {
   if (o.hop <= 0 || o.fft <= 1 || o.mels <= 0)
@@ -120,8 +120,8 @@ std::vector<float> log_mel_spectrogram(std::span<const float> samples, const Ons
   std::vector<float> db(frames * mels);
 
   cv::Mat rows, spectrum;
-  for (size_t first = 0; first < frames; first += kBlockFrames) {
-    const int count = static_cast<int>(std::min<size_t>(kBlockFrames, frames - first));
+  for (size_t first = 0; first < frames; first += kOnsetBlockFrames) {
+    const int count = static_cast<int>(std::min<size_t>(kOnsetBlockFrames, frames - first));
     rows.create(count, o.fft, CV_32F);
     for (int r = 0; r < count; ++r) {
       float* row = rows.ptr<float>(r);

@@ -13,13 +13,13 @@
 namespace vkg::audio {
 namespace {
 
-constexpr int kWindow = 640;        // 40 ms
-constexpr int kCentreWindow = 400;  // 25 ms, the spectral window
-constexpr int kFftSize = 1024;      // >= window + max lag, so the circular correlation never wraps
+constexpr int kPitchWindow = 640;    // 40 ms
+constexpr int kCentreWindow = 400;   // 25 ms, the spectral window
+constexpr int kPitchFftSize = 1024;  // >= window + max lag, so the circular correlation never wraps
 constexpr int kMinLag = kSpeechRate / 400;
 constexpr int kMaxLag = kSpeechRate / 60 + 1;
 constexpr double kReferenceHz = 150;
-constexpr float kVoicedThreshold = 0.5f;
+constexpr float kPitchVoicedThreshold = 0.5f;
 // Mean-square level (-70 dBFS) below which correlations and voicing are damped towards zero,
 // so that near-silence does not look periodic.
 constexpr double kNoiseFloor = 1e-7;
@@ -27,19 +27,19 @@ constexpr double kNoiseFloor = 1e-7;
 // correlates at two and three periods, and those must not read as an octave down.
 constexpr double kPeakTolerance = 0.05;
 constexpr size_t kReach = 2;  // frames either side: 20 ms
-constexpr int kBlockFrames = 256;
+constexpr int kPitchBlockFrames = 256;
 
 // Picks the period from one frame's autocorrelation; `x` is the mean-removed window and
 // `centre_power` the mean square of the 25 ms around its centre, before the mean removal.
 PitchFrame estimate(const float* x, const float* acf, double centre_power) {
-  double cum[kWindow + 1];
+  double cum[kPitchWindow + 1];
   cum[0] = 0;
-  for (int i = 0; i < kWindow; ++i) cum[i + 1] = cum[i] + double{x[i]} * x[i];
+  for (int i = 0; i < kPitchWindow; ++i) cum[i + 1] = cum[i] + double{x[i]} * x[i];
   double nccf[kMaxLag + 2];
   for (int lag = kMinLag - 1; lag <= kMaxLag + 1; ++lag) {
-    double head = cum[kWindow - lag];
-    double tail = cum[kWindow] - cum[lag];
-    double damping = (kWindow - lag) * kNoiseFloor;
+    double head = cum[kPitchWindow - lag];
+    double tail = cum[kPitchWindow] - cum[lag];
+    double damping = (kPitchWindow - lag) * kNoiseFloor;
     nccf[lag] = acf[lag] / std::sqrt(head * tail + damping * damping);
   }
   int chosen = kMinLag;
@@ -70,7 +70,7 @@ PitchFrame estimate(const float* x, const float* acf, double centre_power) {
 std::vector<bool> pitch_anchors(const std::vector<PitchFrame>& frames) {
   const size_t n = frames.size();
   std::vector<bool> voiced(n), anchors(n);
-  for (size_t i = 0; i < n; ++i) voiced[i] = frames[i].voicing >= kVoicedThreshold;
+  for (size_t i = 0; i < n; ++i) voiced[i] = frames[i].voicing >= kPitchVoicedThreshold;
   for (size_t i = 0; i < n; ++i) {
     size_t count = 0;
     for (size_t k = i < kReach ? 0 : i - kReach; k < std::min(n, i + kReach + 1); ++k)
@@ -121,22 +121,22 @@ void bridge(std::vector<PitchFrame>& frames, const std::vector<bool>& anchors) {
 std::vector<PitchFrame> track_pitch(std::span<const float> speech, size_t frames, int hop) {
   std::vector<PitchFrame> out(frames);
   cv::Mat windows, spectrum, power, acf;
-  std::vector<double> centre_power(kBlockFrames);
-  for (size_t first = 0; first < frames; first += kBlockFrames) {
-    const int rows = static_cast<int>(std::min<size_t>(kBlockFrames, frames - first));
-    windows = cv::Mat::zeros(rows, kFftSize, CV_32F);
+  std::vector<double> centre_power(kPitchBlockFrames);
+  for (size_t first = 0; first < frames; first += kPitchBlockFrames) {
+    const int rows = static_cast<int>(std::min<size_t>(kPitchBlockFrames, frames - first));
+    windows = cv::Mat::zeros(rows, kPitchFftSize, CV_32F);
     for (int r = 0; r < rows; ++r) {
       float* row = windows.ptr<float>(r);
       int64_t centre = static_cast<int64_t>(first + r) * hop;
-      copy_window(speech, centre - kWindow / 2, std::span<float>(row, kWindow));
+      copy_window(speech, centre - kPitchWindow / 2, std::span<float>(row, kPitchWindow));
       double power = 0;
-      for (int i = (kWindow - kCentreWindow) / 2; i < (kWindow + kCentreWindow) / 2; ++i)
+      for (int i = (kPitchWindow - kCentreWindow) / 2; i < (kPitchWindow + kCentreWindow) / 2; ++i)
         power += double{row[i]} * row[i];
       centre_power[r] = power / kCentreWindow;
       double mean = 0;
-      for (int i = 0; i < kWindow; ++i) mean += row[i];
-      mean /= kWindow;
-      for (int i = 0; i < kWindow; ++i) row[i] -= static_cast<float>(mean);
+      for (int i = 0; i < kPitchWindow; ++i) mean += row[i];
+      mean /= kPitchWindow;
+      for (int i = 0; i < kPitchWindow; ++i) row[i] -= static_cast<float>(mean);
     }
     cv::dft(windows, spectrum, cv::DFT_ROWS);
     cv::mulSpectrums(spectrum, spectrum, power, cv::DFT_ROWS, true);

@@ -18,7 +18,7 @@ constexpr double kMaxRotation = 1e3;     // radians of axis-angle
 constexpr double kMaxTranslation = 1e4;  // metres
 constexpr double kMaxCoefficient = 1e3;  // betas and expression coefficients
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) {
+[[noreturn]] void fail_motion(const std::string& where, const std::string& what) {
   throw InputError(where + ": " + what);
 }
 
@@ -26,19 +26,19 @@ constexpr double kMaxCoefficient = 1e3;  // betas and expression coefficients
 std::vector<double> checked_floats(const io::Array& array, const std::string& where,
                                    double max_magnitude) {
   if (array.dtype.size() < 2 || array.dtype[1] != 'f')
-    fail(where, "expected float32 or float64, got dtype '" + array.dtype + "'");
+    fail_motion(where, "expected float32 or float64, got dtype '" + array.dtype + "'");
   std::vector<double> values = io::to_double(array, where);
   io::require_finite(values, where);
   for (size_t i = 0; i < values.size(); ++i)
     if (std::abs(values[i]) > max_magnitude)
-      fail(where, "element " + std::to_string(i) + " = " + std::to_string(values[i]) +
-                      " is out of range (|value| <= " + std::to_string(max_magnitude) + ")");
+      fail_motion(where, "element " + std::to_string(i) + " = " + std::to_string(values[i]) +
+                             " is out of range (|value| <= " + std::to_string(max_magnitude) + ")");
   return values;
 }
 
-std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
-                                const std::vector<size_t>& shape, double max_magnitude,
-                                io::Array* array_out) {
+std::vector<double> read_motion_floats(const io::NpzReader& npz, const std::string& key,
+                                       const std::vector<size_t>& shape, double max_magnitude,
+                                       io::Array* array_out) {
   io::Array array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   std::vector<double> values = checked_floats(array, npz.where(key), max_magnitude);
@@ -53,7 +53,7 @@ std::string read_text(const io::NpzReader& npz, const std::string& key,
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), text) == allowed.end()) {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(npz.where(key), "'" + text + "' is not one of " + list);
+    fail_motion(npz.where(key), "'" + text + "' is not one of " + list);
   }
   return text;
 }
@@ -61,8 +61,8 @@ std::string read_text(const io::NpzReader& npz, const std::string& key,
 void require_count(const io::NpzReader& npz, const std::string& key, size_t got, int minimum,
                    const std::string& unit) {
   if (got < size_t(std::max(minimum, 0)))
-    fail(npz.where(key), "expected at least " + std::to_string(minimum) + " " + unit + ", got " +
-                             std::to_string(got));
+    fail_motion(npz.where(key), "expected at least " + std::to_string(minimum) + " " + unit +
+                                    ", got " + std::to_string(got));
 }
 
 // A `model` key holding BEAT2's 'smplx2020'; any other `model` member (a number, a pickled
@@ -87,7 +87,7 @@ const char* hand_convention_name(HandConvention convention) {
 HandConvention parse_hand_convention(const std::string& text, const std::string& where) {
   if (text == "absolute") return HandConvention::Absolute;
   if (text == "relative") return HandConvention::Relative;
-  fail(where, "'" + text + "' is not a hand convention (absolute or relative)");
+  fail_motion(where, "'" + text + "' is not a hand convention (absolute or relative)");
 }
 
 FrameParams<double> Motion::frame(const Model& model, int t) const {
@@ -113,22 +113,23 @@ Motion read_motion(const std::filesystem::path& path, const MotionReadOptions& o
   io::NpzReader npz(path);
   Motion m;
   io::Array array;
-  m.poses = read_floats(npz, "poses", {io::kAny, size_t(kFullPose)}, kMaxRotation, &array);
-  if (array.shape[0] == 0) fail(npz.where("poses"), "has no frames");
+  m.poses = read_motion_floats(npz, "poses", {io::kAny, size_t(kFullPose)}, kMaxRotation, &array);
+  if (array.shape[0] == 0) fail_motion(npz.where("poses"), "has no frames");
   if (array.shape[0] > size_t(std::numeric_limits<int>::max()))
-    fail(npz.where("poses"), "has more frames than can be counted");
+    fail_motion(npz.where("poses"), "has more frames than can be counted");
   m.frames = static_cast<int>(array.shape[0]);
   const size_t T = size_t(m.frames);
-  m.translation = read_floats(npz, "trans", {T, 3}, kMaxTranslation, &array);
+  m.translation = read_motion_floats(npz, "trans", {T, 3}, kMaxTranslation, &array);
 
   io::Array betas = npz.read("betas");
   if (betas.shape.size() != 1 && !(betas.shape.size() == 2 && betas.shape[0] == 1))
-    fail(npz.where("betas"), "expected shape [N] or [1, N], got " + io::shape_string(betas.shape));
+    fail_motion(npz.where("betas"),
+                "expected shape [N] or [1, N], got " + io::shape_string(betas.shape));
   m.betas = checked_floats(betas, npz.where("betas"), kMaxCoefficient);
   require_count(npz, "betas", m.betas.size(), options.min_betas, "values");
 
   if (npz.contains("expressions")) {
-    m.expressions = read_floats(npz, "expressions", {T, io::kAny}, kMaxCoefficient, &array);
+    m.expressions = read_motion_floats(npz, "expressions", {T, io::kAny}, kMaxCoefficient, &array);
     require_count(npz, "expressions", array.shape[1], options.min_expression,
                   "coefficients per frame");
   } else {
@@ -142,23 +143,23 @@ Motion read_motion(const std::filesystem::path& path, const MotionReadOptions& o
     const bool integer = rate.dtype.size() >= 2 && (rate.dtype[1] == 'i' || rate.dtype[1] == 'u');
     const double value =
         integer ? io::to_double(rate, where)[0] : checked_floats(rate, where, 1e6)[0];
-    if (!(value > 0 && value <= 1e6)) fail(where, "must be in (0, 1e6] frames per second");
+    if (!(value > 0 && value <= 1e6)) fail_motion(where, "must be in (0, 1e6] frames per second");
     m.frame_rate = value;
   }
   m.gender = read_text(npz, "gender", {"neutral", "male", "female"}, "neutral");
   m.surface_model_type = read_text(npz, "surface_model_type", {}, "smplx");
   if (m.surface_model_type != "smplx")
-    fail(npz.where("surface_model_type"),
-         "'" + m.surface_model_type + "' motions are not SMPL-X motions (expected 'smplx')");
+    fail_motion(npz.where("surface_model_type"),
+                "'" + m.surface_model_type + "' motions are not SMPL-X motions (expected 'smplx')");
   m.origin = read_text(npz, "origin", {"generated", "fitted", "synthetic"}, "");
   std::optional<HandConvention> stored;
   if (npz.contains("hands_convention"))
     stored = parse_hand_convention(read_text(npz, "hands_convention", {}, ""),
                                    npz.where("hands_convention"));
   if (stored && options.hands && *stored != *options.hands)
-    fail(npz.where("hands_convention"),
-         std::string("the file says '") + hand_convention_name(*stored) +
-             "', the reader was asked for '" + hand_convention_name(*options.hands) + "'");
+    fail_motion(npz.where("hands_convention"),
+                std::string("the file says '") + hand_convention_name(*stored) +
+                    "', the reader was asked for '" + hand_convention_name(*options.hands) + "'");
   // BEAT2's files (EMAGE's `model` 'smplx2020' key, no hands_convention) hold hands relative
   // to the mean hand, as their code reads them.
   const bool beat2 = is_beat2_file(npz);

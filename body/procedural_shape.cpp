@@ -12,9 +12,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kShapePi = 3.14159265358979323846;
 
-double smoothstep(double edge0, double edge1, double x) {
+double shape_smoothstep(double edge0, double edge1, double x) {
   double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
   return t * t * (3 - 2 * t);
 }
@@ -37,7 +37,7 @@ double keyed(const std::vector<std::pair<double, double>>& keys, double s) {
   if (s <= keys.front().first) return keys.front().second;
   for (size_t i = 1; i < keys.size(); ++i)
     if (s <= keys[i].first) {
-      double t = smoothstep(keys[i - 1].first, keys[i].first, s);
+      double t = shape_smoothstep(keys[i - 1].first, keys[i].first, s);
       return keys[i - 1].second + t * (keys[i].second - keys[i - 1].second);
     }
   return keys.back().second;
@@ -81,11 +81,11 @@ class Builder {
     const uint32_t base = uint32_t(shape.vertices.size());
     for (int i = 0; i < t.rings; ++i) {
       double u = double(i + 1) / (t.rings + 1);
-      double s = t.spread * u + (1 - t.spread) * 0.5 * (1 - std::cos(kPi * u));
+      double s = t.spread * u + (1 - t.spread) * 0.5 * (1 - std::cos(kShapePi * u));
       Section sec = t.section(s);
       Vector3d centre = t.start + s * (t.end - t.start) + sec.off1 * n1 + sec.off2 * n2;
       for (int k = 0; k < t.segments; ++k) {
-        const auto [u1, u2] = ring_point(2 * kPi * k / t.segments, sec.power);
+        const auto [u1, u2] = ring_point(2 * kShapePi * k / t.segments, sec.power);
         shape.vertices.push_back(centre + sec.a * u1 * n1 + sec.b * u2 * n2);
       }
     }
@@ -217,7 +217,7 @@ void add_head(Builder& b) {
   t.section = [=](double s) {
     double e = ellipsoid(s);
     // A narrower chin and a fuller back of the skull.
-    double chin = 1 - 0.18 * (1 - smoothstep(0.0, 0.45, s));
+    double chin = 1 - 0.18 * (1 - shape_smoothstep(0.0, 0.45, s));
     return Section{radii.x() * e * chin, radii.z() * e, 0, 0};
   };
   auto& c = b.add(t, Part::Head);

@@ -15,7 +15,7 @@ namespace {
 
 using nn::reference::widen;
 
-struct Shape {
+struct ConcatShape {
   uint32_t batch;
   std::vector<uint32_t> channels;  // per part
   std::vector<uint32_t> inner;     // axes after the channels
@@ -49,7 +49,7 @@ struct Shape {
   }
 };
 
-Result run_concat(Device& device, const Shape& s, bool quads, const Tolerance& tol) {
+Result run_concat(Device& device, const ConcatShape& s, bool quads, const Tolerance& tol) {
   std::vector<std::vector<float>> host;
   std::vector<std::unique_ptr<Placed>> parts;
   std::vector<nn::Tensor> tensors;
@@ -71,7 +71,7 @@ Result run_concat(Device& device, const Shape& s, bool quads, const Tolerance& t
                  nn::reference::concat_channels(spans, s.channels, s.batch, s.inner_size()), tol);
 }
 
-Result run_split(Device& device, const Shape& s, bool accumulate, bool quads,
+Result run_split(Device& device, const ConcatShape& s, bool accumulate, bool quads,
                  const Tolerance& tol) {
   std::vector<float> whole = random_floats(size_t(s.batch) * s.total() * s.inner_size(), 50);
   Placed y(device, whole, s.with(s.total()), quads ? 4 : 2);
@@ -128,12 +128,12 @@ Result run_repeat_backward(Device& device, uint32_t n, uint32_t c, uint32_t t, b
 }  // namespace
 
 std::vector<Case> concat_cases() {
-  const std::vector<Shape> shapes = {
+  const std::vector<ConcatShape> shapes = {
       {1, {1, 3}, {7}},     {3, {256, 32}, {128}}, {3, {13, 257}, {2}}, {1, {32, 32}, {65}},
       {3, {3, 1, 13}, {1}}, {1, {256, 256}, {64}}, {3, {13, 7}, {}},    {3, {1, 32}, {7, 5}}};
   const Tolerance exact{0, 0}, tol{1e-7, 1e-6};
   std::vector<Case> cases;
-  for (const Shape& s : shapes)
+  for (const ConcatShape& s : shapes)
     for (bool quads : {false, true}) {
       std::string name = s.name() + (quads ? " quad-aligned" : "");
       cases.push_back({"concat", name, exact, [s, quads](Device& d, const Tolerance& t) {

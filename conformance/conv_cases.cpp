@@ -75,24 +75,24 @@ std::vector<uint32_t> y_shape(const Spec& c) {
 }
 
 // A tensor's values at `offset` inside a buffer of guards (a few after it too).
-struct Placed {
+struct GuardedTensor {
   Buffer buffer;
   nn::Tensor tensor;
   std::vector<float> values;
   uint32_t offset;
 };
 
-Placed place(Device& device, std::vector<float> values, std::vector<uint32_t> shape,
-             uint32_t offset) {
+GuardedTensor place(Device& device, std::vector<float> values, std::vector<uint32_t> shape,
+                    uint32_t offset) {
   std::vector<float> all(offset + values.size() + 5, kGuard);
   std::copy(values.begin(), values.end(), all.begin() + offset);
-  Placed p{Buffer::of<float>(device, all), {}, std::move(values), offset};
+  GuardedTensor p{Buffer::of<float>(device, all), {}, std::move(values), offset};
   p.tensor = nn::Tensor(p.buffer, std::move(shape), offset);
   return p;
 }
 
 // The output tensor's values, after checking that the guards around it are intact.
-std::vector<float> region(const Placed& p) {
+std::vector<float> region(const GuardedTensor& p) {
   check_guards(p.buffer, p.offset, p.offset + p.values.size(), "the output");
   std::vector<float> all = p.buffer.download<float>();
   return {all.begin() + p.offset, all.begin() + p.offset + p.values.size()};
@@ -108,8 +108,8 @@ void add_prior(std::vector<double>& want, std::vector<double>& scale,
 
 // The op's forward pass; `store` is the accumulate flag or an inference epilogue.
 template <typename Store>
-void record_forward(Recording& rec, const Spec& c, const Placed& x, const Placed& w,
-                    const Placed& b, const Placed& y, const Store& store) {
+void record_forward(Recording& rec, const Spec& c, const GuardedTensor& x, const GuardedTensor& w,
+                    const GuardedTensor& b, const GuardedTensor& y, const Store& store) {
   switch (c.op) {
     case Op::Conv2d:
       nn::record_conv2d(rec, x.tensor, w.tensor, b.tensor, y.tensor, c.conv2d, store);
@@ -149,9 +149,11 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
   Recording rec(device);
   std::vector<double> scale;
   if (pass == Pass::Forward) {
-    Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
-    Placed gb = place(device, b, {s.o}, offset + 1);
-    Placed gy = place(device, poisoned(y, accumulate), y_shape(c), offset + (quad_aligned ? 4 : 2));
+    GuardedTensor gx = place(device, x, x_shape(c), offset),
+                  gw = place(device, w, w_shape(c), offset);
+    GuardedTensor gb = place(device, b, {s.o}, offset + 1);
+    GuardedTensor gy =
+        place(device, poisoned(y, accumulate), y_shape(c), offset + (quad_aligned ? 4 : 2));
     record_forward(rec, c, gx, gw, gb, gy, accumulate);
     rec.submit();
     std::vector<double> want = transposed ? ref::conv_transpose<float>(s, x, w, b, &scale)
@@ -160,8 +162,9 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
     return compare(region(gy), want, tol, scale);
   }
   if (pass == Pass::Data) {
-    Placed gdy = place(device, y, y_shape(c), offset), gw = place(device, w, w_shape(c), offset);
-    Placed gdx =
+    GuardedTensor gdy = place(device, y, y_shape(c), offset),
+                  gw = place(device, w, w_shape(c), offset);
+    GuardedTensor gdx =
         place(device, poisoned(prior_x, accumulate), x_shape(c), offset + (quad_aligned ? 4 : 3));
     switch (c.op) {
       case Op::Conv2d:
@@ -189,9 +192,10 @@ Result run(Device& device, const Spec& c, Pass pass, bool accumulate, uint32_t o
     return compare(region(gdx), want, tol, scale);
   }
   // Weight and bias gradients always accumulate.
-  Placed gx = place(device, x, x_shape(c), offset), gdy = place(device, y, y_shape(c), offset);
-  Placed gdw = place(device, prior_w, w_shape(c), offset + 1);
-  Placed gdb = place(device, prior_b, {s.o}, offset + 2);
+  GuardedTensor gx = place(device, x, x_shape(c), offset),
+                gdy = place(device, y, y_shape(c), offset);
+  GuardedTensor gdw = place(device, prior_w, w_shape(c), offset + 1);
+  GuardedTensor gdb = place(device, prior_b, {s.o}, offset + 2);
   switch (c.op) {
     case Op::Conv2d:
       nn::record_conv2d_backward_weight(rec, gx.tensor, gdy.tensor, gdw.tensor, gdb.tensor,
@@ -237,14 +241,16 @@ Result run_epilogue(Device& device, const Spec& c, float slope, bool normalize, 
   std::vector<float> beta = random_floats(s.o, seed + 5);
   std::vector<float> mean = random_floats(s.o, seed + 6, -0.5f, 0.5f);
   std::vector<float> var = random_floats(s.o, seed + 7, 0.3f, 1.5f);
-  Placed gx = place(device, x, x_shape(c), offset), gw = place(device, w, w_shape(c), offset);
-  Placed gb = place(device, b, {s.o}, offset + 1);
-  Placed ggamma = place(device, gamma, {s.o}, offset + 2),
-         gbeta = place(device, beta, {s.o}, offset + 3),
-         gmean = place(device, mean, {s.o}, offset + 1),
-         gvar = place(device, var, {s.o}, offset + 2);
-  Placed gy = place(device, std::vector<float>(s.y_size(), std::numeric_limits<float>::quiet_NaN()),
-                    y_shape(c), offset + 2);
+  GuardedTensor gx = place(device, x, x_shape(c), offset),
+                gw = place(device, w, w_shape(c), offset);
+  GuardedTensor gb = place(device, b, {s.o}, offset + 1);
+  GuardedTensor ggamma = place(device, gamma, {s.o}, offset + 2),
+                gbeta = place(device, beta, {s.o}, offset + 3),
+                gmean = place(device, mean, {s.o}, offset + 1),
+                gvar = place(device, var, {s.o}, offset + 2);
+  GuardedTensor gy =
+      place(device, std::vector<float>(s.y_size(), std::numeric_limits<float>::quiet_NaN()),
+            y_shape(c), offset + 2);
   nn::BatchNormTensors bn{ggamma.tensor, gbeta.tensor, gmean.tensor, gvar.tensor};
   nn::Epilogue<nn::BatchNormTensors> epilogue{slope, normalize ? &bn : nullptr};
   Recording rec(device);

@@ -13,7 +13,7 @@ namespace {
 
 using nn::reference::widen;
 
-struct Shape {
+struct InterpShape {
   uint32_t batch, channels, n_in, n_out;
   uint32_t rows() const { return batch * channels; }
   std::string name() const {
@@ -22,7 +22,7 @@ struct Shape {
   }
 };
 
-Result run_forward(Device& device, const Shape& s, const Tolerance& tol) {
+Result run_forward(Device& device, const InterpShape& s, const Tolerance& tol) {
   std::vector<float> x = random_floats(size_t(s.rows()) * s.n_in, s.n_in * 31 + s.n_out);
   Placed gx(device, x, {s.batch, s.channels, s.n_in}),
       gy(device, std::vector<float>(size_t(s.rows()) * s.n_out), {s.batch, s.channels, s.n_out}, 6);
@@ -33,7 +33,7 @@ Result run_forward(Device& device, const Shape& s, const Tolerance& tol) {
                  tol);
 }
 
-Result run_backward(Device& device, const Shape& s, bool accumulate, const Tolerance& tol) {
+Result run_backward(Device& device, const InterpShape& s, bool accumulate, const Tolerance& tol) {
   std::vector<float> dy = random_floats(size_t(s.rows()) * s.n_out, s.n_in * 17 + s.n_out);
   std::vector<float> prior = random_floats(size_t(s.rows()) * s.n_in, s.n_in + 5);
   Placed gdy(device, dy, {s.batch, s.channels, s.n_out}),
@@ -58,13 +58,13 @@ Result run_backward(Device& device, const Shape& s, bool accumulate, const Toler
 }  // namespace
 
 std::vector<Case> interp_cases() {
-  const std::vector<Shape> shapes = {{1, 1, 1, 1},     {1, 3, 1, 7},      {3, 1, 2, 4},
-                                     {3, 13, 7, 2},    {1, 257, 64, 128}, {3, 32, 65, 64},
-                                     {1, 13, 128, 65}, {3, 3, 2, 1},      {1, 32, 128, 7},
-                                     {3, 13, 7, 128},  {1, 1, 64, 1},     {3, 257, 2, 65}};
+  const std::vector<InterpShape> shapes = {{1, 1, 1, 1},     {1, 3, 1, 7},      {3, 1, 2, 4},
+                                           {3, 13, 7, 2},    {1, 257, 64, 128}, {3, 32, 65, 64},
+                                           {1, 13, 128, 65}, {3, 3, 2, 1},      {1, 32, 128, 7},
+                                           {3, 13, 7, 128},  {1, 1, 64, 1},     {3, 257, 2, 65}};
   const Tolerance tol{1e-6, 1e-5};
   std::vector<Case> cases;
-  for (const Shape& s : shapes) {
+  for (const InterpShape& s : shapes) {
     cases.push_back({"interpolate_linear", s.name(), tol,
                      [s](Device& d, const Tolerance& t) { return run_forward(d, s, t); }});
     for (bool accumulate : {false, true})

@@ -12,8 +12,8 @@
 namespace vkg::metrics {
 namespace {
 
-constexpr int kJaw = 22;                     // SMPL-X joint order (body/joint_map.h)
-constexpr int kJawFeature = 9 * (kJaw - 1);  // its (R - I) in body::pose_feature's order
+constexpr int kJawJoint = 22;                     // SMPL-X joint order (body/joint_map.h)
+constexpr int kJawFeature = 9 * (kJawJoint - 1);  // its (R - I) in body::pose_feature's order
 constexpr int kJawFeatures = 9;
 // Frames posed by one matrix product: enough to make it compute-bound, few enough that a
 // chunk of a full SMPL-X face stays a few megabytes.
@@ -23,11 +23,11 @@ constexpr int kChunk = 64;
 // transform when they do not rotate themselves.
 std::vector<double> jaw_weights(const body::Model& model) {
   std::array<bool, body::kJoints> below_jaw{};
-  below_jaw[kJaw] = true;
-  for (int j = kJaw + 1; j < body::kJoints; ++j) below_jaw[j] = below_jaw[model.parents[j]];
+  below_jaw[kJawJoint] = true;
+  for (int j = kJawJoint + 1; j < body::kJoints; ++j) below_jaw[j] = below_jaw[model.parents[j]];
   std::vector<double> weights(size_t(model.num_vertices), 0.0);
   for (int v = 0; v < model.num_vertices; ++v)
-    for (int j = kJaw; j < body::kJoints; ++j)
+    for (int j = kJawJoint; j < body::kJoints; ++j)
       if (below_jaw[j]) weights[v] += model.weights[size_t(v) * body::kJoints + j];
   return weights;
 }
@@ -91,7 +91,7 @@ FaceModel::FaceModel(const body::Model& model, std::span<const double> betas)
   // the regressor reads, split into the shape's part and each expression's.
   jaw_rest_.setZero();
   jaw_shift_.setZero(3, expressions_);
-  const double* regressor = model.j_regressor.data() + size_t(kJaw) * model.num_vertices;
+  const double* regressor = model.j_regressor.data() + size_t(kJawJoint) * model.num_vertices;
   for (int v = 0; v < model.num_vertices; ++v) {
     if (regressor[v] == 0.0) continue;
     for (int c = 0; c < 3; ++c) {
@@ -115,7 +115,7 @@ std::vector<double> FaceModel::positions(const body::Motion& motion, int first, 
   for (int f = 0; f < frames; ++f) {
     const size_t t = size_t(first + f);
     for (int e = 0; e < used; ++e) coefficients(e, f) = motion.expressions[t * stride + e];
-    rotations[f] = body::rodrigues(motion.poses.data() + t * body::kFullPose + 3 * kJaw);
+    rotations[f] = body::rodrigues(motion.poses.data() + t * body::kFullPose + 3 * kJawJoint);
     for (int k = 0; k < kJawFeatures; ++k)
       coefficients(expressions_ + k, f) = rotations[f][k] - (k % 4 == 0 ? 1.0 : 0.0);
     joints.col(f) = jaw_rest_ + jaw_shift_ * coefficients.col(f).head(expressions_);

@@ -16,10 +16,10 @@
 namespace vkg::pipeline {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using VideoClock = std::chrono::steady_clock;
 
-double since(Clock::time_point begin) {
-  return std::chrono::duration<double>(Clock::now() - begin).count();
+double seconds_since(VideoClock::time_point begin) {
+  return std::chrono::duration<double>(VideoClock::now() - begin).count();
 }
 
 // Frames of `motion` (growing through `extend` when given) with `samples` (decoded from
@@ -28,7 +28,7 @@ double since(Clock::time_point begin) {
 void encode_video(Device& device, const body::Model& body, const body::Motion& motion,
                   const std::function<bool()>& extend, const audio::Audio& samples,
                   const std::filesystem::path& speech, const std::filesystem::path& out,
-                  const SpeechVideoOptions& options, Clock::time_point begin,
+                  const SpeechVideoOptions& options, VideoClock::time_point begin,
                   const std::atomic<uint32_t>* windows, SpeechVideoTimes& times) {
   render::RenderJob job;
   job.raster.width = options.width;
@@ -63,14 +63,14 @@ void encode_video(Device& device, const body::Model& body, const body::Motion& m
       [&](int64_t t, std::span<const std::byte> px) {
         video->write(px);
         if (t == 0) {
-          times.first_frame = since(begin);
+          times.first_frame = seconds_since(begin);
           if (windows) times.windows_at_first_frame = windows->load();
         }
       },
       extend);
   video->finish();
   times.frames = video->frames_written();
-  times.total = since(begin);
+  times.total = seconds_since(begin);
 }
 
 audio::FeatureTrack speech_track(const audio::Audio& samples, const std::filesystem::path& speech) {
@@ -99,15 +99,15 @@ audio::FeatureTrack generation_track(const audio::Audio& samples,
 body::Motion generate_motion(gesture::GestureModel& model, const std::filesystem::path& speech,
                              uint64_t seed, SpeechVideoTimes* times) {
   gesture::require_feature_source(model, {});
-  const auto begin = Clock::now();
+  const auto begin = VideoClock::now();
   const audio::Audio samples = audio::decode(speech);
   const audio::FeatureTrack track = speech_track(samples, speech);
-  const double features = since(begin);
+  const double features = seconds_since(begin);
   body::Motion motion = model.generate(track, model.initial_pose(seed));
   if (times) {
     times->speech_seconds = samples.duration();
     times->features = features;
-    times->generation = since(begin);
+    times->generation = seconds_since(begin);
   }
   return motion;
 }
@@ -116,8 +116,8 @@ void render_speech_video(Device& device, const body::Model& body, const body::Mo
                          const std::filesystem::path& speech, const std::filesystem::path& out,
                          const SpeechVideoOptions& options, SpeechVideoTimes* times) {
   SpeechVideoTimes unused;
-  encode_video(device, body, motion, {}, audio::decode(speech), speech, out, options, Clock::now(),
-               nullptr, times ? *times : unused);
+  encode_video(device, body, motion, {}, audio::decode(speech), speech, out, options,
+               VideoClock::now(), nullptr, times ? *times : unused);
 }
 
 SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
@@ -125,12 +125,12 @@ SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
                                    const std::filesystem::path& out,
                                    const SpeechVideoOptions& options, body::Motion* motion) {
   gesture::require_feature_source(model, options.features);
-  const auto begin = Clock::now();
+  const auto begin = VideoClock::now();
   SpeechVideoTimes times;
   const audio::Audio samples = audio::decode(speech);
   times.speech_seconds = samples.duration();
   const audio::FeatureTrack track = generation_track(samples, speech, options.features);
-  times.features = since(begin);
+  times.features = seconds_since(begin);
   gesture::MotionStream stream = model.stream(track, model.initial_pose(options.seed));
   times.windows = stream.windows();
   // Written on this thread, read on the encoding one.
@@ -139,7 +139,7 @@ SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
     stream.next();
     windows = stream.windows_decoded();
     if (!stream.complete()) return true;
-    if (times.generation == 0) times.generation = since(begin);
+    if (times.generation == 0) times.generation = seconds_since(begin);
     return false;
   };
   encode_video(device, body, stream.motion(), extend, samples, speech, out, options, begin,
@@ -147,7 +147,7 @@ SpeechVideoTimes make_speech_video(Device& device, gesture::GestureModel& model,
   // The video's last frame may need fewer motion frames than the speech has.
   while (extend()) {
   }
-  times.total = since(begin);
+  times.total = seconds_since(begin);
   if (motion) *motion = stream.take();
   return times;
 }

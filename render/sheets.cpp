@@ -47,7 +47,7 @@ void render_frames(Device& device, const body::Model& model, const body::Motion&
   render_motion(device, model, picked, job, place);
 }
 
-cv::Mat wrap(Picture& p) {
+cv::Mat wrap_sheet_text(Picture& p) {
   return cv::Mat(int(p.height), int(p.width), CV_8UC4, p.rgba.data());
 }
 
@@ -75,7 +75,7 @@ Picture contact_sheet(Device& device, const body::Model& model, const body::Moti
   MeasuredMotion measured = measure_motion(device, model, motion);
   Camera camera =
       camera_for_frame(camera_for_motion(o.camera, motion), measured, o.cell, o.cell, 0, 1);
-  cv::Mat image = wrap(sheet);
+  cv::Mat image = wrap_sheet_text(sheet);
   double scale = std::max(0.3, o.cell / 600.0);
   render_frames(
       device, model, motion, frames, camera, o.colour,
@@ -138,7 +138,7 @@ Picture trace_map(Device& device, const body::Model& model, const body::Motion& 
         paths[k].emplace_back(float(uv[0]), float(uv[1]));
       }
   }
-  cv::Mat image = wrap(picture);
+  cv::Mat image = wrap_sheet_text(picture);
   int thickness = std::max(1, int(o.size / 360));
   for (size_t k = 0; k < kTracedJoints.size(); ++k) {
     const auto& rgb = kTracedJoints[k].rgb;

@@ -20,7 +20,7 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct ChartOptions {
   std::string csv, out, x, series, title, x_label, y_label;
   std::vector<std::string> y;
   bool markers = false;
@@ -50,7 +50,7 @@ double number(const std::string& field, const std::string& csv, size_t line) {
   return v;
 }
 
-void run(const Options& o) {
+void run_chart(const ChartOptions& o) {
   std::ifstream in(o.csv);
   if (!in) throw InputError(o.csv + ": cannot be read");
   std::string line;
@@ -97,7 +97,7 @@ void run(const Options& o) {
 
 void add_chart(CLI::App& app) {
   auto* cmd = app.add_subcommand("chart", "Columns of a CSV file as a chart (PNG)");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<ChartOptions>();
   cmd->add_option("--csv", o->csv, "CSV file with a header line")->required();
   cmd->add_option("--x", o->x, "Column along x")->required();
   cmd->add_option("--y", o->y, "Column(s) along y (repeat for several)")->required();
@@ -107,7 +107,7 @@ void add_chart(CLI::App& app) {
   cmd->add_option("--x-label", o->x_label, "Label of the x axis (default: the column)");
   cmd->add_option("--y-label", o->y_label, "Label of the y axis");
   cmd->add_option("--out", o->out, "PNG file")->required();
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_chart(*o); });
 }
 
 }  // namespace vkg::cli

@@ -13,12 +13,12 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct ContactSheetOptions {
   std::string model, motion, out, camera = "framing";
   render::SheetOptions sheet;
 };
 
-void run(Options o) {
+void run_contact_sheet(ContactSheetOptions o) {
   try {
     o.sheet.camera = render::parse_camera(o.camera);
   } catch (const std::invalid_argument& e) {
@@ -38,7 +38,7 @@ void run(Options o) {
 
 void add_contact_sheet(CLI::App& app) {
   auto* cmd = app.add_subcommand("contact-sheet", "A grid of evenly spaced frames with times");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<ContactSheetOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--motion", o->motion, "Motion .npz")->required();
   cmd->add_option("--out", o->out, "sheet.png")->required();
@@ -52,7 +52,7 @@ void add_contact_sheet(CLI::App& app) {
       ->check(CLI::Range(16u, 2048u))
       ->capture_default_str();
   cmd->add_option("--camera", o->camera, "fit | framing")->capture_default_str();
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_contact_sheet(*o); });
 }
 
 }  // namespace vkg::cli

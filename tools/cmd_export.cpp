@@ -16,7 +16,7 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct ExportOptions {
   std::string model, motion, out, axes = "auto", hands;
   int num_betas = -1;  // -1: as many as both the model file and the motion have
   int num_expressions = -1;
@@ -37,7 +37,7 @@ interchange::Axes axes_of(const body::Motion& motion, const std::string& file) {
   }
 }
 
-void run(const Options& o) {
+void run_export(const ExportOptions& o) {
   const interchange::Format format = interchange::format_for(o.out, "--out");
   io::Outputs outputs({o.model, o.motion});
   io::AtomicFile& file = outputs.add(o.out, "--out");
@@ -72,7 +72,7 @@ void run(const Options& o) {
 void add_export(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "export", "A motion on the shaped body as glTF 2.0 (.glb, .gltf) or BVH (.bvh)");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<ExportOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--motion", o->motion, "Motion .npz (poses, trans, betas, expressions)")
       ->required();
@@ -94,7 +94,7 @@ void add_export(CLI::App& app) {
                   "Hand rotations in the motion: absolute (AMASS, ours) or relative to the mean "
                   "hand (BEAT2); default: the file's hands_convention key, else absolute")
       ->check(CLI::IsMember({"absolute", "relative"}));
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_export(*o); });
 }
 
 }  // namespace vkg::cli

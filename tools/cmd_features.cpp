@@ -92,7 +92,7 @@ std::string statistics(const audio::FeatureTrack& track) {
   return text;
 }
 
-void run(const FeaturesArgs& args) {
+void run_features(const FeaturesArgs& args) {
   io::Outputs outputs({args.input});
   io::AtomicFile& out = outputs.add(args.output, "--out");
   audio::FeatureOptions options{args.fps, args.normalize};
@@ -150,7 +150,7 @@ void add_features(CLI::App& app) {
   cmd->add_option("--feature-fps", args->feature_fps,
                   "Frame rate of imported .npy features (DeepSpeech: 50)")
       ->check(CLI::Range(1.0, 10000.0));
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] { run_features(*args); });
 }
 
 }  // namespace vkg::cli

@@ -26,7 +26,7 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct FitOptions {
   std::string model, keypoints, out, report, keypoints_list;
   fitting::FolderFitOptions fit;
   bool no_temporal = false;
@@ -72,14 +72,14 @@ Reprojections summarize(const std::vector<fitting::FrameFit>& fits) {
 }
 
 // What one clip reads and writes; `out_option`, `report_option` name the outputs in messages.
-struct Clip {
+struct FitClip {
   std::vector<std::filesystem::path> inputs;  // the model (and the list), then the keypoints
   std::string keypoints, out, report;
   std::string out_option = "--out", report_option = "--report";
 };
 
 // One clip fitted, its motion (and report) written together or not at all.
-fitting::FolderFit fit_clip(const body::Model& model, const Clip& clip,
+fitting::FolderFit fit_clip(const body::Model& model, const FitClip& clip,
                             const fitting::FolderFitOptions& fit, body::MotionLayout layout) {
   io::Outputs outputs(clip.inputs);
   io::AtomicFile& motion_file = outputs.add(clip.out, clip.out_option);
@@ -93,7 +93,7 @@ fitting::FolderFit fit_clip(const body::Model& model, const Clip& clip,
   return result;
 }
 
-void fit_one(Options& o) {
+void fit_one(FitOptions& o) {
   const fitting::FitOptions& fit = o.fit.fit;
   if (o.keypoints.empty() || o.out.empty())
     throw InputError("fit: give --keypoints DIR and --out MOTION.npz, or --keypoints-list LIST");
@@ -126,7 +126,7 @@ void fit_one(Options& o) {
 
 // --keypoints-list: every line's folder fitted with the same options, the clips spread over
 // mpirun's ranks (tools/clip_list.h).
-void fit_list(const Options& o) {
+void fit_list(const FitOptions& o) {
   parallel::Communicator& ranks = parallel::world();
   run_clip_list(ranks, "fitted", [&o] {
     const std::vector<io::PathListLine> lines =
@@ -149,12 +149,12 @@ void fit_list(const Options& o) {
                            line.paths[1].string());
     list.run = [&o, lines, model](size_t i) {
       const std::vector<std::filesystem::path>& paths = lines[i].paths;
-      const Clip clip{{o.model, o.keypoints_list, paths[0]},
-                      paths[0],
-                      paths[1],
-                      paths.size() > 2 ? paths[2].string() : std::string(),
-                      lines[i].where,
-                      lines[i].where};
+      const FitClip clip{{o.model, o.keypoints_list, paths[0]},
+                         paths[0],
+                         paths[1],
+                         paths.size() > 2 ? paths[2].string() : std::string(),
+                         lines[i].where,
+                         lines[i].where};
       const fitting::FolderFit result =
           fit_clip(*model, clip, o.fit, body::parse_motion_layout(o.layout, "--layout"));
       const Reprojections r = summarize(result.fits);
@@ -173,7 +173,7 @@ void fit_list(const Options& o) {
   });
 }
 
-void run(Options o) {
+void run_fit(FitOptions o) {
   fitting::FitOptions& fit = o.fit.fit;
   fit.temporal = !o.no_temporal;
   const fitting::MotionSmoothing& smoothing = o.fit.smoothing;
@@ -191,7 +191,7 @@ void run(Options o) {
 
 void add_fit(CLI::App& app) {
   auto* cmd = app.add_subcommand("fit", "Fit SMPL-X to a video's OpenPose keypoints");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<FitOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   auto* keypoints =
       cmd->add_option("--keypoints", o->keypoints, "Folder of OpenPose *_keypoints.json");
@@ -252,7 +252,7 @@ void add_fit(CLI::App& app) {
                   "Its polynomial degree (below the window)")
       ->check(CLI::Range(1, 7))
       ->capture_default_str();
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_fit(*o); });
 }
 
 }  // namespace vkg::cli

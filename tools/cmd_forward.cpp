@@ -22,7 +22,7 @@ struct ForwardArgs {
   std::filesystem::path weights, features, pose, out;
 };
 
-void run(const ForwardArgs& args) {
+void run_forward(const ForwardArgs& args) {
   io::Outputs outputs({args.weights, args.features, args.pose});
   io::AtomicFile& out_file = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
@@ -68,7 +68,7 @@ void add_forward(CLI::App& app) {
   cmd->add_option("--initial-pose", args->pose, "Normalised initial pose .npy [59] (62 standing)")
       ->required();
   cmd->add_option("--out", args->out, "Output .npy [69, 128]: face, body, hands")->required();
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] { run_forward(*args); });
 }
 
 }  // namespace vkg::cli

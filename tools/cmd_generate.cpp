@@ -31,7 +31,7 @@ struct GenerateArgs {
   bool no_smooth = false, no_filter = false, running_statistics = false;
 };
 
-void run(const GenerateArgs& args) {
+void run_generate(const GenerateArgs& args) {
   if (args.audio.empty() != args.features.given())
     throw InputError("generate: give exactly one of --audio IN.wav and --features F.npy");
   io::Outputs outputs({args.weights, args.audio, args.features.path});
@@ -97,7 +97,7 @@ void add_generate(CLI::App& app) {
   cmd->add_flag("--running-statistics", args->running_statistics,
                 "Normalise the audio path's BatchNorms by their running statistics (PyTorch's "
                 "eval()) instead of the speech's own");
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] { run_generate(*args); });
 }
 
 }  // namespace vkg::cli

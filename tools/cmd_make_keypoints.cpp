@@ -16,14 +16,14 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct MakeKeypointsOptions {
   std::string model, motion, out, save_motion, stem = "frame";
   int scripted = 0;
   fitting::Camera camera;
   fitting::KeypointNoise noise{.noise_px = 2.0, .dropout = 0.05, .glitch = 0.02};
 };
 
-void run(const Options& o) {
+void run_make_keypoints(const MakeKeypointsOptions& o) {
   if (o.motion.empty() == (o.scripted == 0))
     throw InputError("make-keypoints: give exactly one of --motion and --scripted");
   const body::Model model = body::load_model(o.model);
@@ -56,7 +56,7 @@ void run(const Options& o) {
 void add_make_keypoints(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "make-keypoints", "Synthetic OpenPose keypoints of a motion (noise, dropouts, glitches)");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<MakeKeypointsOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--motion", o->motion, "Motion .npz to project");
   cmd->add_option("--scripted", o->scripted,
@@ -84,7 +84,7 @@ void add_make_keypoints(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--seed", o->noise.seed, "Random seed")->capture_default_str();
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_make_keypoints(*o); });
 }
 
 }  // namespace vkg::cli

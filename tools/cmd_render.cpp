@@ -43,7 +43,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Options {
+struct RenderOptions {
   std::string model, motion, audio, out, list, size = "1080x1080", camera = "fit", pass = "shaded";
   std::string colour = "0.70,0.72,0.78", background, overlay;
   double fps = 30;
@@ -73,7 +73,7 @@ bool is_folder(const std::string& out) {
 }
 
 // The job every clip shares, from the options: size, pass, camera, colours.
-render::RenderJob base_job(const Options& o) {
+render::RenderJob base_job(const RenderOptions& o) {
   const auto size = parse_size(o.size);
   render::RenderJob job;
   job.raster.width = size.first;
@@ -92,7 +92,7 @@ render::RenderJob base_job(const Options& o) {
 }
 
 // What one clip reads and writes.
-struct Clip {
+struct RenderClip {
   std::string motion, audio, out;
 };
 
@@ -103,8 +103,8 @@ struct Rendered {
 };
 
 // The refusal of a map pass into a video, before any work (`what` names the option or line).
-void require_folder_for_maps(const render::RenderJob& job, const Options& o, const std::string& out,
-                             const std::string& what) {
+void require_folder_for_maps(const render::RenderJob& job, const RenderOptions& o,
+                             const std::string& out, const std::string& what) {
   if (!is_folder(out) && job.raster.pass != render::Pass::Shaded)
     throw InputError(what + ": --pass " + o.pass + " writes PNGs: give a folder ending in /");
 }
@@ -112,7 +112,8 @@ void require_folder_for_maps(const render::RenderJob& job, const Options& o, con
 // `device` is asked for once the clip's inputs are read, so that bad input is refused before
 // the GPU is touched.
 Rendered render_clip(const std::function<Device&()>& get_device, const body::Model& model,
-                     const Options& o, render::RenderJob job, const Clip& clip, bool progress) {
+                     const RenderOptions& o, render::RenderJob job, const RenderClip& clip,
+                     bool progress) {
   // Plain variables, not a structured binding: the frame callback captures them, which clang
   // before 16 (clang-tidy here) cannot parse.
   const uint32_t width = job.raster.width, height = job.raster.height;
@@ -201,7 +202,7 @@ Rendered render_clip(const std::function<Device&()>& get_device, const body::Mod
           render::camera_for_motion(job.camera, motion) != job.camera};
 }
 
-void render_one(const Options& o) {
+void render_one(const RenderOptions& o) {
   if (o.motion.empty() || o.out.empty())
     throw InputError("render: give --motion MOTION.npz and --out VIDEO, or --list LIST");
   const render::RenderJob job = base_job(o);
@@ -219,7 +220,7 @@ void render_one(const Options& o) {
 }
 
 // The inputs and outputs of every line, checked together before any clip starts.
-void check_list(const Options& o, const render::RenderJob& job,
+void check_list(const RenderOptions& o, const render::RenderJob& job,
                 const std::vector<io::PathListLine>& lines) {
   std::vector<fs::path> inputs{o.model, o.list, o.background};
   for (const io::PathListLine& line : lines)
@@ -253,7 +254,7 @@ void check_list(const Options& o, const render::RenderJob& job,
 
 // --list: every line's motion rendered with the same options, the clips spread over mpirun's
 // ranks (tools/clip_list.h), one device a rank.
-void render_list(const Options& o) {
+void render_list(const RenderOptions& o) {
   parallel::Communicator& ranks = parallel::world();
   run_clip_list(ranks, "rendered", [&o] {
     const std::vector<io::PathListLine> lines =
@@ -269,7 +270,8 @@ void render_list(const Options& o) {
                            line.paths[1].string());
     list.run = [&o, lines, job, model, device](size_t i) {
       const std::vector<fs::path>& paths = lines[i].paths;
-      const Clip clip{paths[0], paths.size() > 2 ? paths[2].string() : std::string(), paths[1]};
+      const RenderClip clip{paths[0], paths.size() > 2 ? paths[2].string() : std::string(),
+                            paths[1]};
       const auto get_device = [&device]() -> Device& {
         if (!*device) device->emplace();
         return **device;
@@ -284,7 +286,7 @@ void render_list(const Options& o) {
   });
 }
 
-void run(const Options& o) {
+void run_render(const RenderOptions& o) {
   if (o.list.empty())
     render_one(o);
   else
@@ -295,7 +297,7 @@ void run(const Options& o) {
 
 void add_render(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "Render a motion to an MP4 (or PNGs) on the GPU");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<RenderOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   auto* motion = cmd->add_option("--motion", o->motion, "Motion .npz");
   auto* audio = cmd->add_option("--audio", o->audio, "Speech to mux as AAC; sets the frame count");
@@ -328,7 +330,7 @@ void add_render(CLI::App& app) {
   cmd->add_flag("--no-mark", o->no_mark,
                 "Omit the visible 'generated' mark (disclosing synthetic content is then the "
                 "user's responsibility)");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_render(*o); });
 }
 
 }  // namespace vkg::cli

@@ -22,7 +22,7 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct SkinOptions {
   std::string model, motion, out, joints;
   bool cpu = false;
   uint32_t batch = 128;
@@ -40,7 +40,7 @@ void require_finite_output(std::span<const float> values, const char* what, size
                                " on (nothing was written)");
 }
 
-void run(const Options& o) {
+void run_skin(const SkinOptions& o) {
   // Every output location is checked before any work, and nothing is renamed into place
   // unless every output was written.
   io::Outputs outputs({o.model, o.motion});
@@ -106,7 +106,7 @@ void run(const Options& o) {
 
 void add_skin(CLI::App& app) {
   auto* cmd = app.add_subcommand("skin", "Pose a body model with a motion: vertices and joints");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<SkinOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--motion", o->motion, "Motion .npz (poses, trans, betas, expressions)")
       ->required();
@@ -124,7 +124,7 @@ void add_skin(CLI::App& app) {
                   "Hand rotations in the motion: absolute (AMASS, ours) or relative to the mean "
                   "hand (BEAT2); default: the file's hands_convention key, else absolute")
       ->check(CLI::IsMember({"absolute", "relative"}));
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_skin(*o); });
 }
 
 }  // namespace vkg::cli

@@ -44,7 +44,7 @@ struct SpeakArgs {
   bool no_mark = false;
 };
 
-void run(const SpeakArgs& a) {
+void run_speak(const SpeakArgs& a) {
   if (a.audio.empty() == a.text.empty())
     throw InputError("speak: give exactly one of --audio IN.wav and --text \"...\"");
   if (!a.text.empty() && a.text.find_first_not_of(" \t\r\n") == std::string::npos)
@@ -171,7 +171,7 @@ void add_speak(CLI::App& app) {
   cmd->add_flag("--no-mark", a->no_mark,
                 "Omit the visible 'generated' mark (disclosing synthetic content is then the "
                 "user's responsibility)");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { run_speak(*a); });
 }
 
 }  // namespace vkg::cli

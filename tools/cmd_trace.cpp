@@ -14,12 +14,12 @@
 namespace vkg::cli {
 namespace {
 
-struct Options {
+struct TraceOptions {
   std::string model, motion, out, camera = "framing";
   render::TraceOptions trace;
 };
 
-void run(Options o) {
+void run_trace(TraceOptions o) {
   try {
     o.trace.camera = render::parse_camera(o.camera);
   } catch (const std::invalid_argument& e) {
@@ -41,7 +41,7 @@ void run(Options o) {
 
 void add_trace(CLI::App& app) {
   auto* cmd = app.add_subcommand("trace", "Head, elbow and wrist paths over a keyframe render");
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<TraceOptions>();
   cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
   cmd->add_option("--motion", o->motion, "Motion .npz")->required();
   cmd->add_option("--out", o->out, "trace.png")->required();
@@ -52,7 +52,7 @@ void add_trace(CLI::App& app) {
                   "Frame rendered under the paths (default: middle)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--camera", o->camera, "fit | framing")->capture_default_str();
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] { run_trace(*o); });
 }
 
 }  // namespace vkg::cli

@@ -276,7 +276,7 @@ void print_summary(const TrainArgs& args, const gesture::Trainer& trainer,
   }
 }
 
-void run(const CLI::App& cmd, TrainArgs& args) {
+void run_train(const CLI::App& cmd, TrainArgs& args) {
   args.ranks = &parallel::world();
   const bool root = args.ranks->root();
   // Every rank runs the same loop; rank 0 speaks for them (errors still reach stderr).
@@ -442,7 +442,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--best", args->best,
                   "Also keep here the checkpoint whose generated validation clips move as the "
                   "motion does, smoothly, with the lowest L1 (gesture::BestCheckpoint)");
-  cmd->callback([cmd, args] { run(*cmd, *args); });
+  cmd->callback([cmd, args] { run_train(*cmd, *args); });
 }
 
 }  // namespace vkg::cli

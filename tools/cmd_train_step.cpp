@@ -29,7 +29,7 @@ std::vector<float> read_member(const io::NpzReader& npz, const std::string& key,
   return io::finite_floats(npz.read(key), shape, npz.where(key));
 }
 
-void run(const TrainStepArgs& args) {
+void run_train_step(const TrainStepArgs& args) {
   io::Outputs outputs({args.weights, args.batch});
   io::AtomicFile& out = outputs.add(args.out, "--out");
   io::SafeTensors file = io::read_safetensors(args.weights);
@@ -87,7 +87,7 @@ void add_train_step(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Updated weights .safetensors")->required();
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] { run_train_step(*args); });
 }
 
 }  // namespace vkg::cli

@@ -7,11 +7,11 @@
 namespace vkg::nn {
 namespace {
 
-using Push = shader::InterpPush;
+using InterpPushBlock = shader::InterpPush;
 
 // `in` is the tensor read (x, or dy for the backward pass), `out` the one written.
-Push check(const char* op, const char* in_name, const Tensor& in, const char* out_name,
-           const Tensor& out, bool backward) {
+InterpPushBlock check_interp(const char* op, const char* in_name, const Tensor& in,
+                             const char* out_name, const Tensor& out, bool backward) {
   if (in.rank() != 3)
     throw std::invalid_argument(std::string(op) + ": " + in_name + " has shape " +
                                 in.shape_string() + ", expected N x C x T");
@@ -33,7 +33,7 @@ Push check(const char* op, const char* in_name, const Tensor& in, const char* ou
 }  // namespace
 
 void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y) {
-  Push push = check("interpolate_linear", "x", x, "y", y, false);
+  InterpPushBlock push = check_interp("interpolate_linear", "x", x, "y", y, false);
   launch(rec, "interp.comp",
          {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
          grid_stride_groups(rec.device(), uint64_t(y.numel())), "interpolate_linear");
@@ -41,7 +41,7 @@ void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y)
 
 void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
                                         bool accumulate) {
-  Push push = check("interpolate_linear_backward", "dy", dy, "dx", dx, true);
+  InterpPushBlock push = check_interp("interpolate_linear_backward", "dy", dy, "dx", dx, true);
   launch(rec, "interp_backward.comp",
          {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
          {accumulate}, push, grid_stride_groups(rec.device(), uint64_t(dx.numel())),

@@ -14,12 +14,12 @@ void expect_matrix(const char* op, const char* name, const Tensor& t) {
 }
 
 // N x F as the N x F x 1 x 1 tensor of a 1 x 1 convolution.
-Tensor as_4d(const Tensor& t) {
+Tensor linear_as_4d(const Tensor& t) {
   return t.view({t.dim(0), t.dim(1), 1, 1});
 }
 
-void check(const char* op, const Tensor& x, const Tensor& w, const Tensor& y, const char* x_name,
-           const char* y_name) {
+void check_linear(const char* op, const Tensor& x, const Tensor& w, const Tensor& y,
+                  const char* x_name, const char* y_name) {
   expect_matrix(op, x_name, x);
   expect_matrix(op, "weight", w);
   expect_matrix(op, y_name, y);
@@ -38,27 +38,31 @@ Conv2dParams as_conv(const LinearParams& params) {
 
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const LinearParams& params, bool accumulate) {
-  check("linear", x, w, y, "x", "y");
-  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), as_conv(params), accumulate);
+  check_linear("linear", x, w, y, "x", "y");
+  record_conv2d(rec, linear_as_4d(x), linear_as_4d(w), bias, linear_as_4d(y), as_conv(params),
+                accumulate);
 }
 
 void record_linear(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
                    const Tensor& y, const LinearParams& params,
                    const Epilogue<BatchNormTensors>& epilogue) {
-  check("linear", x, w, y, "x", "y");
-  record_conv2d(rec, as_4d(x), as_4d(w), bias, as_4d(y), as_conv(params), epilogue);
+  check_linear("linear", x, w, y, "x", "y");
+  record_conv2d(rec, linear_as_4d(x), linear_as_4d(w), bias, linear_as_4d(y), as_conv(params),
+                epilogue);
 }
 
 void record_linear_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
                                  const Tensor& dx, const LinearParams& params, bool accumulate) {
-  check("linear_backward_data", dx, w, dy, "dx", "dy");
-  record_conv2d_backward_data(rec, as_4d(dy), as_4d(w), as_4d(dx), as_conv(params), accumulate);
+  check_linear("linear_backward_data", dx, w, dy, "dx", "dy");
+  record_conv2d_backward_data(rec, linear_as_4d(dy), linear_as_4d(w), linear_as_4d(dx),
+                              as_conv(params), accumulate);
 }
 
 void record_linear_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
                                    const Tensor& dw, const Tensor& db, const LinearParams& params) {
-  check("linear_backward_weight", x, dw, dy, "x", "dy");
-  record_conv2d_backward_weight(rec, as_4d(x), as_4d(dy), as_4d(dw), db, as_conv(params));
+  check_linear("linear_backward_weight", x, dw, dy, "x", "dy");
+  record_conv2d_backward_weight(rec, linear_as_4d(x), linear_as_4d(dy), linear_as_4d(dw), db,
+                                as_conv(params));
 }
 
 }  // namespace vkg::nn

@@ -12,7 +12,7 @@ namespace {
 enum class Mode : uint32_t { L1 = 0, Mse = 1, VelocityL1 = 2, FirstFrameL1 = 3, SquaredTo = 4 };
 
 // Element offsets and chunk are set by dispatch().
-using Push = shader::LossPush;
+using LossPushBlock = shader::LossPush;
 
 void check_common(const char* op, const Tensor& pred, const Tensor& value, const Tensor& grad) {
   if (pred.numel() == 0) throw std::invalid_argument(std::string(op) + ": pred is empty");
@@ -23,7 +23,7 @@ void check_common(const char* op, const Tensor& pred, const Tensor& value, const
 }
 
 void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const Tensor& pred,
-              const Tensor& target, const Tensor& value, const Tensor& grad, Push push) {
+              const Tensor& target, const Tensor& value, const Tensor& grad, LossPushBlock push) {
   // Large losses split into stretches of at least 4096 elements, one workgroup each, as the
   // device decides (the losses take no kernel choices: their split path runs on any device).
   uint32_t splits = reduction_splits(rec.device(), {}, 1, push.count, 4096);
@@ -43,7 +43,7 @@ void elementwise(Recording& rec, const char* op, Mode mode, const Tensor& pred,
                  const Tensor& target, const Tensor& value, const Tensor& grad, float weight) {
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, pred.shape);
-  Push push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
+  LossPushBlock push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, mode, false, pred, target, value, grad, push);
 }
 
@@ -52,7 +52,7 @@ void squared_to(Recording& rec, const char* op, const Tensor& pred, float consta
                 const Tensor& value, const Tensor& grad, float scale, float weight,
                 bool add_value) {
   check_common(op, pred, value, grad);
-  Push push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, scale, weight, constant, 0};
+  LossPushBlock push{pred.numel(), 1, pred.numel(), 0, 0, 0, 0, scale, weight, constant, 0};
   dispatch(rec, op, Mode::SquaredTo, add_value, pred, pred, value, grad, push);
 }
 
@@ -81,7 +81,7 @@ void record_velocity_l1_loss(Recording& rec, const Tensor& pred, const Tensor& t
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, pred.shape);
   uint32_t rows = pred.dim(0) * pred.dim(1), time = pred.dim(2);
-  Push push{pred.numel(), time, rows * (time - 1), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
+  LossPushBlock push{pred.numel(), time, rows * (time - 1), 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, Mode::VelocityL1, false, pred, target, value, grad, push);
 }
 
@@ -92,7 +92,7 @@ void record_first_frame_l1_loss(Recording& rec, const Tensor& pred, const Tensor
   check_common(op, pred, value, grad);
   expect_shape(op, "target", target, {pred.dim(0), pred.dim(1)});
   uint32_t rows = pred.dim(0) * pred.dim(1);
-  Push push{rows, pred.dim(2), rows, 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
+  LossPushBlock push{rows, pred.dim(2), rows, 0, 0, 0, 0, 1.0f, weight, 0.0f, 0};
   dispatch(rec, op, Mode::FirstFrameL1, false, pred, target, value, grad, push);
 }
 

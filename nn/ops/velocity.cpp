@@ -7,9 +7,9 @@
 namespace vkg::nn {
 namespace {
 
-using Push = shader::VelocityPush;
+using VelocityPushBlock = shader::VelocityPush;
 
-Push geometry(const char* op, const Tensor& in, const Tensor& out) {
+VelocityPushBlock geometry(const char* op, const Tensor& in, const Tensor& out) {
   if (in.rank() == 0 || in.numel() == 0)
     throw std::invalid_argument(std::string(op) + ": input of shape " + in.shape_string() +
                                 " has no time axis");
@@ -21,14 +21,14 @@ Push geometry(const char* op, const Tensor& in, const Tensor& out) {
 }  // namespace
 
 void record_velocity(Recording& rec, const Tensor& x, const Tensor& v) {
-  Push push = geometry("velocity", x, v);
+  VelocityPushBlock push = geometry("velocity", x, v);
   launch(rec, "velocity.comp",
          {{x, Binding::Read, &push.offset_src}, {v, Binding::Write, &push.offset_dst}}, {}, push,
          grid_stride_groups(rec.device(), x.numel()), "velocity");
 }
 
 void record_velocity_backward(Recording& rec, const Tensor& dv, const Tensor& dx, bool accumulate) {
-  Push push = geometry("velocity_backward", dv, dx);
+  VelocityPushBlock push = geometry("velocity_backward", dv, dx);
   launch(rec, "velocity_backward.comp",
          {{dv, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
          {accumulate}, push, grid_stride_groups(rec.device(), dv.numel()), "velocity_backward");

@@ -10,7 +10,7 @@ double sign(double v) {
 }
 
 // mean (pred - constant)^2 and its gradient, both times `scale`.
-LossResult squared_to(std::span<const double> pred, double constant, double scale) {
+LossResult reference_squared_to(std::span<const double> pred, double constant, double scale) {
   LossResult r;
   r.grad.resize(pred.size());
   double n = double(pred.size());
@@ -79,12 +79,13 @@ LossResult first_frame_l1_loss(std::span<const double> pred, std::span<const dou
 }
 
 LossResult lsgan_generator_loss(std::span<const double> d_fake) {
-  return squared_to(d_fake, 1.0, 1.0);
+  return reference_squared_to(d_fake, 1.0, 1.0);
 }
 
 DiscriminatorLossResult lsgan_discriminator_loss(std::span<const double> d_real,
                                                  std::span<const double> d_fake) {
-  LossResult real = squared_to(d_real, 1.0, 0.5), fake = squared_to(d_fake, 0.0, 0.5);
+  LossResult real = reference_squared_to(d_real, 1.0, 0.5),
+             fake = reference_squared_to(d_fake, 0.0, 0.5);
   return {real.value + fake.value, std::move(real.grad), std::move(fake.grad)};
 }
 

@@ -29,7 +29,7 @@ void run_batchnorm(benchmark::State& state, std::vector<uint32_t> shape) {
   state.counters["Mvalues/s"] = rate(double(n) * 1e-6);
 }
 
-void add_row(const std::string& row, std::vector<uint32_t> shape) {
+void add_batchnorm_row(const std::string& row, const std::vector<uint32_t>& shape) {
   std::string name = "batchnorm/" + row;
   benchmark::RegisterBenchmark(name.c_str(), run_batchnorm, shape)
       ->Unit(benchmark::kMillisecond)
@@ -40,11 +40,11 @@ void add_row(const std::string& row, std::vector<uint32_t> shape) {
 }  // namespace
 
 void register_batchnorm_benchmarks() {
-  add_row("audio.c1 bn2d 16x32x64x13", {16, 32, 64, 13});
-  add_row("unet.down.0 bn1d 16x256x32", {16, 256, 32});
-  add_row("unet.up.3 bn1d 16x256x128", {16, 256, 128});
-  add_row("one channel bn1d 16x1x8192", {16, 1, 8192});
-  add_row("two channels bn1d 16x2x4096", {16, 2, 4096});
+  add_batchnorm_row("audio.c1 bn2d 16x32x64x13", {16, 32, 64, 13});
+  add_batchnorm_row("unet.down.0 bn1d 16x256x32", {16, 256, 32});
+  add_batchnorm_row("unet.up.3 bn1d 16x256x128", {16, 256, 128});
+  add_batchnorm_row("one channel bn1d 16x1x8192", {16, 1, 8192});
+  add_batchnorm_row("two channels bn1d 16x2x4096", {16, 2, 4096});
 }
 
 }  // namespace vkg::bench

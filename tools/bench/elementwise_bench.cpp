@@ -36,7 +36,8 @@ void run_adam(benchmark::State& state, uint32_t n) {
   state.counters["Mvalues/s"] = rate(double(n) * 1e-6);
 }
 
-void add_row(const std::string& row, void (*run)(benchmark::State&, uint32_t), uint32_t n) {
+void add_elementwise_row(const std::string& row, void (*run)(benchmark::State&, uint32_t),
+                         uint32_t n) {
   std::string name = "elementwise/" + row;
   benchmark::RegisterBenchmark(name.c_str(), run, n)->Unit(benchmark::kMillisecond)->UseRealTime();
   add_comparison({row, name, "", "Mvalues/s"});
@@ -45,8 +46,8 @@ void add_row(const std::string& row, void (*run)(benchmark::State&, uint32_t), u
 }  // namespace
 
 void register_elementwise_benchmarks() {
-  add_row("leaky_relu fwd + bwd 16x256x128", run_leaky_relu, 16 * 256 * 128);
-  add_row("adam 5014981 parameters", run_adam, 5014981);
+  add_elementwise_row("leaky_relu fwd + bwd 16x256x128", run_leaky_relu, 16 * 256 * 128);
+  add_elementwise_row("adam 5014981 parameters", run_adam, 5014981);
 }
 
 }  // namespace vkg::bench

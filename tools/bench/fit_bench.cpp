@@ -13,14 +13,14 @@ namespace {
 
 constexpr int kFrames = 300;
 
-const body::Model& model() {
+const body::Model& fit_model() {
   static const body::Model m = body::load_procedural_model();
   return m;
 }
 
 const std::vector<fitting::PersonKeypoints>& keypoints() {
   static const auto k = fitting::synthetic_keypoints(
-      model(), fitting::speaking_motion(model(), kFrames, 21), fitting::Camera{},
+      fit_model(), fitting::speaking_motion(fit_model(), kFrames, 21), fitting::Camera{},
       {.noise_px = 2.0, .dropout = 0.05, .glitch = 0.02, .seed = 21});
   return k;
 }
@@ -28,7 +28,7 @@ const std::vector<fitting::PersonKeypoints>& keypoints() {
 void first_frame(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
-    auto fitter = std::make_unique<fitting::VideoFitter>(model(), fitting::FitOptions{});
+    auto fitter = std::make_unique<fitting::VideoFitter>(fit_model(), fitting::FitOptions{});
     state.ResumeTiming();
     benchmark::DoNotOptimize(fitter->fit(keypoints()[0]));
   }
@@ -37,13 +37,13 @@ void first_frame(benchmark::State& state) {
 
 void later_frames(benchmark::State& state, bool temporal) {
   const fitting::FitOptions options{.temporal = temporal};
-  auto fitter = std::make_unique<fitting::VideoFitter>(model(), options);
+  auto fitter = std::make_unique<fitting::VideoFitter>(fit_model(), options);
   fitter->fit(keypoints()[0]);
   int next = 1;
   for (auto _ : state) {
     if (next == kFrames) {
       state.PauseTiming();
-      fitter = std::make_unique<fitting::VideoFitter>(model(), options);
+      fitter = std::make_unique<fitting::VideoFitter>(fit_model(), options);
       fitter->fit(keypoints()[0]);
       next = 1;
       state.ResumeTiming();

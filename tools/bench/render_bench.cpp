@@ -18,10 +18,10 @@
 namespace vkg::bench {
 namespace {
 
-constexpr uint32_t kBatch = 32;
+constexpr uint32_t kRenderBatch = 32;
 constexpr int kVideoFrames = 90;
 
-const body::Model& model() {
+const body::Model& render_model() {
   static const body::Model m = body::load_procedural_model();
   return m;
 }
@@ -38,11 +38,12 @@ body::Motion make_motion(Framing framing) {
   body::RandomPoseRange range;
   range.angle = 0.25;
   range.translation = 0;
-  auto frames = body::random_frames(model(), kVideoFrames, 99, range);
+  auto frames = body::random_frames(render_model(), kVideoFrames, 99, range);
   // The rest pelvis (joint 0): the regressor's first row applied to the template.
   double pelvis_y = 0;
-  for (int v = 0; v < model().num_vertices; ++v)
-    pelvis_y += model().j_regressor[size_t(v)] * model().v_template[3 * size_t(v) + 1];
+  for (int v = 0; v < render_model().num_vertices; ++v)
+    pelvis_y +=
+        render_model().j_regressor[size_t(v)] * render_model().v_template[3 * size_t(v) + 1];
   body::Motion out;
   out.frames = kVideoFrames;
   for (auto& f : frames) {
@@ -72,29 +73,31 @@ std::filesystem::path scratch_video() {
 
 void run_raster(benchmark::State& state, uint32_t size, Framing framing) {
   std::vector<body::FrameParams<double>> frames;
-  for (int t = 0; t < int(kBatch); ++t) frames.push_back(motion(framing).frame(model(), t));
-  render::GpuSkinning skinning(device(), model(), kBatch);
+  for (int t = 0; t < int(kRenderBatch); ++t)
+    frames.push_back(motion(framing).frame(render_model(), t));
+  render::GpuSkinning skinning(device(), render_model(), kRenderBatch);
   render::RasterOptions options;
   options.width = options.height = size;
-  render::Rasterizer raster(device(), model(), skinning.vertices(), options);
+  render::Rasterizer raster(device(), render_model(), skinning.vertices(), options);
   render::Camera camera = render::fitting_camera(size, size);
   double depth = framing == Framing::WholeBody ? 25 : 5;
   camera.near = depth - 5;
   camera.far = depth + 5;
   std::vector<std::byte> out(size_t(size) * size * 4);
-  std::vector<float> skinned(size_t(kBatch) * model().num_vertices * render::kSkinnedVertexFloats);
+  std::vector<float> skinned(size_t(kRenderBatch) * render_model().num_vertices *
+                             render::kSkinnedVertexFloats);
   for (auto _ : state) {
     skinning.skin(frames);
     // As render_motion does: only the pixels the batch's meshes can touch.
     skinning.vertices().download(skinned.data(), skinned.size() * 4);
     raster.restrict_to(render::covered_pixels(camera, skinned, render::kSkinnedVertexFloats));
-    for (uint32_t i = 0; i < kBatch; ++i) {
+    for (uint32_t i = 0; i < kRenderBatch; ++i) {
       raster.render(i % raster.ring_size(), i, camera);
       auto px = raster.pixels(i % raster.ring_size());
       std::copy(px.begin(), px.end(), out.begin());
     }
   }
-  state.counters["frames/s"] = rate(kBatch);
+  state.counters["frames/s"] = rate(kRenderBatch);
 }
 
 // As `render --out video.mp4` runs: frames converted to yuv420p on the GPU, the mark patched
@@ -115,7 +118,7 @@ render::VideoSettings video_settings() {
 void run_end_to_end(benchmark::State& state, Framing framing) {
   for (auto _ : state) {
     render::VideoWriter video(scratch_video(), video_settings());
-    render::render_motion(device(), model(), motion(framing), video_job(),
+    render::render_motion(device(), render_model(), motion(framing), video_job(),
                           [&](int64_t, std::span<const std::byte> px) { video.write(px); });
     video.finish();
   }
@@ -127,7 +130,7 @@ void run_encode_only(benchmark::State& state, Framing framing) {
   // The same (yuv420p) frames, rendered once beforehand, then only encoded.
   std::vector<std::vector<std::byte>> frames;
   render::render_motion(
-      device(), model(), motion(framing), video_job(),
+      device(), render_model(), motion(framing), video_job(),
       [&](int64_t, std::span<const std::byte> px) { frames.emplace_back(px.begin(), px.end()); });
   for (auto _ : state) {
     render::VideoWriter video(scratch_video(), video_settings());

@@ -11,23 +11,23 @@
 namespace vkg::bench {
 namespace {
 
-const body::Model& model() {
+const body::Model& skin_model() {
   static const body::Model m = body::load_procedural_model();
   return m;
 }
 
-void run_device(benchmark::State& state, uint32_t batch) {
-  auto frames = body::random_frames(model(), int(batch), 1234);
-  render::GpuSkinning skinning(device(), model(), batch);
+void run_skin_device(benchmark::State& state, uint32_t batch) {
+  auto frames = body::random_frames(skin_model(), int(batch), 1234);
+  render::GpuSkinning skinning(device(), skin_model(), batch);
   skinning.skin(frames);  // the first batch compiles the pipelines
   for (auto _ : state) skinning.skin(frames);
   state.counters["frames/s"] = rate(batch);
 }
 
 void run_reference(benchmark::State& state, uint32_t batch) {
-  auto frames = body::random_frames(model(), int(batch), 1234);
+  auto frames = body::random_frames(skin_model(), int(batch), 1234);
   for (auto _ : state)
-    for (const auto& frame : frames) benchmark::DoNotOptimize(body::lbs(model(), frame));
+    for (const auto& frame : frames) benchmark::DoNotOptimize(body::lbs(skin_model(), frame));
   state.counters["frames/s"] = rate(batch);
 }
 
@@ -37,7 +37,7 @@ void register_skin_benchmarks() {
   for (uint32_t batch : {1u, 128u}) {
     std::string suffix = "batch " + std::to_string(batch);
     std::string ours = "skin/vulkan/" + suffix, base = "skin/cpu_reference/" + suffix;
-    benchmark::RegisterBenchmark(ours.c_str(), run_device, batch)
+    benchmark::RegisterBenchmark(ours.c_str(), run_skin_device, batch)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(base.c_str(), run_reference, batch)
