@@ -129,6 +129,23 @@ tidy() {
     echo "lint: clang-tidy skipped: no $db (configure first: cmake -S . -B $build -G Ninja)"
     return
   fi
+  # The build compiles most sources in unity batches, and the tests on a precompiled header
+  # that only GCC reads (cmake/BuildSpeed.cmake): clang-tidy gets each batched source with its
+  # batch's flags, and every file without the precompiled header.
+  mkdir -p "$tmp/db"
+  python3 - "$db" "$tmp/db/compile_commands.json" <<'EOF'
+import json, re, sys
+entries = []
+for e in json.load(open(sys.argv[1])):
+    command = re.sub(r' -include \S*cmake_pch\.hxx', '', e['command'])
+    if '/Unity/unity_' in e['file']:
+        for source in re.findall(r'^#include "([^"]+)"', open(e['file']).read(), re.M):
+            entries.append(dict(e, file=source, command=command.replace(e['file'], source)))
+    else:
+        entries.append(dict(e, command=command))
+json.dump(entries, open(sys.argv[2], 'w'), indent=1)
+EOF
+  db=$tmp/db/compile_commands.json
 
   local base=${LINT_BASE:-}
   if [ -n "$base" ]; then
@@ -185,7 +202,7 @@ tidy() {
   n=$(wc -l < "$tmp/tidy")
   echo "lint: clang-tidy: $n changed .cpp file(s) since ${base:0:12}${LINT_BASE:+ (LINT_BASE=$LINT_BASE)}"
   if [ -s "$tmp/unbuilt" ]; then
-    echo "lint: clang-tidy: not in $db, skipped: $(paste -sd ' ' "$tmp/unbuilt")"
+    echo "lint: clang-tidy: not in $build/compile_commands.json, skipped: $(paste -sd ' ' "$tmp/unbuilt")"
   fi
   [ "$n" -gt 0 ] || return 0
 
@@ -195,7 +212,7 @@ tidy() {
     'log="$2/$(printf %s "$4" | tr / _).log"
      clang-tidy -p "$1" --quiet --extra-arg=-Wno-unknown-warning-option \
        --warnings-as-errors="$3" "$4" > "$log" 2>&1 || echo "$4"' \
-    sh "$build" "$tmp/logs" "$werr" < "$tmp/tidy" | sort > "$tmp/tidy_failed"
+    sh "$tmp/db" "$tmp/logs" "$werr" < "$tmp/tidy" | sort > "$tmp/tidy_failed"
   # Warn-only findings, once each (a header's shows up in every .cpp that includes it).
   cat "$tmp/logs"/*.log | grep -E ': warning: .*\[' | sed "s|$root/||" | sort -u > "$tmp/warnings" || true
   if [ -s "$tmp/warnings" ] && ! [ -s "$tmp/tidy_failed" ]; then
