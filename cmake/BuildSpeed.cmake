@@ -6,6 +6,12 @@
 # precompiled GoogleTest/GMock header.
 option(VKG_UNITY_BUILD "Compile each target's sources in batches (faster cold builds)" ON)
 set(VKG_UNITY_BATCH 8 CACHE STRING "Sources per unity batch")
+# ccache caches a file compiled on a precompiled header only with this sloppiness (else it
+# compiles it every time, "could_not_use_precompiled_header").
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache$")
+  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_SLOPPINESS=pch_defines,time_macros
+                                  ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
 
 function(vkg_batch_sources target)
   set_target_properties(${target} PROPERTIES UNITY_BUILD ${VKG_UNITY_BUILD}
