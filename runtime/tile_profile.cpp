@@ -18,8 +18,10 @@ TileProfile gpu_profile() {
   return p;
 }
 
-// Measured with `vkgesture bench --filter 'model/(reconstruction|inference)'` under each
-// VKG_TILE_PROFILE (docs/benchmarks.md#tile-profiles).
+// Each level's profile won among the candidates below in tools/measure-tile-profiles.sh, run on
+// an AVX-512 EPYC as it is and narrowed to AVX2 (docs/benchmarks.md#tile-profiles). No candidate
+// beat TileProfile's defaults beyond the run-to-run spread on either level, so both hold them;
+// they stay two entries because the kinds differ elsewhere, and a new measurement may part them.
 TileProfile lavapipe_avx512() {
   TileProfile p;
   p.name = "lavapipe-avx512";
