@@ -12,6 +12,7 @@
 #include "fitting/synthetic_keypoints.h"
 #include "interchange/bvh.h"
 #include "tests/body/procedural_fixture.h"
+#include "tests/interchange/matrices.h"
 
 namespace vkg::interchange {
 namespace {
@@ -93,19 +94,10 @@ Parsed parse(const std::string& text) {
   return p;
 }
 
-using M = std::array<double, 9>;
-M mul(const M& a, const M& b) {
-  M m{};
-  for (size_t r = 0; r < 3; ++r)
-    for (size_t c = 0; c < 3; ++c)
-      for (size_t k = 0; k < 3; ++k) m[3 * r + c] += a[3 * r + k] * b[3 * k + c];
-  return m;
-}
+using M = Matrix3;
+using test::product;
 M axis(char which, double degrees) {
-  const double a = degrees * std::numbers::pi / 180, c = std::cos(a), s = std::sin(a);
-  if (which == 'X') return {1, 0, 0, 0, c, -s, 0, s, c};
-  if (which == 'Y') return {c, 0, s, 0, 1, 0, -s, 0, c};
-  return {c, -s, 0, s, c, 0, 0, 0, 1};
+  return test::rotation_about(which, degrees * std::numbers::pi / 180);
 }
 
 TEST(Bvh, TwoFramesParseBackToTheSkeletonAndTheMotion) {
@@ -156,13 +148,13 @@ TEST(Bvh, TwoFramesParseBackToTheSkeletonAndTheMotion) {
       const double z = p.values[size_t(t)][at], x = p.values[size_t(t)][at + 1],
                    y = p.values[size_t(t)][at + 2];
       at += 3;
-      const M local = mul(mul(axis('Z', z), axis('X', x)), axis('Y', y));
+      const M local = product(product(axis('Z', z), axis('X', x)), axis('Y', y));
       if (j.parent < 0) {
         rotation[i] = local;
         position[i] = offset;
       } else {
         const M& R = rotation[size_t(j.parent)];
-        rotation[i] = mul(R, local);
+        rotation[i] = product(R, local);
         for (size_t r = 0; r < 3; ++r) {
           position[i][r] = position[size_t(j.parent)][r];
           for (size_t c = 0; c < 3; ++c) position[i][r] += R[3 * r + c] * offset[c];

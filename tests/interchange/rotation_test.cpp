@@ -8,25 +8,20 @@
 
 #include "body/lbs.h"
 #include "interchange/rotation.h"
+#include "tests/interchange/matrices.h"
 
 namespace vkg::interchange {
 namespace {
 
+using test::product;
 Matrix3 rz(double a) {
-  return {std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1};
+  return test::rotation_about('Z', a);
 }
 Matrix3 rx(double a) {
-  return {1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)};
+  return test::rotation_about('X', a);
 }
 Matrix3 ry(double a) {
-  return {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)};
-}
-Matrix3 mul(const Matrix3& a, const Matrix3& b) {
-  Matrix3 m{};
-  for (size_t r = 0; r < 3; ++r)
-    for (size_t c = 0; c < 3; ++c)
-      for (size_t k = 0; k < 3; ++k) m[3 * r + c] += a[3 * r + k] * b[3 * k + c];
-  return m;
+  return test::rotation_about('Y', a);
 }
 double max_difference(const Matrix3& a, const Matrix3& b) {
   double d = 0;
@@ -73,13 +68,13 @@ TEST(Rotation, EulerZxyRebuildsTheMatrix) {
     const Matrix3 R = to_matrix(quaternion_from_axis_angle(r));
     const auto [z, x, y] = euler_zxy(R);
     EXPECT_LE(std::abs(x), std::numbers::pi / 2);
-    EXPECT_LT(max_difference(mul(mul(rz(z), rx(x)), ry(y)), R), 1e-12) << "rotation " << i;
+    EXPECT_LT(max_difference(product(product(rz(z), rx(x)), ry(y)), R), 1e-12) << "rotation " << i;
   }
   for (double pole : {std::numbers::pi / 2, -std::numbers::pi / 2}) {
-    const Matrix3 R = mul(mul(rz(0.3), rx(pole)), ry(-0.7));
+    const Matrix3 R = product(product(rz(0.3), rx(pole)), ry(-0.7));
     const auto [z, x, y] = euler_zxy(R);
     EXPECT_NEAR(x, pole, 1e-7);
-    EXPECT_LT(max_difference(mul(mul(rz(z), rx(x)), ry(y)), R), 1e-7);
+    EXPECT_LT(max_difference(product(product(rz(z), rx(x)), ry(y)), R), 1e-7);
   }
 }
 
