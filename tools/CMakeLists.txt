@@ -8,7 +8,7 @@ target_link_libraries(vkg_bench PUBLIC CLI11::CLI11 benchmark::benchmark
                                        nlohmann_json::nlohmann_json)
 # The commands as an object library: the vkgesture binary, and the test that walks the
 # command line (tests/cli/command_line_test.cpp).
-add_library(vkg_cli OBJECT app.cpp clip_list.cpp file_options.cpp ${command_sources})
+add_library(vkg_cli OBJECT app.cpp clip_list.cpp file_options.cpp shaped_motion.cpp ${command_sources})
 add_executable(vkgesture vkgesture.cpp)
 vkg_target_defaults(vkg_cli)
 vkg_target_defaults(vkgesture)

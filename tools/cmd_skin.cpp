@@ -18,17 +18,16 @@
 #include "render/skinning.h"
 #include "runtime/device.h"
 #include "tools/commands.h"
+#include "tools/shaped_motion.h"
 
 namespace vkg::cli {
 namespace {
 
 struct SkinOptions {
-  std::string model, motion, out, joints;
+  ShapedMotionOptions input;
+  std::string out, joints;
   bool cpu = false;
   uint32_t batch = 128;
-  int num_betas = -1;  // -1: as many as both the model file and the motion have
-  int num_expressions = -1;
-  std::string hands;  // empty: the motion file's hands_convention, else absolute
 };
 
 // Refuses to write what no input should produce: a non-finite value means our own failure.
@@ -43,19 +42,10 @@ void require_finite_output(std::span<const float> values, const char* what, size
 void run_skin(const SkinOptions& o) {
   // Every output location is checked before any work, and nothing is renamed into place
   // unless every output was written.
-  io::Outputs outputs({o.model, o.motion});
+  io::Outputs outputs({o.input.model, o.input.motion});
   io::AtomicFile& vertices_file = outputs.add(o.out, "--out");
   io::AtomicFile* joints_file = o.joints.empty() ? nullptr : &outputs.add(o.joints, "--joints");
-
-  body::MotionReadOptions read_options;
-  if (!o.hands.empty()) read_options.hands = body::parse_hand_convention(o.hands, "--hands");
-  // The model's header, then the motion, then the model's arrays: cheap checks first.
-  body::ShapeColumns columns = body::shape_columns(o.model);
-  body::Motion motion = body::read_motion(o.motion, read_options);
-  body::CoefficientChoice coefficients =
-      body::choose_coefficients(columns, motion, o.num_betas, o.num_expressions);
-  body::Model model = body::load_model(o.model, {coefficients.betas, coefficients.expression});
-  for (const auto& note : coefficients.notes) std::printf("note: %s\n", note.c_str());
+  const auto [motion, model] = read_shaped_motion(o.input);
   const size_t T = size_t(motion.frames), V = size_t(model.num_vertices);
 
   // Frames go to the files batch by batch: memory stays bounded by the batch, not the clip.
@@ -107,23 +97,11 @@ void run_skin(const SkinOptions& o) {
 void add_skin(CLI::App& app) {
   auto* cmd = app.add_subcommand("skin", "Pose a body model with a motion: vertices and joints");
   auto o = std::make_shared<SkinOptions>();
-  cmd->add_option("--model", o->model, "SMPL-X-layout body model .npz")->required();
-  cmd->add_option("--motion", o->motion, "Motion .npz (poses, trans, betas, expressions)")
-      ->required();
+  add_shaped_motion_options(*cmd, o->input);
   cmd->add_option("--out", o->out, "Posed vertices .npy, float32 [T, V, 3]")->required();
   cmd->add_option("--joints", o->joints, "Posed joints .npy, float32 [T, 127, 3]");
   cmd->add_flag("--cpu", o->cpu, "Use the CPU reference instead of the GPU");
   cmd->add_option("--batch", o->batch, "Frames per GPU batch")->check(CLI::Range(1u, 4096u));
-  cmd->add_option("--num-betas", o->num_betas,
-                  "Shape coefficients to use (default: as many as model and motion both have)")
-      ->check(CLI::Range(0, 300));
-  cmd->add_option("--num-expressions", o->num_expressions,
-                  "Expression coefficients to use (default: as many as both have)")
-      ->check(CLI::Range(0, 100));
-  cmd->add_option("--hands", o->hands,
-                  "Hand rotations in the motion: absolute (AMASS, ours) or relative to the mean "
-                  "hand (BEAT2); default: the file's hands_convention key, else absolute")
-      ->check(CLI::IsMember({"absolute", "relative"}));
   cmd->callback([o] { run_skin(*o); });
 }
 
