@@ -1,5 +1,6 @@
 // vkgesture devices: every Vulkan device, the limits that matter here, and which is chosen.
 #include <cstdio>
+#include <string>
 
 #include "runtime/device.h"
 #include "runtime/host_cpu.h"
@@ -33,6 +34,10 @@ void add_devices(CLI::App& app) {
     }
     std::printf("chosen: %u %s (set VKG_DEVICE=<index|name> to override)\n", chosen,
                 devices[chosen].name.c_str());
+    std::string names;
+    for (const TileProfile& p : tile_profiles())
+      names += (names.empty() ? "" : " ") + std::string(p.name);
+    std::printf("tile profiles (VKG_TILE_PROFILE=<name> forces one): %s\n", names.c_str());
   });
 }
 

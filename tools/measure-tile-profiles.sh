@@ -8,10 +8,10 @@ set -euo pipefail
 build=${1:-build}
 min_time=${2:-2}
 vkgesture=$build/tools/vkgesture
-# An unknown profile name is refused with the list of them.
-profiles=$( (VKG_TILE_PROFILE=? "$vkgesture" devices 2>&1 || true) | sed -n 's/.*the profiles are //p' | tr -d ,)
+devices=$("$vkgesture" devices)
+profiles=$(sed -n 's/^tile profiles ([^)]*): //p' <<<"$devices")
 [ -n "$profiles" ] || { echo "measure-tile-profiles: no profile list from $vkgesture" >&2; exit 1; }
-echo "host CPU: $("$vkgesture" devices | sed -n 's/^ *host CPU //p')"
+echo "host CPU: $(sed -n 's/^ *host CPU //p' <<<"$devices")"
 # The figure before "windows/s" on the table row that matches $1.
 rate() { awk -v row="$1" '$0 ~ row { for (i = 2; i <= NF; ++i) if ($i == "windows/s") { print $(i - 1); exit } }'; }
 printf '%-18s %22s %22s\n' profile "training windows/s" "inference windows/s"

@@ -27,6 +27,14 @@ add_test(NAME cli_bench_json_machine COMMAND vkgesture bench --json --filter "ge
 set_tests_properties(cli_bench_json_machine PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION
   "\"host_cpu\": {\n *\"lavapipe_settings\": \"LP_NUM_THREADS=1\",\n *\"lavapipe_targets\": \"[A-Z0-9.-]+\",\n *\"model\": \"[^\"]+\",\n *\"vector_extensions\": \\[.*\"tile_profile\": \"[a-z0-9-]+\"")
+# devices lists the tile profiles VKG_TILE_PROFILE may name (what tools/measure-tile-profiles.sh
+# reads), and an unknown name is refused with them.
+add_test(NAME cli_devices_tile_profiles COMMAND vkgesture devices)
+set_tests_properties(cli_devices_tile_profiles PROPERTIES PASS_REGULAR_EXPRESSION
+  "\ntile profiles \\(VKG_TILE_PROFILE=<name> forces one\\): gpu lavapipe-avx512 lavapipe-avx2 ")
+vkg_add_cli_failure_test(cli_devices_unknown_tile_profile
+  REGEX "VKG_TILE_PROFILE=bogus names no tile profile; the profiles are gpu, " ARGS devices
+  ENV VKG_TILE_PROFILE=bogus)
 add_test(NAME cli_baselines_json
          COMMAND vkgesture-baselines --json --filter "gemm/.*256" --min-time 0.01)
 set_tests_properties(cli_baselines_json PROPERTIES PASS_REGULAR_EXPRESSION
