@@ -1,7 +1,8 @@
 // LeakyReLU / ReLU forward and backward over lengths around the 256-wide workgroup and
 // past the grid-stride cap (32 groups on a two-core CPU driver, 1024 on a GPU), with tensors at odd
 // offsets (the kernels' float path) and quad-aligned ones (their vec4 path, with a float tail for
-// lengths not a multiple of 4).
+// lengths not a multiple of 4). The inputs end where their buffers end, so a texel view of them
+// must take in a last texel the buffer only partly holds.
 #include "conformance/families.h"
 #include "conformance/placed.h"
 #include "nn/ops/eltwise.h"
@@ -20,8 +21,10 @@ std::vector<float> away_from_zero(size_t n, uint32_t seed) {
 
 Result run_forward(Device& device, uint32_t n, float slope, bool quads, const Tolerance& tol) {
   std::vector<float> x = away_from_zero(n, n);
-  // Input and output live inside larger buffers of guards.
-  Placed gx(device, x, {n}, quads ? 4 : 5), gy(device, std::vector<float>(n), {n}, quads ? 8 : 7);
+  // The output lives inside a larger buffer of guards; the input ends where its buffer does,
+  // so its last texel may be a partial one.
+  Placed gx(device, x, {n}, quads ? 4 : 5, 0),
+      gy(device, std::vector<float>(n), {n}, quads ? 8 : 7);
   Recording rec(device);
   nn::record_leaky_relu(rec, gx.tensor(), gy.tensor(), slope);
   rec.submit();
@@ -33,7 +36,7 @@ Result run_backward(Device& device, uint32_t n, float slope, bool accumulate, bo
   std::vector<float> x = away_from_zero(n, n + 1);
   std::vector<float> dy = random_floats(n, n + 2);
   std::vector<float> prior = random_floats(n, n + 3);
-  Placed gx(device, x, {n}, quads ? 4 : 7), gdy(device, dy, {n}, quads ? 8 : 1),
+  Placed gx(device, x, {n}, quads ? 4 : 7, 0), gdy(device, dy, {n}, quads ? 8 : 1, 0),
       gdx(device, prior, {n}, quads ? 12 : 2);
   Recording rec(device);
   nn::record_leaky_relu_backward(rec, gx.tensor(), gdy.tensor(), gdx.tensor(), slope, accumulate);

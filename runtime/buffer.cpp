@@ -41,7 +41,7 @@ void check_range(VkDeviceSize size, VkDeviceSize bytes, VkDeviceSize offset, con
 
 Buffer::Buffer(Device& device, VkDeviceSize bytes, MemoryUse use) : device_(&device), size_(bytes) {
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  info.size = std::max<VkDeviceSize>(bytes, 16);  // Vulkan forbids empty buffers
+  info.size = capacity(bytes);  // never empty, which Vulkan forbids
   info.usage = kUsage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   VkDeviceSize limit = device.info().max_allocation_size;
@@ -139,13 +139,14 @@ VkBufferView Buffer::texel_view(VkFormat format, VkDeviceSize offset, VkDeviceSi
   uint32_t texel = texel_size(format);
   VkDeviceSize alignment =
       std::max<VkDeviceSize>(device_->info().min_texel_buffer_offset_alignment, 1);
-  if (offset % alignment || offset > size_)
+  const VkDeviceSize held = capacity();
+  if (offset % alignment || offset > held)
     throw std::invalid_argument("texel_view: offset " + std::to_string(offset) +
                                 " is not a multiple of the device's texel-buffer alignment " +
                                 std::to_string(alignment) + " inside a buffer of " +
-                                std::to_string(size_) + " bytes");
-  if (bytes == VK_WHOLE_SIZE) bytes = (size_ - offset) / texel * texel;
-  check_range(size_, bytes, offset, "texel_view");
+                                std::to_string(held) + " bytes");
+  if (bytes == VK_WHOLE_SIZE) bytes = (held - offset) / texel * texel;
+  check_range(held, bytes, offset, "texel_view");
   VkDeviceSize texels = std::max<VkDeviceSize>(bytes / texel, 1);
   if (bytes % texel)
     throw std::invalid_argument("texel_view: " + std::to_string(bytes) +

@@ -3,6 +3,7 @@
 // unified (no staging on lavapipe); elsewhere upload/download go through a staging copy.
 #include <vulkan/vulkan.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <span>
@@ -34,6 +35,12 @@ class Buffer {
 
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
+  // The bytes the Vulkan buffer holds: size() rounded up to whole 16-byte texels, so a vec4
+  // texel view can cover a tensor that ends inside the last one.
+  VkDeviceSize capacity() const { return capacity(size_); }
+  static VkDeviceSize capacity(VkDeviceSize bytes) {
+    return std::max<VkDeviceSize>((bytes + 15) / 16 * 16, 16);
+  }
   bool valid() const { return buffer_ != VK_NULL_HANDLE; }
   bool mapped() const { return allocation_.mapped != nullptr; }
   void* data() const;  // throws when not mapped

@@ -28,7 +28,7 @@ BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferR
   VkDeviceSize alignment = std::max<VkDeviceSize>(info.min_texel_buffer_offset_alignment, 16);
   VkDeviceSize begin = range.offset / alignment * alignment;
   VkDeviceSize texels = std::max<VkDeviceSize>((end - begin + texel - 1) / texel, 1);
-  VkDeviceSize whole = (range.buffer->size() - begin) / texel;  // whole texels to the end
+  VkDeviceSize whole = (range.buffer->capacity() - begin) / texel;  // whole texels to the end
   return {begin, begin + std::min(texels, std::max<VkDeviceSize>(whole, 1)) * texel};
 }
 
@@ -60,7 +60,7 @@ VkDescriptorSet DescriptorSets::allocate(VkDescriptorSetLayout layout) {
       vk_check(result, "vkAllocateDescriptorSets");
   }
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 8},
-                                  {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSetsPerPool * 4}};
+                                  {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSetsPerPool * 8}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = kSetsPerPool;
   pool_info.poolSizeCount = 2;
@@ -91,7 +91,8 @@ BoundSet DescriptorSets::write(VkDescriptorSetLayout layout, std::span<const Bin
       throw std::out_of_range(shader + ": binding " + std::to_string(i) +
                               " range overruns its buffer or is not 4-byte aligned");
     // The bytes the descriptor covers, and the bytes the command is ordered by.
-    BindingExtent bound_bytes{0, r.buffer->size()}, tracked{r.offset, r.offset + r.size};
+    BindingExtent bound_bytes{0, texel_binding(kind) ? r.buffer->capacity() : r.buffer->size()},
+        tracked{r.offset, r.offset + r.size};
     if (scope == BindingScope::Extent) bound_bytes = tracked = binding_extent(info, kind, r);
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = bound.set;

@@ -13,12 +13,11 @@
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
 layout(constant_id = 0) const bool TRAINING = true;
 layout(constant_id = 1) const bool UPDATE_RUNNING = true;
-layout(binding = 0) readonly buffer X { float x[]; };
-layout(binding = 0) readonly buffer X4 { vec4 x4[]; };
+layout(binding = 0) uniform samplerBuffer X4;
 layout(binding = 1) writeonly buffer Y { float y[]; };
 layout(binding = 1) writeonly buffer Y4 { vec4 y4[]; };
-layout(binding = 2) readonly buffer Gamma { float gamma[]; };
-layout(binding = 3) readonly buffer Beta { float beta[]; };
+layout(binding = 2) uniform samplerBuffer Gamma;
+layout(binding = 3) uniform samplerBuffer Beta;
 layout(binding = 4) buffer RunningMean { float running_mean[]; };
 layout(binding = 5) buffer RunningVar { float running_var[]; };
 layout(binding = 6) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
@@ -36,18 +35,18 @@ void main() {
   if (TRAINING) {
     float s = 0.0;
     for (uint q = l; q < quads; q += W) {
-      vec4 v = x4[(p.offset_x + channel_element(c, 4 * q)) / 4];
+      vec4 v = texelFetch(X4, int((p.offset_x + channel_element(c, 4 * q)) / 4));
       s += (v.x + v.y) + (v.z + v.w);
     }
-    for (uint m = 4 * quads + l; m < count; m += W) s += x[p.offset_x + channel_element(c, m)];
+    for (uint m = 4 * quads + l; m < count; m += W) s += read_quad_float(X4, p.offset_x + channel_element(c, m));
     mean = workgroup_sum(s) / float(count);
     float sq = 0.0;
     for (uint q = l; q < quads; q += W) {
-      vec4 d = x4[(p.offset_x + channel_element(c, 4 * q)) / 4] - mean;
+      vec4 d = texelFetch(X4, int((p.offset_x + channel_element(c, 4 * q)) / 4)) - mean;
       sq += dot(d, d);
     }
     for (uint m = 4 * quads + l; m < count; m += W) {
-      float d = x[p.offset_x + channel_element(c, m)] - mean;
+      float d = read_quad_float(X4, p.offset_x + channel_element(c, m)) - mean;
       sq += d * d;
     }
     float var = workgroup_sum(sq) / float(count);
@@ -66,14 +65,14 @@ void main() {
     mean = running_mean[p.offset_mean + c];
     invstd = 1.0 / sqrt(running_var[p.offset_var + c] + p.eps);
   }
-  float scale = gamma[p.offset_gamma + c] * invstd;
-  float shift = beta[p.offset_beta + c];
+  float scale = read_float(Gamma, p.offset_gamma + c) * invstd;
+  float shift = read_float(Beta, p.offset_beta + c);
   for (uint q = l; q < quads; q += W) {
     uint i = channel_element(c, 4 * q);
-    y4[(p.offset_y + i) / 4] = (x4[(p.offset_x + i) / 4] - mean) * scale + shift;
+    y4[(p.offset_y + i) / 4] = (texelFetch(X4, int((p.offset_x + i) / 4)) - mean) * scale + shift;
   }
   for (uint m = 4 * quads + l; m < count; m += W) {
     uint i = channel_element(c, m);
-    y[p.offset_y + i] = (x[p.offset_x + i] - mean) * scale + shift;
+    y[p.offset_y + i] = (read_quad_float(X4, p.offset_x + i) - mean) * scale + shift;
   }
 }

@@ -6,14 +6,15 @@
 // written or added (ACCUMULATE); the first C invocations add the totals to dbeta and dgamma
 // (parameter gradients always accumulate), as batchnorm_backward.comp does unsplit.
 #include "batchnorm_split_push.h"
+#include "texel_reads.glsl"
 
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
-layout(binding = 0) readonly buffer X { float x[]; };
-layout(binding = 1) readonly buffer DY { float dy[]; };
-layout(binding = 2) readonly buffer Gamma { float gamma[]; };
-layout(binding = 3) readonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
-layout(binding = 4) readonly buffer Totals { float totals[]; };
+layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 1) uniform samplerBuffer DY;
+layout(binding = 2) uniform samplerBuffer Gamma;
+layout(binding = 3) uniform samplerBuffer Saved;  // mean[C] then invstd[C]
+layout(binding = 4) uniform samplerBuffer Totals;
 layout(binding = 5) buffer DX { float dx[]; };
 layout(binding = 6) buffer DGamma { float dgamma[]; };
 layout(binding = 7) buffer DBeta { float dbeta[]; };
@@ -21,18 +22,18 @@ layout(binding = 7) buffer DBeta { float dbeta[]; };
 void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint c = gl_GlobalInvocationID.x; c < p.channels; c += stride) {
-    dbeta[p.offset_dbeta + c] += totals[c];
-    dgamma[p.offset_dgamma + c] += totals[p.channels + c];
+    dbeta[p.offset_dbeta + c] += read_float(Totals, c);
+    dgamma[p.offset_dgamma + c] += read_float(Totals, p.channels + c);
   }
   uint total = p.batch * p.channels * p.spatial;
   float count = float(p.batch * p.spatial);
   for (uint i = gl_GlobalInvocationID.x; i < total; i += stride) {
     uint c = (i / p.spatial) % p.channels;
-    float mean = saved[p.offset_saved + c];
-    float invstd = saved[p.offset_saved + p.channels + c];
-    float xhat = (x[p.offset_x + i] - mean) * invstd;
-    float g = gamma[p.offset_gamma + c] * invstd *
-              (dy[p.offset_dy + i] - totals[c] / count - xhat * (totals[p.channels + c] / count));
+    float mean = read_float(Saved, p.offset_saved + c);
+    float invstd = read_float(Saved, p.offset_saved + p.channels + c);
+    float xhat = (read_float(X, p.offset_x + i) - mean) * invstd;
+    float g = read_float(Gamma, p.offset_gamma + c) * invstd *
+              (read_float(DY, p.offset_dy + i) - read_float(Totals, c) / count - xhat * (read_float(Totals, p.channels + c) / count));
     uint o = p.offset_dx + i;
     dx[o] = ACCUMULATE ? dx[o] + g : g;
   }

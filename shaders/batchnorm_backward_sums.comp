@@ -8,11 +8,12 @@
 #include "batchnorm_split_push.h"
 #include "batchnorm_layout.glsl"
 #include "workgroup_sum.glsl"
+#include "texel_reads.glsl"
 
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
-layout(binding = 0) readonly buffer X { float x[]; };
-layout(binding = 1) readonly buffer DY { float dy[]; };
-layout(binding = 2) readonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
+layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 1) uniform samplerBuffer DY;
+layout(binding = 2) uniform samplerBuffer Saved;  // mean[C] then invstd[C]
 layout(binding = 3) writeonly buffer Partials { float partial[]; };
 
 void main() {
@@ -20,13 +21,13 @@ void main() {
   uint l = gl_LocalInvocationID.x;
   uint count = p.batch * p.spatial;
   uint begin = s * p.chunk, end = min(begin + p.chunk, count);
-  float mean = saved[p.offset_saved + c];
-  float invstd = saved[p.offset_saved + p.channels + c];
+  float mean = read_float(Saved, p.offset_saved + c);
+  float invstd = read_float(Saved, p.offset_saved + p.channels + c);
   vec2 sum = vec2(0.0);
   for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) {
     uint i = channel_element(c, m);
-    float g = dy[p.offset_dy + i];
-    sum += vec2(g, g * (x[p.offset_x + i] - mean) * invstd);
+    float g = read_float(DY, p.offset_dy + i);
+    sum += vec2(g, g * (read_float(X, p.offset_x + i) - mean) * invstd);
   }
   vec2 total = workgroup_sum2(sum);
   if (l == 0) {

@@ -7,10 +7,11 @@
 // then saves mean and 1/sqrt(var + eps) and, when UPDATE_RUNNING, updates the running
 // statistics with the unbiased variance, as batchnorm.comp does unsplit.
 #include "batchnorm_split_push.h"
+#include "texel_reads.glsl"
 
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const bool UPDATE_RUNNING = true;
-layout(binding = 0) readonly buffer Partials { float partial[]; };
+layout(binding = 0) uniform samplerBuffer Partials;
 layout(binding = 1) buffer RunningMean { float running_mean[]; };
 layout(binding = 2) buffer RunningVar { float running_var[]; };
 layout(binding = 3) writeonly buffer Saved { float saved[]; };  // mean[C] then invstd[C]
@@ -22,14 +23,14 @@ void main() {
   float total = 0.0;
   for (uint s = 0; s < p.splits; ++s) {
     float n = float(min(p.chunk, count - s * p.chunk));
-    total += n * partial[s * p.channels + c];
+    total += n * read_float(Partials, s * p.channels + c);
   }
   float mean = total / float(count);
   float m2 = 0.0;
   for (uint s = 0; s < p.splits; ++s) {
     float n = float(min(p.chunk, count - s * p.chunk));
-    float d = partial[s * p.channels + c] - mean;
-    m2 += partial[(p.splits + s) * p.channels + c] + n * d * d;
+    float d = read_float(Partials, s * p.channels + c) - mean;
+    m2 += read_float(Partials, (p.splits + s) * p.channels + c) + n * d * d;
   }
   float var = m2 / float(count);
   if (UPDATE_RUNNING) {

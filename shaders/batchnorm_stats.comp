@@ -9,9 +9,10 @@
 #include "batchnorm_split_push.h"
 #include "batchnorm_layout.glsl"
 #include "workgroup_sum.glsl"
+#include "texel_reads.glsl"
 
 layout(local_size_x = WORKGROUP_SUM_WIDTH) in;
-layout(binding = 0) readonly buffer X { float x[]; };
+layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) writeonly buffer Partials { float partial[]; };
 
 void main() {
@@ -20,11 +21,11 @@ void main() {
   uint count = p.batch * p.spatial;
   uint begin = s * p.chunk, end = min(begin + p.chunk, count);
   float sum = 0.0;
-  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) sum += x[p.offset_x + channel_element(c, m)];
+  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) sum += read_float(X, p.offset_x + channel_element(c, m));
   float mean = workgroup_sum(sum) / float(end - begin);
   float q = 0.0;
   for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) {
-    float d = x[p.offset_x + channel_element(c, m)] - mean;
+    float d = read_float(X, p.offset_x + channel_element(c, m)) - mean;
     q += d * d;
   }
   float m2 = workgroup_sum(q);

@@ -87,7 +87,7 @@ void launch_finalize(Recording& rec, const char* op, const Layout& l, const Buff
                      shader::BatchNormSplitPush push, bool update_running) {
   using B = Binding;
   launch(rec, "batchnorm_finalize.comp",
-         {{partials, B::Read},
+         {{partials, B::TexelFloat},
           {bn.running_mean, B::ReadWrite, &push.offset_mean},
           {bn.running_var, B::ReadWrite, &push.offset_var},
           {saved, B::Write, &push.offset_saved}},
@@ -100,11 +100,11 @@ void launch_apply(Recording& rec, const char* op, const Tensor& x, const Tensor&
                   shader::BatchNormSplitPush push) {
   using B = Binding;
   launch(rec, "batchnorm_apply.comp",
-         {{x, B::Read, &push.offset_x},
+         {{x, B::TexelFloat, &push.offset_x},
           {y, B::Write, &push.offset_y},
-          {bn.gamma, B::Read, &push.offset_gamma},
-          {bn.beta, B::Read, &push.offset_beta},
-          {saved, B::Read, &push.offset_saved}},
+          {bn.gamma, B::TexelFloat, &push.offset_gamma},
+          {bn.beta, B::TexelFloat, &push.offset_beta},
+          {saved, B::TexelFloat, &push.offset_saved}},
          {}, push, grid_stride_groups(rec.device(), x.numel()), op);
 }
 
@@ -118,11 +118,11 @@ void launch_backward_apply(Recording& rec, const char* op, const BackwardTensors
                            const Buffer& totals, bool accumulate, shader::BatchNormSplitPush push) {
   using B = Binding;
   launch(rec, "batchnorm_backward_apply.comp",
-         {{t.x, B::Read, &push.offset_x},
-          {t.dy, B::Read, &push.offset_dy},
-          {t.gamma, B::Read, &push.offset_gamma},
-          {t.saved, B::Read, &push.offset_saved},
-          {totals, B::Read},
+         {{t.x, B::TexelFloat, &push.offset_x},
+          {t.dy, B::TexelFloat, &push.offset_dy},
+          {t.gamma, B::TexelFloat, &push.offset_gamma},
+          {t.saved, B::TexelFloat, &push.offset_saved},
+          {totals, B::TexelFloat},
           {t.dx, B::ReadWrite, &push.offset_dx},
           {t.dgamma, B::ReadWrite, &push.offset_dgamma},
           {t.dbeta, B::ReadWrite, &push.offset_dbeta}},
@@ -139,8 +139,8 @@ void record_split_forward(Recording& rec, const char* op, const Layout& l, const
   push.eps = options.eps;
   push.momentum = options.momentum;
   using B = Binding;
-  launch(rec, "batchnorm_stats.comp", {{x, B::Read, &push.offset_x}, {partials, B::Write}}, {},
-         push, {l.channels, split.splits}, op);
+  launch(rec, "batchnorm_stats.comp", {{x, B::TexelFloat, &push.offset_x}, {partials, B::Write}},
+         {}, push, {l.channels, split.splits}, op);
   launch_finalize(rec, op, l, partials, bn, saved, push, options.update_running);
   launch_apply(rec, op, x, y, bn, saved, push);
 }
@@ -156,9 +156,9 @@ void record_split_backward(Recording& rec, const char* op, const Layout& l, cons
   shader::BatchNormSplitPush push = split_push(l, split);
   using B = Binding;
   launch(rec, "batchnorm_backward_sums.comp",
-         {{x, B::Read, &push.offset_x},
-          {dy, B::Read, &push.offset_dy},
-          {saved, B::Read, &push.offset_saved},
+         {{x, B::TexelFloat, &push.offset_x},
+          {dy, B::TexelFloat, &push.offset_dy},
+          {saved, B::TexelFloat, &push.offset_saved},
           {partials, B::Write}},
          {}, push, {l.channels, split.splits}, op);
   record_reduce_partials(rec, partials, split.splits, Tensor(totals, {2 * l.channels}), op, false);
@@ -188,8 +188,8 @@ void record_synced_forward(Recording& rec, const char* op, const Layout& l, cons
   push.eps = options.eps;
   push.momentum = options.momentum;
   using B = Binding;
-  launch(rec, "batchnorm_stats.comp", {{x, B::Read, &push.offset_x}, {mine, B::Write}}, {}, push,
-         {l.channels, 1}, op);
+  launch(rec, "batchnorm_stats.comp", {{x, B::TexelFloat, &push.offset_x}, {mine, B::Write}}, {},
+         push, {l.channels, 1}, op);
   const uint32_t c = l.channels;
   record_host_step(
       rec, {Tensor(mine, {2 * c}), Tensor(all, {2 * r * c})},
@@ -225,9 +225,9 @@ void record_synced_backward(Recording& rec, const char* op, const Layout& l, con
   shader::BatchNormSplitPush push = split_push(l, {1, l.batch * l.spatial});
   using B = Binding;
   launch(rec, "batchnorm_backward_sums.comp",
-         {{x, B::Read, &push.offset_x},
-          {dy, B::Read, &push.offset_dy},
-          {saved, B::Read, &push.offset_saved},
+         {{x, B::TexelFloat, &push.offset_x},
+          {dy, B::TexelFloat, &push.offset_dy},
+          {saved, B::TexelFloat, &push.offset_saved},
           {totals, B::Write}},
          {}, push, {l.channels, 1}, op);
   record_mean_over_ranks(rec, Tensor(totals, {2 * l.channels}), ranks);
@@ -256,10 +256,10 @@ void dispatch_forward(Recording& rec, const char* op, const Layout& l, const Ten
   // training without the update only read the running statistics, and the disjoint ranges of
   // layers need no extra barriers); the saved-stats binding is unused in eval mode.
   launch(rec, "batchnorm.comp",
-         {{x, B::Read, &push.offset_x},
+         {{x, B::TexelFloat4, &push.offset_x},
           {y, B::Write, &push.offset_y},
-          {bn.gamma, B::Read, &push.offset_gamma},
-          {bn.beta, B::Read, &push.offset_beta},
+          {bn.gamma, B::TexelFloat, &push.offset_gamma},
+          {bn.beta, B::TexelFloat, &push.offset_beta},
           {bn.running_mean, B::ReadWrite, &push.offset_mean},
           {bn.running_var, B::ReadWrite, &push.offset_var},
           {train ? *saved : Tensor(), B::Write, &push.offset_saved}},
@@ -314,10 +314,10 @@ void record_batchnorm_backward(Recording& rec, const Tensor& x, const Tensor& dy
   set_layout(push, l);
   using B = Binding;
   launch(rec, "batchnorm_backward.comp",
-         {{x, B::Read, &push.offset_x},
-          {dy, B::Read, &push.offset_dy},
-          {gamma, B::Read, &push.offset_gamma},
-          {saved, B::Read, &push.offset_saved},
+         {{x, B::TexelFloat4, &push.offset_x},
+          {dy, B::TexelFloat4, &push.offset_dy},
+          {gamma, B::TexelFloat, &push.offset_gamma},
+          {saved, B::TexelFloat, &push.offset_saved},
           {dx, B::ReadWrite, &push.offset_dx},
           {dgamma, B::ReadWrite, &push.offset_dgamma},
           {dbeta, B::ReadWrite, &push.offset_dbeta}},

@@ -21,7 +21,7 @@ void record_leaky_relu(Recording& rec, const Tensor& x, const Tensor& y, float s
   same_size("leaky_relu", x, y, "y");
   shader::EltwisePush push{x.numel(), slope, 0, 0};
   launch(rec, "eltwise.comp",
-         {{x, Binding::Read, &push.offset_x}, {y, Binding::Write, &push.offset_y}}, {}, push,
+         {{x, Binding::TexelFloat4, &push.offset_x}, {y, Binding::Write, &push.offset_y}}, {}, push,
          grid_stride_groups(rec.device(), x.numel()), "leaky_relu");
 }
 
@@ -31,8 +31,8 @@ void record_leaky_relu_backward(Recording& rec, const Tensor& x, const Tensor& d
   same_size("leaky_relu_backward", x, dx, "dx");
   shader::EltwiseBackwardPush push{x.numel(), slope, 0, 0, 0};
   launch(rec, "eltwise_backward.comp",
-         {{x, Binding::Read, &push.offset_x},
-          {dy, Binding::Read, &push.offset_dy},
+         {{x, Binding::TexelFloat4, &push.offset_x},
+          {dy, Binding::TexelFloat4, &push.offset_dy},
           {dx, Binding::ReadWrite, &push.offset_dx}},
          {accumulate}, push, grid_stride_groups(rec.device(), x.numel()), "leaky_relu_backward");
 }

@@ -1,8 +1,10 @@
 // Elementwise kernels read and write four values per access where they can: on a CPU driver
-// an SSBO access costs about the same for a vec4 as for a float, so a vec4 view of the same
-// binding (declared beside the float one) moves four times the data per access.
+// an access costs about the same for a vec4 as for a float, so a vec4 view of the same
+// binding moves four times the data per access.
 #ifndef QUADS_GLSL
 #define QUADS_GLSL
+
+#include "texel_reads.glsl"
 
 // How many leading quads of `count` values the vec4 views take: all of them when every
 // tensor starts on a multiple of four values (`offsets` is the OR of the element offsets),
