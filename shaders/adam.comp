@@ -11,8 +11,7 @@
 layout(local_size_x = 256) in;
 layout(binding = 0) buffer Param { float param[]; };
 layout(binding = 0) buffer Param4 { vec4 param4[]; };
-layout(binding = 1) readonly buffer Grad { float grad[]; };
-layout(binding = 1) readonly buffer Grad4 { vec4 grad4[]; };
+layout(binding = 1) uniform samplerBuffer Grad4;
 layout(binding = 2) buffer M { float m[]; };
 layout(binding = 2) buffer M4 { vec4 m4[]; };
 layout(binding = 3) buffer V { float v[]; };
@@ -33,7 +32,7 @@ void main() {
   uint quads = quads_of(p.count, p.offset_param | p.offset_grad | p.offset_m | p.offset_v);
   for (uint q = gl_GlobalInvocationID.x; q < quads; q += stride) {
     vec4 w = param4[p.offset_param / 4 + q];
-    vec4 g = grad4[p.offset_grad / 4 + q] + p.weight_decay * w;
+    vec4 g = texelFetch(Grad4, int(p.offset_grad / 4 + q)) + p.weight_decay * w;
     vec4 mi = p.beta1 * m4[p.offset_m / 4 + q] + p.one_minus_beta1 * g;
     vec4 vi = p.beta2 * v4[p.offset_v / 4 + q] + p.one_minus_beta2 * g * g;
     m4[p.offset_m / 4 + q] = mi;
@@ -42,7 +41,7 @@ void main() {
   }
   for (uint i = quads * 4 + gl_GlobalInvocationID.x; i < p.count; i += stride) {
     float w = param[p.offset_param + i];
-    float g = grad[p.offset_grad + i] + p.weight_decay * w;
+    float g = read_quad_float(Grad4, p.offset_grad + i) + p.weight_decay * w;
     float mi = p.beta1 * m[p.offset_m + i] + p.one_minus_beta1 * g;
     float vi = p.beta2 * v[p.offset_v + i] + p.one_minus_beta2 * g * g;
     m[p.offset_m + i] = mi;

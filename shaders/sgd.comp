@@ -8,13 +8,14 @@
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool MOMENTUM = false;
 layout(binding = 0) buffer Param { float param[]; };
-layout(binding = 1) readonly buffer Grad { float grad[]; };
+layout(binding = 1) uniform samplerBuffer Grad;
 layout(binding = 2) buffer Momentum { float buf[]; };
 layout(binding = 3) readonly buffer Step {
   uint t;
   float lr;
 } step;
 #include "sgd_push.h"
+#include "texel_reads.glsl"
 
 void main() {
   if (step.t == 0) return;
@@ -23,7 +24,7 @@ void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < p.count; i += stride) {
     float w = param[p.offset_param + i];
-    float g = grad[p.offset_grad + i] + p.weight_decay * w;
+    float g = read_float(Grad, p.offset_grad + i) + p.weight_decay * w;
     if (MOMENTUM) {
       uint ib = p.offset_buf + i;
       g = first ? g : p.momentum * buf[ib] + g;

@@ -61,7 +61,7 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
   using B = Binding;
   launch(rec, "adam.comp",
          {{params, B::ReadWrite, &push.offset_param},
-          {grads, B::Read, &push.offset_grad},
+          {grads, B::TexelFloat4, &push.offset_grad},
           {m, B::ReadWrite, &push.offset_m},
           {v, B::ReadWrite, &push.offset_v},
           {state_, B::Read}},
@@ -95,7 +95,7 @@ void Sgd::record(Recording& rec, const Tensor& params, const Tensor& grads,
   using B = Binding;
   launch(rec, "sgd.comp",
          {{params, B::ReadWrite, &push.offset_param},
-          {grads, B::Read, &push.offset_grad},
+          {grads, B::TexelFloat, &push.offset_grad},
           {momentum ? buffer : Tensor(), B::ReadWrite, &push.offset_buf},
           {state_, B::Read}},
          {momentum}, push, grid_stride_groups(rec.device(), params.numel()), "sgd");
