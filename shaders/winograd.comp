@@ -31,13 +31,13 @@ const uint WEIGHTS = 0, INPUT = 1, OUTPUT = 2, OUTPUT_GRADIENT = 3, WEIGHT_GRADI
 layout(constant_id = 1) const bool FLIPPED = false;
 layout(constant_id = 2) const bool HAS_BIAS = false;
 layout(constant_id = 3) const bool ACCUMULATE = false;
-layout(binding = 0) readonly buffer Src { float src[]; };
-layout(binding = 0) readonly buffer Src4 { vec4 src4[]; };
-layout(binding = 1) readonly buffer Bias { float bias[]; };
+layout(binding = 0) uniform samplerBuffer Src4;
+layout(binding = 1) uniform samplerBuffer Bias;
 layout(binding = 2) buffer Dst { float dst[]; };
 layout(binding = 2) buffer Dst4 { vec4 dst4[]; };
 #include "winograd_push.h"
 #include "fastdiv.glsl"
+#include "texel_reads.glsl"
 
 const uint COMPONENTS = 6;
 
@@ -60,7 +60,8 @@ void transform_weights(uint i) {
   uvec2 oc = row_and_column(i);
   uint o = oc.x, c = oc.y, ci = p.in_channels, co = p.out_channels;
   uint at = p.offset_src + (FLIPPED ? (c * co + o) * 3 : i * 3);
-  float g0 = src[at + (FLIPPED ? 2 : 0)], g1 = src[at + 1], g2 = src[at + (FLIPPED ? 0 : 2)];
+  float g0 = read_quad_float(Src4, at + (FLIPPED ? 2 : 0)), g1 = read_quad_float(Src4, at + 1),
+        g2 = read_quad_float(Src4, at + (FLIPPED ? 0 : 2));
   float u[COMPONENTS] = {g0 / 4.0,
                          -(g0 + g1 + g2) / 6.0,
                          -(g0 - g1 + g2) / 6.0,
@@ -77,9 +78,10 @@ void transform_input(uint i) {
   uvec2 cn = channel_and_sample(rq.x);
   uint first = p.offset_src + (cn.y * p.in_channels + cn.x) * p.frames + 16 * rq.y;
   uint q = first / 4;
-  vec4 a = src4[q], b = src4[q + 1], c = src4[q + 2], e = src4[q + 3];
-  float before = rq.y > 0 ? src[first - 1] : 0.0;
-  float after = 16 * rq.y + 16 < p.frames ? src[first + 16] : 0.0;
+  vec4 a = texelFetch(Src4, int(q)), b = texelFetch(Src4, int(q + 1)),
+       c = texelFetch(Src4, int(q + 2)), e = texelFetch(Src4, int(q + 3));
+  float before = rq.y > 0 ? read_quad_float(Src4, first - 1) : 0.0;
+  float after = 16 * rq.y + 16 < p.frames ? read_quad_float(Src4, first + 16) : 0.0;
   // Input i of each of the four tiles.
   vec4 d0 = vec4(before, a.w, b.w, c.w), d1 = vec4(a.x, b.x, c.x, e.x);
   vec4 d2 = vec4(a.y, b.y, c.y, e.y), d3 = vec4(a.z, b.z, c.z, e.z);
@@ -99,8 +101,8 @@ void transform_output(uint i) {
   uvec2 on = channel_and_sample(rq.x);
   uint at = p.offset_src / 4 + i;
   vec4 m[COMPONENTS];
-  for (uint k = 0; k < COMPONENTS; ++k) m[k] = src4[at + k * p.count];
-  float b = HAS_BIAS ? bias[p.offset_bias + on.x] : 0.0;
+  for (uint k = 0; k < COMPONENTS; ++k) m[k] = texelFetch(Src4, int(at + k * p.count));
+  float b = HAS_BIAS ? read_float(Bias, p.offset_bias + on.x) : 0.0;
   // Output r of each of the four tiles.
   vec4 y0 = m[0] + m[1] + m[2] + m[3] + m[4] + b;
   vec4 y1 = m[1] - m[2] + 2.0 * (m[3] - m[4]) + b;
@@ -118,7 +120,8 @@ void transform_output_gradient(uint i) {
   uvec2 rq = row_and_column(i);
   uvec2 on = channel_and_sample(rq.x);
   uint first = (p.offset_src + (on.y * p.out_channels + on.x) * p.frames) / 4 + 4 * rq.y;
-  vec4 a = src4[first], b = src4[first + 1], c = src4[first + 2], e = src4[first + 3];
+  vec4 a = texelFetch(Src4, int(first)), b = texelFetch(Src4, int(first + 1)),
+       c = texelFetch(Src4, int(first + 2)), e = texelFetch(Src4, int(first + 3));
   // Output gradient r of each of the four tiles.
   vec4 g0 = vec4(a.x, b.x, c.x, e.x), g1 = vec4(a.y, b.y, c.y, e.y);
   vec4 g2 = vec4(a.z, b.z, c.z, e.z), g3 = vec4(a.w, b.w, c.w, e.w);
@@ -135,7 +138,7 @@ void transform_output_gradient(uint i) {
 void transform_weight_gradient(uint i) {
   uint plane = p.out_channels * p.in_channels;
   float u[COMPONENTS];
-  for (uint k = 0; k < COMPONENTS; ++k) u[k] = src[p.offset_src + k * plane + i];
+  for (uint k = 0; k < COMPONENTS; ++k) u[k] = read_quad_float(Src4, p.offset_src + k * plane + i);
   float g[3] = {u[0] / 4.0 - (u[1] + u[2]) / 6.0 + (u[3] + u[4]) / 24.0,
                 (u[2] - u[1]) / 6.0 + (u[3] - u[4]) / 12.0,
                 (u[3] + u[4] - u[1] - u[2]) / 6.0 + u[5]};

@@ -523,7 +523,7 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db,
   const Buffer* partials = splits > 1 ? &rec.scratch(uint64_t(splits) * o * 4) : nullptr;
   shader::ConvBiasGradPush push{n, o, t, 0, 0, chunk};
   launch(rec, "conv_bias_grad.comp",
-         {{dy, Binding::Read, &push.offset_dy},
+         {{dy, Binding::TexelFloat, &push.offset_dy},
           partials ? Arg(*partials, Binding::ReadWrite, &push.offset_db)
                    : Arg(db, Binding::ReadWrite, &push.offset_db)},
          {uint32_t(partials != nullptr)}, push, Groups{(o + 63) / 64, splits}, op);

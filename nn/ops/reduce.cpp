@@ -30,7 +30,7 @@ void record_reduce_partials(Recording& rec, const Buffer& partials, uint32_t spl
                                 " overrun the scratch buffer");
   shader::ReducePartialsPush push{out.numel(), splits, 0};
   launch(rec, "reduce_partials.comp",
-         {{BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), Binding::Read},
+         {{BufferRange(partials, 0, uint64_t(splits) * out.numel() * 4), Binding::TexelFloat},
           {out, Binding::ReadWrite, &push.offset_out}},
          {add}, push, grid_stride_groups(rec.device(), out.numel()), label);
 }

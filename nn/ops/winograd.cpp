@@ -43,9 +43,10 @@ void record_stage(Recording& rec, const char* op, Stage stage, const shader::Win
                   const Tensor& bias = Tensor(), bool flipped = false, bool accumulate = false) {
   shader::WinogradPush push = stage_push(base, rows, columns);
   Arg s = src, d = dst;
+  s.kind = Binding::TexelFloat4;
   s.offset = &push.offset_src;
   d.offset = &push.offset_dst;
-  launch(rec, "winograd.comp", {s, {bias, Binding::Read, &push.offset_bias}, d},
+  launch(rec, "winograd.comp", {s, {bias, Binding::TexelFloat, &push.offset_bias}, d},
          {stage, flipped, bias.buffer != nullptr, accumulate}, push,
          grid_stride_groups(rec.device(), push.count), op);
 }
@@ -55,7 +56,7 @@ const Buffer& transformed_input(Recording& rec, const char* op, const shader::Wi
                                 const Tensor& x) {
   uint32_t ci = base.in_channels, n = base.batch, tiles = base.tiles;
   const Buffer& v = rec.scratch(uint64_t(kComponents) * ci * n * tiles * 4);
-  record_stage(rec, op, Input, base, ci * n, tiles / 4, {x, Binding::Read},
+  record_stage(rec, op, Input, base, ci * n, tiles / 4, {x, Binding::TexelFloat4},
                {v, Binding::ReadWrite});
   return v;
 }
@@ -100,11 +101,12 @@ void record_conv1d_winograd(Recording& rec, const char* op, const Tensor& x, con
   const Buffer& u = rec.scratch(uint64_t(kComponents) * co * ci * 4);
   const Buffer& m = rec.scratch(uint64_t(kComponents) * co * columns * 4);
   using B = Binding;
-  record_stage(rec, op, Weights, base, co, ci, {w, B::Read}, {u, B::ReadWrite}, Tensor(), flipped);
+  record_stage(rec, op, Weights, base, co, ci, {w, B::TexelFloat4}, {u, B::ReadWrite}, Tensor(),
+               flipped);
   const Buffer& v = transformed_input(rec, op, base, x);
   record_components(rec, op, co, columns, ci, false, u, v, m);
-  record_stage(rec, op, Output, base, co * n, base.tiles / 4, {m, B::Read}, {y, B::ReadWrite}, bias,
-               false, accumulate);
+  record_stage(rec, op, Output, base, co * n, base.tiles / 4, {m, B::TexelFloat4},
+               {y, B::ReadWrite}, bias, false, accumulate);
 }
 
 void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Tensor& x,
@@ -115,11 +117,11 @@ void record_conv1d_winograd_weight_grad(Recording& rec, const char* op, const Te
   const Buffer& p = rec.scratch(uint64_t(kComponents) * co * columns * 4);
   const Buffer& du = rec.scratch(uint64_t(kComponents) * co * ci * 4);
   using B = Binding;
-  record_stage(rec, op, OutputGradient, base, co * n, base.tiles / 4, {dy, B::Read},
+  record_stage(rec, op, OutputGradient, base, co * n, base.tiles / 4, {dy, B::TexelFloat4},
                {p, B::ReadWrite});
   const Buffer& v = transformed_input(rec, op, base, x);
   record_components(rec, op, co, ci, columns, true, p, v, du);
-  record_stage(rec, op, WeightGradient, base, co, ci, {du, B::Read}, {dw, B::ReadWrite});
+  record_stage(rec, op, WeightGradient, base, co, ci, {du, B::TexelFloat4}, {dw, B::ReadWrite});
 }
 
 }  // namespace vkg::nn
