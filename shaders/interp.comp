@@ -4,9 +4,10 @@
 #include "linear_source.glsl"
 
 layout(local_size_x = 256) in;
-layout(binding = 0) readonly buffer X { float x[]; };
+layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) writeonly buffer Y { float y[]; };
 #include "interp_push.h"
+#include "texel_reads.glsl"
 
 void main() {
   uint count = p.rows * p.n_out;
@@ -18,6 +19,6 @@ void main() {
     float lambda;
     linear_source(t, p.n_in, p.n_out, i0, i1, lambda);
     uint base = p.offset_src + row * p.n_in;
-    y[p.offset_dst + i] = (1.0 - lambda) * x[base + i0] + lambda * x[base + i1];
+    y[p.offset_dst + i] = (1.0 - lambda) * read_float(X, base + i0) + lambda * read_float(X, base + i1);
   }
 }

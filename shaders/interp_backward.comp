@@ -9,9 +9,10 @@
 
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;
-layout(binding = 0) readonly buffer DY { float dy[]; };
+layout(binding = 0) uniform samplerBuffer DY;
 layout(binding = 1) buffer DX { float dx[]; };
 #include "interp_push.h"
+#include "texel_reads.glsl"
 
 // ceil(a / b) for a >= 0 given as int (negative a gives 0).
 uint ceil_div(int a, uint b) { return a <= 0 ? 0u : (uint(a) + b - 1) / b; }
@@ -32,7 +33,7 @@ void main() {
       uint i0, i1;
       float lambda;
       linear_source(t, p.n_in, p.n_out, i0, i1, lambda);
-      float d = dy[base + t];
+      float d = read_float(DY, base + t);
       if (i0 == j) g += (1.0 - lambda) * d;
       if (i1 == j) g += lambda * d;
     }

@@ -80,7 +80,7 @@ void record_concat(Recording& rec, const std::vector<Tensor>& parts, const Tenso
   for (size_t i = 0; i < parts.size(); ++i) {
     RowCopy& c = copies[i];
     launch(rec, "concat.comp",
-           {{parts[i], Binding::Read, &c.src_offset},
+           {{parts[i], Binding::TexelFloat4, &c.src_offset},
             {rows_range(y, c.dst_offset, c.dst_stride, c), Binding::ReadWrite, &c.dst_offset}},
            {false}, c, row_copy_groups(rec.device(), c), "concat");
   }
@@ -92,7 +92,7 @@ void record_split(Recording& rec, const Tensor& y, const std::vector<Tensor>& pa
   for (size_t i = 0; i < parts.size(); ++i) {
     RowCopy& c = copies[i];
     launch(rec, "concat.comp",
-           {{rows_range(y, c.src_offset, c.src_stride, c), Binding::Read, &c.src_offset},
+           {{rows_range(y, c.src_offset, c.src_stride, c), Binding::TexelFloat4, &c.src_offset},
             {parts[i], Binding::ReadWrite, &c.dst_offset}},
            {accumulate}, c, row_copy_groups(rec.device(), c), "split");
   }
@@ -108,8 +108,8 @@ void record_repeat_time(Recording& rec, const Tensor& x, const Tensor& y) {
                                 ", T]");
   shader::RepeatPush push{x.numel(), y.dim(2), 0, 0};
   launch(rec, "repeat.comp",
-         {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(rec.device(), uint64_t(y.numel())), "repeat_time");
+         {{x, Binding::TexelFloat, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {},
+         push, grid_stride_groups(rec.device(), uint64_t(y.numel())), "repeat_time");
 }
 
 void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
@@ -120,7 +120,7 @@ void record_repeat_time_backward(Recording& rec, const Tensor& dy, const Tensor&
   expect_shape("repeat_time_backward", "dx", dx, {dy.dim(0), dy.dim(1)});
   shader::RepeatPush push{dx.numel(), dy.dim(2), 0, 0};
   launch(rec, "repeat_backward.comp",
-         {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {{dy, Binding::TexelFloat, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
          {accumulate}, push, grid_stride_groups(rec.device(), uint64_t(dx.numel())),
          "repeat_time_backward");
 }

@@ -35,15 +35,15 @@ InterpPushBlock check_interp(const char* op, const char* in_name, const Tensor& 
 void record_interpolate_linear(Recording& rec, const Tensor& x, const Tensor& y) {
   InterpPushBlock push = check_interp("interpolate_linear", "x", x, "y", y, false);
   launch(rec, "interp.comp",
-         {{x, Binding::Read, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(rec.device(), uint64_t(y.numel())), "interpolate_linear");
+         {{x, Binding::TexelFloat, &push.offset_src}, {y, Binding::Write, &push.offset_dst}}, {},
+         push, grid_stride_groups(rec.device(), uint64_t(y.numel())), "interpolate_linear");
 }
 
 void record_interpolate_linear_backward(Recording& rec, const Tensor& dy, const Tensor& dx,
                                         bool accumulate) {
   InterpPushBlock push = check_interp("interpolate_linear_backward", "dy", dy, "dx", dx, true);
   launch(rec, "interp_backward.comp",
-         {{dy, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {{dy, Binding::TexelFloat, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
          {accumulate}, push, grid_stride_groups(rec.device(), uint64_t(dx.numel())),
          "interpolate_linear_backward");
 }

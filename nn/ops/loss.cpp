@@ -30,8 +30,8 @@ void dispatch(Recording& rec, const char* op, Mode mode, bool add_value, const T
   push.chunk = (push.count + splits - 1) / splits;
   const Buffer* shares = splits > 1 ? &rec.scratch(uint64_t(splits) * 4) : nullptr;
   launch(rec, "loss.comp",
-         {{pred, Binding::Read, &push.offset_pred},
-          {target, Binding::Read, &push.offset_target},
+         {{pred, Binding::TexelFloat, &push.offset_pred},
+          {target, Binding::TexelFloat, &push.offset_target},
           shares ? Arg(*shares, Binding::ReadWrite, &push.offset_value)
                  : Arg(value, Binding::ReadWrite, &push.offset_value),
           {grad, Binding::ReadWrite, &push.offset_grad}},

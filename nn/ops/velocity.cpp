@@ -23,14 +23,14 @@ VelocityPushBlock geometry(const char* op, const Tensor& in, const Tensor& out) 
 void record_velocity(Recording& rec, const Tensor& x, const Tensor& v) {
   VelocityPushBlock push = geometry("velocity", x, v);
   launch(rec, "velocity.comp",
-         {{x, Binding::Read, &push.offset_src}, {v, Binding::Write, &push.offset_dst}}, {}, push,
-         grid_stride_groups(rec.device(), x.numel()), "velocity");
+         {{x, Binding::TexelFloat, &push.offset_src}, {v, Binding::Write, &push.offset_dst}}, {},
+         push, grid_stride_groups(rec.device(), x.numel()), "velocity");
 }
 
 void record_velocity_backward(Recording& rec, const Tensor& dv, const Tensor& dx, bool accumulate) {
   VelocityPushBlock push = geometry("velocity_backward", dv, dx);
   launch(rec, "velocity_backward.comp",
-         {{dv, Binding::Read, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
+         {{dv, Binding::TexelFloat, &push.offset_src}, {dx, Binding::ReadWrite, &push.offset_dst}},
          {accumulate}, push, grid_stride_groups(rec.device(), dv.numel()), "velocity_backward");
 }
 
