@@ -36,10 +36,15 @@ class Buffer {
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
   // The bytes the Vulkan buffer holds: size() rounded up to whole 16-byte texels, so a vec4
-  // texel view can cover a tensor that ends inside the last one.
+  // texel view can cover a tensor that ends inside the last one; at least 512, and never a
+  // power of two. Lavapipe (Mesa 22) compiles a variant of a pipeline for each combination of
+  // its texel views' static state, which includes whether the buffer's size is a power of two
+  // and a bit it reads from the view's size (see lavapipe_view_bytes in descriptors.cpp):
+  // with every buffer alike, one variant serves every tensor.
   VkDeviceSize capacity() const { return capacity(size_); }
   static VkDeviceSize capacity(VkDeviceSize bytes) {
-    return std::max<VkDeviceSize>((bytes + 15) / 16 * 16, 16);
+    VkDeviceSize held = std::max<VkDeviceSize>((bytes + 15) / 16 * 16, 512);
+    return (held & (held - 1)) == 0 ? held + 16 : held;
   }
   bool valid() const { return buffer_ != VK_NULL_HANDLE; }
   bool mapped() const { return allocation_.mapped != nullptr; }

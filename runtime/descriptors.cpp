@@ -15,6 +15,20 @@ bool texel_binding(Binding kind) {
   return kind == Binding::TexelFloat || kind == Binding::TexelFloat4;
 }
 
+// The bytes a texel view on a CPU driver spans: at least `bytes`, grown where it fits so
+// that bits 8-15 of its size are not all zero. Lavapipe (Mesa 22) takes a buffer view's
+// "level zero only" flag, part of the key it compiles a pipeline variant under, from those
+// bits (the view's size shares a union with a texture's mip levels), so a view of under 256
+// bytes or of 64 KiB plus a few would cost a second compile of a pipeline that has run with
+// others (2.2 s for the 16x16 GEMM tile; measured one compile instead of four in four GEMM
+// conformance cases of one pipeline). Growing a read-only view only widens the range the
+// recorder orders the command by.
+VkDeviceSize lavapipe_view_bytes(VkDeviceSize bytes, VkDeviceSize room) {
+  if ((bytes >> 8) & 0xff) return bytes;
+  VkDeviceSize grown = (bytes | 0xff) + 1;
+  return grown <= room ? grown : bytes;
+}
+
 }  // namespace
 
 BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferRange& range) {
@@ -29,7 +43,9 @@ BindingExtent binding_extent(const DeviceInfo& info, Binding kind, const BufferR
   VkDeviceSize begin = range.offset / alignment * alignment;
   VkDeviceSize texels = std::max<VkDeviceSize>((end - begin + texel - 1) / texel, 1);
   VkDeviceSize whole = (range.buffer->capacity() - begin) / texel;  // whole texels to the end
-  return {begin, begin + std::min(texels, std::max<VkDeviceSize>(whole, 1)) * texel};
+  VkDeviceSize bytes = std::min(texels, std::max<VkDeviceSize>(whole, 1)) * texel;
+  if (info.type == VK_PHYSICAL_DEVICE_TYPE_CPU) bytes = lavapipe_view_bytes(bytes, whole * texel);
+  return {begin, begin + bytes};
 }
 
 uint32_t binding_element_offset(const DeviceInfo& info, Binding kind, const BufferRange& range) {

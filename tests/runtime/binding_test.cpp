@@ -21,6 +21,10 @@ VkDeviceSize storage_alignment() {
   return std::max<VkDeviceSize>(device().info().min_storage_buffer_offset_alignment, 4);
 }
 
+bool on_cpu_driver() {
+  return device().info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+}
+
 VkDeviceSize texel_alignment() {
   return std::max<VkDeviceSize>(device().info().min_texel_buffer_offset_alignment, 16);
 }
@@ -50,7 +54,10 @@ TEST(BindingExtent, TexelBindingsSpanWholeTexelsAndKeepFourFloatAlignment) {
   VkDeviceSize at = 2 * texel_alignment() + 20;  // five floats past an aligned byte
   BindingExtent one = binding_extent(device().info(), Binding::TexelFloat, {b, at, 36});
   EXPECT_EQ(one.begin % texel_alignment(), 0u);
-  EXPECT_EQ(one.end, at + 36);
+  if (!on_cpu_driver()) {
+    EXPECT_EQ(one.end, at + 36);
+  }
+  EXPECT_GE(one.end, at + 36);
   BindingExtent four = binding_extent(device().info(), Binding::TexelFloat4, {b, at, 36});
   EXPECT_EQ(four.begin % 16, 0u);
   EXPECT_EQ((four.end - four.begin) % 16, 0u);
@@ -60,11 +67,40 @@ TEST(BindingExtent, TexelBindingsSpanWholeTexelsAndKeepFourFloatAlignment) {
             (at / 4) % 4);
 }
 
-TEST(BindingExtent, ALastPartialTexelIsLeftOutRatherThanPastTheBuffer) {
-  Buffer b(device(), 100);  // 25 floats: six whole 4-float texels
+TEST(BindingExtent, ALastPartialTexelIsInsideTheBuffer) {
+  Buffer b(device(), 100);  // 25 floats: six whole 4-float texels and a quarter of one
+  EXPECT_EQ(b.size(), 100u);
+  EXPECT_GE(b.capacity(), 112u);
   BindingExtent e = binding_extent(device().info(), Binding::TexelFloat4, {b, 0, 100});
   EXPECT_EQ(e.begin, 0u);
-  EXPECT_EQ(e.end, 96u);
+  EXPECT_GE(e.end, 112u);
+  EXPECT_LE(e.end, b.capacity());
+}
+
+// Lavapipe compiles a pipeline again for a buffer whose size is a power of two, or a view whose
+// size has bits 8-15 all zero (runtime/buffer.h, descriptors.cpp): so neither happens.
+TEST(BufferCapacity, IsAtLeast512BytesAndNeverAPowerOfTwo) {
+  for (VkDeviceSize bytes : {0u, 4u, 100u, 496u, 512u, 4096u, 65536u, 65540u, 1048577u}) {
+    VkDeviceSize held = Buffer::capacity(bytes);
+    EXPECT_GE(held, std::max<VkDeviceSize>(bytes, 512)) << bytes;
+    EXPECT_EQ(held % 16, 0u) << bytes;
+    EXPECT_NE(held & (held - 1), 0u) << bytes;
+    EXPECT_LE(held, std::max<VkDeviceSize>(bytes, 512) + 32) << bytes;
+  }
+}
+
+TEST(BindingExtent, ACpuDriversTexelViewsAllTakeLavapipesSameVariant) {
+  if (!on_cpu_driver()) GTEST_SKIP() << "views keep their tensor's size on a GPU";
+  Buffer b(device(), 1 << 20);
+  // Sizes whose bits 8-15 are zero: under 256 bytes, and 64 KiB plus a little.
+  for (VkDeviceSize bytes : {4u, 36u, 252u, 65536u, 65540u, 131072u}) {
+    for (Binding kind : {Binding::TexelFloat, Binding::TexelFloat4}) {
+      BindingExtent e = binding_extent(device().info(), kind, {b, 64, bytes});
+      EXPECT_GE(e.end, 64 + bytes);
+      EXPECT_NE(((e.end - e.begin) >> 8) & 0xff, 0u) << bytes;
+      EXPECT_LE(e.end - e.begin, bytes + 272) << bytes;
+    }
+  }
 }
 
 // Two kernels write the halves of one buffer with no barrier between them; a third reads one

@@ -29,8 +29,10 @@ TEST(Spirv, EveryShaderIsEmbeddedAndValid) {
 
 TEST(Pipelines, KeyedByShaderAndConstants) {
   PipelineCache& cache = testing_support::device().pipelines();
-  PipelineDesc a{
-      "eltwise_backward.comp", {Binding::Read, Binding::Read, Binding::ReadWrite}, {0}, 20};
+  PipelineDesc a{"sgd.comp",
+                 {Binding::ReadWrite, Binding::TexelFloat, Binding::ReadWrite, Binding::Read},
+                 {0},
+                 24};
   PipelineDesc b = a;
   b.constants = {1};
   const Pipeline& pa = cache.get(a);
@@ -39,19 +41,19 @@ TEST(Pipelines, KeyedByShaderAndConstants) {
 }
 
 TEST(Spirv, BindingsAreReflectedWithTheirQualifiers) {
-  // eltwise_backward.comp: readonly x, readonly dy, read-write dx, each declared twice (a
-  // float and a vec4 view), reflected once.
-  std::vector<ShaderBinding> b = reflect_bindings(find_shader("eltwise_backward.comp"));
-  ASSERT_EQ(b.size(), 3u);
-  for (uint32_t i = 0; i < 3; ++i) {
+  // sgd.comp: read-write param, the gradient through a samplerBuffer, read-write momentum,
+  // a readonly step block.
+  std::vector<ShaderBinding> b = reflect_bindings(find_shader("sgd.comp"));
+  ASSERT_EQ(b.size(), 4u);
+  for (uint32_t i = 0; i < 4; ++i) {
     EXPECT_EQ(b[i].binding, i);
-    EXPECT_TRUE(b[i].storage_buffer);
-    EXPECT_FALSE(b[i].texel_buffer);
-    EXPECT_FALSE(b[i].non_readable);
+    EXPECT_EQ(b[i].storage_buffer, i != 1) << i;
+    EXPECT_EQ(b[i].texel_buffer, i == 1) << i;
   }
-  EXPECT_TRUE(b[0].non_writable);
-  EXPECT_TRUE(b[1].non_writable);
+  for (uint32_t i : {0u, 2u, 3u}) EXPECT_FALSE(b[i].non_readable) << i;
+  EXPECT_FALSE(b[0].non_writable);
   EXPECT_FALSE(b[2].non_writable);
+  EXPECT_TRUE(b[3].non_writable);
   std::vector<ShaderBinding> fill = reflect_bindings(find_shader("fill.comp"));
   ASSERT_EQ(fill.size(), 1u);
   EXPECT_TRUE(fill[0].non_readable);
@@ -76,25 +78,23 @@ TEST(Pipelines, ABindingDeclaredWithTheWrongAccessIsRejected) {
     }
     return "accepted";
   };
-  // dx is read and written: declaring it Read would drop the barriers after this dispatch.
-  EXPECT_EQ(
-      message({"eltwise_backward.comp", {Binding::Read, Binding::Read, Binding::Read}, {0}, 20}),
-      "eltwise_backward.comp: binding 2 declared Read but the shader may write it (not "
-      "readonly)");
+  const Binding texel = Binding::TexelFloat, rw = Binding::ReadWrite, read = Binding::Read;
+  // param is read and written: declaring it Read would drop the barriers after this dispatch.
+  EXPECT_EQ(message({"sgd.comp", {read, texel, rw, read}, {0}, 24}),
+            "sgd.comp: binding 0 declared Read but the shader may write it (not readonly)");
+  EXPECT_EQ(message({"sgd.comp", {rw, read, rw, read}, {0}, 24}),
+            "sgd.comp: binding 1 declared Read but the shader's binding is not a storage buffer");
   EXPECT_EQ(message({"fill.comp", {Binding::ReadWrite}, {}, 12}),
             "fill.comp: binding 0 declared ReadWrite but the shader declares it writeonly");
-  EXPECT_EQ(
-      message(
-          {"eltwise_backward.comp", {Binding::Write, Binding::Read, Binding::ReadWrite}, {0}, 20}),
-      "eltwise_backward.comp: binding 0 declared Write but the shader may read it (not "
-      "writeonly)");
+  EXPECT_EQ(message({"sgd.comp", {Binding::Write, texel, rw, read}, {0}, 24}),
+            "sgd.comp: binding 0 declared Write but the shader may read it (not writeonly)");
   EXPECT_EQ(message({"fill.comp", {Binding::TexelFloat}, {}, 12}),
             "fill.comp: binding 0 declared TexelFloat but the shader's binding is not a "
             "samplerBuffer");
   EXPECT_EQ(message({"fill.comp", {Binding::Write, Binding::Read}, {}, 12}),
             "fill.comp: binding 1 declared Read but the shader has no such binding");
-  EXPECT_EQ(message({"eltwise_backward.comp", {Binding::Read, Binding::Read}, {0}, 20}),
-            "eltwise_backward.comp: the shader uses binding 2 but only 2 are declared");
+  EXPECT_EQ(message({"sgd.comp", {rw, texel, rw}, {0}, 24}),
+            "sgd.comp: the shader uses binding 3 but only 3 are declared");
   EXPECT_EQ(message({"fill.comp", {Binding::Write}, {}, 12}), "accepted");
 }
 
