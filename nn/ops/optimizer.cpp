@@ -52,6 +52,9 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
                         0,
                         0,
                         0,
+                        0,
+                        0,
+                        0,
                         float(o.beta1),
                         float(1 - o.beta1),
                         float(o.beta2),
@@ -60,11 +63,14 @@ void Adam::record(Recording& rec, const Tensor& params, const Tensor& grads, con
                         float(o.weight_decay)};
   using B = Binding;
   launch(rec, "adam.comp",
-         {{params, B::ReadWrite, &push.offset_param},
+         {{params, B::Write, &push.offset_param},
           {grads, B::TexelFloat4, &push.offset_grad},
-          {m, B::ReadWrite, &push.offset_m},
-          {v, B::ReadWrite, &push.offset_v},
-          {state_, B::Read}},
+          {m, B::Write, &push.offset_m},
+          {v, B::Write, &push.offset_v},
+          {state_, B::Read},
+          {params, B::TexelFloat4, &push.offset_param_in},
+          {m, B::TexelFloat4, &push.offset_m_in},
+          {v, B::TexelFloat4, &push.offset_v_in}},
          {}, push, grid_stride_groups(rec.device(), params.numel()), "adam");
 }
 
