@@ -38,7 +38,8 @@ void main() {
       vec4 v = texelFetch(X4, int((p.offset_x + channel_element(c, 4 * q)) / 4));
       s += (v.x + v.y) + (v.z + v.w);
     }
-    for (uint m = 4 * quads + l; m < count; m += W) s += read_quad_float(X4, p.offset_x + channel_element(c, m));
+    for (uint m = 4 * quads + l; m < count; m += W)
+      s += read_quad_float(X4, p.offset_x + channel_element(c, m));
     mean = workgroup_sum(s) / float(count);
     float sq = 0.0;
     for (uint q = l; q < quads; q += W) {

@@ -18,7 +18,9 @@ void main() {
   for (uint i = gl_GlobalInvocationID.x; i < total; i += stride) {
     uint c = (i / p.spatial) % p.channels;
     float mean = read_float(Saved, p.offset_saved + c);
-    float scale = read_float(Gamma, p.offset_gamma + c) * read_float(Saved, p.offset_saved + p.channels + c);
-    y[p.offset_y + i] = (read_float(X, p.offset_x + i) - mean) * scale + read_float(Beta, p.offset_beta + c);
+    float scale =
+        read_float(Gamma, p.offset_gamma + c) * read_float(Saved, p.offset_saved + p.channels + c);
+    float shift = read_float(Beta, p.offset_beta + c);
+    y[p.offset_y + i] = (read_float(X, p.offset_x + i) - mean) * scale + shift;
   }
 }

@@ -36,7 +36,8 @@ void main() {
   for (uint q = l; q < quads; q += W) {
     uint i = channel_element(c, 4 * q);
     vec4 g = texelFetch(DY4, int((p.offset_dy + i) / 4));
-    s += vec2((g.x + g.y) + (g.z + g.w), dot(g, (texelFetch(X4, int((p.offset_x + i) / 4)) - mean) * invstd));
+    vec4 xhat = (texelFetch(X4, int((p.offset_x + i) / 4)) - mean) * invstd;
+    s += vec2((g.x + g.y) + (g.z + g.w), dot(g, xhat));
   }
   for (uint m = 4 * quads + l; m < count; m += W) {
     uint i = channel_element(c, m);

@@ -33,7 +33,8 @@ void main() {
     float invstd = read_float(Saved, p.offset_saved + p.channels + c);
     float xhat = (read_float(X, p.offset_x + i) - mean) * invstd;
     float g = read_float(Gamma, p.offset_gamma + c) * invstd *
-              (read_float(DY, p.offset_dy + i) - read_float(Totals, c) / count - xhat * (read_float(Totals, p.channels + c) / count));
+              (read_float(DY, p.offset_dy + i) - read_float(Totals, c) / count -
+               xhat * (read_float(Totals, p.channels + c) / count));
     uint o = p.offset_dx + i;
     dx[o] = ACCUMULATE ? dx[o] + g : g;
   }

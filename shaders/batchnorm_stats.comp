@@ -21,7 +21,8 @@ void main() {
   uint count = p.batch * p.spatial;
   uint begin = s * p.chunk, end = min(begin + p.chunk, count);
   float sum = 0.0;
-  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) sum += read_float(X, p.offset_x + channel_element(c, m));
+  for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH)
+    sum += read_float(X, p.offset_x + channel_element(c, m));
   float mean = workgroup_sum(sum) / float(end - begin);
   float q = 0.0;
   for (uint m = begin + l; m < end; m += WORKGROUP_SUM_WIDTH) {

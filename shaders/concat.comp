@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Strided row copy: row r of `row_length` floats goes from read_quad_float(Src4, src_offset + r * src_stride)
+// Strided row copy: row r of `row_length` floats goes from src[src_offset + r * src_stride]
 // to dst[dst_offset + r * dst_stride] (added when ACCUMULATE). Concatenation along channels
 // copies each input's N rows of C_i * T into its slice of the output rows of C * T; a split
 // (the backward of concat) copies the other way. The grid's y walks the rows, so no

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Bias gradient of a convolution or linear layer: db[o] += sum_{n,t} read_float(Grad, n)[o][t]. One
+// Bias gradient of a convolution or linear layer: db[o] += sum_{n,t} dy[n][o][t]. One
 // invocation per (channel, split) sums its fixed stretch of the N * T terms in order
 // (deterministic, no atomics; serial sums beat a tree of barriers on CPU drivers). Unsplit,
 // it adds the sum to db; split, it stores it in slice `split` of a scratch buffer bound as

@@ -19,6 +19,7 @@ void main() {
     float lambda;
     linear_source(t, p.n_in, p.n_out, i0, i1, lambda);
     uint base = p.offset_src + row * p.n_in;
-    y[p.offset_dst + i] = (1.0 - lambda) * read_float(X, base + i0) + lambda * read_float(X, base + i1);
+    y[p.offset_dst + i] =
+        (1.0 - lambda) * read_float(X, base + i0) + lambda * read_float(X, base + i1);
   }
 }

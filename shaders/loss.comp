@@ -9,9 +9,9 @@
 // to grad.
 //   L1                   terms |pred - target| over all elements
 //   MSE                  (pred - target)^2
-//   VELOCITY_L1          |(read_float(Pred, t+1) - read_float(Pred, t)) - (read_float(Target, t+1) - read_float(Target, t))| along the last
+//   VELOCITY_L1          |(pred[t+1] - pred[t]) - (target[t+1] - target[t])| along the last
 //                        axis (length `time`); each element gathers the two it is part of
-//   FIRST_FRAME_L1       |read_float(Pred, r, 0) - read_float(Target, r)|: pred rows x time, target a vector of rows
+//   FIRST_FRAME_L1       |pred[r, 0] - target[r]|: pred rows x time, target a vector of rows
 //   SQUARED_TO_CONSTANT  (pred - constant)^2 (least-squares GAN terms; target unused)
 #extension GL_GOOGLE_include_directive : require
 #include "workgroup_sum.glsl"
@@ -49,11 +49,14 @@ void main() {
       uint t = i % p.time;
       float g = 0.0;
       if (t + 1 < p.time) {
-        float v = (read_float(Pred, ip + 1) - read_float(Pred, ip)) - (read_float(Target, it + 1) - read_float(Target, it));
+        float v = (read_float(Pred, ip + 1) - read_float(Pred, ip)) -
+                  (read_float(Target, it + 1) - read_float(Target, it));
         s += abs(v);
         g -= sign(v);
       }
-      if (t > 0) g += sign((read_float(Pred, ip) - read_float(Pred, ip - 1)) - (read_float(Target, it) - read_float(Target, it - 1)));
+      if (t > 0)
+        g += sign((read_float(Pred, ip) - read_float(Pred, ip - 1)) -
+                  (read_float(Target, it) - read_float(Target, it - 1)));
       grad[ig] += k * g;
     } else {  // FIRST_FRAME_L1: i is a row
       uint e = i * p.time;

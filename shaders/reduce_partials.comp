@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The fixed-order final step of a split reduction: out[i] += sum over s < splits of
-// read_float(Partials, s * count + i) (out[i] = that sum without ADD), s ascending, so the result is the
+// partial[s * count + i] (out[i] = that sum without ADD), s ascending, so the result is the
 // same bits on every run (no float atomics). The split kernels wrote the partial sums into
 // a scratch buffer.
 layout(local_size_x = 256) in;

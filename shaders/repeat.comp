@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Repeat over time: x of rows (N x C) -> y of rows x T, y[r, t] = read_float(X, r).
+// Repeat over time: x of rows (N x C) -> y of rows x T, y[r, t] = x[r].
 layout(local_size_x = 256) in;
 layout(binding = 0) uniform samplerBuffer X;
 layout(binding = 1) writeonly buffer Y { float y[]; };

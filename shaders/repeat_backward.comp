@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Backward of repeat over time: dx[r] = sum over t of read_float(DY, r, t), one invocation per row
+// Backward of repeat over time: dx[r] = sum over t of dy[r, t], one invocation per row
 // summing in time order (deterministic). dx is written, or added when ACCUMULATE.
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const bool ACCUMULATE = false;

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Frame-to-frame velocity along time of rows (N x C) x T: v[r, t] = read_float(X, r, t) - read_float(X, r, t - 1)
+// Frame-to-frame velocity along time of rows (N x C) x T: v[r, t] = x[r, t] - x[r, t - 1]
 // for t >= 1 and v[r, 0] = 0, so the velocity keeps the sequence's length (the
 // discriminator reads parameters and velocities side by side).
 layout(local_size_x = 256) in;
@@ -14,6 +14,7 @@ void main() {
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint i = gl_GlobalInvocationID.x; i < count; i += stride) {
     uint t = i % p.time;
-    v[p.offset_dst + i] = t == 0 ? 0.0 : read_float(X, p.offset_src + i) - read_float(X, p.offset_src + i - 1);
+    v[p.offset_dst + i] =
+        t == 0 ? 0.0 : read_float(X, p.offset_src + i) - read_float(X, p.offset_src + i - 1);
   }
 }

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Backward of velocity.comp: dx[r, t] = read_float(DV, r, t) (t >= 1) - read_float(DV, r, t + 1) (t + 1 < T); each
+// Backward of velocity.comp: dx[r, t] = dv[r, t] (t >= 1) - dv[r, t + 1] (t + 1 < T); each
 // element is one subtraction, so the order is fixed. dx is written, or added when
 // ACCUMULATE.
 layout(local_size_x = 256) in;
