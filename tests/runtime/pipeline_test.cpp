@@ -54,6 +54,15 @@ TEST(Spirv, BindingsAreReflectedWithTheirQualifiers) {
   EXPECT_FALSE(b[0].non_writable);
   EXPECT_FALSE(b[2].non_writable);
   EXPECT_TRUE(b[3].non_writable);
+  // eltwise_backward.comp reads x and dy through samplerBuffers and reads and writes dx (a
+  // float and a vec4 view of one binding, reflected once).
+  std::vector<ShaderBinding> e = reflect_bindings(find_shader("eltwise_backward.comp"));
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_TRUE(e[0].texel_buffer);
+  EXPECT_TRUE(e[1].texel_buffer);
+  EXPECT_TRUE(e[2].storage_buffer);
+  EXPECT_FALSE(e[2].non_readable);
+  EXPECT_FALSE(e[2].non_writable);
   std::vector<ShaderBinding> fill = reflect_bindings(find_shader("fill.comp"));
   ASSERT_EQ(fill.size(), 1u);
   EXPECT_TRUE(fill[0].non_readable);
