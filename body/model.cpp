@@ -1,6 +1,7 @@
 #include "body/model.h"
 
 #include <stdexcept>
+#include <utility>
 
 #include "body/joint_map.h"
 #include "io/error.h"
@@ -23,9 +24,43 @@ size_t expression_offset_for(size_t columns, const std::string& where) {
                   std::to_string(columns));
 }
 
-std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key,
+// The arrays of a model already in memory, read the way an archive's members are: messages
+// name `name` where they would name the file.
+class MemoryArrays {
+ public:
+  MemoryArrays(const NpzMembers& members, std::string name)
+      : members_(members), name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+  bool contains(const std::string& key) const { return find(key) != nullptr; }
+  const io::Array& read(const std::string& key) const {
+    if (const io::Array* array = find(key)) return *array;
+    fail(name_, "missing key '" + key + "'");
+  }
+  std::string where(const std::string& key) const { return name_ + ": " + key; }
+
+ private:
+  const io::Array* find(const std::string& key) const {
+    for (const auto& [name, array] : members_)
+      if (name == key) return &array;
+    return nullptr;
+  }
+  const NpzMembers& members_;
+  std::string name_;
+};
+
+std::string name_of(const io::NpzReader& npz) {
+  return npz.path().string();
+}
+std::string name_of(const MemoryArrays& arrays) {
+  return arrays.name();
+}
+
+// Source: io::NpzReader or MemoryArrays. An archive's read() returns a fresh array and the
+// memory's a reference; `const auto&` binds either.
+template <class Source>
+std::vector<double> read_floats(const Source& npz, const std::string& key,
                                 const std::vector<size_t>& shape) {
-  io::Array array = npz.read(key);
+  const auto& array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   if (array.dtype[1] != 'f')
     fail(npz.where(key), "expected float32 or float64, got dtype '" + array.dtype + "'");
@@ -34,15 +69,17 @@ std::vector<double> read_floats(const io::NpzReader& npz, const std::string& key
   return values;
 }
 
-std::vector<int64_t> read_ints(const io::NpzReader& npz, const std::string& key,
+template <class Source>
+std::vector<int64_t> read_ints(const Source& npz, const std::string& key,
                                const std::vector<size_t>& shape) {
-  if (!npz.contains(key)) fail(npz.path().string(), "missing key '" + key + "'");
-  io::Array array = npz.read(key);
+  if (!npz.contains(key)) fail(name_of(npz), "missing key '" + key + "'");
+  const auto& array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   return io::to_int(array, npz.where(key));
 }
 
-std::vector<uint32_t> checked_indices(const io::NpzReader& npz, const std::string& key,
+template <class Source>
+std::vector<uint32_t> checked_indices(const Source& npz, const std::string& key,
                                       const std::vector<int64_t>& values, int64_t limit,
                                       const std::string& what) {
   std::vector<uint32_t> out(values.size());
@@ -57,7 +94,8 @@ std::vector<uint32_t> checked_indices(const io::NpzReader& npz, const std::strin
 }
 
 // The official files store the root's parent as -1 (int) or 4294967295 (uint32).
-std::array<int, kJoints> read_parents(const io::NpzReader& npz) {
+template <class Source>
+std::array<int, kJoints> read_parents(const Source& npz) {
   std::vector<int64_t> table = read_ints(npz, "kintree_table", {2, kJoints});
   std::array<int, kJoints> parents{};
   if (table[0] != -1 && table[0] != 4294967295LL)
@@ -74,9 +112,10 @@ std::array<int, kJoints> read_parents(const io::NpzReader& npz) {
   return parents;
 }
 
-void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model& model) {
+template <class Source>
+void read_shapedirs(const Source& npz, const ModelOptions& options, Model& model) {
   const std::string where = npz.where("shapedirs");
-  io::Array array = npz.read("shapedirs");
+  const auto& array = npz.read("shapedirs");
   io::require_shape(array, {size_t(model.num_vertices), 3, kAny}, where);
   size_t columns = array.shape[2];
   size_t expression_offset = expression_offset_for(columns, where);
@@ -105,27 +144,14 @@ void read_shapedirs(const io::NpzReader& npz, const ModelOptions& options, Model
   }
 }
 
-}  // namespace
-
-ShapeColumns shape_columns(const std::filesystem::path& path) {
-  io::NpzReader npz(path);
-  io::NpyHeader header = npz.header("shapedirs");
-  const std::string where = npz.where("shapedirs");
-  if (header.shape.size() != 3)
-    fail(where, "expected shape [V, 3, columns], got " + io::shape_string(header.shape));
-  size_t offset = expression_offset_for(header.shape[2], where);
-  return {int(offset), int(header.shape[2] - offset)};
-}
-
-Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
-  io::NpzReader npz(path);
+template <class Source>
+Model load_from(const Source& npz, const ModelOptions& options) {
   for (const char* key : {"v_template", "f", "shapedirs", "posedirs", "J_regressor", "weights",
                           "kintree_table", "hands_componentsl", "hands_componentsr", "hands_meanl",
                           "hands_meanr", "lmk_faces_idx", "lmk_bary_coords"})
-    if (!npz.contains(key)) fail(path.string(), "missing key '" + std::string(key) + "'");
+    if (!npz.contains(key)) fail(name_of(npz), "missing key '" + std::string(key) + "'");
   Model model;
-  model.source = path.string();
-
+  model.source = name_of(npz);
   model.v_template = read_floats(npz, "v_template", {kAny, 3});
   model.num_vertices = static_cast<int>(model.v_template.size() / 3);
   // The 127-joint set reads fixed SMPL-X vertex ids (joint_map.h).
@@ -175,6 +201,26 @@ Model load_model(const std::filesystem::path& path, const ModelOptions& options)
   // The largest array last: every cheaper check has passed by then.
   model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   return model;
+}
+
+}  // namespace
+
+ShapeColumns shape_columns(const std::filesystem::path& path) {
+  io::NpzReader npz(path);
+  io::NpyHeader header = npz.header("shapedirs");
+  const std::string where = npz.where("shapedirs");
+  if (header.shape.size() != 3)
+    fail(where, "expected shape [V, 3, columns], got " + io::shape_string(header.shape));
+  size_t offset = expression_offset_for(header.shape[2], where);
+  return {int(offset), int(header.shape[2] - offset)};
+}
+
+Model load_model(const std::filesystem::path& path, const ModelOptions& options) {
+  return load_from(io::NpzReader(path), options);
+}
+
+Model load_model(const NpzMembers& arrays, const std::string& name, const ModelOptions& options) {
+  return load_from(MemoryArrays(arrays, name), options);
 }
 
 }  // namespace vkg::body

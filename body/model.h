@@ -7,7 +7,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "io/npy.h"
 
 namespace vkg::body {
 
@@ -16,6 +19,9 @@ inline constexpr int kPoseFeatures = 9 * (kJoints - 1);  // (R - I) of joints 1.
 inline constexpr int kHandPose = 45;                     // 15 joints x 3 axis-angle values
 
 enum class Side { Left = 0, Right = 1 };
+
+// An .npz archive's members in memory: each key (without ".npy") with its array.
+using NpzMembers = std::vector<std::pair<std::string, io::Array>>;
 
 struct ModelOptions {
   int num_betas = 10;
@@ -63,5 +69,9 @@ ShapeColumns shape_columns(const std::filesystem::path& path);
 // (300 body shape + 100 expression, v1.1) or 20 (10 + 10, v1.0). Every problem is a
 // vkg::InputError naming the file and the key.
 Model load_model(const std::filesystem::path& path, const ModelOptions& options = {});
+// The same loading and checks for a model whose arrays are already in memory (the procedural
+// model); messages name `name` where they would name the file.
+Model load_model(const NpzMembers& arrays, const std::string& name,
+                 const ModelOptions& options = {});
 
 }  // namespace vkg::body

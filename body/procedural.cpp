@@ -1,7 +1,5 @@
 #include "body/procedural.h"
 
-#include <unistd.h>
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -569,25 +567,28 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
     return io::make_array(std::span<const int64_t>(v), std::move(shape));
   };
   const size_t nv = V, nj = kJoints, np = kPoseFeatures, nh = kHandPose;
-  return {
-      {"v_template", f32(v_template, {nv, 3})},
-      {"f", u32(faces, {F, 3})},
-      {"shapedirs", f32(reorder_rows(shapedirs, 3 * (kBodyShapes + kExpressions)),
-                        {nv, 3, size_t(kBodyShapes + kExpressions)})},
-      {"posedirs", io::make_array(std::span<const float>(posedirs), {nv, 3, np})},
-      {"J_regressor", f32(regressor_new, {nj, nv})},
-      {"weights", f32(reorder_rows(weights, nj), {nv, nj})},
-      {"kintree_table", u32(kintree, {2, nj})},
-      {"hands_componentsl", f32(hand_components[0], {nh, nh})},
-      {"hands_componentsr", f32(hand_components[1], {nh, nh})},
-      {"hands_meanl", f32(hand_mean[0], {nh})},
-      {"hands_meanr", f32(hand_mean[1], {nh})},
-      // Signed 64-bit indices: smplx converts these with torch.long and refuses unsigned ones.
-      {"lmk_faces_idx", i64(lmk_faces, {lmk_faces.size()})},
-      {"lmk_bary_coords", f32(lmk_bary, {lmk_faces.size(), 3})},
-      {"dynamic_lmk_faces_idx", i64(contour_faces, {79, 17})},
-      {"dynamic_lmk_bary_coords", f32(contour_bary, {79, 17, 3})},
-  };
+  // Moved in one at a time: an initializer list would copy every array, posedirs (61 MB)
+  // among them.
+  NpzMembers members;
+  auto add = [&](const char* key, io::Array array) { members.emplace_back(key, std::move(array)); };
+  add("v_template", f32(v_template, {nv, 3}));
+  add("f", u32(faces, {F, 3}));
+  add("shapedirs", f32(reorder_rows(shapedirs, 3 * (kBodyShapes + kExpressions)),
+                       {nv, 3, size_t(kBodyShapes + kExpressions)}));
+  add("posedirs", io::make_array(std::span<const float>(posedirs), {nv, 3, np}));
+  add("J_regressor", f32(regressor_new, {nj, nv}));
+  add("weights", f32(reorder_rows(weights, nj), {nv, nj}));
+  add("kintree_table", u32(kintree, {2, nj}));
+  add("hands_componentsl", f32(hand_components[0], {nh, nh}));
+  add("hands_componentsr", f32(hand_components[1], {nh, nh}));
+  add("hands_meanl", f32(hand_mean[0], {nh}));
+  add("hands_meanr", f32(hand_mean[1], {nh}));
+  // Signed 64-bit indices: smplx converts these with torch.long and refuses unsigned ones.
+  add("lmk_faces_idx", i64(lmk_faces, {lmk_faces.size()}));
+  add("lmk_bary_coords", f32(lmk_bary, {lmk_faces.size(), 3}));
+  add("dynamic_lmk_faces_idx", i64(contour_faces, {79, 17}));
+  add("dynamic_lmk_bary_coords", f32(contour_bary, {79, 17, 3}));
+  return members;
 }
 
 void write_procedural_model(const std::filesystem::path& path, uint32_t seed,
@@ -595,23 +596,9 @@ void write_procedural_model(const std::filesystem::path& path, uint32_t seed,
   io::write_npz(path, procedural_model_arrays(seed), compression);
 }
 
-}  // namespace vkg::body
-
-namespace vkg::body {
-
 Model load_procedural_model(uint32_t seed) {
-  auto path =
-      std::filesystem::temp_directory_path() /
-      ("vkg_procedural_" + std::to_string(::getpid()) + "_" + std::to_string(seed) + ".npz");
-  write_procedural_model(path, seed);
-  struct Remove {
-    std::filesystem::path p;
-    ~Remove() {
-      std::error_code ignored;
-      std::filesystem::remove(p, ignored);
-    }
-  } remove{path};
-  return load_model(path);
+  return load_model(procedural_model_arrays(seed),
+                    "procedural model (seed " + std::to_string(seed) + ")");
 }
 
 }  // namespace vkg::body

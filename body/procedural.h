@@ -2,7 +2,8 @@
 // The procedural body model: the SMPL-X .npz layout (10475 vertices, 55 joints with the
 // SMPL-X parents; the arrays are listed below) filled with a humanoid built from capsules and
 // ellipsoids, so that everything runs and is tested without the non-redistributable
-// SMPL-X weights. It is written as an ordinary .npz and read back by load_model.
+// SMPL-X weights. make-model writes it as an ordinary .npz; load_procedural_model gives its
+// arrays to load_model as they are, through the same checks a user's file passes.
 //
 // Contents: v_template (10475 x 3) from procedural_shape.h, f (20858 x 3: 23 closed parts),
 // shapedirs 10475 x 3 x 20 (10 smooth body-shape fields, then 10 face-local expression
@@ -25,16 +26,13 @@
 
 namespace vkg::body {
 
-using NpzMembers = std::vector<std::pair<std::string, io::Array>>;
-
 // `seed` varies the random parts (smooth shape fields, corrective directions, hand PCA
 // bases); the geometry is the same for every seed.
 NpzMembers procedural_model_arrays(uint32_t seed = 0);
 void write_procedural_model(const std::filesystem::path& path, uint32_t seed = 0,
                             io::NpzCompression compression = io::NpzCompression::Deflated);
 
-// Writes the procedural model to a temporary file and loads it back with load_model, the
-// path a user's model takes (for tests and benchmarks).
+// The procedural model loaded from its arrays in memory (no file is written).
 Model load_procedural_model(uint32_t seed = 0);
 
 // The rest joints (55 x 3) that J_regressor reproduces from v_template.

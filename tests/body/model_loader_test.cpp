@@ -8,6 +8,7 @@
 
 #include "body/model.h"
 #include "io/atomic_file.h"
+#include "io/error.h"
 #include "tests/body/procedural_fixture.h"
 
 namespace vkg::body {
@@ -66,6 +67,8 @@ void expect_same_model(const Model& a, const Model& b) {
   EXPECT_EQ(a.hand_mean, b.hand_mean);
   EXPECT_EQ(a.landmark_faces, b.landmark_faces);
   EXPECT_EQ(a.landmark_bary, b.landmark_bary);
+  EXPECT_EQ(a.contour_faces, b.contour_faces);
+  EXPECT_EQ(a.contour_bary, b.contour_bary);
 }
 
 TEST(ModelLoader, ProceduralRoundTripKeepsEveryValue) {
@@ -220,6 +223,35 @@ TEST(ModelLoader, MoreCoefficientsThanTheFileHasIsAnError) {
   EXPECT_EQ(m.num_shape_coefficients(), 6);
   const Model& full = procedural_model();
   EXPECT_EQ(m.shapedirs[6 * 5 + 4], full.shapedirs[20 * 5 + 10]);  // first expression column
+}
+
+// Arrays in memory take the file's checks and give the file's model; their messages name the
+// source they were given.
+TEST(ModelLoader, ArraysInMemoryLoadAsTheirFileDoes) {
+  expect_same_model(load_model(procedural_arrays(), "in memory"), procedural_model());
+  NpzMembers members = small_arrays();
+  std::erase_if(members, [](const auto& m) { return m.first == "weights"; });
+  EXPECT_THROW(
+      {
+        try {
+          load_model(members, "in memory");
+        } catch (const InputError& e) {
+          EXPECT_STREQ(e.what(), "in memory: missing key 'weights'");
+          throw;
+        }
+      },
+      InputError);
+  members = small_arrays();
+  std::vector<float> zeros(10475 * 2, 0.0f);
+  member(members, "v_template") = io::make_array(std::span<const float>(zeros), {10475, 2});
+  try {
+    load_model(members, "in memory");
+    ADD_FAILURE() << "a two-column v_template loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in memory: v_template: expected shape"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

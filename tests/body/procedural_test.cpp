@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 
 #include "body/joint_map.h"
@@ -233,6 +235,30 @@ TEST(Procedural, SeedChangesTheBasesNotTheBody) {
       EXPECT_FALSE(same) << key;
     }
   }
+}
+
+// The commands that default to the procedural model load it without writing a file: with
+// $TMPDIR naming a file, not a folder, there is nowhere one could be written.
+TEST(Procedural, LoadsWithoutWritingAFile) {
+  const std::filesystem::path not_a_folder = testing_support::scratch_dir() / "tmpdir-is-a-file";
+  { std::ofstream(not_a_folder) << "x"; }
+  const char* saved = std::getenv("TMPDIR");
+  const std::string before = saved ? saved : "";
+  ::setenv("TMPDIR", not_a_folder.c_str(), 1);
+  std::string error;
+  Model loaded;
+  try {
+    loaded = load_procedural_model();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (saved)
+    ::setenv("TMPDIR", before.c_str(), 1);
+  else
+    ::unsetenv("TMPDIR");
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(loaded.v_template, procedural_model().v_template);
+  EXPECT_EQ(loaded.posedirs, procedural_model().posedirs);
 }
 
 }  // namespace
