@@ -40,6 +40,7 @@ int col_h[TN];      // top-left input position of each output column
 int col_w[TN];
 int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before the tensor)
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
+uint col_out[TN];   // element index of y[n][0][oh][ow]
 
 bool tap_inside(uint j, uint kh, uint kw) {
   return uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
@@ -92,6 +93,7 @@ void main() {
     col_h[j] = int((q / p.OW) * p.stride_h) - p.pad_top;
     col_w[j] = int((q % p.OW) * p.stride_w) - p.pad_left;
     col_x[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_h[j] * int(p.W) + col_w[j];
+    col_out[j] = p.offset_y + n * p.O * P + q;
     col_taps[j] = 0;
     if (TAP_MASK)
       for (uint r = 0; r < KK; ++r)
@@ -100,16 +102,18 @@ void main() {
 
   tile_multiply(K);
 
+  // Each column's output position comes from the set-up above, not from a division per
+  // element: the unrolled stores are most of a large tile's code, and lavapipe compiles it
+  // again in every process.
+  uint stored_columns = min(TN, columns - n0);
   for (uint i = 0; i < TM; ++i) {
     uint o = m0 + i;
     if (o >= p.O) break;
     float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
     Normalization norm = normalization_of(o);
     for (uint j = 0; j < TN; ++j) {
-      uint column = n0 + j;
-      if (column >= columns) break;
-      uint n = column / P, q = column % P;
-      uint at = p.offset_y + (n * p.O + o) * P + q;
+      if (j >= stored_columns) break;
+      uint at = col_out[j] + o * P;
       float value = epilogue(norm, tile_acc[i][j / 4][j % 4] + bias);
       Y[at] = ACCUMULATE ? Y[at] + value : value;
     }

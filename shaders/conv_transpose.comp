@@ -55,6 +55,7 @@ int col_y[TN];        // qy, qx of each output column
 int col_x[TN];
 int col_at[TN];       // element index of x[n][0][qy][qx] (may lie outside the tensor)
 uint col_taps[TN];    // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
+uint col_out[TN];     // element index of y[n][0][oy][ox]
 
 bool tap_inside(uint j, uint a, uint b) {
   return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
@@ -128,8 +129,10 @@ void main() {
   for (uint j = 0; j < TN; ++j) {
     uint column = min(n0 + j, columns - 1);
     uint n = column / U, u = column % U;
-    col_y[j] = int((oy0 + SH * (u / UW) + p.pad_top) / SH);
-    col_x[j] = int((ox0 + SW * (u % UW) + p.pad_left) / SW);
+    uint oy = oy0 + SH * (u / UW), ox = ox0 + SW * (u % UW);
+    col_y[j] = int((oy + p.pad_top) / SH);
+    col_x[j] = int((ox + p.pad_left) / SW);
+    col_out[j] = p.offset_y + ((n * p.O) * p.OH + oy) * p.OW + ox;
     col_at[j] = int(p.offset_x + n * p.C * p.H * p.W) + col_y[j] * int(p.W) + col_x[j];
     col_taps[j] = 0;
     if (TAP_MASK)
@@ -139,17 +142,17 @@ void main() {
 
   tile_multiply(p.C * AA);
 
+  // Output positions from the set-up above rather than divisions per element (as in
+  // conv.comp).
+  uint stored_columns = min(TN, columns - n0);
   for (uint i = 0; i < TM; ++i) {
     uint o = m0 + i;
     if (o >= p.O) break;
     float bias = BIAS ? texelFetch(Bias, int(p.offset_b + o)).x : 0.0;
     Normalization norm = normalization_of(o);
     for (uint j = 0; j < TN; ++j) {
-      uint column = n0 + j;
-      if (column >= columns) break;
-      uint n = column / U, u = column % U;
-      uint oy = oy0 + SH * (u / UW), ox = ox0 + SW * (u % UW);
-      uint at = p.offset_y + ((n * p.O + o) * p.OH + oy) * p.OW + ox;
+      if (j >= stored_columns) break;
+      uint at = col_out[j] + o * p.OH * p.OW;
       float value = epilogue(norm, tile_acc[i][j / 4][j % 4] + bias);
       Y[at] = ACCUMULATE ? Y[at] + value : value;
     }
