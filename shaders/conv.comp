@@ -24,8 +24,14 @@ layout(constant_id = 11) const bool TAP_MASK = false;
 layout(constant_id = 12) const bool ACTIVATE = false;
 layout(constant_id = 13) const float SLOPE = 0.0;
 layout(constant_id = 14) const bool NORMALIZE = false;
+// Stride-1 rows (conv.cpp's row_window): the block's TN columns are consecutive outputs of one
+// sample, so the KW taps of a channel read its TN + KW - 1 consecutive floats. They are fetched
+// once per channel as 4-float texels (X is an RGBA32F view) rather than once per tap and
+// column; WINDOW_SHIFT is where that window starts in its first texel. KU is a multiple of KW.
+layout(constant_id = 15) const bool ROW_WINDOW = false;
+layout(constant_id = 16) const uint WINDOW_SHIFT = 0;
 
-layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 0) uniform samplerBuffer X;  // RGBA32F view when ROW_WINDOW, else R32F
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
@@ -42,6 +48,12 @@ int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before th
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
 uint col_out[TN];   // element index of y[n][0][oh][ow]
 
+const uint WINDOW = TN + KW - 1;  // floats of one channel's window (ROW_WINDOW)
+const uint WINDOW_TEXELS = (WINDOW_SHIFT + WINDOW + 3) / 4;
+int window_texel;    // the texel holding x[n][0][ow0 - pad_left - WINDOW_SHIFT]
+int last_texel;      // of the view: a window may reach past the tensor's ends into padding
+uint window_inside;  // bit u: input position ow0 - pad_left + u lies inside the row
+
 bool tap_inside(uint j, uint kh, uint kw) {
   return uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
 }
@@ -51,9 +63,29 @@ float load_x(uint k, uint j) {
   uint c = k / KK, r = k % KK;
   uint kh = r / KW, kw = r % KW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, kh, kw);
-  int at = col_x[j] + int(c * p.H * p.W + kh * p.W + kw);
-  float v = texelFetch(X, inside ? at : int(p.offset_x)).x;  // a padded tap reads x[0]
-  return inside ? v : 0.0;
+  int at = inside ? col_x[j] + int(c * p.H * p.W + kh * p.W + kw) : int(p.offset_x);
+  float v = ROW_WINDOW ? texelFetch(X, at >> 2)[at & 3] : texelFetch(X, at).x;
+  return inside ? v : 0.0;  // a padded tap read x[0]
+}
+
+// B for the KU / KW channels from k0 (ROW_WINDOW). Each loop is small enough for the shader
+// compiler to unroll, so every index below is a constant and the arrays stay in registers.
+void load_row_windows(uint k0) {
+  const uint CHANNELS = KU / KW, FLOATS = WINDOW_TEXELS * 4;
+  float window[CHANNELS][FLOATS];
+  int first = window_texel + int((k0 / KW) * (p.W / 4));
+  for (uint cc = 0; cc < CHANNELS; ++cc)
+    for (uint t = 0; t < WINDOW_TEXELS; ++t) {
+      vec4 v = texelFetch(X, clamp(first + int(cc * (p.W / 4) + t), 0, last_texel));
+      window[cc][4 * t] = v.x; window[cc][4 * t + 1] = v.y;
+      window[cc][4 * t + 2] = v.z; window[cc][4 * t + 3] = v.w;
+    }
+  for (uint cc = 0; cc < CHANNELS; ++cc)
+    for (uint u = 0; u < WINDOW; ++u)
+      if (((window_inside >> u) & 1u) == 0) window[cc][WINDOW_SHIFT + u] = 0.0;
+  for (uint kk = 0; kk < KU; ++kk)
+    for (uint j = 0; j < TN; ++j)
+      tile_b[kk][j / 4][j % 4] = window[kk / KW][WINDOW_SHIFT + j + kk % KW];
 }
 
 void tile_load(uint k0) {
@@ -69,8 +101,12 @@ void tile_load(uint k0) {
       for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = texelFetch(Wt, int(at + kk)).x;
     }
   }
-  for (uint kk = 0; kk < KU; ++kk)
-    for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+  if (ROW_WINDOW) {
+    load_row_windows(k0);
+  } else {
+    for (uint kk = 0; kk < KU; ++kk)
+      for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+  }
 }
 
 void tile_load_one(uint k) {
@@ -98,6 +134,13 @@ void main() {
     if (TAP_MASK)
       for (uint r = 0; r < KK; ++r)
         if (tap_inside(j, r / KW, r % KW)) col_taps[j] |= 1u << r;
+  }
+  if (ROW_WINDOW) {
+    window_texel = (col_x[0] - int(WINDOW_SHIFT)) >> 2;
+    last_texel = textureSize(X) - 1;
+    window_inside = 0;
+    for (uint u = 0; u < WINDOW; ++u)
+      if (uint(col_w[0] + int(u)) < p.W) window_inside |= 1u << u;
   }
 
   tile_multiply(K);

@@ -98,9 +98,11 @@ std::vector<uint32_t> kernel_constants(const GemmTile& tile, std::initializer_li
   return constants;
 }
 
-// A kernel's own constants, then the epilogue's.
-std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const EpilogueArgs& e) {
+// A kernel's own constants, then the epilogue's, then any that follow the epilogue's ids.
+std::vector<uint32_t> with_epilogue(std::vector<uint32_t> constants, const EpilogueArgs& e,
+                                    std::initializer_list<uint32_t> after = {}) {
   constants.insert(constants.end(), e.constants.begin(), e.constants.end());
+  constants.insert(constants.end(), after);
   return constants;
 }
 
@@ -133,17 +135,25 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
   GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
+  // conv.comp's ROW_WINDOW: rows of unit stride whose every block of tile_n columns lies in one
+  // sample, read as 4-float texels (x and each channel's row 4-aligned), a channel's taps per
+  // k step (the k step becomes a multiple of them).
+  bool row_window = g.h == 1 && g.kh == 1 && g.stride_w == 1 && g.pad_top == 0 && g.kw <= 4 &&
+                    x.offset % 4 == 0 && g.w % 4 == 0 && g.ow % tile.tile_n == 0 &&
+                    tile.tile_n + g.kw - 1 <= 32;
+  if (row_window && tile.k_unroll % g.kw != 0) tile.k_unroll = 4 * g.kw;
+  uint32_t window_shift = (4 - g.pad_left % 4) % 4;
   using B = Binding;
-  launch(
-      rec, "conv.comp",
-      with_epilogue({{x, B::TexelFloat, &push.offset_x},
-                     {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
-                     {bias, B::TexelFloat, &push.offset_b},
-                     {y, B::ReadWrite, &push.offset_y}},
-                    e, push),
-      with_epilogue(
-          kernel_constants(tile, {g.kh, g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32}), e),
-      push, tile.groups(g.o, columns), op);
+  launch(rec, "conv.comp",
+         with_epilogue({{x, row_window ? B::TexelFloat4 : B::TexelFloat, &push.offset_x},
+                        {w, vec_w ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
+                        {bias, B::TexelFloat, &push.offset_b},
+                        {y, B::ReadWrite, &push.offset_y}},
+                       e, push),
+         with_epilogue(
+             kernel_constants(tile, {g.kh, g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32}),
+             e, {row_window, row_window ? window_shift : 0}),
+         push, tile.groups(g.o, columns), op);
 }
 
 // conv_transpose for inputs narrower than the taps a phase has along x, where
