@@ -511,11 +511,12 @@ void add_winograd_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t
 
 void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {
   // conv.comp's row windows (4-float fetches of each channel's consecutive inputs, taken by
-  // unit-stride rows whose output length is a multiple of 16): 1 to 4 taps, windows starting
-  // 0 to 3 floats into a texel (left padding 0, 3, 2 and 1 modulo 4), channel counts that
-  // leave a k tail, fewer and more output channels than a tile, and ConvTranspose1d's
-  // backward-data, a unit-stride convolution. x lies at the buffer's start (the window before
-  // the first input lies outside the buffer) or 4 floats in, there with accumulation.
+  // rows whose output length is a multiple of the tile's width): 1 to 4 taps, strides 1 to 3,
+  // windows starting 0 to 3 floats into a texel (left padding 0, 3, 2 and 1 modulo 4), channel
+  // counts that leave a k tail, fewer and more output channels than a tile, and
+  // ConvTranspose1d's backward-data, a unit-stride convolution. x lies at the buffer's start
+  // (the window before the first input lies outside the buffer) or 4 floats in, there with
+  // accumulation.
   // clang-format off
   const std::vector<Spec> windows = {
       conv1d(2, 5, 128, 7, 3, {1, 1, 1}),
@@ -524,6 +525,8 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
       conv1d(1, 9, 64, 20, 3, {1, 2, 0}),
       conv1d(2, 4, 48, 3, 4, {1, 3, 0}),
       conv_transpose1d(2, 6, 32, 5, 3, {1, 1}),
+      conv1d(2, 3, 64, 5, 4, {2, 1, 1}),  // the U-Net's down layers
+      conv1d(1, 5, 48, 6, 3, {3, 0, 0}),
   };
   // clang-format on
   for (size_t index = 0; index < windows.size(); ++index) {
@@ -548,14 +551,19 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
                        return run_epilogue(d, spec, 0.2f, true, offset, case_seed + 5, t);
                      }});
   }
-  // The CPU's 16 x 16 tile, whatever this device plans for these small shapes (every case
-  // above may take a 4-wide one): 16-column windows, three taps and four.
-  for (size_t index : {0, 4}) {
-    const Spec spec = forcing(windows[index], {.conv_tile = GemmTile{16, 16, 8, 16, 8}});
+  // The CPU's 16 x 16 and 16 x 8 tiles, whatever this device plans for these small shapes
+  // (every case above may take a 4-wide one): 16-column windows of three taps and four, and
+  // 8-column ones of stride 2.
+  const std::pair<size_t, GemmTile> forced[] = {
+      {0, {16, 16, 8, 16, 8}}, {4, {16, 16, 8, 16, 8}}, {6, {16, 8, 8, 8, 2}}};
+  for (const auto& [index, tile] : forced) {
+    const Spec spec = forcing(windows[index], {.conv_tile = tile});
     uint32_t case_seed = seed;
     seed += 10;
-    cases.push_back({"conv1d_row_window_cpu16x16", describe(spec), tol,
-                     [spec, case_seed](Device& d, const Tolerance& t) {
+    cases.push_back({"conv1d_row_window_forced_tile",
+                     describe(spec) + " tile " + std::to_string(tile.tile_m) + "x" +
+                         std::to_string(tile.tile_n),
+                     tol, [spec, case_seed](Device& d, const Tolerance& t) {
                        return run(d, spec, Pass::Forward, false, 0, case_seed, t);
                      }});
   }

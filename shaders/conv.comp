@@ -24,12 +24,14 @@ layout(constant_id = 11) const bool TAP_MASK = false;
 layout(constant_id = 12) const bool ACTIVATE = false;
 layout(constant_id = 13) const float SLOPE = 0.0;
 layout(constant_id = 14) const bool NORMALIZE = false;
-// Stride-1 rows (conv.cpp's row_window): the block's TN columns are consecutive outputs of one
-// sample, so the KW taps of a channel read its TN + KW - 1 consecutive floats. They are fetched
-// once per channel as 4-float texels (X is an RGBA32F view) rather than once per tap and
-// column; WINDOW_SHIFT is where that window starts in its first texel. KU is a multiple of KW.
+// Rows (conv.cpp's row_window): the block's TN columns are consecutive outputs of one sample,
+// so the KW taps of a channel read its stride * (TN - 1) + KW consecutive floats. They are
+// fetched once per channel as 4-float texels (X is an RGBA32F view) rather than once per tap
+// and column; WINDOW_SHIFT is where that window starts in its first texel, WINDOW_STRIDE the
+// rows' stride. KU is a multiple of KW.
 layout(constant_id = 15) const bool ROW_WINDOW = false;
 layout(constant_id = 16) const uint WINDOW_SHIFT = 0;
+layout(constant_id = 17) const uint WINDOW_STRIDE = 1;
 
 layout(binding = 0) uniform samplerBuffer X;  // RGBA32F view when ROW_WINDOW, else R32F
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_W, else R32F
@@ -48,7 +50,7 @@ int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before th
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
 uint col_out[TN];   // element index of y[n][0][oh][ow]
 
-const uint WINDOW = TN + KW - 1;  // floats of one channel's window (ROW_WINDOW)
+const uint WINDOW = WINDOW_STRIDE * (TN - 1) + KW;  // floats of one channel's window (ROW_WINDOW)
 const uint WINDOW_TEXELS = (WINDOW_SHIFT + WINDOW + 3) / 4;
 int window_texel;    // the texel holding x[n][0][ow0 - pad_left - WINDOW_SHIFT]
 int last_texel;      // of the view: a window may reach past the tensor's ends into padding
@@ -85,7 +87,7 @@ void load_row_windows(uint k0) {
       if (((window_inside >> u) & 1u) == 0) window[cc][WINDOW_SHIFT + u] = 0.0;
   for (uint kk = 0; kk < KU; ++kk)
     for (uint j = 0; j < TN; ++j)
-      tile_b[kk][j / 4][j % 4] = window[kk / KW][WINDOW_SHIFT + j + kk % KW];
+      tile_b[kk][j / 4][j % 4] = window[kk / KW][WINDOW_SHIFT + WINDOW_STRIDE * j + kk % KW];
 }
 
 void tile_load(uint k0) {

@@ -135,12 +135,12 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
   GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
-  // conv.comp's ROW_WINDOW: rows of unit stride whose every block of tile_n columns lies in one
-  // sample, read as 4-float texels (x and each channel's row 4-aligned), a channel's taps per
-  // k step (the k step becomes a multiple of them).
-  bool row_window = g.h == 1 && g.kh == 1 && g.stride_w == 1 && g.pad_top == 0 && g.kw <= 4 &&
-                    x.offset % 4 == 0 && g.w % 4 == 0 && g.ow % tile.tile_n == 0 &&
-                    tile.tile_n + g.kw - 1 <= 32;
+  // conv.comp's ROW_WINDOW: rows whose every block of tile_n columns lies in one sample, read
+  // as 4-float texels (x and each channel's row 4-aligned), a channel's taps per k step (the k
+  // step becomes a multiple of them). A window's inside-mask is 32 bits.
+  bool row_window = g.h == 1 && g.kh == 1 && g.pad_top == 0 && g.kw <= 4 && x.offset % 4 == 0 &&
+                    g.w % 4 == 0 && g.ow % tile.tile_n == 0 &&
+                    g.stride_w * (tile.tile_n - 1) + g.kw <= 32;
   if (row_window && tile.k_unroll % g.kw != 0) tile.k_unroll = 4 * g.kw;
   uint32_t window_shift = (4 - g.pad_left % 4) % 4;
   using B = Binding;
@@ -152,7 +152,7 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
                        e, push),
          with_epilogue(
              kernel_constants(tile, {g.kh, g.kw, vec_w, has(bias), accumulate, g.kh * g.kw <= 32}),
-             e, {row_window, row_window ? window_shift : 0}),
+             e, {row_window, row_window ? window_shift : 0, row_window ? g.stride_w : 1}),
          push, tile.groups(g.o, columns), op);
 }
 
