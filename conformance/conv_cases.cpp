@@ -510,57 +510,68 @@ void add_winograd_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t
 }
 
 void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& seed) {
-  // conv.comp's row windows (4-float fetches of each channel's consecutive inputs, taken by
-  // rows whose output length is a multiple of the tile's width): 1 to 4 taps, strides 1 to 3,
-  // windows starting 0 to 3 floats into a texel (left padding 0, 3, 2 and 1 modulo 4), channel
-  // counts that leave a k tail, fewer and more output channels than a tile, and
-  // ConvTranspose1d's backward-data, a unit-stride convolution. x lies at the buffer's start
-  // (the window before the first input lies outside the buffer) or 4 floats in, there with
-  // accumulation.
+  // The row windows of conv.comp and conv_transpose.comp (4-float fetches of each channel's
+  // consecutive inputs, taken by one-row shapes whose outputs, per phase, are a multiple of
+  // the tile's width): Conv1d forward and, through conv_transpose.comp, backward-data;
+  // ConvTranspose1d forward and, through conv.comp, backward-data. 1 to 4 taps, strides 1 to
+  // 3, windows starting 0 to 3 floats into a texel (every left padding modulo 4, and for the
+  // transposed convs both phases of paddings 1 and 5), and channel counts that give one or two
+  // whole k steps (the windows) and then a k tail (single fetches), fewer and more output
+  // channels than a tile. x lies at the buffer's start (the window before the first input lies
+  // outside the buffer) or 4 floats in, there with accumulation.
   // clang-format off
   const std::vector<Spec> windows = {
       conv1d(2, 5, 128, 7, 3, {1, 1, 1}),
-      conv1d(3, 3, 32, 17, 1, {1, 0, 0}),
-      conv1d(3, 1, 16, 4, 2, {1, 1, 0}),
+      conv1d(3, 11, 32, 17, 1, {1, 0, 0}),
+      conv1d(3, 5, 16, 4, 2, {1, 1, 0}),
       conv1d(1, 9, 64, 20, 3, {1, 2, 0}),
       conv1d(2, 4, 48, 3, 4, {1, 3, 0}),
-      conv_transpose1d(2, 6, 32, 5, 3, {1, 1}),
-      conv1d(2, 3, 64, 5, 4, {2, 1, 1}),  // the U-Net's down layers
+      conv1d(2, 5, 64, 5, 4, {2, 1, 1}),  // the U-Net's down layers
       conv1d(1, 5, 48, 6, 3, {3, 0, 0}),
+      conv_transpose1d(2, 6, 16, 5, 4, {2, 1}),  // the U-Net's up layers
+      conv_transpose1d(2, 7, 20, 5, 4, {2, 5}),
+      conv_transpose1d(1, 9, 8, 7, 3, {1, 1}),
+      conv_transpose1d(3, 11, 12, 4, 2, {2, 0}),
+      conv_transpose1d(2, 6, 32, 5, 3, {1, 1}),
   };
   // clang-format on
   for (size_t index = 0; index < windows.size(); ++index) {
     const Spec& spec = windows[index];
     uint32_t offset = index % 2 ? 4 : 0;
-    std::string name = describe(spec) + (offset ? " offset 4" : " at the buffer's start");
+    bool accumulate = offset != 0;
+    std::string kernel =
+        std::string(spec.op == Op::Conv1d ? "conv1d" : "conv_transpose1d") + "_row_window";
+    std::string name = describe(spec) + (offset ? " offset 4" : " at the buffer's start") +
+                       (accumulate ? " accumulate" : "");
+    for (auto [suffix, pass] :
+         {std::pair{"", Pass::Forward}, std::pair{"_backward_data", Pass::Data}}) {
+      uint32_t case_seed = seed;
+      seed += 10;
+      cases.push_back({kernel + suffix, name, tol,
+                       [spec, pass, accumulate, offset, case_seed](Device& d, const Tolerance& t) {
+                         return run(d, spec, pass, accumulate, offset, case_seed, t);
+                       }});
+    }
     uint32_t case_seed = seed;
     seed += 10;
-    if (spec.op == Op::ConvTranspose1d) {
-      cases.push_back({"conv1d_row_window", name + " backward_data", tol,
-                       [spec, offset, case_seed](Device& d, const Tolerance& t) {
-                         return run(d, spec, Pass::Data, false, offset, case_seed, t);
-                       }});
-      continue;
-    }
-    cases.push_back(
-        {"conv1d_row_window", name, tol, [spec, offset, case_seed](Device& d, const Tolerance& t) {
-           return run(d, spec, Pass::Forward, offset != 0, offset, case_seed, t);
-         }});
-    cases.push_back({"conv1d_row_window_epilogue", name + " leaky batchnorm", tol,
+    cases.push_back({kernel + "_epilogue", describe(spec) + " leaky batchnorm", tol,
                      [spec, offset, case_seed](Device& d, const Tolerance& t) {
-                       return run_epilogue(d, spec, 0.2f, true, offset, case_seed + 5, t);
+                       return run_epilogue(d, spec, 0.2f, true, offset, case_seed, t);
                      }});
   }
   // The CPU's 16 x 16 and 16 x 8 tiles, whatever this device plans for these small shapes
   // (every case above may take a 4-wide one): 16-column windows of three taps and four, and
   // 8-column ones of stride 2.
-  const std::pair<size_t, GemmTile> forced[] = {
-      {0, {16, 16, 8, 16, 8}}, {4, {16, 16, 8, 16, 8}}, {6, {16, 8, 8, 8, 2}}};
+  const std::pair<size_t, GemmTile> forced[] = {{0, {16, 16, 8, 16, 8}},
+                                                {4, {16, 16, 8, 16, 8}},
+                                                {5, {16, 8, 8, 8, 2}},
+                                                {7, {16, 16, 8, 16, 8}}};
   for (const auto& [index, tile] : forced) {
     const Spec spec = forcing(windows[index], {.conv_tile = tile});
     uint32_t case_seed = seed;
     seed += 10;
-    cases.push_back({"conv1d_row_window_forced_tile",
+    cases.push_back({std::string(spec.op == Op::Conv1d ? "conv1d" : "conv_transpose1d") +
+                         "_row_window_forced_tile",
                      describe(spec) + " tile " + std::to_string(tile.tile_m) + "x" +
                          std::to_string(tile.tile_n),
                      tol, [spec, case_seed](Device& d, const Tolerance& t) {

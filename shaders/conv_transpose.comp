@@ -35,8 +35,14 @@ layout(constant_id = 15) const bool VEC_ROWS = false;
 layout(constant_id = 16) const bool ACTIVATE = false;
 layout(constant_id = 17) const float SLOPE = 0.0;
 layout(constant_id = 18) const bool NORMALIZE = false;
+// Rows (conv.cpp's transpose_row_window; conv.comp's ROW_WINDOW): within a phase the block's
+// TN columns are consecutive outputs of one sample whose taps read TN + AW - 1 consecutive
+// inputs per channel, fetched once per channel as 4-float texels (X is an RGBA32F view). The
+// window starts where the phase puts it within its first texel, so B is filled by one of four
+// constant-shift copies. KU is a multiple of AA.
+layout(constant_id = 19) const bool ROW_WINDOW = false;
 
-layout(binding = 0) uniform samplerBuffer X;
+layout(binding = 0) uniform samplerBuffer X;  // RGBA32F view when ROW_WINDOW, else R32F
 layout(binding = 1) uniform samplerBuffer Wt;  // RGBA32F view when VEC_TAPS or VEC_ROWS
 layout(binding = 2) uniform samplerBuffer Bias;
 layout(binding = 3) buffer Out { float Y[]; };
@@ -57,6 +63,14 @@ int col_at[TN];       // element index of x[n][0][qy][qx] (may lie outside the t
 uint col_taps[TN];    // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
 uint col_out[TN];     // element index of y[n][0][oy][ox]
 
+const uint WINDOW = TN + AW - 1;                // floats of one channel's window (ROW_WINDOW)
+const uint WINDOW_TEXELS = (3 + WINDOW + 3) / 4;  // whatever the window's shift
+int window_texel;     // the texel holding the window's first float
+uint window_shift;    // where in it the window starts
+int last_texel;       // of the view: a window may reach past the tensor's ends into padding
+uint window_inside;   // bit u: the window's input u lies inside the row
+float window[KU / AA][WINDOW_TEXELS * 4];  // one k step's windows
+
 bool tap_inside(uint j, uint a, uint b) {
   return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
 }
@@ -74,9 +88,35 @@ float load_x(uint k, uint j) {
   uint c = k / AA, r = k % AA;
   uint a = r / AW, b = r % AW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, a, b);
-  int at = col_at[j] + int(c * p.H * p.W) - int(a * p.W + b);
-  float v = texelFetch(X, inside ? at : int(p.offset_x)).x;  // a padded tap reads x[0]
-  return inside ? v : 0.0;
+  int at = inside ? col_at[j] + int(c * p.H * p.W) - int(a * p.W + b) : int(p.offset_x);
+  float v = ROW_WINDOW ? texelFetch(X, at >> 2)[at & 3] : texelFetch(X, at).x;
+  return inside ? v : 0.0;  // a padded tap read x[0]
+}
+
+// B from the fetched windows, for one shift (a constant at each call, so the indices are).
+// Tap b of column j reads the window's input AW - 1 - b + j.
+void fill_b_from_windows(uint shift) {
+  for (uint cc = 0; cc < KU / AA; ++cc)
+    for (uint u = 0; u < WINDOW; ++u)
+      if (((window_inside >> u) & 1u) == 0) window[cc][shift + u] = 0.0;
+  for (uint kk = 0; kk < KU; ++kk)
+    for (uint j = 0; j < TN; ++j)
+      tile_b[kk][j / 4][j % 4] = window[kk / AA][shift + AW - 1 - kk % AA + j];
+}
+
+// B for the KU / AA channels from k0 (ROW_WINDOW).
+void load_row_windows(uint k0) {
+  int first = window_texel + int((k0 / AA) * (p.W / 4));
+  for (uint cc = 0; cc < KU / AA; ++cc)
+    for (uint t = 0; t < WINDOW_TEXELS; ++t) {
+      vec4 v = texelFetch(X, clamp(first + int(cc * (p.W / 4) + t), 0, last_texel));
+      window[cc][4 * t] = v.x; window[cc][4 * t + 1] = v.y;
+      window[cc][4 * t + 2] = v.z; window[cc][4 * t + 3] = v.w;
+    }
+  if (window_shift == 0) fill_b_from_windows(0);
+  else if (window_shift == 1) fill_b_from_windows(1);
+  else if (window_shift == 2) fill_b_from_windows(2);
+  else fill_b_from_windows(3);
 }
 
 void tile_load(uint k0) {
@@ -104,8 +144,12 @@ void tile_load(uint k0) {
     for (uint i = 0; i < TM; ++i)
       for (uint kk = 0; kk < KU; ++kk) tile_a[i][kk] = load_w(k0 + kk, i);
   }
-  for (uint kk = 0; kk < KU; ++kk)
-    for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+  if (ROW_WINDOW) {
+    load_row_windows(k0);
+  } else {
+    for (uint kk = 0; kk < KU; ++kk)
+      for (uint j = 0; j < TN; ++j) tile_b[kk][j / 4][j % 4] = load_x(k0 + kk, j);
+  }
 }
 
 void tile_load_one(uint k) {
@@ -138,6 +182,15 @@ void main() {
     if (TAP_MASK)
       for (uint r = 0; r < AA; ++r)
         if (tap_inside(j, r / AW, r % AW)) col_taps[j] |= 1u << r;
+  }
+  if (ROW_WINDOW) {  // one row (H = 1, qy = 0): the window starts AW - 1 before column 0's qx
+    int start = col_at[0] - int(AW - 1);
+    window_shift = uint(start & 3);
+    window_texel = (start - int(window_shift)) >> 2;
+    last_texel = textureSize(X) - 1;
+    window_inside = 0;
+    for (uint u = 0; u < WINDOW; ++u)
+      if (uint(col_x[0] - int(AW - 1) + int(u)) < p.W) window_inside |= 1u << u;
   }
 
   tile_multiply(p.C * AA);

@@ -199,6 +199,22 @@ void dispatch_conv_transpose_columns(Recording& rec, const char* op, const Tenso
          push, Groups{(g.o + 63) / 64, g.oh, g.n}, op);
 }
 
+// conv_transpose.comp's ROW_WINDOW: one row (the Conv1d shapes), x and each channel's row
+// 4-aligned, and in every phase a multiple of tile_n outputs a sample, so that each block's
+// columns are consecutive outputs of one sample; a window's inside-mask is 32 bits and a k
+// step at most 16 (a channel's taps per step).
+bool transpose_row_window(const Geometry& g, const Tensor& x, uint32_t tile_n, uint32_t taps) {
+  if (g.h != 1 || g.kh != 1 || g.stride_h != 1 || g.pad_top != 0 || x.offset % 4 != 0 ||
+      g.w % 4 != 0 || taps > 4 || tile_n + taps - 1 > 32)
+    return false;
+  for (uint32_t rx = 0; rx < g.stride_w; ++rx) {
+    uint32_t first = (rx + g.stride_w - g.pad_left % g.stride_w) % g.stride_w;
+    uint32_t outputs = first < g.ow ? (g.ow - first + g.stride_w - 1) / g.stride_w : 0;
+    if (outputs % tile_n != 0) return false;
+  }
+  return true;
+}
+
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
 void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
@@ -229,20 +245,22 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
   // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
   GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, !(rows_fit && rows_unroll > 8));
+  bool row_window = transpose_row_window(g, x, tile.tile_n, taps);
+  if (row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
   bool vec_rows = !vec_taps && rows_fit;
   if (vec_rows) tile.k_unroll = rows_unroll;
   using B = Binding;
   launch(
       rec, "conv_transpose.comp",
-      with_epilogue({{x, B::TexelFloat, &push.offset_x},
+      with_epilogue({{x, row_window ? B::TexelFloat4 : B::TexelFloat, &push.offset_x},
                      {w, vec_taps || vec_rows ? B::TexelFloat4 : B::TexelFloat, &push.offset_w},
                      {bias, B::TexelFloat, &push.offset_b},
                      {y, B::ReadWrite, &push.offset_y}},
                     e, push),
       with_epilogue(kernel_constants(tile, {g.kh, g.kw, g.stride_h, g.stride_w, has(bias),
                                             accumulate, vec_taps, all_taps, taps <= 32, vec_rows}),
-                    e),
+                    e, {row_window}),
       push, tile.groups(g.o, columns, phases), op);
 }
 
