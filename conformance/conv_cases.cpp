@@ -561,11 +561,13 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
   }
   // The CPU's 16 x 16 and 16 x 8 tiles, whatever this device plans for these small shapes
   // (every case above may take a 4-wide one): 16-column windows of three taps and four, and
-  // 8-column ones of stride 2.
+  // 8-column ones of stride 2; and the widened plan of the transposed convs' row windows,
+  // lanes along the rows.
   const std::pair<size_t, GemmTile> forced[] = {{0, {16, 16, 8, 16, 8}},
                                                 {4, {16, 16, 8, 16, 8}},
                                                 {5, {16, 8, 8, 8, 2}},
-                                                {7, {16, 16, 8, 16, 8}}};
+                                                {7, {16, 16, 8, 16, 8}},
+                                                {7, {16, 16, 8, 8, 2, true}}};
   for (const auto& [index, tile] : forced) {
     const Spec spec = forcing(windows[index], {.conv_tile = tile});
     uint32_t case_seed = seed;
@@ -573,7 +575,7 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
     cases.push_back({std::string(spec.op == Op::Conv1d ? "conv1d" : "conv_transpose1d") +
                          "_row_window_forced_tile",
                      describe(spec) + " tile " + std::to_string(tile.tile_m) + "x" +
-                         std::to_string(tile.tile_n),
+                         std::to_string(tile.tile_n) + (tile.rows_along_x ? " rows along x" : ""),
                      tol, [spec, case_seed](Device& d, const Tolerance& t) {
                        return run(d, spec, Pass::Forward, false, 0, case_seed, t);
                      }});

@@ -10,6 +10,7 @@
 #include "runtime/device.h"
 #include "runtime/fastdiv.h"
 #include "runtime/gemm.h"
+#include "runtime/tile_profile.h"
 #include "shaders/common/col2im_push.h"
 #include "shaders/common/conv_bias_grad_push.h"
 #include "shaders/common/conv_push.h"
@@ -215,6 +216,23 @@ bool transpose_row_window(const Geometry& g, const Tensor& x, uint32_t tile_n, u
   return true;
 }
 
+// Row windows make B's loads cheap, so A's are what a block's width spreads: a CPU plan whose
+// output is too narrow for the lanes along its columns at small_n (it took small_n_narrow)
+// gets small_n columns with the lanes along its rows, where it has the rows for them and the
+// windows still hold. The U-Net's up layers in one inference window: 15 % less time.
+GemmTile widened_for_row_windows(const Device& device, GemmTile tile, const Geometry& g,
+                                 const Tensor& x, uint32_t taps) {
+  const TileProfile& profile = *device.info().tiles;
+  uint32_t lanes = tile.local_x;
+  if (!profile.cpu || tile.rows_along_x || tile.tile_n != profile.small_n_narrow ||
+      tile.tile_m != profile.small_m || g.o < lanes * tile.tile_m ||
+      !transpose_row_window(g, x, profile.small_n, taps))
+    return tile;
+  tile.tile_n = profile.small_n;
+  tile.rows_along_x = true;
+  return tile;
+}
+
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
 void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
@@ -245,6 +263,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
   // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
   GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, !(rows_fit && rows_unroll > 8));
+  if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps);
   bool row_window = transpose_row_window(g, x, tile.tile_n, taps);
   if (row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
   bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
