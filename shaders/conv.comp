@@ -50,11 +50,12 @@ int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before th
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
 uint col_out[TN];   // element index of y[n][0][oh][ow]
 
-const uint WINDOW = WINDOW_STRIDE * (TN - 1) + KW;  // floats of one channel's window (ROW_WINDOW)
+// ROW_WINDOW: the floats of one channel's window and the texels that hold them.
+const uint WINDOW = WINDOW_STRIDE * (TN - 1) + KW;
 const uint WINDOW_TEXELS = (WINDOW_SHIFT + WINDOW + 3) / 4;
-int window_texel;    // the texel holding x[n][0][ow0 - pad_left - WINDOW_SHIFT]
+int window_texel;    // the texel holding x[n][0][ow0 * stride - pad_left - WINDOW_SHIFT]
 int last_texel;      // of the view: a window may reach past the tensor's ends into padding
-uint window_inside;  // bit u: input position ow0 - pad_left + u lies inside the row
+uint window_inside;  // bit u: input position ow0 * stride - pad_left + u lies inside the row
 
 bool tap_inside(uint j, uint kh, uint kw) {
   return uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
@@ -73,7 +74,9 @@ float load_x(uint k, uint j) {
 // B for the KU / KW channels from k0 (ROW_WINDOW). Each loop is small enough for the shader
 // compiler to unroll, so every index below is a constant and the arrays stay in registers.
 void load_row_windows(uint k0) {
-  const uint CHANNELS = KU / KW, FLOATS = WINDOW_TEXELS * 4;
+  // At least 1: a pipeline without row windows may have more taps than a k step, and an array
+  // of no elements is not valid SPIR-V.
+  const uint CHANNELS = KU >= KW ? KU / KW : 1, FLOATS = WINDOW_TEXELS * 4;
   float window[CHANNELS][FLOATS];
   int first = window_texel + int((k0 / KW) * (p.W / 4));
   for (uint cc = 0; cc < CHANNELS; ++cc)
@@ -147,9 +150,8 @@ void main() {
 
   tile_multiply(K);
 
-  // Each column's output position comes from the set-up above, not from a division per
-  // element: the unrolled stores are most of a large tile's code, and lavapipe compiles it
-  // again in every process.
+  // Each column's output position comes from the set-up above rather than from divisions per
+  // stored element (256 of them, unrolled, in a 16 x 16 tile's code).
   uint stored_columns = min(TN, columns - n0);
   for (uint i = 0; i < TM; ++i) {
     uint o = m0 + i;

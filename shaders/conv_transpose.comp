@@ -69,7 +69,10 @@ int window_texel;     // the texel holding the window's first float
 uint window_shift;    // where in it the window starts
 int last_texel;       // of the view: a window may reach past the tensor's ends into padding
 uint window_inside;   // bit u: the window's input u lies inside the row
-float window[KU / AA][WINDOW_TEXELS * 4];  // one k step's windows
+// One k step's windows (at least one: a pipeline without them may have more taps a phase than
+// a k step, and an array of no elements is not valid SPIR-V).
+const uint WINDOW_CHANNELS = KU >= AA ? KU / AA : 1;
+float window[WINDOW_CHANNELS][WINDOW_TEXELS * 4];
 
 bool tap_inside(uint j, uint a, uint b) {
   return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
@@ -96,7 +99,7 @@ float load_x(uint k, uint j) {
 // B from the fetched windows, for one shift (a constant at each call, so the indices are).
 // Tap b of column j reads the window's input AW - 1 - b + j.
 void fill_b_from_windows(uint shift) {
-  for (uint cc = 0; cc < KU / AA; ++cc)
+  for (uint cc = 0; cc < WINDOW_CHANNELS; ++cc)
     for (uint u = 0; u < WINDOW; ++u)
       if (((window_inside >> u) & 1u) == 0) window[cc][shift + u] = 0.0;
   for (uint kk = 0; kk < KU; ++kk)
@@ -104,10 +107,10 @@ void fill_b_from_windows(uint shift) {
       tile_b[kk][j / 4][j % 4] = window[kk / AA][shift + AW - 1 - kk % AA + j];
 }
 
-// B for the KU / AA channels from k0 (ROW_WINDOW).
+// B for the KU / AA channels from k0 (ROW_WINDOW: WINDOW_CHANNELS is KU / AA).
 void load_row_windows(uint k0) {
   int first = window_texel + int((k0 / AA) * (p.W / 4));
-  for (uint cc = 0; cc < KU / AA; ++cc)
+  for (uint cc = 0; cc < WINDOW_CHANNELS; ++cc)
     for (uint t = 0; t < WINDOW_TEXELS; ++t) {
       vec4 v = texelFetch(X, clamp(first + int(cc * (p.W / 4) + t), 0, last_texel));
       window[cc][4 * t] = v.x; window[cc][4 * t + 1] = v.y;
@@ -195,7 +198,7 @@ void main() {
 
   tile_multiply(p.C * AA);
 
-  // Output positions from the set-up above rather than divisions per element (as in
+  // Output positions from the set-up above rather than divisions per stored element (as in
   // conv.comp).
   uint stored_columns = min(TN, columns - n0);
   for (uint i = 0; i < TM; ++i) {
