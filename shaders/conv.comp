@@ -11,6 +11,7 @@
 // read as O x I x k).
 
 #include "gemm_tile.glsl"
+#include "texel_reads.glsl"
 
 layout(constant_id = 6) const uint KH = 1;
 layout(constant_id = 7) const uint KW = 1;
@@ -50,12 +51,12 @@ int col_x[TN];      // element index of x[n][0][col_h][col_w] (may lie before th
 uint col_taps[TN];  // bit kh * KW + kw: that tap lies inside the input (TAP_MASK)
 uint col_out[TN];   // element index of y[n][0][oh][ow]
 
-// ROW_WINDOW: the floats of one channel's window and the texels that hold them.
+// ROW_WINDOW: the floats of one channel's window and the texels that hold them; the window's
+// input 0 is at position ow0 * stride - pad_left of its row.
 const uint WINDOW = WINDOW_STRIDE * (TN - 1) + KW;
 const uint WINDOW_TEXELS = (WINDOW_SHIFT + WINDOW + 3) / 4;
-int window_texel;    // the texel holding x[n][0][ow0 * stride - pad_left - WINDOW_SHIFT]
-int last_texel;      // of the view: a window may reach past the tensor's ends into padding
-uint window_inside;  // bit u: input position ow0 * stride - pad_left + u lies inside the row
+const uint WINDOW_CHANNELS = KU >= KW ? KU / KW : 1;
+#include "row_windows.glsl"
 
 bool tap_inside(uint j, uint kh, uint kw) {
   return uint(col_h[j] + int(kh)) < p.H && uint(col_w[j] + int(kw)) < p.W;
@@ -67,27 +68,14 @@ float load_x(uint k, uint j) {
   uint kh = r / KW, kw = r % KW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, kh, kw);
   int at = inside ? col_x[j] + int(c * p.H * p.W + kh * p.W + kw) : int(p.offset_x);
-  float v = ROW_WINDOW ? texelFetch(X, at >> 2)[at & 3] : texelFetch(X, at).x;
+  float v = ROW_WINDOW ? read_quad_float(X, uint(at)) : read_float(X, uint(at));
   return inside ? v : 0.0;  // a padded tap read x[0]
 }
 
-// B for the KU / KW channels from k0 (ROW_WINDOW). Each loop is small enough for the shader
-// compiler to unroll, so every index below is a constant and the arrays stay in registers.
+// B for the KU / KW channels from k0 (ROW_WINDOW: WINDOW_CHANNELS is KU / KW).
 void load_row_windows(uint k0) {
-  // At least 1: a pipeline without row windows may have more taps than a k step, and an array
-  // of no elements is not valid SPIR-V.
-  const uint CHANNELS = KU >= KW ? KU / KW : 1, FLOATS = WINDOW_TEXELS * 4;
-  float window[CHANNELS][FLOATS];
-  int first = window_texel + int((k0 / KW) * (p.W / 4));
-  for (uint cc = 0; cc < CHANNELS; ++cc)
-    for (uint t = 0; t < WINDOW_TEXELS; ++t) {
-      vec4 v = texelFetch(X, clamp(first + int(cc * (p.W / 4) + t), 0, last_texel));
-      window[cc][4 * t] = v.x; window[cc][4 * t + 1] = v.y;
-      window[cc][4 * t + 2] = v.z; window[cc][4 * t + 3] = v.w;
-    }
-  for (uint cc = 0; cc < CHANNELS; ++cc)
-    for (uint u = 0; u < WINDOW; ++u)
-      if (((window_inside >> u) & 1u) == 0) window[cc][WINDOW_SHIFT + u] = 0.0;
+  fetch_row_windows(k0 / KW);
+  mask_row_windows(WINDOW_SHIFT);
   for (uint kk = 0; kk < KU; ++kk)
     for (uint j = 0; j < TN; ++j)
       tile_b[kk][j / 4][j % 4] = window[kk / KW][WINDOW_SHIFT + WINDOW_STRIDE * j + kk % KW];
@@ -140,13 +128,7 @@ void main() {
       for (uint r = 0; r < KK; ++r)
         if (tap_inside(j, r / KW, r % KW)) col_taps[j] |= 1u << r;
   }
-  if (ROW_WINDOW) {
-    window_texel = (col_x[0] - int(WINDOW_SHIFT)) >> 2;
-    last_texel = textureSize(X) - 1;
-    window_inside = 0;
-    for (uint u = 0; u < WINDOW; ++u)
-      if (uint(col_w[0] + int(u)) < p.W) window_inside |= 1u << u;
-  }
+  if (ROW_WINDOW) set_up_row_windows(col_x[0], WINDOW_SHIFT, col_w[0]);
 
   tile_multiply(K);
 

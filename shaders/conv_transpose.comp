@@ -12,6 +12,7 @@
 // qy = (oy + pad_top) / SH: no multiply is spent on taps that cannot reach the output.
 
 #include "gemm_tile.glsl"
+#include "texel_reads.glsl"
 
 layout(constant_id = 6) const uint KH = 1;
 layout(constant_id = 7) const uint KW = 1;
@@ -63,16 +64,13 @@ int col_at[TN];       // element index of x[n][0][qy][qx] (may lie outside the t
 uint col_taps[TN];    // bit a * AW + b: x[qy - a][qx - b] lies inside the input (TAP_MASK)
 uint col_out[TN];     // element index of y[n][0][oy][ox]
 
-const uint WINDOW = TN + AW - 1;                // floats of one channel's window (ROW_WINDOW)
-const uint WINDOW_TEXELS = (3 + WINDOW + 3) / 4;  // whatever the window's shift
-int window_texel;     // the texel holding the window's first float
-uint window_shift;    // where in it the window starts
-int last_texel;       // of the view: a window may reach past the tensor's ends into padding
-uint window_inside;   // bit u: the window's input u lies inside the row
-// One k step's windows (at least one: a pipeline without them may have more taps a phase than
-// a k step, and an array of no elements is not valid SPIR-V).
+// ROW_WINDOW: the floats of one channel's window (starting AW - 1 before column 0's qx) and
+// the texels that hold them, whatever the window's shift.
+const uint WINDOW = TN + AW - 1;
+const uint WINDOW_TEXELS = (3 + WINDOW + 3) / 4;
 const uint WINDOW_CHANNELS = KU >= AA ? KU / AA : 1;
-float window[WINDOW_CHANNELS][WINDOW_TEXELS * 4];
+uint window_shift;  // where in its first texel the window starts
+#include "row_windows.glsl"
 
 bool tap_inside(uint j, uint a, uint b) {
   return uint(col_y[j] - int(a)) < p.H && uint(col_x[j] - int(b)) < p.W;
@@ -92,16 +90,14 @@ float load_x(uint k, uint j) {
   uint a = r / AW, b = r % AW;
   bool inside = TAP_MASK ? ((col_taps[j] >> r) & 1u) != 0 : tap_inside(j, a, b);
   int at = inside ? col_at[j] + int(c * p.H * p.W) - int(a * p.W + b) : int(p.offset_x);
-  float v = ROW_WINDOW ? texelFetch(X, at >> 2)[at & 3] : texelFetch(X, at).x;
+  float v = ROW_WINDOW ? read_quad_float(X, uint(at)) : read_float(X, uint(at));
   return inside ? v : 0.0;  // a padded tap read x[0]
 }
 
 // B from the fetched windows, for one shift (a constant at each call, so the indices are).
 // Tap b of column j reads the window's input AW - 1 - b + j.
 void fill_b_from_windows(uint shift) {
-  for (uint cc = 0; cc < WINDOW_CHANNELS; ++cc)
-    for (uint u = 0; u < WINDOW; ++u)
-      if (((window_inside >> u) & 1u) == 0) window[cc][shift + u] = 0.0;
+  mask_row_windows(shift);
   for (uint kk = 0; kk < KU; ++kk)
     for (uint j = 0; j < TN; ++j)
       tile_b[kk][j / 4][j % 4] = window[kk / AA][shift + AW - 1 - kk % AA + j];
@@ -109,13 +105,7 @@ void fill_b_from_windows(uint shift) {
 
 // B for the KU / AA channels from k0 (ROW_WINDOW: WINDOW_CHANNELS is KU / AA).
 void load_row_windows(uint k0) {
-  int first = window_texel + int((k0 / AA) * (p.W / 4));
-  for (uint cc = 0; cc < WINDOW_CHANNELS; ++cc)
-    for (uint t = 0; t < WINDOW_TEXELS; ++t) {
-      vec4 v = texelFetch(X, clamp(first + int(cc * (p.W / 4) + t), 0, last_texel));
-      window[cc][4 * t] = v.x; window[cc][4 * t + 1] = v.y;
-      window[cc][4 * t + 2] = v.z; window[cc][4 * t + 3] = v.w;
-    }
+  fetch_row_windows(k0 / AA);
   if (window_shift == 0) fill_b_from_windows(0);
   else if (window_shift == 1) fill_b_from_windows(1);
   else if (window_shift == 2) fill_b_from_windows(2);
@@ -186,14 +176,10 @@ void main() {
       for (uint r = 0; r < AA; ++r)
         if (tap_inside(j, r / AW, r % AW)) col_taps[j] |= 1u << r;
   }
-  if (ROW_WINDOW) {  // one row (H = 1, qy = 0): the window starts AW - 1 before column 0's qx
+  if (ROW_WINDOW) {  // one row (H = 1, qy = 0)
     int start = col_at[0] - int(AW - 1);
     window_shift = uint(start & 3);
-    window_texel = (start - int(window_shift)) >> 2;
-    last_texel = textureSize(X) - 1;
-    window_inside = 0;
-    for (uint u = 0; u < WINDOW; ++u)
-      if (uint(col_x[0] - int(AW - 1) + int(u)) < p.W) window_inside |= 1u << u;
+    set_up_row_windows(start, window_shift, col_x[0] - int(AW - 1));
   }
 
   tile_multiply(p.C * AA);
