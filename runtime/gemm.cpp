@@ -89,7 +89,7 @@ std::vector<uint32_t> GemmTile::constants() const {
 }
 
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
-                        bool gathered) {
+                        uint32_t depth, bool gathered) {
   const DeviceInfo& info = device.info();
   const TileProfile& profile = *info.tiles;
   GemmTile tile;
@@ -102,7 +102,14 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
   // CPU drivers run a workgroup on one core, its x axis in the SIMD lanes (lavapipe: 8 at 256
   // bits). Big outputs: big register blocks.
   tile.k_unroll = profile.k_unroll;
-  if (uint64_t(rows) * columns * batch >= 256 * 256) {
+  // Tiny work, 4 x 4 blocks: outputs under 64 x 64 values, or under 2^20 multiply-adds in
+  // all (a width-16 network's layers; audio.c1 in an inference window). Such a dispatch takes
+  // a few tenths of a millisecond on any block (audio.c1: 0.16 ms at 16 x 16, 0.24 at 4 x 4),
+  // while a 16 x 16 block's pipeline (TM * TN * KU multiply-adds unrolled) takes lavapipe
+  // 80-180 ms to create, in every process: 2.2 of the 3.6 s of a two-step width-16 `train`.
+  uint64_t outputs = uint64_t(rows) * columns * batch;
+  bool tiny = outputs < 64 * 64 || outputs * depth < (uint64_t(1) << 20);
+  if (!tiny && outputs >= 256 * 256) {
     tile.tile_m = profile.big_m;
     tile.tile_n = profile.big_n;
     tile.local_x = 16;
@@ -117,11 +124,9 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
     return uint64_t(g.x) * g.y * g.z >= 4 ? tall : tile;
   }
   // Small outputs (one inference window): one SIMD width of invocations along x and 2 along
-  // y, so that every core still gets several workgroups. Tiny ones: 4 x 4 blocks, as fast
-  // there and several times quicker to compile. An output narrower than the lanes' columns
-  // gets x along its rows instead.
+  // y, so that every core still gets several workgroups. An output narrower than the lanes'
+  // columns gets x along its rows instead.
   uint32_t lanes = std::clamp(info.subgroup_size, 4u, 16u);
-  bool tiny = uint64_t(rows) * columns * batch < 64 * 64;
   tile.tile_m = tiny ? 4 : profile.small_m;
   tile.tile_n = tiny                                 ? 4
                 : columns >= profile.small_n * lanes ? profile.small_n
@@ -145,7 +150,7 @@ GemmPlan plan_gemm(const Device& device, const GemmShape& shape, const Buffer& a
     plan.vec_a = aligned4(s.lda, s.offset_a, s.stride_a, s.batch) && (!s.trans_a || s.m % 4 == 0);
     plan.vec_b = aligned4(s.ldb, s.offset_b, s.stride_b, s.batch) && (s.trans_b || s.n % 4 == 0);
   }
-  plan.tile = plan_gemm_tile(device, s.m, s.n, s.batch, false);
+  plan.tile = plan_gemm_tile(device, s.m, s.n, s.batch, s.k, false);
   return plan;
 }
 

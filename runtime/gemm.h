@@ -37,12 +37,12 @@ struct GemmTile {  // tile sizes must be multiples of 4
   std::vector<uint32_t> constants() const;  // specialization constants 0-5
 };
 
-// The tile for `batch` outputs of rows x columns on this device, from the device's tile
-// profile (runtime/tile_profile.h). `gathered`: the operands are gathered from tensors as they
-// load (implicit-GEMM convolutions), which costs more per element than a matrix's plain
-// fetches, so a CPU driver may get a taller block.
+// The tile for `batch` outputs of rows x columns, each a sum over `depth` products, on this
+// device, from the device's tile profile (runtime/tile_profile.h). `gathered`: the operands are
+// gathered from tensors as they load (implicit-GEMM convolutions), which costs more per element
+// than a matrix's plain fetches, so a CPU driver may get a taller block.
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
-                        bool gathered);
+                        uint32_t depth, bool gathered);
 
 // Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
 struct GemmPlan {

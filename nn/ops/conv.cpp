@@ -87,9 +87,9 @@ void expect_rank(const char* op, const char* name, const Tensor& t, uint32_t ran
 
 // `tall_allowed`: the kernel may take plan_gemm_tile's taller block for gathered operands.
 GemmTile plan_conv_tile(const Device& device, const KernelChoices& kernels, uint32_t rows,
-                        uint32_t columns, bool tall_allowed = true) {
+                        uint32_t columns, uint32_t depth, bool tall_allowed = true) {
   if (kernels.conv_tile) return *kernels.conv_tile;
-  return plan_gemm_tile(device, rows, columns, 1, tall_allowed);
+  return plan_gemm_tile(device, rows, columns, 1, depth, tall_allowed);
 }
 
 // The tile's constants, then a kernel's own.
@@ -135,7 +135,7 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
-  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, k);
   // conv.comp's ROW_WINDOW: rows whose every block of tile_n columns lies in one sample, read
   // as 4-float texels (x and each channel's row 4-aligned), a channel's taps per k step (the k
   // step becomes a multiple of them). A window's inside-mask is 32 bits.
@@ -262,7 +262,8 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
   bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
   // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
-  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, !(rows_fit && rows_unroll > 8));
+  GemmTile tile =
+      plan_conv_tile(device, kernels, g.o, columns, g.c * taps, !(rows_fit && rows_unroll > 8));
   if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps);
   bool row_window = transpose_row_window(g, x, tile.tile_n, taps);
   if (row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
@@ -293,7 +294,7 @@ void dispatch_weight_grad(Recording& rec, const char* op, const Tensor& x, const
   FastDivisor by_p = fast_divisor(p), by_ow = fast_divisor(g.ow);
   bool vec_dy = p % 4 == 0 && dy.offset % 4 == 0;
   uint32_t columns = g.c * g.kh * g.kw;
-  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns);
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, g.n * p);
   Groups groups = tile.groups(g.o, columns);
   // Few output blocks over a long reduction (audio.c1: one block, 13 312 terms): split the
   // reduction along z, each split a whole number of k steps.
