@@ -177,11 +177,11 @@ DType require_dtype(std::string_view dtype, const std::string& where) {
 }
 
 // Numbers only: the conversions below refuse strings.
-size_t dtype_size(std::string_view dtype, const std::string& where) {
+DType numeric_dtype(std::string_view dtype, const std::string& where) {
   DType d = require_dtype(dtype, where);
   if (d.kind == 'U' || d.kind == 'S')
     fail(where, "expected a numeric array, got strings (dtype '" + std::string(dtype) + "')");
-  return d.item_size;
+  return d;
 }
 
 template <typename T>
@@ -189,36 +189,6 @@ T load(const char* p) {
   T value;
   std::memcpy(&value, p, sizeof(T));
   return value;
-}
-
-double element_as_double(const Array& a, size_t stored_index) {
-  const char* p = a.data.data() + stored_index * a.item_size();
-  char kind = a.dtype[1];
-  size_t size = a.item_size();
-  if (kind == 'f') return size == 4 ? load<float>(p) : load<double>(p);
-  if (kind == 'b') return load<uint8_t>(p) != 0;
-  if (kind == 'i') {
-    switch (size) {
-      case 1:
-        return load<int8_t>(p);
-      case 2:
-        return load<int16_t>(p);
-      case 4:
-        return load<int32_t>(p);
-      default:
-        return static_cast<double>(load<int64_t>(p));
-    }
-  }
-  switch (size) {
-    case 1:
-      return load<uint8_t>(p);
-    case 2:
-      return load<uint16_t>(p);
-    case 4:
-      return load<uint32_t>(p);
-    default:
-      return static_cast<double>(load<uint64_t>(p));
-  }
 }
 
 // Maps a C-order element index to where it is stored.
@@ -249,6 +219,49 @@ class StoredIndex {
   std::vector<size_t> strides_;
   bool fortran_;
 };
+
+// Calls put(i, value) for each element in C order, its value as a double (exact for every
+// stored type but 64-bit integers past 2^53), booleans as 0 or 1. The dtype is parsed once
+// for the array rather than once per element.
+template <typename Put>
+void for_each_number(const Array& a, const DType& d, Put put) {
+  StoredIndex stored(a);
+  const char* data = a.data.data();
+  const size_t n = a.size();
+  auto each = [&]<typename T>(T) {
+    for (size_t i = 0; i < n; ++i)
+      put(i, static_cast<double>(load<T>(data + stored(i) * sizeof(T))));
+  };
+  switch (d.kind) {
+    case 'f':
+      return d.size == 4 ? each(float{}) : each(double{});
+    case 'b':
+      for (size_t i = 0; i < n; ++i) put(i, load<uint8_t>(data + stored(i)) != 0 ? 1.0 : 0.0);
+      return;
+    case 'i':
+      switch (d.size) {
+        case 1:
+          return each(int8_t{});
+        case 2:
+          return each(int16_t{});
+        case 4:
+          return each(int32_t{});
+        default:
+          return each(int64_t{});
+      }
+    default:
+      switch (d.size) {
+        case 1:
+          return each(uint8_t{});
+        case 2:
+          return each(uint16_t{});
+        case 4:
+          return each(uint32_t{});
+        default:
+          return each(uint64_t{});
+      }
+  }
+}
 
 template <typename T>
 Array make_typed(std::span<const T> values, std::vector<size_t> shape, std::string dtype) {
@@ -491,39 +504,32 @@ std::string to_string_value(const Array& a, const std::string& where) {
 }
 
 std::vector<double> to_double(const Array& a, const std::string& where) {
-  dtype_size(a.dtype, where);
-  StoredIndex stored(a);
   std::vector<double> out(a.size());
-  for (size_t i = 0; i < out.size(); ++i) out[i] = element_as_double(a, stored(i));
+  for_each_number(a, numeric_dtype(a.dtype, where), [&](size_t i, double v) { out[i] = v; });
   return out;
 }
 
 std::vector<float> to_float(const Array& a, const std::string& where) {
-  dtype_size(a.dtype, where);
-  StoredIndex stored(a);
   std::vector<float> out(a.size());
-  for (size_t i = 0; i < out.size(); ++i)
-    out[i] = static_cast<float>(element_as_double(a, stored(i)));
+  for_each_number(a, numeric_dtype(a.dtype, where),
+                  [&](size_t i, double v) { out[i] = static_cast<float>(v); });
   return out;
 }
 
 std::vector<int64_t> to_int(const Array& a, const std::string& where) {
-  dtype_size(a.dtype, where);
-  char kind = a.dtype[1];
-  if (kind != 'i' && kind != 'u' && kind != 'b')
+  DType d = numeric_dtype(a.dtype, where);
+  if (d.kind != 'i' && d.kind != 'u' && d.kind != 'b')
     fail(where, "expected an integer array, got dtype " + a.dtype);
-  StoredIndex stored(a);
   std::vector<int64_t> out(a.size());
-  for (size_t i = 0; i < out.size(); ++i) {
-    const char* p = a.data.data() + stored(i) * a.item_size();
-    if (kind == 'u' && a.item_size() == 8) {
-      out[i] = static_cast<int64_t>(load<uint64_t>(p));
-    } else if (kind == 'i' && a.item_size() == 8) {
-      out[i] = load<int64_t>(p);
-    } else {
-      out[i] = static_cast<int64_t>(element_as_double(a, stored(i)));
+  if (d.size == 8 && d.kind != 'b') {  // all 64 bits, not through a double
+    StoredIndex stored(a);
+    for (size_t i = 0; i < out.size(); ++i) {
+      const char* p = a.data.data() + stored(i) * 8;
+      out[i] = d.kind == 'u' ? static_cast<int64_t>(load<uint64_t>(p)) : load<int64_t>(p);
     }
+    return out;
   }
+  for_each_number(a, d, [&](size_t i, double v) { out[i] = static_cast<int64_t>(v); });
   return out;
 }
 

@@ -62,6 +62,42 @@ TEST(Npy, IntegersConvert) {
   EXPECT_THROW(to_int(make_array(std::span<const float>(f), {1}), "f"), std::runtime_error);
 }
 
+// Every numeric dtype a file may store reads as the same numbers through each conversion.
+template <typename T>
+Array stored_as(const char* dtype, std::vector<T> values) {
+  Array a;
+  a.dtype = dtype;
+  a.shape = {values.size()};
+  a.data.assign(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  return a;
+}
+
+TEST(Npy, EveryNumericDtypeConverts) {
+  const std::vector<double> small = {0, 1, 100};
+  for (const Array& a :
+       {stored_as<int8_t>("|i1", {0, 1, 100}), stored_as<int16_t>("<i2", {0, 1, 100}),
+        stored_as<int32_t>("<i4", {0, 1, 100}), stored_as<int64_t>("<i8", {0, 1, 100}),
+        stored_as<uint8_t>("|u1", {0, 1, 100}), stored_as<uint16_t>("<u2", {0, 1, 100}),
+        stored_as<uint32_t>("<u4", {0, 1, 100}), stored_as<uint64_t>("<u8", {0, 1, 100}),
+        stored_as<float>("<f4", {0, 1, 100}), stored_as<double>("<f8", {0, 1, 100})}) {
+    EXPECT_EQ(to_double(a, a.dtype), small) << a.dtype;
+    EXPECT_EQ(to_float(a, a.dtype), (std::vector<float>{0, 1, 100})) << a.dtype;
+    if (a.dtype[1] != 'f') {
+      EXPECT_EQ(to_int(a, a.dtype), (std::vector<int64_t>{0, 1, 100})) << a.dtype;
+    }
+  }
+  EXPECT_EQ(to_double(stored_as<int8_t>("|i1", {-128, -1}), "i1"), (std::vector<double>{-128, -1}));
+  EXPECT_EQ(to_int(stored_as<int16_t>("<i2", {-32768}), "i2"), (std::vector<int64_t>{-32768}));
+  // Booleans are 0 or 1 whatever byte holds them; 64-bit integers keep all their bits.
+  EXPECT_EQ(to_double(stored_as<uint8_t>("|b1", {0, 1, 2}), "b1"), (std::vector<double>{0, 1, 1}));
+  EXPECT_EQ(to_int(stored_as<int64_t>("<i8", {(int64_t(1) << 62) + 1}), "i8"),
+            (std::vector<int64_t>{(int64_t(1) << 62) + 1}));
+  EXPECT_EQ(to_int(stored_as<uint64_t>("<u8", {4294967295u}), "u8"),
+            (std::vector<int64_t>{4294967295LL}));
+  // A float64 rounds once to float32.
+  EXPECT_EQ(to_float(stored_as<double>("<f8", {0.1}), "f8"), (std::vector<float>{0.1f}));
+}
+
 std::string error_of(std::string_view bytes) {
   try {
     parse_npy(bytes, "bad.npy");
