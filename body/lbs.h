@@ -96,10 +96,10 @@ std::vector<T> pose_feature(const std::vector<Mat3<T>>& R) {
 template <typename T>
 void add_pose_correctives(const Model& m, const std::vector<T>& feature, std::vector<T>& v) {
   for (size_t r = 0; r < v.size(); ++r) {
-    const double* dirs = m.posedirs.data() + r * size_t(kPoseFeatures);
+    const float* dirs = m.posedirs.data() + r * size_t(kPoseFeatures);
     T sum = T(0);
     for (int p = 0; p < kPoseFeatures; ++p)
-      if (dirs[p] != 0.0) sum += feature[p] * dirs[p];
+      if (dirs[p] != 0.0f) sum += feature[p] * double(dirs[p]);
     v[r] += sum;
   }
 }

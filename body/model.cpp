@@ -1,6 +1,7 @@
 #include "body/model.h"
 
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "body/joint_map.h"
@@ -57,14 +58,18 @@ std::string name_of(const MemoryArrays& arrays) {
 
 // Source: io::NpzReader or MemoryArrays. An archive's read() returns a fresh array and the
 // memory's a reference; `const auto&` binds either.
-template <class Source>
-std::vector<double> read_floats(const Source& npz, const std::string& key,
-                                const std::vector<size_t>& shape) {
+template <class Value = double, class Source>
+std::vector<Value> read_floats(const Source& npz, const std::string& key,
+                               const std::vector<size_t>& shape) {
   const auto& array = npz.read(key);
   io::require_shape(array, shape, npz.where(key));
   if (array.dtype[1] != 'f')
     fail(npz.where(key), "expected float32 or float64, got dtype '" + array.dtype + "'");
-  std::vector<double> values = io::to_double(array, npz.where(key));
+  std::vector<Value> values;
+  if constexpr (std::is_same_v<Value, float>)
+    values = io::to_float(array, npz.where(key));
+  else
+    values = io::to_double(array, npz.where(key));
   io::require_finite(values, npz.where(key));
   return values;
 }
@@ -199,7 +204,7 @@ Model load_from(const Source& npz, const ModelOptions& options) {
     model.contour_bary = read_floats(npz, "dynamic_lmk_bary_coords", {79, 17, 3});
   }
   // The largest array last: every cheaper check has passed by then.
-  model.posedirs = read_floats(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
+  model.posedirs = read_floats<float>(npz, "posedirs", {V, 3, size_t(kPoseFeatures)});
   return model;
 }
 

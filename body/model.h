@@ -33,13 +33,15 @@ struct Model {
   int num_vertices = 0;
   int num_betas = 0;
   int num_expression = 0;
-  std::vector<double> v_template;      // V x 3
-  std::vector<uint32_t> faces;         // F x 3, counter-clockwise seen from outside
-  std::vector<double> shapedirs;       // (V*3) x (num_betas + num_expression), betas first
-  std::vector<double> posedirs;        // (V*3) x 486
-  std::vector<double> j_regressor;     // 55 x V
-  std::vector<double> weights;         // V x 55
-  std::array<int, kJoints> parents{};  // parents[0] = -1; parents[i] < i
+  std::vector<double> v_template;  // V x 3
+  std::vector<uint32_t> faces;     // F x 3, counter-clockwise seen from outside
+  std::vector<double> shapedirs;   // (V*3) x (num_betas + num_expression), betas first
+  // (V*3) x 486, in float32 whatever the file stores, as smplx and the GPU kernels keep it:
+  // 15 M values, the largest array by far.
+  std::vector<float> posedirs;
+  std::vector<double> j_regressor;                     // 55 x V
+  std::vector<double> weights;                         // V x 55
+  std::array<int, kJoints> parents{};                  // parents[0] = -1; parents[i] < i
   std::array<std::vector<double>, 2> hand_components;  // by Side: 45 x 45, row k = component k
   std::array<std::vector<double>, 2> hand_mean;        // by Side: 45
   std::vector<uint32_t> landmark_faces;                // 51 face indices

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -284,10 +285,15 @@ std::vector<double> shape_bases(const Shape& s, uint32_t seed) {
 
 // posedirs as (V*3) x 486: a smooth bulge around each joint, one random direction per
 // entry of that joint's (R - I), on the vertices the joint or its parent moves. Written in
-// float32 and straight into the final vertex order (`where`): it is 61 MB.
-std::vector<float> pose_bases(const Shape& s, const std::vector<double>& weights,
-                              const std::vector<int>& where, uint32_t seed) {
-  std::vector<float> dirs(size_t(V) * 3 * kPoseFeatures, 0.0f);
+// float32, straight into the final vertex order (`where`) of the array's bytes: it is 61 MB,
+// and each copy of it costs a tenth of a second of page faults.
+io::Array pose_bases(const Shape& s, const std::vector<double>& weights,
+                     const std::vector<int>& where, uint32_t seed) {
+  io::Array dirs;
+  dirs.dtype = "<f4";
+  dirs.shape = {size_t(V), 3, size_t(kPoseFeatures)};
+  dirs.data.assign(dirs.size() * sizeof(float), '\0');  // 0.0f is all zero bytes
+  char* bytes = dirs.data.data();
   Random random(seed * 31337u + 3);
   for (int j = 1; j < kJoints; ++j) {
     double sigma = 0.06, amplitude = 0.004;
@@ -303,9 +309,11 @@ std::vector<float> pose_bases(const Shape& s, const std::vector<double>& weights
       double g = amplitude * bump((s.vertices[v] - s.joints[j]).norm(), sigma);
       if (g == 0) continue;
       for (int e = 0; e < 9; ++e)
-        for (int c = 0; c < 3; ++c)
-          dirs[(size_t(where[v]) * 3 + c) * kPoseFeatures + 9 * (j - 1) + e] =
-              float(g * direction[e][c]);
+        for (int c = 0; c < 3; ++c) {
+          const float value = float(g * direction[e][c]);
+          const size_t at = (size_t(where[v]) * 3 + c) * kPoseFeatures + 9 * (j - 1) + e;
+          std::memcpy(bytes + at * sizeof(float), &value, sizeof(float));
+        }
     }
   }
   return dirs;
@@ -532,7 +540,7 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   const std::vector<int> order = vertex_order(vertex_joint_sources(s));
   std::vector<int> where(V);
   for (int n = 0; n < V; ++n) where[order[n]] = n;
-  const std::vector<float> posedirs = pose_bases(s, weights, where, seed);
+  io::Array posedirs = pose_bases(s, weights, where, seed);
   auto reorder_rows = [&](const std::vector<double>& m, size_t row) {
     std::vector<double> out(m.size());
     for (int n = 0; n < V; ++n)
@@ -566,7 +574,7 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   auto i64 = [](const std::vector<int64_t>& v, std::vector<size_t> shape) {
     return io::make_array(std::span<const int64_t>(v), std::move(shape));
   };
-  const size_t nv = V, nj = kJoints, np = kPoseFeatures, nh = kHandPose;
+  const size_t nv = V, nj = kJoints, nh = kHandPose;
   // Moved in one at a time: an initializer list would copy every array, posedirs (61 MB)
   // among them.
   NpzMembers members;
@@ -575,7 +583,7 @@ NpzMembers procedural_model_arrays(uint32_t seed) {
   add("f", u32(faces, {F, 3}));
   add("shapedirs", f32(reorder_rows(shapedirs, 3 * (kBodyShapes + kExpressions)),
                        {nv, 3, size_t(kBodyShapes + kExpressions)}));
-  add("posedirs", io::make_array(std::span<const float>(posedirs), {nv, 3, np}));
+  add("posedirs", std::move(posedirs));
   add("J_regressor", f32(regressor_new, {nj, nv}));
   add("weights", f32(reorder_rows(weights, nj), {nv, nj}));
   add("kintree_table", u32(kintree, {2, nj}));

@@ -33,8 +33,8 @@ std::vector<float> blend_basis(const body::Model& m, uint32_t rows, uint32_t col
   for (size_t r = 0; r < n3; ++r) {
     basis[r] = float(m.v_template[r]);
     for (int l = 0; l < L; ++l) basis[size_t(1 + l) * columns + r] = float(m.shapedirs[r * L + l]);
-    const double* pose = m.posedirs.data() + r * kPoseFeatures;
-    for (int q = 0; q < kPoseFeatures; ++q) basis[size_t(1 + L + q) * columns + r] = float(pose[q]);
+    const float* pose = m.posedirs.data() + r * kPoseFeatures;
+    for (int q = 0; q < kPoseFeatures; ++q) basis[size_t(1 + L + q) * columns + r] = pose[q];
   }
   return basis;
 }

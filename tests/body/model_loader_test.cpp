@@ -79,7 +79,7 @@ TEST(ModelLoader, ProceduralRoundTripKeepsEveryValue) {
   EXPECT_EQ(m.parents[0], -1);
   std::vector<double> v = io::to_double(member(procedural_arrays(), "v_template"), "v");
   EXPECT_EQ(m.v_template, v);
-  std::vector<double> posedirs = io::to_double(member(procedural_arrays(), "posedirs"), "p");
+  std::vector<float> posedirs = io::to_float(member(procedural_arrays(), "posedirs"), "p");
   EXPECT_EQ(m.posedirs, posedirs);
 }
 
