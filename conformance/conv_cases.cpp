@@ -335,9 +335,13 @@ void add_direct_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& 
       conv2d(3, 8, 9, 7, 5, 3, 2, {1, 1, 1, 1, 0, 1}),     // 6 taps, 4-float weight rows
       conv2d(1, 4, 5, 5, 3, 1, 1, {}),
       conv2d(4, 1, 128, 29, 32, 4, 4, {2, 2, 1, 1, 0, 0}),  // audio.c1: split weight gradient
-      // U-Net down, decoders, discriminator, then awkward shapes.
+      // U-Net down (in training, then a layer of one inference window, its output too narrow
+      // for the lanes' columns), decoders (the first over 16 frames, its input gradient that
+      // narrow), discriminator, then awkward shapes.
       conv1d(3, 32, 128, 32, 4, {2, 1, 1}),
+      conv1d(1, 256, 32, 256, 4, {2, 1, 1}),
       conv1d(1, 257, 65, 13, 4, {2, 1, 1}),
+      conv1d(1, 256, 16, 128, 3, {1, 1, 1}),
       conv1d(1, 288, 64, 35, 3, {1, 1, 1}),
       conv1d(3, 256, 7, 10, 3, {1, 1, 1}),
       conv1d(3, 138, 64, 64, 4, {2, 1, 1}),
@@ -348,8 +352,10 @@ void add_direct_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& 
       conv1d(1, 3, 40, 2, 33, {1, 0, 0}),     // more than 32 taps
       conv1d(3, 24, 128, 257, 3, {1, 1, 1}),  // the 16 x 16 tile
       conv1d(3, 4, 1000, 3, 3, {1, 1, 1}),    // split weight and bias gradients
-      // U-Net up (fewer output channels), then awkward shapes.
+      // U-Net up (fewer output channels; then a layer of one inference window), then awkward
+      // shapes.
       conv_transpose1d(3, 256, 8, 32, 4, {2, 1}),
+      conv_transpose1d(1, 256, 16, 256, 4, {2, 1}),
       conv_transpose1d(1, 512, 64, 32, 4, {2, 1}),
       conv_transpose1d(3, 13, 7, 3, 3, {1, 0}),
       conv_transpose1d(1, 3, 65, 13, 5, {3, 2}),

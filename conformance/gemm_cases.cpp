@@ -187,6 +187,11 @@ std::vector<Case> gemm_cases() {
                            return run_gemm(d, s, Inputs::Random, tl, case_seed, p);
                          }});
       }
+  // A CPU driver's small tile with x along the rows: outputs narrower than the lanes' columns,
+  // two and one invocations high, with the 2^20 multiply-adds that lift them off the tiny
+  // tile.
+  add("gemm", {256, 33, 129}, Inputs::Random, tol);
+  add("gemm", {512, 8, 256}, Inputs::Random, tol);
   // Large enough to take the big CPU tile and several workgroups in both directions.
   add("gemm", {300, 520, 96}, Inputs::Random, tol);
   add("gemm", {256, 512, 64, true, true}, Inputs::Random, tol);
