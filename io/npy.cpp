@@ -232,6 +232,12 @@ void for_each_number(const Array& a, const DType& d, Put put) {
     for (size_t i = 0; i < n; ++i)
       put(i, static_cast<double>(load<T>(data + stored(i) * sizeof(T))));
   };
+  // Signed or unsigned by the types given, one per size.
+  auto each_integer = [&](size_t size, auto i8, auto i16, auto i32, auto i64) {
+    if (size == 1) return each(i8);
+    if (size == 2) return each(i16);
+    return size == 4 ? each(i32) : each(i64);
+  };
   switch (d.kind) {
     case 'f':
       return d.size == 4 ? each(float{}) : each(double{});
@@ -239,27 +245,9 @@ void for_each_number(const Array& a, const DType& d, Put put) {
       for (size_t i = 0; i < n; ++i) put(i, load<uint8_t>(data + stored(i)) != 0 ? 1.0 : 0.0);
       return;
     case 'i':
-      switch (d.size) {
-        case 1:
-          return each(int8_t{});
-        case 2:
-          return each(int16_t{});
-        case 4:
-          return each(int32_t{});
-        default:
-          return each(int64_t{});
-      }
+      return each_integer(d.size, int8_t{}, int16_t{}, int32_t{}, int64_t{});
     default:
-      switch (d.size) {
-        case 1:
-          return each(uint8_t{});
-        case 2:
-          return each(uint16_t{});
-        case 4:
-          return each(uint32_t{});
-        default:
-          return each(uint64_t{});
-      }
+      return each_integer(d.size, uint8_t{}, uint16_t{}, uint32_t{}, uint64_t{});
   }
 }
 
