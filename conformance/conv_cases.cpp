@@ -278,6 +278,33 @@ Spec conv2d(uint32_t n, uint32_t c, uint32_t h, uint32_t w, uint32_t o, uint32_t
             nn::Conv2dParams p) {
   return {Op::Conv2d, nn::reference::conv2d_shape(n, c, h, w, o, kh, kw, p), p, {}, {}};
 }
+
+// A case of one pass (forward, backward-data or backward-weight) of `spec`. Each case takes
+// the next seed, so its data is its own across the cases and the families.
+void add_pass_case(std::vector<Case>& cases, uint32_t& seed, std::string kernel, std::string name,
+                   const Tolerance& tol, const Spec& spec, Pass pass, bool accumulate,
+                   uint32_t offset, bool quad_aligned = false) {
+  uint32_t case_seed = seed;
+  seed += 10;
+  cases.push_back(
+      {std::move(kernel), std::move(name), tol,
+       [spec, pass, accumulate, offset, case_seed, quad_aligned](Device& d, const Tolerance& t) {
+         return run(d, spec, pass, accumulate, offset, case_seed, t, quad_aligned);
+       }});
+}
+
+// A case of the forward pass with the inference epilogue, seeded as add_pass_case.
+void add_epilogue_case(std::vector<Case>& cases, uint32_t& seed, std::string kernel,
+                       std::string name, const Tolerance& tol, const Spec& spec, float slope,
+                       bool normalize, uint32_t offset) {
+  uint32_t case_seed = seed;
+  seed += 10;
+  cases.push_back({std::move(kernel), std::move(name), tol,
+                   [spec, slope, normalize, offset, case_seed](Device& d, const Tolerance& t) {
+                     return run_epilogue(d, spec, slope, normalize, offset, case_seed, t);
+                   }});
+}
+
 Spec conv1d(uint32_t n, uint32_t c, uint32_t t, uint32_t o, uint32_t k, nn::Conv1dParams p) {
   return {Op::Conv1d, nn::reference::conv1d_shape(n, c, t, o, k, p), {}, p, {}};
 }
@@ -384,12 +411,8 @@ void add_direct_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& 
     bool accumulate = index % 3 == 1;
     std::string name = describe(spec) + (offset % 4 ? " odd offset" : "");
     auto add = [&](const std::string& suffix, Pass pass, bool acc) {
-      uint32_t case_seed = seed;
-      seed += 10;
-      cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
-                       [spec, pass, acc, offset, case_seed](Device& d, const Tolerance& t) {
-                         return run(d, spec, pass, acc, offset, case_seed, t);
-                       }});
+      add_pass_case(cases, seed, kernel + suffix, name + (acc ? " accumulate" : ""), tol, spec,
+                    pass, acc, offset);
     };
     add("", Pass::Forward, accumulate);
     // The inference epilogue, cycling through LeakyReLU + BatchNorm, ReLU + BatchNorm and
@@ -400,14 +423,9 @@ void add_direct_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t& 
     if (!narrow) {
       float slope = index % 3 == 1 ? 0.0f : 0.2f;
       bool normalize = index % 3 != 2;
-      uint32_t case_seed = seed;
-      seed += 10;
-      cases.push_back({kernel + "_epilogue",
-                       name + (slope == 0 ? " relu" : " leaky") + (normalize ? " batchnorm" : ""),
-                       tol,
-                       [spec, slope, normalize, offset, case_seed](Device& d, const Tolerance& t) {
-                         return run_epilogue(d, spec, slope, normalize, offset, case_seed, t);
-                       }});
+      add_epilogue_case(cases, seed, kernel + "_epilogue",
+                        name + (slope == 0 ? " relu" : " leaky") + (normalize ? " batchnorm" : ""),
+                        tol, spec, slope, normalize, offset);
     }
     add("_backward_data", Pass::Data, !accumulate);
     add("_backward_weight", Pass::Weight, true);
@@ -468,14 +486,9 @@ void add_tile_plan_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_
         for (auto [suffix, pass] : {std::pair{"", Pass::Forward},
                                     {"_backward_data", Pass::Data},
                                     {"_backward_weight", Pass::Weight}}) {
-          uint32_t case_seed = seed;
-          seed += 10;
           bool acc = pass == Pass::Weight || odd;
-          cases.push_back({kernel + suffix, name + (acc ? " accumulate" : ""), tol,
-                           [spec = forcing(spec, {.conv_tile = tile}), pass, acc, offset,
-                            case_seed](Device& d, const Tolerance& t) {
-                             return run(d, spec, pass, acc, offset, case_seed, t);
-                           }});
+          add_pass_case(cases, seed, kernel + suffix, name + (acc ? " accumulate" : ""), tol,
+                        forcing(spec, {.conv_tile = tile}), pass, acc, offset);
         }
       }
       group_begin = group_end;
@@ -504,14 +517,9 @@ void add_winograd_cases(std::vector<Case>& cases, const Tolerance& tol, uint32_t
       for (bool acc : {false, true}) {
         if (pass == Pass::Weight && !acc) continue;  // parameter gradients always accumulate
         const Spec& spec = winograd[index];
-        uint32_t case_seed = seed;
-        seed += 10;
-        cases.push_back({std::string("conv1d_winograd") + suffix,
-                         describe(spec) + (acc ? " accumulate" : ""), tol,
-                         [spec = forcing(spec, {.winograd = true}), pass, acc, case_seed](
-                             Device& d, const Tolerance& t) {
-                           return run(d, spec, pass, acc, 4, case_seed, t, true);
-                         }});
+        add_pass_case(cases, seed, std::string("conv1d_winograd") + suffix,
+                      describe(spec) + (acc ? " accumulate" : ""), tol,
+                      forcing(spec, {.winograd = true}), pass, acc, 4, true);
       }
 }
 
@@ -551,19 +559,10 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
                        (accumulate ? " accumulate" : "");
     for (auto [suffix, pass] :
          {std::pair{"", Pass::Forward}, std::pair{"_backward_data", Pass::Data}}) {
-      uint32_t case_seed = seed;
-      seed += 10;
-      cases.push_back({kernel + suffix, name, tol,
-                       [spec, pass, accumulate, offset, case_seed](Device& d, const Tolerance& t) {
-                         return run(d, spec, pass, accumulate, offset, case_seed, t);
-                       }});
+      add_pass_case(cases, seed, kernel + suffix, name, tol, spec, pass, accumulate, offset);
     }
-    uint32_t case_seed = seed;
-    seed += 10;
-    cases.push_back({kernel + "_epilogue", describe(spec) + " leaky batchnorm", tol,
-                     [spec, offset, case_seed](Device& d, const Tolerance& t) {
-                       return run_epilogue(d, spec, 0.2f, true, offset, case_seed, t);
-                     }});
+    add_epilogue_case(cases, seed, kernel + "_epilogue", describe(spec) + " leaky batchnorm", tol,
+                      spec, 0.2f, true, offset);
   }
   // The CPU's 16 x 16 and 16 x 8 tiles, whatever this device plans for these small shapes
   // (every case above may take a 4-wide one): 16-column windows of three taps and four, and
@@ -576,15 +575,12 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
                                                 {7, {16, 16, 8, 8, 2, true}}};
   for (const auto& [index, tile] : forced) {
     const Spec spec = forcing(windows[index], {.conv_tile = tile});
-    uint32_t case_seed = seed;
-    seed += 10;
-    cases.push_back({std::string(spec.op == Op::Conv1d ? "conv1d" : "conv_transpose1d") +
-                         "_row_window_forced_tile",
-                     describe(spec) + " tile " + std::to_string(tile.tile_m) + "x" +
-                         std::to_string(tile.tile_n) + (tile.rows_along_x ? " rows along x" : ""),
-                     tol, [spec, case_seed](Device& d, const Tolerance& t) {
-                       return run(d, spec, Pass::Forward, false, 0, case_seed, t);
-                     }});
+    add_pass_case(cases, seed,
+                  std::string(spec.op == Op::Conv1d ? "conv1d" : "conv_transpose1d") +
+                      "_row_window_forced_tile",
+                  describe(spec) + " tile " + std::to_string(tile.tile_m) + "x" +
+                      std::to_string(tile.tile_n) + (tile.rows_along_x ? " rows along x" : ""),
+                  tol, spec, Pass::Forward, false, 0);
   }
 }
 
