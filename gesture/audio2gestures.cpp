@@ -66,17 +66,28 @@ UNet1d::UNet1d(nn::ParameterStore& store, const std::string& name, uint32_t chan
   }
 }
 
-nn::Value UNet1d::operator()(nn::Graph& g, const nn::Value& x) const {
+nn::Value UNet1d::operator()(nn::Graph& g, const nn::Value& x, const nn::Value* into) const {
+  // up.0 reads the deepest level; up.i (i > 0) its predecessor next to down.(3 - i). The
+  // concatenation that reads down.j is laid out before down.j is made (joins[j]), so that
+  // down.j and the up level beside it can write into it.
+  const size_t levels = levels_.size();
   std::vector<nn::Value> down;
+  std::vector<nn::ChannelJoin> joins;
   nn::Value h = x;
-  for (const Level& level : levels_) {
-    h = level.down(g, h, {kSlope, &level.down_bn});
+  for (size_t j = 0; j < levels; ++j) {
+    const Level& level = levels_[j];
+    const nn::Value* out = nullptr;
+    if (j + 1 < levels) {
+      std::vector<uint32_t> shape = level.down.output_shape(h);
+      out = joins.emplace_back(g, std::vector{shape, shape}).part(1);
+    }
+    h = level.down(g, h, {kSlope, &level.down_bn}, out);
     down.push_back(h);
   }
-  for (size_t i = 0; i < levels_.size(); ++i) {
-    // up.0 reads the deepest level; up.i (i > 0) its predecessor next to down.(3 - i).
-    nn::Value in = i == 0 ? h : nn::concat(g, {h, down[levels_.size() - 1 - i]});
-    h = levels_[i].up(g, in, {0.0f, &levels_[i].up_bn});  // ReLU
+  for (size_t i = 0; i < levels; ++i) {
+    nn::Value in = i == 0 ? h : joins[levels - 1 - i].join(g, {h, down[levels - 1 - i]});
+    const nn::Value* out = i + 1 < levels ? joins[levels - 2 - i].part(0) : into;
+    h = levels_[i].up(g, in, {0.0f, &levels_[i].up_bn}, out);  // ReLU
   }
   return h;
 }
@@ -117,11 +128,12 @@ Audio2Gestures::Output Audio2Gestures::operator()(nn::Graph& g, const nn::Value&
 Audio2Gestures::Output Audio2Gestures::forward_traced(nn::Graph& g, const nn::Value& features,
                                                       const nn::Value& initial_pose,
                                                       Trace* trace) const {
-  return decode(g, encode_audio(g, features, trace), initial_pose, trace);
+  nn::ChannelJoin input = decoder_input(g, features.dim(0));
+  return decode(g, input, encode_audio(g, features, trace, input.part(0)), initial_pose, trace);
 }
 
-nn::Value Audio2Gestures::encode_audio(nn::Graph& g, const nn::Value& features,
-                                       Trace* trace) const {
+nn::Value Audio2Gestures::encode_audio(nn::Graph& g, const nn::Value& features, Trace* trace,
+                                       const nn::Value* into) const {
   Trace local;
   Trace& t = trace ? *trace : local;
   uint32_t n = features.dim(0);
@@ -132,16 +144,22 @@ nn::Value Audio2Gestures::encode_audio(nn::Graph& g, const nn::Value& features,
   // C x H x W -> C x (H * W), row-major: time step h's W columns stay next to each other.
   t.reshaped = g.view(t.c4, {n, t.c4.dim(1), t.c4.dim(2) * t.c4.dim(3)});
   t.interpolated = nn::interpolate_linear(g, t.reshaped, config_.frames);
-  t.unet = unet_(g, t.interpolated);
+  t.unet = unet_(g, t.interpolated, into);
   return t.unet;
 }
 
-Audio2Gestures::Output Audio2Gestures::decode(nn::Graph& g, const nn::Value& audio,
-                                              const nn::Value& initial_pose, Trace* trace) const {
+nn::ChannelJoin Audio2Gestures::decoder_input(nn::Graph& g, uint32_t batch) const {
+  return nn::ChannelJoin(
+      g, {{batch, config_.width, config_.frames}, {batch, config_.pose_feature(), config_.frames}});
+}
+
+Audio2Gestures::Output Audio2Gestures::decode(nn::Graph& g, const nn::ChannelJoin& input,
+                                              const nn::Value& audio, const nn::Value& initial_pose,
+                                              Trace* trace) const {
   Trace local;
   Trace& t = trace ? *trace : local;
   t.pose = l3_(g, l2_(g, l1_(g, initial_pose, {kSlope}), {kSlope}));
-  t.joined = nn::concat(g, {audio, nn::repeat_time(g, t.pose, config_.frames)});
+  t.joined = input.join(g, {audio, nn::repeat_time(g, t.pose, config_.frames, input.part(1))});
   return {face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
 }
 

@@ -46,7 +46,8 @@ class AudioConvBlock {
 class UNet1d {
  public:
   UNet1d(nn::ParameterStore& store, const std::string& name, uint32_t channels);
-  nn::Value operator()(nn::Graph& g, const nn::Value& x) const;
+  // `into`, when given, is where the last level writes (a ChannelJoin's part).
+  nn::Value operator()(nn::Graph& g, const nn::Value& x, const nn::Value* into = nullptr) const;
 
  private:
   struct Level {
@@ -84,10 +85,18 @@ class Audio2Gestures {
   // the pose, and the pose encoder with the decoders. Generation runs the first for every
   // window at once and only the second recurrently.
   nn::Value encode_audio(nn::Graph& g, const nn::Value& features) const {
-    return encode_audio(g, features, nullptr);
+    return encode_audio(g, features, nullptr, nullptr);
   }
   Output decode(nn::Graph& g, const nn::Value& audio, const nn::Value& initial_pose) const {
-    return decode(g, audio, initial_pose, nullptr);
+    return decode(g, decoder_input(g, audio.dim(0)), audio, initial_pose, nullptr);
+  }
+  // The decoders' input, audio (N x width x frames) next to the pose feature repeated over
+  // time, laid out before either is made: a caller that writes the audio into input.part(0)
+  // (an upload, when there is a part) saves decode() copying it.
+  nn::ChannelJoin decoder_input(nn::Graph& g, uint32_t batch) const;
+  Output decode(nn::Graph& g, const nn::ChannelJoin& input, const nn::Value& audio,
+                const nn::Value& initial_pose) const {
+    return decode(g, input, audio, initial_pose, nullptr);
   }
 
   const Audio2GesturesConfig& config() const { return config_; }
@@ -100,9 +109,10 @@ class Audio2Gestures {
                         Trace* trace) const;
 
  private:
-  nn::Value encode_audio(nn::Graph& g, const nn::Value& features, Trace* trace) const;
-  Output decode(nn::Graph& g, const nn::Value& audio, const nn::Value& initial_pose,
-                Trace* trace) const;
+  nn::Value encode_audio(nn::Graph& g, const nn::Value& features, Trace* trace,
+                         const nn::Value* into) const;
+  Output decode(nn::Graph& g, const nn::ChannelJoin& input, const nn::Value& audio,
+                const nn::Value& initial_pose, Trace* trace) const;
 
   Audio2GesturesConfig config_;
   AudioConvBlock c1_, c2_, c3_, c4_;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "nn/ops/concat.h"
 #include "nn/ops/eltwise.h"
@@ -93,6 +94,17 @@ struct Traits<LinearOp> {
   static constexpr auto backward_weight = [](auto&&... a) { record_linear_backward_weight(a...); };
 };
 
+// An op's output: a new activation, or `into`, a destination laid out beforehand
+// (ChannelJoin::part). A destination carries no gradient, so only an eval graph takes one.
+Value output(Graph& g, const char* op, std::vector<uint32_t> shape, bool requires_grad,
+             const Value* into) {
+  if (!into) return g.make(std::move(shape), requires_grad);
+  if (g.pass() != Pass::Eval)
+    throw std::logic_error(std::string(op) + ": an output destination outside an eval graph");
+  expect_shape(op, "destination", into->tensor, shape);
+  return *into;
+}
+
 // What an epilogue stands for, recorded one op at a time (a graph whose BatchNorms take batch
 // statistics, or one that trains and needs each intermediate value for the backward).
 Value separately(Graph& g, const Value& y, const Epilogue<BatchNorm>& epilogue) {
@@ -113,30 +125,38 @@ Weighted<Op>::Weighted(ParameterStore& store, const std::string& name, const Op&
 }
 
 template <class Op>
-Value Weighted<Op>::operator()(Graph& g, const Value& x) const {
-  return forward(g, x, nullptr);
+Value Weighted<Op>::operator()(Graph& g, const Value& x, const Value* into) const {
+  return forward(g, x, nullptr, into);
 }
 
 template <class Op>
-Value Weighted<Op>::operator()(Graph& g, const Value& x,
-                               const Epilogue<BatchNorm>& epilogue) const {
-  if (g.pass() != Pass::Eval) return separately(g, forward(g, x, nullptr), epilogue);
+Value Weighted<Op>::operator()(Graph& g, const Value& x, const Epilogue<BatchNorm>& epilogue,
+                               const Value* into) const {
+  if (g.pass() != Pass::Eval) {
+    if (into) throw std::logic_error("an output destination outside an eval graph");
+    return separately(g, forward(g, x, nullptr, nullptr), epilogue);
+  }
   Epilogue<BatchNormTensors> fused{epilogue.slope};
   BatchNormTensors bn;
   if (epilogue.bn) {
     bn = epilogue.bn->tensors();
     fused.bn = &bn;
   }
-  return forward(g, x, &fused);
+  return forward(g, x, &fused, into);
 }
 
 template <class Op>
-Value Weighted<Op>::forward(Graph& g, const Value& x,
-                            const Epilogue<BatchNormTensors>* epilogue) const {
+std::vector<uint32_t> Weighted<Op>::output_shape(const Value& x) const {
+  return Traits<Op>::output_shape(op_, x);
+}
+
+template <class Op>
+Value Weighted<Op>::forward(Graph& g, const Value& x, const Epilogue<BatchNormTensors>* epilogue,
+                            const Value* into) const {
   using T = Traits<Op>;
   auto params = op_.params;
   params.kernels = g.kernels();
-  Value y = g.make(T::output_shape(op_, x), epilogue == nullptr);
+  Value y = output(g, "weighted layer", T::output_shape(op_, x), epilogue == nullptr, into);
   Tensor w = store_.value(parameters_.weight), bias = store_.value(parameters_.bias);
   if (epilogue) {
     T::forward(g.rec(), x.tensor, w, bias, y.tensor, params, *epilogue);
@@ -258,8 +278,46 @@ Value concat(Graph& g, const std::vector<Value>& parts) {
   return y;
 }
 
-Value repeat_time(Graph& g, const Value& x, uint32_t frames) {
-  Value y = g.make({x.dim(0), x.dim(1), frames}, x.requires_grad());
+ChannelJoin::ChannelJoin(Graph& g, std::vector<std::vector<uint32_t>> part_shapes)
+    : shapes_(std::move(part_shapes)) {
+  if (shapes_.empty()) throw std::invalid_argument("a channel join of no parts");
+  std::vector<uint32_t> shape = shapes_[0];
+  if (shape.size() < 2) throw std::invalid_argument("a channel join of parts without channels");
+  shape[1] = 0;
+  for (const auto& s : shapes_) {
+    bool fits = s.size() == shape.size();
+    for (size_t d = 0; fits && d < s.size(); ++d) fits = d == 1 || s[d] == shape[d];
+    if (!fits) throw std::invalid_argument("a channel join's parts differ beyond their channels");
+    shape[1] += s[1];
+  }
+  if (g.pass() != Pass::Eval || shape[0] != 1) return;
+  whole_ = g.make(shape, false);
+  uint32_t offset = whole_->tensor.offset;
+  for (const auto& s : shapes_) {
+    parts_.push_back({Tensor(*whole_->tensor.buffer, s, offset)});
+    offset += parts_.back().tensor.numel();
+  }
+}
+
+Value ChannelJoin::join(Graph& g, const std::vector<Value>& parts) const {
+  if (parts.size() != shapes_.size())
+    throw std::invalid_argument("a channel join of " + std::to_string(shapes_.size()) +
+                                " parts given " + std::to_string(parts.size()));
+  for (size_t i = 0; i < parts.size(); ++i)
+    if (parts[i].shape() != shapes_[i])
+      throw std::invalid_argument("a channel join's part " + std::to_string(i) + " has shape " +
+                                  parts[i].tensor.shape_string() + ", not the one laid out");
+  if (!whole_) return concat(g, parts);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const Tensor &made = parts[i].tensor, &slot = parts_[i].tensor;
+    if (made.buffer != slot.buffer || made.offset != slot.offset)
+      record_concat(g.rec(), {made}, slot);
+  }
+  return *whole_;
+}
+
+Value repeat_time(Graph& g, const Value& x, uint32_t frames, const Value* into) {
+  Value y = output(g, "repeat_time", {x.dim(0), x.dim(1), frames}, x.requires_grad(), into);
   record_repeat_time(g.rec(), x.tensor, y.tensor);
   g.on_backward([&g, x, y] {
     if (!g.has_grad(y) || !x.requires_grad()) return;

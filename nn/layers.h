@@ -4,6 +4,7 @@
 // calling it records its forward op into the Graph and pushes its backward next to it, so
 // each layer's two halves read side by side. Ops without parameters are plain functions.
 #include <concepts>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,17 +56,22 @@ class Weighted {
            uint32_t out) requires std::same_as<Op, LinearOp> : Weighted(store, name, Op{in, out}) {}
   Weighted(ParameterStore& store, const std::string& name, const Op& op);
 
-  Value operator()(Graph& g, const Value& x) const;
+  // `into`, when given, is where the output goes (a ChannelJoin's part, in an eval graph).
+  Value operator()(Graph& g, const Value& x, const Value* into = nullptr) const;
   // The op followed by its epilogue: in an eval graph one fused kernel (running statistics
   // are constants it can fold in), otherwise the separate ops with their backward passes.
-  Value operator()(Graph& g, const Value& x, const Epilogue<BatchNorm>& epilogue) const;
+  Value operator()(Graph& g, const Value& x, const Epilogue<BatchNorm>& epilogue,
+                   const Value* into = nullptr) const;
+  // The shape the op makes of x (throwing when its kernel does not fit x).
+  std::vector<uint32_t> output_shape(const Value& x) const;
 
  private:
   struct Parameters {
     size_t weight, bias;
   };
   // The op with its backward, or (inference) fused with `epilogue`.
-  Value forward(Graph& g, const Value& x, const Epilogue<BatchNormTensors>* epilogue) const;
+  Value forward(Graph& g, const Value& x, const Epilogue<BatchNormTensors>* epilogue,
+                const Value* into) const;
 
   ParameterStore& store_;
   Op op_;
@@ -100,8 +106,29 @@ inline Value relu(Graph& g, const Value& x) {
 }
 // cat(parts, dim=1) of N x C_i x ... values.
 Value concat(Graph& g, const std::vector<Value>& parts);
+
+// A concatenation along the channels laid out before its parts are made, so that the ops
+// making them can write straight into it. In an eval graph at batch 1 each part's channels are
+// one contiguous run of the whole: part(i) is then a slice of it, the destination to give the
+// op that makes part i, and join() copies only the parts that were not written there. In any
+// other graph (one that trains, or takes batch statistics) or at a batch of several, part(i) is
+// null and join() is concat().
+class ChannelJoin {
+ public:
+  // The parts' shapes, N x C_i x ..., equal but for C_i.
+  ChannelJoin(Graph& g, std::vector<std::vector<uint32_t>> part_shapes);
+  const Value* part(size_t i) const { return whole_ ? &parts_.at(i) : nullptr; }
+  // cat(parts, dim=1); parts[i] must have the i-th shape given to the constructor.
+  Value join(Graph& g, const std::vector<Value>& parts) const;
+
+ private:
+  std::vector<std::vector<uint32_t>> shapes_;
+  std::optional<Value> whole_;
+  std::vector<Value> parts_;
+};
+
 // N x C -> N x C x T, each value repeated over time.
-Value repeat_time(Graph& g, const Value& x, uint32_t frames);
+Value repeat_time(Graph& g, const Value& x, uint32_t frames, const Value* into = nullptr);
 // F.interpolate(x, size=frames, mode="linear", align_corners=False) of N x C x T.
 Value interpolate_linear(Graph& g, const Value& x, uint32_t frames);
 // Frame-to-frame differences along time (0 at the first frame), N x C x T.
