@@ -88,6 +88,12 @@ std::vector<uint32_t> GemmTile::constants() const {
   return {local_x, local_y, tile_m, tile_n, k_unroll, rows_along_x};
 }
 
+GemmOutputSize gemm_output_size(uint32_t rows, uint32_t columns, uint32_t batch, uint32_t depth) {
+  uint64_t outputs = uint64_t(rows) * columns * batch;
+  if (outputs < 64 * 64 || outputs * depth < (uint64_t(1) << 20)) return GemmOutputSize::Tiny;
+  return outputs >= 256 * 256 ? GemmOutputSize::Big : GemmOutputSize::Small;
+}
+
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
                         uint32_t depth, bool gathered) {
   const DeviceInfo& info = device.info();
@@ -107,9 +113,9 @@ GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, u
   // a few tenths of a millisecond on any block (audio.c1: 0.16 ms at 16 x 16, 0.24 at 4 x 4),
   // while a 16 x 16 block's pipeline (TM * TN * KU multiply-adds unrolled) takes lavapipe
   // 80-180 ms to create, in every process: 2.2 of the 3.6 s of a two-step width-16 `train`.
-  uint64_t outputs = uint64_t(rows) * columns * batch;
-  bool tiny = outputs < 64 * 64 || outputs * depth < (uint64_t(1) << 20);
-  if (!tiny && outputs >= 256 * 256) {
+  const GemmOutputSize size = gemm_output_size(rows, columns, batch, depth);
+  const bool tiny = size == GemmOutputSize::Tiny;
+  if (size == GemmOutputSize::Big) {
     tile.tile_m = profile.big_m;
     tile.tile_n = profile.big_n;
     tile.local_x = 16;

@@ -44,6 +44,12 @@ struct GemmTile {  // tile sizes must be multiples of 4
 GemmTile plan_gemm_tile(const Device& device, uint32_t rows, uint32_t columns, uint32_t batch,
                         uint32_t depth, bool gathered);
 
+// Which of plan_gemm_tile's three regimes an output falls in on a CPU driver: tiny (under 64 x
+// 64 values, or under 2^20 multiply-adds in all), big (at least 256 x 256 values), or small
+// between them (the layers of one inference window).
+enum class GemmOutputSize { Tiny, Small, Big };
+GemmOutputSize gemm_output_size(uint32_t rows, uint32_t columns, uint32_t batch, uint32_t depth);
+
 // Which kernel variant and tile a shape gets on this device (exposed for bench and tests).
 struct GemmPlan {
   bool texel = true;                  // operands through texel buffers (else storage buffers)

@@ -20,11 +20,15 @@ TileProfile gpu_profile() {
 
 // Each level's profile won among the candidates below in tools/measure-tile-profiles.sh, run on
 // an AVX-512 EPYC as it is and narrowed to AVX2 (docs/benchmarks.md#tile-profiles). No candidate
-// beat TileProfile's defaults beyond the run-to-run spread on either level, so both hold them;
-// they stay two entries because the kinds differ elsewhere, and a new measurement may part them.
+// beat TileProfile's defaults for training beyond the run-to-run spread on either level. The
+// inference window's layers, each timed under a dozen blocks, part them: at AVX-512 its
+// decoders' Conv1d run faster in 8-row blocks and the U-Net's transposed convs in 32-row ones
+// (the window 14.2-17.9 -> 12.1-13.4 ms), while at AVX2 neither moved it beyond the spread.
 TileProfile lavapipe_avx512() {
   TileProfile p;
   p.name = "lavapipe-avx512";
+  p.small_window_m = 8;
+  p.small_transposed_m = 32;
   return p;
 }
 

@@ -120,6 +120,42 @@ std::vector<Arg> with_epilogue(std::vector<Arg> args, const EpilogueArgs& e, Pus
   return args;
 }
 
+// A small output read through row windows in small_n-column blocks that its columns fill along
+// the lanes (the decoders' layers in an inference window) takes the profile's small_window_m
+// rows a block.
+GemmTile shortened_for_row_windows(const Device& device, GemmTile tile, const Geometry& g,
+                                   uint32_t columns) {
+  const TileProfile& profile = *device.info().tiles;
+  if (!profile.cpu || !profile.small_window_m || tile.rows_along_x ||
+      tile.tile_n != profile.small_n ||
+      gemm_output_size(g.o, columns, 1, g.c * g.kh * g.kw) != GemmOutputSize::Small ||
+      columns % tile.block_n() != 0)
+    return tile;
+  tile.tile_m = profile.small_window_m;
+  return tile;
+}
+
+// conv.comp's tile for g, and whether it reads x's rows through windows (ROW_WINDOW: rows whose
+// every block of tile_n columns lies in one sample, read as 4-float texels with x and each
+// channel's row 4-aligned; a channel's taps per k step, so the k step becomes a multiple of
+// them; a window's inside-mask is 32 bits).
+struct ConvKernelPlan {
+  GemmTile tile;
+  bool row_window;
+};
+
+ConvKernelPlan plan_conv_kernel(const Device& device, const KernelChoices& kernels,
+                                const Geometry& g, const Tensor& x) {
+  uint32_t columns = g.n * g.oh * g.ow;
+  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, g.c * g.kh * g.kw);
+  bool row_window = g.h == 1 && g.kh == 1 && g.pad_top == 0 && g.kw <= 4 && x.offset % 4 == 0 &&
+                    g.w % 4 == 0 && g.ow % tile.tile_n == 0 &&
+                    g.stride_w * (tile.tile_n - 1) + g.kw <= 32;
+  if (row_window && !kernels.conv_tile) tile = shortened_for_row_windows(device, tile, g, columns);
+  if (row_window && tile.k_unroll % g.kw != 0) tile.k_unroll = 4 * g.kw;
+  return {tile, row_window};
+}
+
 // conv.comp: y (+)= conv(x, w) + bias, or y = epilogue(conv(x, w) + bias).
 void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
                    const Tensor& bias, const Tensor& y, const Geometry& g,
@@ -135,14 +171,7 @@ void dispatch_conv(Recording& rec, const char* op, const Tensor& x, const Tensor
   uint32_t k = g.c * g.kh * g.kw;
   bool vec_w = k % 4 == 0 && w.offset % 4 == 0;
   uint32_t columns = g.n * g.oh * g.ow;
-  GemmTile tile = plan_conv_tile(device, kernels, g.o, columns, k);
-  // conv.comp's ROW_WINDOW: rows whose every block of tile_n columns lies in one sample, read
-  // as 4-float texels (x and each channel's row 4-aligned), a channel's taps per k step (the k
-  // step becomes a multiple of them). A window's inside-mask is 32 bits.
-  bool row_window = g.h == 1 && g.kh == 1 && g.pad_top == 0 && g.kw <= 4 && x.offset % 4 == 0 &&
-                    g.w % 4 == 0 && g.ow % tile.tile_n == 0 &&
-                    g.stride_w * (tile.tile_n - 1) + g.kw <= 32;
-  if (row_window && tile.k_unroll % g.kw != 0) tile.k_unroll = 4 * g.kw;
+  const auto [tile, row_window] = plan_conv_kernel(device, kernels, g, x);
   uint32_t window_shift = (4 - g.pad_left % 4) % 4;
   using B = Binding;
   launch(rec, "conv.comp",
@@ -217,20 +246,62 @@ bool transpose_row_window(const Geometry& g, const Tensor& x, uint32_t tile_n, u
 }
 
 // Row windows make B's loads cheap, so A's are what a block's width spreads: a CPU plan whose
-// output is too narrow for the lanes along its columns at small_n (it took small_n_narrow)
-// gets small_n columns with the lanes along its rows, where it has the rows for them and the
-// windows still hold. The U-Net's up layers in one inference window: 15 % less time.
+// output is too narrow for small_n columns per lane (it took small_n_narrow) gets small_n
+// columns with the lanes along its rows, where it has the rows for them and the windows still
+// hold. The U-Net's up layers in one inference window: 15 % less time. A profile with
+// small_transposed_m makes such blocks that many rows tall, one invocation along y, where the
+// rows fill the lanes at that height.
 GemmTile widened_for_row_windows(const Device& device, GemmTile tile, const Geometry& g,
                                  const Tensor& x, uint32_t taps) {
   const TileProfile& profile = *device.info().tiles;
-  uint32_t lanes = tile.local_x;
-  if (!profile.cpu || tile.rows_along_x || tile.tile_n != profile.small_n_narrow ||
-      tile.tile_m != profile.small_m || g.o < lanes * tile.tile_m ||
+  const uint32_t lanes = tile.local_x, tall = profile.small_transposed_m;
+  if (!profile.cpu || tile.tile_n != profile.small_n_narrow || tile.tile_m != profile.small_m ||
       !transpose_row_window(g, x, profile.small_n, taps))
     return tile;
+  if (tall && g.o >= lanes * tall) {
+    tile.tile_m = tall;
+    tile.local_y = 1;
+  } else if (tile.rows_along_x || g.o < lanes * tile.tile_m) {
+    return tile;
+  }
   tile.tile_n = profile.small_n;
   tile.rows_along_x = true;
   return tile;
+}
+
+// conv_transpose.comp's tile for g and how it reads its operands: its taps per phase and
+// columns in the largest phase, row windows of x, and 4-float fetches of w (VEC_TAPS: a
+// (c, o) pair's four taps; VEC_ROWS: four output channels' taps).
+struct TransposeKernelPlan {
+  GemmTile tile;
+  uint32_t taps, columns;
+  bool row_window, vec_taps, vec_rows;
+};
+
+TransposeKernelPlan plan_conv_transpose_kernel(const Device& device, const KernelChoices& kernels,
+                                               const Geometry& g, const Tensor& x,
+                                               const Tensor& w) {
+  TransposeKernelPlan plan;
+  uint32_t phases = g.stride_h * g.stride_w;
+  plan.columns =
+      g.n * ((g.oh + g.stride_h - 1) / g.stride_h) * ((g.ow + g.stride_w - 1) / g.stride_w);
+  const uint32_t taps =
+      ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
+  plan.taps = taps;
+  // Whole channels of taps per k block: 12 k for 3 or 6 taps.
+  uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
+  bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
+  // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
+  GemmTile& tile = plan.tile;
+  tile = plan_conv_tile(device, kernels, g.o, plan.columns, g.c * taps,
+                        !(rows_fit && rows_unroll > 8));
+  if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps);
+  plan.row_window = transpose_row_window(g, x, tile.tile_n, taps);
+  if (plan.row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
+  plan.vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
+  plan.vec_rows = !plan.vec_taps && rows_fit;
+  if (plan.vec_rows) tile.k_unroll = rows_unroll;
+  return plan;
 }
 
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
@@ -254,22 +325,11 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   shader::ConvTransposePush push{g.n, g.c, g.h, g.w, g.o, g.oh, g.ow, g.pad_top, g.pad_left};
   EpilogueArgs e = epilogue_args(op, epilogue, g.o);
   uint32_t phases = g.stride_h * g.stride_w;
-  uint32_t columns = g.n * ((g.oh + g.stride_h - 1) / g.stride_h) *
-                     ((g.ow + g.stride_w - 1) / g.stride_w);  // the largest phase
-  uint32_t taps = ((g.kh + g.stride_h - 1) / g.stride_h) * ((g.kw + g.stride_w - 1) / g.stride_w);
   bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
-  // Whole channels of taps per k block: 12 k for 3 or 6 taps.
-  uint32_t rows_unroll = taps == 3 || taps == 6 ? 12 : 8;
-  bool rows_fit = phases == 1 && g.o % 4 == 0 && w.offset % 4 == 0 && rows_unroll % taps == 0;
-  // 32 x 16 accumulators with 12 k of operands pass the ~256 vec4 registers and spill.
-  GemmTile tile =
-      plan_conv_tile(device, kernels, g.o, columns, g.c * taps, !(rows_fit && rows_unroll > 8));
-  if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps);
-  bool row_window = transpose_row_window(g, x, tile.tile_n, taps);
-  if (row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
-  bool vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
-  bool vec_rows = !vec_taps && rows_fit;
-  if (vec_rows) tile.k_unroll = rows_unroll;
+  const TransposeKernelPlan plan = plan_conv_transpose_kernel(device, kernels, g, x, w);
+  const GemmTile& tile = plan.tile;
+  const uint32_t taps = plan.taps, columns = plan.columns;
+  const bool row_window = plan.row_window, vec_taps = plan.vec_taps, vec_rows = plan.vec_rows;
   using B = Binding;
   launch(
       rec, "conv_transpose.comp",
@@ -576,6 +636,20 @@ void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db,
                    : Arg(db, Binding::ReadWrite, &push.offset_db)},
          {uint32_t(partials != nullptr)}, push, Groups{(o + 63) / 64, splits}, op);
   if (partials) record_reduce_partials(rec, *partials, splits, db, op);
+}
+
+GemmTile conv1d_tile(const Device& device, const Tensor& x, const Tensor& w, const Tensor& y,
+                     const Conv1dParams& params) {
+  const char* op = "conv1d";
+  check_conv1d(op, x, w, y, "x", "y", params);
+  Geometry g = conv2d_geometry(op, as_4d(x), as_4d(w), as_4d(y), "y", as_2d(params));
+  return plan_conv_kernel(device, params.kernels, g, as_4d(x)).tile;
+}
+
+GemmTile conv_transpose1d_tile(const Device& device, const Tensor& x, const Tensor& w,
+                               const Tensor& y, const ConvTranspose1dParams& params) {
+  Geometry g = conv_transpose1d_geometry("conv_transpose1d", x, w, y, "x", "y", params);
+  return plan_conv_transpose_kernel(device, params.kernels, g, as_4d(x), as_4d(w)).tile;
 }
 
 }  // namespace vkg::nn

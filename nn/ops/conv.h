@@ -98,6 +98,14 @@ void record_conv_transpose1d_backward_weight(Recording& rec, const Tensor& x, co
                                              const Tensor& dw, const Tensor& db,
                                              const ConvTranspose1dParams& params);
 
+// The register tile conv.comp (a Conv1d's direct forward) and conv_transpose.comp (a
+// ConvTranspose1d's forward) record these tensors with on this device: the planner's, with
+// what the kernels' row windows change (for tests and bench; conv.cpp says why).
+GemmTile conv1d_tile(const Device& device, const Tensor& x, const Tensor& w, const Tensor& y,
+                     const Conv1dParams& params);
+GemmTile conv_transpose1d_tile(const Device& device, const Tensor& x, const Tensor& w,
+                               const Tensor& y, const ConvTranspose1dParams& params);
+
 // db += sum over n and t of dy (N x O x T, or N x O for a linear layer), split as `kernels`
 // decides.
 void record_bias_backward(Recording& rec, const Tensor& dy, const Tensor& db,
