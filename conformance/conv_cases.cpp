@@ -567,12 +567,18 @@ void add_row_window_cases(std::vector<Case>& cases, const Tolerance& tol, uint32
   // The CPU's 16 x 16 and 16 x 8 tiles, whatever this device plans for these small shapes
   // (every case above may take a 4-wide one): 16-column windows of three taps and four, and
   // 8-column ones of stride 2; the widened plan of the transposed convs' row windows, lanes
-  // along the rows; and the AVX-512 profile's window blocks, 8 rows for the Conv1d and 32
-  // (one invocation along y) for the transposed conv.
-  const std::pair<size_t, GemmTile> forced[] = {
-      {0, {16, 16, 8, 16, 8}},     {0, {8, 16, 8, 8, 2}},   {4, {16, 16, 8, 16, 8}},
-      {5, {16, 8, 8, 8, 2}},       {7, {16, 16, 8, 16, 8}}, {7, {16, 16, 8, 8, 2, true}},
-      {7, {32, 16, 8, 8, 1, true}}};
+  // along the rows; and the lavapipe profiles' window blocks, 8 and 4 rows for the Conv1d and
+  // 32 (one invocation along y) for the transposed conv.
+  // clang-format off
+  const std::pair<size_t, GemmTile> forced[] = {{0, {16, 16, 8, 16, 8}},
+                                                {0, {8, 16, 8, 8, 2}},
+                                                {0, {4, 16, 8, 8, 4}},
+                                                {4, {16, 16, 8, 16, 8}},
+                                                {5, {16, 8, 8, 8, 2}},
+                                                {7, {16, 16, 8, 16, 8}},
+                                                {7, {16, 16, 8, 8, 2, true}},
+                                                {7, {32, 16, 8, 8, 1, true}}};
+  // clang-format on
   for (const auto& [index, tile] : forced) {
     const Spec spec = forcing(windows[index], {.conv_tile = tile});
     add_pass_case(cases, seed,

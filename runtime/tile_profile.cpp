@@ -21,13 +21,15 @@ TileProfile gpu_profile() {
 // Each level's profile won among the candidates below in tools/measure-tile-profiles.sh, run on
 // an AVX-512 EPYC as it is and narrowed to AVX2 (docs/benchmarks.md#tile-profiles). No candidate
 // beat TileProfile's defaults for training beyond the run-to-run spread on either level. The
-// inference window's layers, each timed under a dozen blocks, part them: at AVX-512 its
-// decoders' Conv1d run faster in 8-row blocks and the U-Net's transposed convs in 32-row ones
-// (the window 14.2-17.9 -> 12.1-13.4 ms), while at AVX2 neither moved it beyond the spread.
+// inference window's layers, each timed under a dozen blocks (docs/benchmarks.md, "Row windows
+// by level"), part them: the decoders' Conv1d run fastest in 8 x 16 blocks at AVX-512 and in
+// 4 x 16 ones at AVX2 (16 rows a workgroup either way), and the U-Net's transposed convs in
+// 32-row blocks at AVX-512, where at AVX2 no block beat the planned one.
 TileProfile lavapipe_avx512() {
   TileProfile p;
   p.name = "lavapipe-avx512";
   p.small_window_m = 8;
+  p.small_window_local_y = 2;
   p.small_transposed_m = 32;
   return p;
 }
@@ -35,6 +37,8 @@ TileProfile lavapipe_avx512() {
 TileProfile lavapipe_avx2() {
   TileProfile p;
   p.name = "lavapipe-avx2";
+  p.small_window_m = 4;
+  p.small_window_local_y = 4;
   return p;
 }
 

@@ -122,7 +122,7 @@ std::vector<Arg> with_epilogue(std::vector<Arg> args, const EpilogueArgs& e, Pus
 
 // A small output read through row windows in small_n-column blocks that its columns fill along
 // the lanes (the decoders' layers in an inference window) takes the profile's small_window_m
-// rows a block.
+// rows a block and small_window_local_y invocations along y.
 GemmTile shortened_for_row_windows(const Device& device, GemmTile tile, const Geometry& g,
                                    uint32_t columns) {
   const TileProfile& profile = *device.info().tiles;
@@ -132,6 +132,7 @@ GemmTile shortened_for_row_windows(const Device& device, GemmTile tile, const Ge
       columns % tile.block_n() != 0)
     return tile;
   tile.tile_m = profile.small_window_m;
+  tile.local_y = profile.small_window_local_y;
   return tile;
 }
 

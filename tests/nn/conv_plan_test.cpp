@@ -50,10 +50,11 @@ class ConvPlan : public testing::Test {
 };
 
 TEST_F(ConvPlan, DecoderLayersOfAWindowTakeTheProfilesWindowRows) {
-  const uint32_t rows = profile().small_window_m ? profile().small_window_m : profile().small_m;
+  const bool windowed = profile().small_window_m != 0;
   for (uint32_t in : {288u, 256u}) {  // c1 reads audio and pose features, c2 the hidden layer
     GemmTile t = decoder_layer(1, in, 256);
-    EXPECT_EQ(t.tile_m, rows) << in;
+    EXPECT_EQ(t.tile_m, windowed ? profile().small_window_m : profile().small_m) << in;
+    EXPECT_EQ(t.local_y, windowed ? profile().small_window_local_y : 2u) << in;
     EXPECT_EQ(t.tile_n, profile().small_n) << in;
     EXPECT_FALSE(t.rows_along_x) << in;
   }

@@ -54,5 +54,18 @@ TEST_F(GemmPlan, FewOutputsTakeFourByFourBlocksAtAnyDepth) {
   EXPECT_EQ(deep.tile_n, 4u);
 }
 
+TEST_F(GemmPlan, SmallOutputsPutTheLanesWhereTheyPadLess) {
+  // audio.c2 in an inference window: 128 x 160 outputs. Lanes along the columns would compute
+  // two blocks of 8 x 16 = 128 columns (256 for 160); along the rows, 16-column blocks fit.
+  GemmTile c2 = plan_gemm_tile(device(), 128, 160, 1, 512, true);
+  EXPECT_TRUE(c2.rows_along_x);
+  EXPECT_EQ(c2.tile_n, profile().small_n_narrow);
+  EXPECT_EQ(c2.tile_n * c2.local_y * 10, 160u) << "ten blocks of columns, none padded";
+  // A decoder's 256 x 128 fills its lanes' columns exactly: they stay along the columns.
+  GemmTile decoder = plan_gemm_tile(device(), 256, 128, 1, 768, true);
+  EXPECT_FALSE(decoder.rows_along_x);
+  EXPECT_EQ(decoder.tile_n, profile().small_n);
+}
+
 }  // namespace
 }  // namespace vkg

@@ -50,7 +50,9 @@ TEST(TileProfile, NamesAreUniqueAndEveryProfileIsUsable) {
     EXPECT_TRUE(names.insert(p.name).second) << p.name;
     for (uint32_t size : {p.big_m, p.big_n, p.k_unroll, p.small_m, p.small_n, p.small_n_narrow})
       EXPECT_EQ(size % 4, 0u) << p.name << ": the tile kernels need multiples of 4";
-    EXPECT_EQ(p.gathered_m % 4, 0u) << p.name;
+    for (uint32_t size : {p.gathered_m, p.small_window_m, p.small_transposed_m})
+      EXPECT_EQ(size % 4, 0u) << p.name << ": 0 or a multiple of 4";
+    EXPECT_GT(p.small_window_local_y, 0u) << p.name;
   }
   EXPECT_TRUE(names.count("gpu") && names.count("lavapipe-avx512") && names.count("lavapipe-avx2"));
 }
