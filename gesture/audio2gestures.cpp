@@ -73,6 +73,7 @@ nn::Value UNet1d::operator()(nn::Graph& g, const nn::Value& x, const nn::Value* 
   const size_t levels = levels_.size();
   std::vector<nn::Value> down;
   std::vector<nn::ChannelJoin> joins;
+  joins.reserve(levels);  // the parts handed out stay where they are
   nn::Value h = x;
   for (size_t j = 0; j < levels; ++j) {
     const Level& level = levels_[j];

@@ -41,6 +41,7 @@ struct Generator::Decoder {
     // One window in an eval graph: the decoders' input is laid out in place (ChannelJoin),
     // and each window's audio is uploaded straight into its half.
     nn::ChannelJoin input = net.decoder_input(graph, 1);
+    if (!input.part(0)) throw std::logic_error("generator: the decoders' input is not in place");
     audio = *input.part(0);
     out = net.decode(graph, input, audio, pose);
   }

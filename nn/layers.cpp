@@ -133,7 +133,7 @@ template <class Op>
 Value Weighted<Op>::operator()(Graph& g, const Value& x, const Epilogue<BatchNorm>& epilogue,
                                const Value* into) const {
   if (g.pass() != Pass::Eval) {
-    if (into) throw std::logic_error("an output destination outside an eval graph");
+    if (into) throw std::logic_error("weighted layer: an output destination outside an eval graph");
     return separately(g, forward(g, x, nullptr, nullptr), epilogue);
   }
   Epilogue<BatchNormTensors> fused{epilogue.slope};
