@@ -28,9 +28,9 @@ struct TileProfile {
   uint32_t small_m = 16, small_n = 16, small_n_narrow = 8;
   // Small outputs of the convolutions that read rows through windows (nn/ops/conv.cpp), where
   // B's loads are cheap: a Conv1d whose columns fill whole blocks along the lanes takes blocks
-  // small_window_m rows tall with small_window_local_y invocations along y, and a transposed
-  // conv whose rows fill them (lanes along the rows) takes small_transposed_m rows with one
-  // invocation along y. 0: as planned.
+  // small_window_m rows tall with small_window_local_y invocations along y, and a strided
+  // ConvTranspose1d layer whose rows fill them (lanes along the rows) takes small_transposed_m
+  // rows with one invocation along y. 0: as planned.
   uint32_t small_window_m = 0, small_window_local_y = 2, small_transposed_m = 0;
   // Conv1d layers of the Winograd geometry take F(4, 3) from this many output columns
   // (batch x time) up; 0: never.

@@ -246,20 +246,26 @@ bool transpose_row_window(const Geometry& g, const Tensor& x, uint32_t tile_n, u
   return true;
 }
 
+// What conv_transpose.comp computes: a transposed convolution layer's forward, or a
+// convolution's input gradient.
+enum class TransposeUse { Layer, InputGradient };
+
 // Row windows make B's loads cheap, so A's are what a block's width spreads: a CPU plan whose
 // output is too narrow for small_n columns per lane (it took small_n_narrow) gets small_n
 // columns with the lanes along its rows, where it has the rows for them and the windows still
 // hold. The U-Net's up layers in one inference window: 15 % less time. A profile with
-// small_transposed_m makes such blocks that many rows tall, one invocation along y, where the
-// rows fill the lanes at that height.
+// small_transposed_m makes such blocks of a strided ConvTranspose1d layer (the up layers, where
+// it was measured; not the input gradients this kernel also computes) that many rows tall, one
+// invocation along y, where the rows fill the lanes at that height.
 GemmTile widened_for_row_windows(const Device& device, GemmTile tile, const Geometry& g,
-                                 const Tensor& x, uint32_t taps) {
+                                 const Tensor& x, uint32_t taps, TransposeUse use) {
   const TileProfile& profile = *device.info().tiles;
-  const uint32_t lanes = tile.local_x, tall = profile.small_transposed_m;
+  const uint32_t lanes = tile.local_x;
+  const uint32_t tall = use == TransposeUse::Layer ? profile.small_transposed_m : 0;
   if (!profile.cpu || tile.tile_n != profile.small_n_narrow || tile.tile_m != profile.small_m ||
       !transpose_row_window(g, x, profile.small_n, taps))
     return tile;
-  if (tall && g.o >= lanes * tall) {
+  if (tall && g.stride_w > 1 && g.o >= lanes * tall) {
     tile.tile_m = tall;
     tile.local_y = 1;
   } else if (tile.rows_along_x || g.o < lanes * tile.tile_m) {
@@ -280,8 +286,8 @@ struct TransposeKernelPlan {
 };
 
 TransposeKernelPlan plan_conv_transpose_kernel(const Device& device, const KernelChoices& kernels,
-                                               const Geometry& g, const Tensor& x,
-                                               const Tensor& w) {
+                                               const Geometry& g, const Tensor& x, const Tensor& w,
+                                               TransposeUse use) {
   TransposeKernelPlan plan;
   uint32_t phases = g.stride_h * g.stride_w;
   plan.columns =
@@ -296,7 +302,7 @@ TransposeKernelPlan plan_conv_transpose_kernel(const Device& device, const Kerne
   GemmTile& tile = plan.tile;
   tile = plan_conv_tile(device, kernels, g.o, plan.columns, g.c * taps,
                         !(rows_fit && rows_unroll > 8));
-  if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps);
+  if (!kernels.conv_tile) tile = widened_for_row_windows(device, tile, g, x, taps, use);
   plan.row_window = transpose_row_window(g, x, tile.tile_n, taps);
   if (plan.row_window && tile.k_unroll % taps != 0) tile.k_unroll = 4 * taps;
   plan.vec_taps = g.kh * g.kw == 4 && w.offset % 4 == 0 && tile.k_unroll % taps == 0;
@@ -307,9 +313,9 @@ TransposeKernelPlan plan_conv_transpose_kernel(const Device& device, const Kerne
 
 // conv_transpose.comp: y (+)= conv_transpose(x, w) + bias, x N x C x H x W, w C x O x KH x
 // KW, y N x O x OH x OW; the geometry's stride and padding are the transposed conv's.
-void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, const Tensor& w,
-                             const Tensor& bias, const Tensor& y, const Geometry& g,
-                             const KernelChoices& kernels, bool accumulate,
+void dispatch_conv_transpose(Recording& rec, const char* op, TransposeUse use, const Tensor& x,
+                             const Tensor& w, const Tensor& bias, const Tensor& y,
+                             const Geometry& g, const KernelChoices& kernels, bool accumulate,
                              const Epilogue<BatchNormTensors>* epilogue = nullptr) {
   Device& device = rec.device();
   check_texel_limit(device, op, "input", x);
@@ -327,7 +333,7 @@ void dispatch_conv_transpose(Recording& rec, const char* op, const Tensor& x, co
   EpilogueArgs e = epilogue_args(op, epilogue, g.o);
   uint32_t phases = g.stride_h * g.stride_w;
   bool all_taps = g.kh % g.stride_h == 0 && g.kw % g.stride_w == 0;
-  const TransposeKernelPlan plan = plan_conv_transpose_kernel(device, kernels, g, x, w);
+  const TransposeKernelPlan plan = plan_conv_transpose_kernel(device, kernels, g, x, w, use);
   const GemmTile& tile = plan.tile;
   const uint32_t taps = plan.taps, columns = plan.columns;
   const bool row_window = plan.row_window, vec_taps = plan.vec_taps, vec_rows = plan.vec_rows;
@@ -488,7 +494,8 @@ void record_conv2d_backward_data(Recording& rec, const Tensor& dy, const Tensor&
   t.o = g.c;
   t.oh = g.h;
   t.ow = g.w;
-  dispatch_conv_transpose(rec, op, dy, w, Tensor(), dx, t, params.kernels, accumulate);
+  dispatch_conv_transpose(rec, op, TransposeUse::InputGradient, dy, w, Tensor(), dx, t,
+                          params.kernels, accumulate);
 }
 
 void record_conv2d_backward_weight(Recording& rec, const Tensor& x, const Tensor& dy,
@@ -579,8 +586,8 @@ void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, c
   const char* op = "conv_transpose1d";
   Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
   check_bias(op, bias, g.o);
-  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels,
-                          accumulate);
+  dispatch_conv_transpose(rec, op, TransposeUse::Layer, as_4d(x), as_4d(w), bias, as_4d(y), g,
+                          params.kernels, accumulate);
 }
 
 void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, const Tensor& bias,
@@ -589,8 +596,8 @@ void record_conv_transpose1d(Recording& rec, const Tensor& x, const Tensor& w, c
   const char* op = "conv_transpose1d";
   Geometry g = conv_transpose1d_geometry(op, x, w, y, "x", "y", params);
   check_bias(op, bias, g.o);
-  dispatch_conv_transpose(rec, op, as_4d(x), as_4d(w), bias, as_4d(y), g, params.kernels, false,
-                          &epilogue);
+  dispatch_conv_transpose(rec, op, TransposeUse::Layer, as_4d(x), as_4d(w), bias, as_4d(y), g,
+                          params.kernels, false, &epilogue);
 }
 
 void record_conv_transpose1d_backward_data(Recording& rec, const Tensor& dy, const Tensor& w,
@@ -650,7 +657,9 @@ GemmTile conv1d_tile(const Device& device, const Tensor& x, const Tensor& w, con
 GemmTile conv_transpose1d_tile(const Device& device, const Tensor& x, const Tensor& w,
                                const Tensor& y, const ConvTranspose1dParams& params) {
   Geometry g = conv_transpose1d_geometry("conv_transpose1d", x, w, y, "x", "y", params);
-  return plan_conv_transpose_kernel(device, params.kernels, g, as_4d(x), as_4d(w)).tile;
+  return plan_conv_transpose_kernel(device, params.kernels, g, as_4d(x), as_4d(w),
+                                    TransposeUse::Layer)
+      .tile;
 }
 
 }  // namespace vkg::nn

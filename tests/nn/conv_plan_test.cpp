@@ -79,6 +79,13 @@ TEST_F(ConvPlan, UpLayersOfAWindowTakeTheProfilesTransposedRows) {
   }
   // up.0 (8 frames in): tiny work, 4 x 4 blocks on any profile.
   EXPECT_EQ(up_layer(256, 8).tile_m, 4u);
+  // The taller block is the strided layers' (where it was measured): a stride-1 transposed conv
+  // of the same size (a 3-tap Conv1d's input gradient) keeps the planned one.
+  ConvTranspose1dParams unit;
+  unit.padding = 1;
+  Placed x = zeros({1, 256, 32}), w = zeros({256, 256, 3}), y = zeros({1, 256, 32});
+  EXPECT_EQ(conv_transpose1d_tile(device(), x.tensor(), w.tensor(), y.tensor(), unit).tile_m,
+            profile().small_m);
 }
 
 }  // namespace
