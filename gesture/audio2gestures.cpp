@@ -99,8 +99,8 @@ Decoder::Decoder(nn::ParameterStore& store, const std::string& name, uint32_t in
       c2_(store, name + ".c2", hidden, hidden, 3, same_padding()),
       c3_(store, name + ".c3", hidden, out, 3, same_padding()) {}
 
-nn::Value Decoder::operator()(nn::Graph& g, const nn::Value& x) const {
-  return c3_(g, c2_(g, c1_(g, x, {kSlope}), {kSlope}));
+nn::Value Decoder::operator()(nn::Graph& g, const nn::Value& x, const nn::Value* into) const {
+  return c3_(g, c2_(g, c1_(g, x, {kSlope}), {kSlope}), into);
 }
 
 Audio2Gestures::Audio2Gestures(nn::ParameterStore& store, const Audio2GesturesConfig& config)
@@ -130,7 +130,8 @@ Audio2Gestures::Output Audio2Gestures::forward_traced(nn::Graph& g, const nn::Va
                                                       const nn::Value& initial_pose,
                                                       Trace* trace) const {
   nn::ChannelJoin input = decoder_input(g, features.dim(0));
-  return decode(g, input, encode_audio(g, features, trace, input.part(0)), initial_pose, trace);
+  return decode(g, input, encode_audio(g, features, trace, input.part(0)), initial_pose, trace,
+                nullptr);
 }
 
 nn::Value Audio2Gestures::encode_audio(nn::Graph& g, const nn::Value& features, Trace* trace,
@@ -154,14 +155,21 @@ nn::ChannelJoin Audio2Gestures::decoder_input(nn::Graph& g, uint32_t batch) cons
       g, {{batch, config_.width, config_.frames}, {batch, config_.pose_feature(), config_.frames}});
 }
 
+nn::ChannelJoin Audio2Gestures::output_layout(nn::Graph& g, uint32_t batch) const {
+  const uint32_t t = config_.frames;
+  return nn::ChannelJoin(
+      g, {{batch, config_.face(), t}, {batch, config_.body(), t}, {batch, config_.hands(), t}});
+}
+
 Audio2Gestures::Output Audio2Gestures::decode(nn::Graph& g, const nn::ChannelJoin& input,
                                               const nn::Value& audio, const nn::Value& initial_pose,
-                                              Trace* trace) const {
+                                              Trace* trace, const nn::ChannelJoin* output) const {
   Trace local;
   Trace& t = trace ? *trace : local;
   t.pose = l3_(g, l2_(g, l1_(g, initial_pose, {kSlope}), {kSlope}));
   t.joined = input.join(g, {audio, nn::repeat_time(g, t.pose, config_.frames, input.part(1))});
-  return {face_(g, t.joined), body_(g, t.joined), hand_(g, t.joined)};
+  auto part = [output](size_t i) { return output ? output->part(i) : nullptr; };
+  return {face_(g, t.joined, part(0)), body_(g, t.joined, part(1)), hand_(g, t.joined, part(2))};
 }
 
 }  // namespace vkg::gesture

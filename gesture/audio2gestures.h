@@ -65,7 +65,8 @@ class Decoder {
  public:
   Decoder(nn::ParameterStore& store, const std::string& name, uint32_t in, uint32_t hidden,
           uint32_t out);
-  nn::Value operator()(nn::Graph& g, const nn::Value& x) const;
+  // `into`, when given, is where the last layer writes (a ChannelJoin's part).
+  nn::Value operator()(nn::Graph& g, const nn::Value& x, const nn::Value* into = nullptr) const;
 
  private:
   nn::Conv1d c1_, c2_, c3_;
@@ -88,15 +89,18 @@ class Audio2Gestures {
     return encode_audio(g, features, nullptr, nullptr);
   }
   Output decode(nn::Graph& g, const nn::Value& audio, const nn::Value& initial_pose) const {
-    return decode(g, decoder_input(g, audio.dim(0)), audio, initial_pose, nullptr);
+    return decode(g, decoder_input(g, audio.dim(0)), audio, initial_pose, nullptr, nullptr);
   }
   // The decoders' input, audio (N x width x frames) next to the pose feature repeated over
   // time, laid out before either is made: a caller that writes the audio into input.part(0)
   // (an upload, when there is a part) saves decode() copying it.
   nn::ChannelJoin decoder_input(nn::Graph& g, uint32_t batch) const;
+  // face ‖ body ‖ hands (N x outputs() x frames), laid out for decode() to write the three
+  // decoders' outputs into, so that joining them copies nothing.
+  nn::ChannelJoin output_layout(nn::Graph& g, uint32_t batch) const;
   Output decode(nn::Graph& g, const nn::ChannelJoin& input, const nn::Value& audio,
-                const nn::Value& initial_pose) const {
-    return decode(g, input, audio, initial_pose, nullptr);
+                const nn::Value& initial_pose, const nn::ChannelJoin* output = nullptr) const {
+    return decode(g, input, audio, initial_pose, nullptr, output);
   }
 
   const Audio2GesturesConfig& config() const { return config_; }
@@ -112,7 +116,7 @@ class Audio2Gestures {
   nn::Value encode_audio(nn::Graph& g, const nn::Value& features, Trace* trace,
                          const nn::Value* into) const;
   Output decode(nn::Graph& g, const nn::ChannelJoin& input, const nn::Value& audio,
-                const nn::Value& initial_pose, Trace* trace) const;
+                const nn::Value& initial_pose, Trace* trace, const nn::ChannelJoin* output) const;
 
   Audio2GesturesConfig config_;
   AudioConvBlock c1_, c2_, c3_, c4_;

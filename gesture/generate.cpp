@@ -33,17 +33,19 @@ struct Generator::Encoder {
 struct Generator::Decoder {
   Recording rec;
   nn::Graph graph;
-  nn::Value audio, pose;
-  Audio2Gestures::Output out;
+  nn::Value audio, pose, out;
   Decoder(Device& device, const Audio2Gestures& net) : rec(device), graph(rec, nn::Pass::Eval) {
     const auto& c = net.config();
     pose = graph.input({1, c.pose()});
-    // One window in an eval graph: the decoders' input is laid out in place (ChannelJoin),
-    // and each window's audio is uploaded straight into its half.
+    // One window in an eval graph: the decoders' input and output are laid out in place
+    // (ChannelJoin); each window's audio is uploaded straight into the input's first part, and
+    // the three decoders write into the output, which is downloaded whole.
     nn::ChannelJoin input = net.decoder_input(graph, 1);
     if (!input.part(0)) throw std::logic_error("generator: the decoders' input is not in place");
     audio = *input.part(0);
-    out = net.decode(graph, input, audio, pose);
+    nn::ChannelJoin output = net.output_layout(graph, 1);
+    Audio2Gestures::Output o = net.decode(graph, input, audio, pose, &output);
+    out = output.join(graph, {o.face, o.body, o.hands});
   }
 };
 
@@ -151,15 +153,10 @@ bool GenerationStream::next() {
                                      (k - batch_first_) * audio_floats, audio_floats));
   d.graph.upload(d.pose.tensor, pose_);
   d.rec.submit();
-  uint32_t first = 0;  // face, body, hands: each channels x window, downloaded in turn
-  for (const nn::Value* part : {&d.out.face, &d.out.body, &d.out.hands}) {
-    std::vector<float> out = d.graph.download(part->tensor);
-    const uint32_t channels = part->dim(1);
-    for (uint32_t ch = 0; ch < channels; ++ch)
-      for (uint32_t t = 0; t < window; ++t)
-        frame_major_[size_t(t) * outputs + first + ch] = out[size_t(ch) * window + t];
-    first += channels;
-  }
+  std::vector<float> out = d.graph.download(d.out.tensor);  // outputs x window
+  for (uint32_t ch = 0; ch < outputs; ++ch)
+    for (uint32_t t = 0; t < window; ++t)
+      frame_major_[size_t(t) * outputs + ch] = out[size_t(ch) * window + t];
   if (k > 0 && options_.smooth) {
     // Eq. 2: one epsilon per window, from its first frame as the network made it, spread
     // over the first k frames.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "conformance/conformance.h"
 #include "tests/common/test_device.h"
 
 namespace vkg::gesture {
@@ -79,6 +80,29 @@ TEST(Audio2Gestures, EveryBlockHasTheTablesShape) {
   EXPECT_EQ(out.face.shape(), (Shape{n, 10, 128}));
   EXPECT_EQ(out.body.shape(), (Shape{n, 35, 128}));
   EXPECT_EQ(out.hands.shape(), (Shape{n, 24, 128}));
+}
+
+TEST(Audio2Gestures, DecodersWriteIntoTheOutputLayoutOfAWindow) {
+  // One window in an eval graph (what generation decodes): the three decoders write face, body
+  // and hands into one laid-out tensor, which joining them copies nothing into, and which holds
+  // what concatenating them gives.
+  nn::ParameterStore store;
+  Audio2Gestures net(store, {.width = 16});
+  store.allocate(device(), 3);
+  Recording rec(device());
+  nn::Graph g(rec, nn::Pass::Eval);
+  nn::Value audio = g.input({1, 16, 128}), pose = g.input({1, 59});
+  nn::ChannelJoin output = net.output_layout(g, 1);
+  Audio2Gestures::Output o = net.decode(g, net.decoder_input(g, 1), audio, pose, &output);
+  const size_t before = rec.dispatch_count();
+  nn::Value joined = output.join(g, {o.face, o.body, o.hands});
+  EXPECT_EQ(rec.dispatch_count(), before) << "the decoders wrote their parts in place";
+  EXPECT_EQ(joined.shape(), (Shape{1, 69, 128}));
+  nn::Value copied = nn::concat(g, {o.face, o.body, o.hands});
+  g.upload(audio.tensor, conformance::random_floats(16 * 128, 1));
+  g.upload(pose.tensor, conformance::random_floats(59, 2));
+  rec.submit();
+  EXPECT_EQ(g.download(joined.tensor), g.download(copied.tensor));
 }
 
 }  // namespace
